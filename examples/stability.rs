@@ -8,6 +8,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use blinn_phong::backend::Backends;
 use blinn_phong::gl::DeviceSelector;
 use blinn_phong::lighting::ShaderSet;
 use blinn_phong::render::Renderer;
@@ -23,6 +24,7 @@ fn main() -> ExitCode {
         match (a.as_str(), args.next()) {
             ("--output", Some(v)) => output = v.into(),
             ("--case", Some(v)) => only.push(v),
+            ("--far", None) => return far(),
             ("--dump", Some(v)) => dump = Some(PathBuf::from(v)),
             ("--random", Some(v)) => match v.parse() {
                 Ok(n) => random = n,
@@ -52,8 +54,52 @@ fn main() -> ExitCode {
 }
 
 fn usage() -> ExitCode {
-    eprintln!("usage: stability [--output PATH] [--case NAME]... [--dump DIR] [--random N]");
+    eprintln!(
+        "usage: stability [--output PATH] [--case NAME]... [--dump DIR] [--random N] | --far"
+    );
     ExitCode::from(2)
+}
+
+/// Prints the far-from-origin samples (STABILITY.md's section, alone).
+fn far() -> ExitCode {
+    let mut backends = Backends::new(DeviceSelector::from_flag_or_env(None));
+    let rows = match stress::far::measure_all(&mut backends) {
+        Ok(rows) => rows,
+        Err(e) => {
+            eprintln!("stability: error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    for r in &rows {
+        let cells: Vec<String> = r
+            .samples
+            .iter()
+            .map(|s| {
+                format!(
+                    "{:e}: {:.3}% ({})",
+                    s.offset,
+                    s.within_1_lsb * 100.0,
+                    s.max_lsb
+                )
+            })
+            .collect();
+        println!(
+            "{} origin={}: {} -> holds up to {}",
+            r.config,
+            r.config.origin,
+            cells.join(", "),
+            stress::far::offset_label(r.holds_up_to())
+        );
+    }
+    let failures = stress::far::failures(&rows);
+    for f in &failures {
+        eprintln!("FAIL {f}");
+    }
+    if failures.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
 }
 
 /// Checks `n` random scenes (a seed other than the report's), printing the failures.
@@ -87,15 +133,16 @@ fn run(
     only: &[String],
     dump: Option<&std::path::Path>,
 ) -> blinn_phong::Result<bool> {
-    let mut renderer = Renderer::new(&DeviceSelector::from_flag_or_env(None))?;
+    let mut backends = Backends::new(DeviceSelector::from_flag_or_env(None));
     if !only.is_empty() {
+        let renderer = backends.gl()?;
         let mut ok = true;
         for name in only {
             let case = stress::case(name).ok_or_else(|| {
                 blinn_phong::Error::invalid("--case", format!("no case {name:?}"))
             })?;
             for set in [ShaderSet::Corrected, ShaderSet::Tutorial] {
-                for s in stress::run_case(&mut renderer, &case, set)? {
+                for s in stress::run_case(renderer, &case, set)? {
                     let m = &s.metrics;
                     println!(
                         "{} {} {}: max {} LSB, >1 {:.4}%, mismatches {}, covered {}, NaN gl {} ref {}, defined {}{}",
@@ -117,14 +164,14 @@ fn run(
                     );
                     ok &= s.passed();
                     if let Some(dir) = dump {
-                        write_images(&mut renderer, dir, &case, set, s.combo)?;
+                        write_images(renderer, dir, &case, set, s.combo)?;
                     }
                 }
             }
         }
         return Ok(ok);
     }
-    let report = stress::stability_report(&mut renderer)?;
+    let report = stress::stability_report(&mut backends)?;
     blinn_phong::output::write_atomically(output, report.markdown.as_bytes())?;
     for f in &report.failures {
         eprintln!("FAIL {f}");

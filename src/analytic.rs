@@ -22,7 +22,7 @@ pub struct Hit {
     pub object: usize,
     /// Distance along the (unit) ray.
     pub t: f64,
-    /// World-space position.
+    /// World-space position, relative to the frame's origin ([`FrameUniforms::origin`]).
     pub position: DVec3,
     /// World-space normal (not normalized: the lighting normalizes it).
     pub normal: DVec3,
@@ -225,7 +225,13 @@ pub fn trace(scene: &LoadedScene) -> Result<Vec<Option<Hit>>> {
         })
         .collect::<Result<Vec<_>>>()?;
     // One loaded object per scene object for primitives: pair them by order.
-    let models: Vec<DMat4> = s.objects.iter().map(|o| o.model_matrix_f64()).collect();
+    // Positions relative to the frame's origin, as every backend takes them.
+    let frame = FrameUniforms::new(s);
+    let models: Vec<DMat4> = s
+        .objects
+        .iter()
+        .map(|o| frame.model(&o.model_matrix_f64()))
+        .collect();
     let inverses: Vec<DMat4> = models.iter().map(|m| m.inverse()).collect();
     let normals: Vec<_> = models.iter().map(normal_matrix).collect();
     if models
@@ -237,7 +243,6 @@ pub fn trace(scene: &LoadedScene) -> Result<Vec<Option<Hit>>> {
             "the analytic backend needs invertible model matrices",
         ));
     }
-    let frame = FrameUniforms::new(s);
     let inv_vp = (frame.proj * frame.view).inverse();
     let (w, h) = (s.output.width as usize, s.output.height as usize);
     let eye = frame.camera_position;

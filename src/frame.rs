@@ -1,14 +1,22 @@
 //! What the shaders receive: every uniform value of a frame, computed once on the CPU in f64
 //! and rounded to f32 at the end. Every backend reads its inputs from here.
+//!
+//! Coordinates are relative to [`FrameUniforms::origin`]: the eye by default
+//! (`render.origin = "camera"`), so that every translation is subtracted in f64 before
+//! anything is rounded to f32 and a scene far from the world origin renders as it does near
+//! it; the world origin with `render.origin = "world"`, the tutorial's world coordinates.
+//! Lighting only takes differences of positions, so it is the same in either frame.
 
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
+use crate::lighting::Origin;
 use crate::scene::{Light, LightParams, Lighting, NormalMode, Scene};
 
 /// One light as the shaders see it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightUniforms {
-    /// World-space position with w = 1, or the direction *to* the light with w = 0.
+    /// Position with w = 1 (relative to the frame's origin), or the direction *to* the light
+    /// with w = 0.
     pub position: DVec4,
     /// `u_lightAmbientIntensity`.
     pub ambient: DVec3,
@@ -28,15 +36,16 @@ pub struct LightUniforms {
 
 impl LightUniforms {
     /// The shader-side form of a scene light (directional: normalized, reversed), with no
-    /// attenuation and no cone.
+    /// attenuation and no cone, in world coordinates.
     pub fn from_light(light: &Light) -> Self {
-        Self::with_params(light, &LightParams::default())
+        Self::with_params(light, &LightParams::default(), DVec3::ZERO)
     }
 
-    /// The shader-side form of a scene light with its fixed-function parameters.
-    pub fn with_params(light: &Light, params: &LightParams) -> Self {
+    /// The shader-side form of a scene light with its fixed-function parameters, its
+    /// position taken relative to `origin`.
+    pub fn with_params(light: &Light, params: &LightParams, origin: DVec3) -> Self {
         let v = |a: [f32; 3]| DVec3::from(a.map(f64::from));
-        let mut u = Self::colours_and_position(light);
+        let mut u = Self::colours_and_position(light, origin);
         u.attenuation = v(params.attenuation);
         u.spot_direction = v(params.spot_direction);
         u.spot_exponent = f64::from(params.spot_exponent);
@@ -44,7 +53,7 @@ impl LightUniforms {
         u
     }
 
-    fn colours_and_position(light: &Light) -> Self {
+    fn colours_and_position(light: &Light, origin: DVec3) -> Self {
         let v = |a: [f32; 3]| DVec3::from(a.map(f64::from));
         let d = LightParams::default();
         let (attenuation, spot_direction) = (v(d.attenuation), v(d.spot_direction));
@@ -57,7 +66,7 @@ impl LightUniforms {
                 diffuse,
                 specular,
             } => LightUniforms {
-                position: v(*position).extend(1.0),
+                position: (DVec3::from(*position) - origin).extend(1.0),
                 ambient: v(*ambient),
                 diffuse: v(*diffuse),
                 specular: v(*specular),
@@ -88,11 +97,15 @@ impl LightUniforms {
 /// The per-frame uniforms: camera and lights.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameUniforms {
-    /// `u_viewMat`.
+    /// The world-space point every position below is relative to: the eye
+    /// (`render.origin = "camera"`) or the world origin (`"world"`).
+    pub origin: DVec3,
+    /// `u_viewMat`: the camera's view matrix times `T(origin)` (a rotation when the origin
+    /// is the eye).
     pub view: DMat4,
     /// `u_projMat`.
     pub proj: DMat4,
-    /// `u_cameraPosition`.
+    /// `u_cameraPosition`: the eye relative to the origin (zero when the origin is the eye).
     pub camera_position: DVec3,
     /// The lights, in scene order.
     pub lights: Vec<LightUniforms>,
@@ -105,18 +118,31 @@ impl FrameUniforms {
     /// Computes the camera and light uniforms of `scene`.
     pub fn new(scene: &Scene) -> Self {
         let aspect = f64::from(scene.output.width) / f64::from(scene.output.height);
+        let eye = DVec3::from(scene.camera.eye);
+        let origin = match scene.render.origin {
+            Origin::Camera => eye,
+            Origin::World => DVec3::ZERO,
+        };
         FrameUniforms {
-            view: scene.camera.view_matrix_f64(),
+            origin,
+            view: scene.camera.view_matrix_from(origin),
             proj: scene.camera.projection_matrix_f64(aspect),
-            camera_position: DVec3::from(scene.camera.eye.map(f64::from)),
+            camera_position: eye - origin,
             lights: scene
                 .lights
                 .iter()
                 .enumerate()
-                .map(|(i, l)| LightUniforms::with_params(l, &scene.light_params(i)))
+                .map(|(i, l)| LightUniforms::with_params(l, &scene.light_params(i), origin))
                 .collect(),
             lighting: scene.lighting,
         }
+    }
+
+    /// `u_modelMat`: the world-space model matrix `world` relative to the origin,
+    /// `T(-origin) * world`, in f64 (its translation is `translate - origin`, computed
+    /// before any rounding).
+    pub fn model(&self, world: &DMat4) -> DMat4 {
+        DMat4::from_translation(-self.origin) * *world
     }
 }
 

@@ -290,7 +290,8 @@ impl Pipeline {
             objects.push(UploadedObject {
                 mesh: LegacyMesh::new(gl, &object.mesh)?,
                 texture,
-                modelview: FixedFunctionMatrices::new(&frame, &object.model).modelview,
+                modelview: FixedFunctionMatrices::new(&frame, &frame.model(&object.model))
+                    .modelview,
                 front: object.material.front(),
                 back: object.material.back,
             });

@@ -50,6 +50,23 @@ pub enum FlatMethod {
     Geometry,
 }
 
+/// Where the coordinates the shaders receive have their origin (`render.origin`).
+///
+/// The scene is described in world space, in f64. With [`Origin::Camera`] every matrix and
+/// position is composed in f64 on the CPU and sent relative to the camera (`u_modelMat` =
+/// T(-eye) * model, a view matrix without translation, `u_cameraPosition` = 0, light
+/// positions minus the eye), so what reaches f32 is small near the camera wherever the
+/// scene is. [`Origin::World`] sends world coordinates as the tutorial does; far from the
+/// world origin f32 rounds them (see STABILITY.md for the offsets each set holds).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Origin {
+    /// Camera-relative coordinates (the default).
+    Camera,
+    /// World coordinates, as the tutorial sends them.
+    World,
+}
+
 macro_rules! display_as_kebab {
     ($($t:ty),*) => {$(
         impl std::fmt::Display for $t {
@@ -60,4 +77,4 @@ macro_rules! display_as_kebab {
         }
     )*};
 }
-display_as_kebab!(ShadingModel, ReflectionModel, ShaderSet, FlatMethod);
+display_as_kebab!(ShadingModel, ReflectionModel, ShaderSet, FlatMethod, Origin);

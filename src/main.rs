@@ -10,7 +10,7 @@ use blinn_phong::bench::frontier::Frontier;
 use blinn_phong::bench::{six_combinations, time_frames};
 use blinn_phong::compare::{CompareOptions, difference_map};
 use blinn_phong::gl::{DeviceSelector, HeadlessContext, list_devices};
-use blinn_phong::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+use blinn_phong::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
 use blinn_phong::scene::{Overrides, Scene, parse_size};
 use blinn_phong::shaders::Variant;
 use blinn_phong::turntable::{Sink, Turntable};
@@ -234,6 +234,10 @@ struct OverrideArgs {
     /// How flat shading gets its face normal.
     #[arg(long, value_enum)]
     flat_method: Option<FlatMethod>,
+    /// What the coordinates sent to the shaders are relative to: the camera (precise far
+    /// from the world origin) or the world origin (the tutorial's way).
+    #[arg(long, value_enum)]
+    origin: Option<Origin>,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH")]
     size: Option<String>,
@@ -249,6 +253,7 @@ impl OverrideArgs {
             reflection: self.reflection,
             shaders: self.shaders,
             flat_method: self.flat_method,
+            origin: self.origin,
             size: self.size.as_deref().map(parse_size).transpose()?,
             mesh: self.mesh.clone(),
         })
@@ -434,8 +439,8 @@ fn accuracy(output: &Path, size: u32, sweep_size: u32, device: Option<&str>) -> 
 }
 
 fn stress(output: &Path, device: Option<&str>) -> Result<bool> {
-    let mut renderer = Renderer::new(&DeviceSelector::from_flag_or_env(device))?;
-    let report = blinn_phong::stress::stability_report(&mut renderer)?;
+    let mut backends = Backends::new(DeviceSelector::from_flag_or_env(device));
+    let report = blinn_phong::stress::stability_report(&mut backends)?;
     output::write_atomically(output, report.markdown.as_bytes())?;
     for f in &report.failures {
         eprintln!("blinn-phong stress: FAIL {f}");

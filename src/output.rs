@@ -1,8 +1,23 @@
-//! Writing images: atomically (temporary file, then rename), so a failure leaves no
-//! partial file and never touches an existing one.
+//! Writing images and reports atomically: a failure leaves no partial file and never
+//! touches an existing one; a reader sees the old file or the whole new one.
+//!
+//! On Linux the bytes go to an anonymous file (`O_TMPFILE`) in the destination's
+//! directory, which is fsynced and only then given a name, with `linkat` from
+//! `/proc/self/fd/N`: straight to the destination when none exists (`linkat` never
+//! replaces a file), otherwise to a temporary `.NAME.PID.N.tmp` that is then renamed onto
+//! the destination. A process killed while writing (a big image takes a while) leaves
+//! nothing behind: the kernel frees the anonymous file. The only window in which a kill
+//! leaves a named temporary file is between that `linkat` and the `rename` when an
+//! existing file is replaced: two syscalls, not the whole write.
+//!
+//! Where `O_TMPFILE` is unsupported (some filesystems, kernels before 3.11, other systems)
+//! or `/proc` is not mounted, the bytes are written to the named temporary file itself
+//! and renamed, so a kill during the write leaves that file. Either way the directory is
+//! fsynced after the rename, so that the new name is durable too.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::{Error, Result};
 
@@ -31,8 +46,26 @@ pub fn write_png(path: &Path, image: &image::RgbaImage) -> Result<()> {
     write_atomically(path, &bytes)
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
+/// Writes `bytes` to `path` atomically: through an anonymous file where the system has
+/// them, else through a named temporary file in the same directory, then a rename.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_with(path, bytes, true).map(|_| ())
+}
+
+/// How [`write_with`] wrote a file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Method {
+    /// An `O_TMPFILE` file, named once complete.
+    Anonymous,
+    /// A named temporary file, renamed once complete.
+    Named,
+}
+
+/// Makes the temporary names of one process unique, for writers on several threads.
+static TEMPORARIES: AtomicU64 = AtomicU64::new(0);
+
+/// [`write_atomically`], with the anonymous file allowed or not (the fallback's tests).
+fn write_with(path: &Path, bytes: &[u8], anonymous: bool) -> Result<Method> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -42,25 +75,155 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
         message: "not a file name".into(),
     })?;
     let tmp = dir.join(format!(
-        ".{}.{}.tmp",
+        ".{}.{}.{}.tmp",
         name.to_string_lossy(),
-        std::process::id()
+        std::process::id(),
+        TEMPORARIES.fetch_add(1, Ordering::Relaxed)
     ));
+    write_through(path, &dir, &tmp, bytes, anonymous)
+}
+
+/// [`write_with`] with the temporary name `tmp` (in `dir`, the directory of `path`).
+fn write_through(
+    path: &Path,
+    dir: &Path,
+    tmp: &Path,
+    bytes: &[u8],
+    anonymous: bool,
+) -> Result<Method> {
+    let method =
+        if anonymous && write_anonymous(dir, path, tmp, bytes).map_err(|e| Error::io(path, e))? {
+            Method::Anonymous
+        } else {
+            write_named(path, tmp, bytes).map_err(|e| Error::io(path, e))?;
+            Method::Named
+        };
+    // The rename is done; a directory that cannot be fsynced changes nothing for the caller.
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(method)
+}
+
+/// Writes `bytes` to `tmp`, fsyncs and renames it to `path`; removes `tmp` on failure.
+fn write_named(path: &Path, tmp: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
+        let mut f = std::fs::File::create(tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        std::fs::rename(tmp, path)
     })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::io(path, e)
-    })
+    if result.is_err() {
+        let _ = std::fs::remove_file(tmp);
+    }
+    result
+}
+
+/// Writes `bytes` to an anonymous file in `dir`, fsyncs it, and names it `path` (through
+/// `tmp` and a rename when `path` exists). `Ok(false)`: anonymous files cannot be made or
+/// named here, nothing was left, use [`write_named`]. On failure nothing is left either.
+#[cfg(any(target_os = "linux", target_os = "android"))]
+fn write_anonymous(dir: &Path, path: &Path, tmp: &Path, bytes: &[u8]) -> std::io::Result<bool> {
+    use rustix::fs::{AtFlags, CWD, Mode, OFlags};
+    use rustix::io::Errno;
+    use std::os::fd::AsRawFd;
+
+    // linkat(AT_EMPTY_PATH) needs CAP_DAC_READ_SEARCH; the /proc link does not.
+    if !Path::new("/proc/self/fd").is_dir() {
+        return Ok(false);
+    }
+    let flags = OFlags::WRONLY | OFlags::TMPFILE | OFlags::CLOEXEC;
+    let fd = match rustix::fs::openat(CWD, dir, flags, Mode::from_raw_mode(0o666)) {
+        Ok(fd) => fd,
+        // No O_TMPFILE on this filesystem (EOPNOTSUPP) or kernel (EISDIR, EINVAL).
+        Err(Errno::OPNOTSUPP | Errno::ISDIR | Errno::INVAL) => return Ok(false),
+        Err(e) => return Err(e.into()),
+    };
+    let mut file = std::fs::File::from(fd);
+    file.write_all(bytes)?;
+    file.sync_all()?;
+    let link = format!("/proc/self/fd/{}", file.as_raw_fd());
+    let name = |to: &Path| rustix::fs::linkat(CWD, link.as_str(), CWD, to, AtFlags::SYMLINK_FOLLOW);
+    match name(path) {
+        Ok(()) => return Ok(true),
+        Err(Errno::EXIST) => {}
+        // Hard links refused here, or /proc not what it seems: the anonymous file goes
+        // with `file`, and the named temporary file is written instead.
+        Err(_) => return Ok(false),
+    }
+    match name(tmp) {
+        // Left by a killed process that had this process id (containers reuse them).
+        Err(Errno::EXIST) => {
+            let _ = std::fs::remove_file(tmp);
+            name(tmp)?;
+        }
+        r => r?,
+    }
+    std::fs::rename(tmp, path).inspect_err(|_| {
+        let _ = std::fs::remove_file(tmp);
+    })?;
+    Ok(true)
+}
+
+/// No anonymous files outside Linux: always the named temporary file.
+#[cfg(not(any(target_os = "linux", target_os = "android")))]
+fn write_anonymous(_: &Path, _: &Path, _: &Path, _: &[u8]) -> std::io::Result<bool> {
+    Ok(false)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A fresh directory under the system's temporary directory.
+    fn fresh_dir(tag: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("bp-out-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// Whether this system can make anonymous files in `dir` (it is Linux, the
+    /// filesystem has O_TMPFILE and /proc is mounted), so that the first path must be used.
+    fn anonymous_supported(dir: &Path) -> bool {
+        #[cfg(any(target_os = "linux", target_os = "android"))]
+        {
+            use rustix::fs::{Mode, OFlags};
+            let flags = OFlags::WRONLY | OFlags::TMPFILE | OFlags::CLOEXEC;
+            Path::new("/proc/self/fd").is_dir()
+                && rustix::fs::openat(rustix::fs::CWD, dir, flags, Mode::from_raw_mode(0o600))
+                    .is_ok()
+        }
+        #[cfg(not(any(target_os = "linux", target_os = "android")))]
+        {
+            let _ = dir;
+            false
+        }
+    }
+
+    /// Both ways of writing, and the method each must report in `dir`.
+    fn methods(dir: &Path) -> [(bool, Method); 2] {
+        let first = if anonymous_supported(dir) {
+            Method::Anonymous
+        } else {
+            eprintln!(
+                "no O_TMPFILE in {}: only the fallback is tested",
+                dir.display()
+            );
+            Method::Named
+        };
+        [(true, first), (false, Method::Named)]
+    }
 
     #[test]
     fn unwritable_directory_leaves_nothing() {
@@ -70,12 +233,16 @@ mod tests {
         let err = write_png(&path, &img).unwrap_err().to_string();
         assert!(err.contains("x.png"), "{err}");
         assert!(!path.exists());
+        for anonymous in [true, false] {
+            let err = write_with(&path, b"x", anonymous).unwrap_err().to_string();
+            assert!(err.contains("x.png") && !err.contains('\n'), "{err}");
+            assert!(!path.exists());
+        }
     }
 
     #[test]
     fn existing_file_replaced_whole_and_no_temp_left() {
-        let dir = std::env::temp_dir().join(format!("bp-out2-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = fresh_dir("replace");
         let path = dir.join("a.png");
         std::fs::write(&path, b"old").unwrap();
         write_png(
@@ -85,11 +252,70 @@ mod tests {
         .unwrap();
         let back = image::open(&path).unwrap().into_rgb8();
         assert_eq!(back.get_pixel(2, 0).0, [10, 20, 30]);
-        let leftovers: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .filter_map(|e| e.ok())
-            .collect();
-        assert_eq!(leftovers.len(), 1);
+        assert_eq!(listing(&dir), ["a.png"]);
+        for (anonymous, expected) in methods(&dir) {
+            let text = format!("replaced, anonymous {anonymous}");
+            assert_eq!(
+                write_with(&path, text.as_bytes(), anonymous).unwrap(),
+                expected
+            );
+            assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
+            assert_eq!(listing(&dir), ["a.png"], "anonymous {anonymous}");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn new_file_written_whole_by_either_path_with_the_same_permissions() {
+        let dir = fresh_dir("new");
+        let mut modes = Vec::new();
+        for (anonymous, expected) in methods(&dir) {
+            let path = dir.join(format!("{anonymous}.txt"));
+            let bytes = vec![b'a' + u8::from(anonymous); 100_000];
+            assert_eq!(write_with(&path, &bytes, anonymous).unwrap(), expected);
+            assert_eq!(std::fs::read(&path).unwrap(), bytes);
+            modes.push(std::fs::metadata(&path).unwrap().permissions());
+        }
+        assert_eq!(
+            modes[0], modes[1],
+            "O_TMPFILE and the fallback give other modes"
+        );
+        assert_eq!(listing(&dir), ["false.txt", "true.txt"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn failed_rename_keeps_the_existing_entry_and_leaves_no_temporary_file() {
+        // A directory in the way: the rename onto it fails, after the bytes are written.
+        let dir = fresh_dir("in-the-way");
+        let path = dir.join("out.png");
+        std::fs::create_dir(&path).unwrap();
+        std::fs::write(path.join("keep"), b"kept").unwrap();
+        for (anonymous, _) in methods(&dir) {
+            let err = write_with(&path, b"new", anonymous)
+                .unwrap_err()
+                .to_string();
+            assert!(err.contains("out.png") && !err.contains('\n'), "{err}");
+            assert_eq!(listing(&dir), ["out.png"], "anonymous {anonymous}");
+            assert_eq!(std::fs::read(path.join("keep")).unwrap(), b"kept");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn stale_temporary_name_is_replaced() {
+        // A temporary file left by a killed process that had this process id.
+        let dir = fresh_dir("stale");
+        let path = dir.join("s.txt");
+        let tmp = dir.join(".s.txt.1.0.tmp");
+        std::fs::write(&path, b"old").unwrap();
+        for (anonymous, expected) in methods(&dir) {
+            std::fs::write(&tmp, b"stale").unwrap();
+            let method = write_through(&path, &dir, &tmp, b"fresh", anonymous).unwrap();
+            assert_eq!(method, expected);
+            assert_eq!(std::fs::read(&path).unwrap(), b"fresh");
+            assert_eq!(listing(&dir), ["s.txt"], "anonymous {anonymous}");
+        }
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -212,20 +212,21 @@ impl Renderer {
                 .transpose()?;
             self.program(variant)?;
             let m = &object.material;
+            let model = frame.model(&object.model);
             let bounds = BoundingSphere::of_mesh(&object.mesh);
             objects.push(GpuObject {
                 mesh,
                 texture,
                 variant,
                 uniforms: ObjectUniforms {
-                    model: mat4_f32(&object.model),
-                    normal: mat3_f32(&normal_matrix(&object.model)),
+                    model: mat4_f32(&model),
+                    normal: mat3_f32(&normal_matrix(&model)),
                     ambient: m.ambient,
                     diffuse: m.diffuse,
                     specular: m.specular,
                     shininess: m.shininess,
                     fixed: fixed.then(|| FixedObjectUniforms {
-                        matrices: FixedFunctionMatrices::new(&frame, &object.model),
+                        matrices: FixedFunctionMatrices::new(&frame, &model),
                         emission: m.emission,
                         back: m.back,
                     }),
@@ -264,7 +265,8 @@ impl Renderer {
             size: (s.output.width, s.output.height),
         };
         for (i, object) in scene.objects.iter().enumerate() {
-            gpu.place(i, &object.model);
+            let model = gpu.frame.model(&object.model);
+            gpu.place(i, &model);
         }
         gpu.sort();
         Ok(gpu)
@@ -372,10 +374,11 @@ impl GpuScene {
         self.objects.iter().filter(|o| o.visible && o.cull).count()
     }
 
-    /// Moves object `index` to `model` (a turntable): its uniforms, bounds, culling and
-    /// the draw order follow.
+    /// Moves object `index` to the world-space `model` (a turntable): its uniforms, bounds,
+    /// culling and the draw order follow.
     pub fn set_model(&mut self, index: usize, model: &DMat4) {
         if index < self.objects.len() {
+            let model = &self.frame.model(model);
             let o = &mut self.objects[index];
             o.uniforms.model = mat4_f32(model);
             o.uniforms.normal = mat3_f32(&normal_matrix(model));
@@ -388,7 +391,8 @@ impl GpuScene {
         }
     }
 
-    /// Bounds, culling, visibility and order of object `index` at `model`.
+    /// Bounds, culling, visibility and order of object `index` at `model` (relative to the
+    /// frame's origin, as the uniforms are).
     fn place(&mut self, index: usize, model: &DMat4) {
         let skips = self.skips;
         let frustum = self.frustum;

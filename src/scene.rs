@@ -23,6 +23,7 @@
 //! reflection = "blinn-phong"        # phong | blinn-phong
 //! shaders = "corrected"             # tutorial | corrected | fixed-function
 //! flat_method = "duplicate"         # duplicate | geometry
+//! origin = "camera"                 # camera | world: what the shaders' coordinates are relative to
 //!
 //! [lighting]                        # the fixed-function light model (see below)
 //! two_sided = false                 # GL_LIGHT_MODEL_TWO_SIDE
@@ -94,8 +95,12 @@
 //! backend: shininess in `0..=128` (also when it comes from an MTL file), the Blinn-Phong
 //! reflection model only. Spot exponent and cutoff ranges are OpenGL's for every set.
 //!
-//! All values are kept as `f32`, the precision the GPU receives; the `f64` matrices are built
-//! from the same `f32` values, so a double-precision reference sees exactly the same inputs.
+//! Positions (`camera.eye`, `camera.target`, `light.position`, `object.translate`) are kept
+//! as `f64`, within +-[`MAX_COORDINATE`], so that a scene far from the origin keeps its
+//! detail until the renderer composes its matrices in f64 and sends them relative to the
+//! camera (`render.origin`, see [`crate::lighting::Origin`]). Every other value is kept as
+//! `f32`, the precision the GPU receives; the `f64` matrices are built from those same
+//! values, so a double-precision reference sees exactly the same inputs.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -105,7 +110,12 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::error::{Error, Result};
-use crate::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+use crate::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+
+/// The largest accepted magnitude of a position's coordinate. Beyond it even f64 spaces
+/// points more than 1.2e-7 apart (f32's spacing at 1), so camera-relative rendering could no
+/// longer promise a unit-sized object its detail.
+pub const MAX_COORDINATE: f64 = 1e9;
 
 /// The largest accepted output width or height, in pixels.
 pub const MAX_SIZE: u32 = 16384;
@@ -180,9 +190,9 @@ impl Output {
 #[serde(default, deny_unknown_fields)]
 pub struct Camera {
     /// Camera position, world space.
-    pub eye: [f32; 3],
+    pub eye: [f64; 3],
     /// The point looked at, world space.
-    pub target: [f32; 3],
+    pub target: [f64; 3],
     /// The up direction, world space (need not be orthogonal to the view direction).
     pub up: [f32; 3],
     /// Vertical field of view in degrees, in `(0, 180)`.
@@ -211,8 +221,7 @@ impl Camera {
     /// it `glam::camera::rh::view::look_at_mat4`): the eye goes to the origin, the target onto
     /// -Z, `up` towards +Y.
     pub fn view_matrix(&self) -> Mat4 {
-        let up = Vec3::from(self.up).normalize();
-        glam::camera::rh::view::look_at_mat4(self.eye.into(), self.target.into(), up)
+        self.view_matrix_f64().as_mat4()
     }
 
     /// The OpenGL perspective projection (`perspective_rh_gl(fovy, aspect, near, far)`; glam
@@ -228,8 +237,19 @@ impl Camera {
 
     /// [`Camera::view_matrix`] in double precision.
     pub fn view_matrix_f64(&self) -> DMat4 {
+        self.view_matrix_from(DVec3::ZERO)
+    }
+
+    /// The view matrix of this camera with world coordinates taken relative to `origin`:
+    /// `view * T(origin)`, computed without ever forming the large translations (at
+    /// `origin = eye` it is a pure rotation).
+    pub fn view_matrix_from(&self, origin: DVec3) -> DMat4 {
         let up = dvec(self.up).normalize();
-        glam::dcamera::rh::view::look_at_mat4(dvec(self.eye), dvec(self.target), up)
+        let (eye, target) = (
+            DVec3::from(self.eye) - origin,
+            DVec3::from(self.target) - origin,
+        );
+        glam::dcamera::rh::view::look_at_mat4(eye, target, up)
     }
 
     /// [`Camera::projection_matrix`] in double precision.
@@ -255,6 +275,8 @@ pub struct RenderOptions {
     pub shaders: ShaderSet,
     /// How flat shading gets its face normals (`flat_method`).
     pub flat_method: FlatMethod,
+    /// What the coordinates sent to the shaders are relative to (`origin`).
+    pub origin: Origin,
 }
 
 impl Default for RenderOptions {
@@ -264,6 +286,7 @@ impl Default for RenderOptions {
             reflection: ReflectionModel::BlinnPhong,
             shaders: ShaderSet::Corrected,
             flat_method: FlatMethod::Duplicate,
+            origin: Origin::Camera,
         }
     }
 }
@@ -282,6 +305,9 @@ impl RenderOptions {
         }
         if let Some(v) = o.flat_method {
             self.flat_method = v;
+        }
+        if let Some(v) = o.origin {
+            self.origin = v;
         }
     }
 }
@@ -405,7 +431,7 @@ pub enum Light {
     /// `type = "point"`: a light at `position`.
     Point {
         /// World-space position.
-        position: [f32; 3],
+        position: [f64; 3],
         /// Ambient intensity (`u_lightAmbientIntensity`), components `>= 0`.
         ambient: [f32; 3],
         /// Diffuse intensity (`u_lightDiffuseIntensity`), components `>= 0`.
@@ -463,7 +489,7 @@ impl Light {
 }
 
 const DEFAULT_LIGHT_AMBIENT: [f32; 3] = [0.2; 3];
-const DEFAULT_LIGHT_POSITION: [f32; 3] = [2.0, 2.0, 2.0];
+const DEFAULT_LIGHT_POSITION: [f64; 3] = [2.0, 2.0, 2.0];
 const DEFAULT_LIGHT_DIRECTION: [f32; 3] = [-1.0, -1.0, -1.0];
 
 /// One `[[object]]`: a shape, its transform and its material.
@@ -471,8 +497,8 @@ const DEFAULT_LIGHT_DIRECTION: [f32; 3] = [-1.0, -1.0, -1.0];
 pub struct Object {
     /// What to draw (`mesh` or `primitive` with its parameters).
     pub shape: Shape,
-    /// Translation (`translate`).
-    pub translate: [f32; 3],
+    /// Translation (`translate`), world space.
+    pub translate: [f64; 3],
     /// Rotation about X, Y and Z in degrees (`rotate_deg`), applied X first, then Y, then Z.
     pub rotate_deg: [f32; 3],
     /// Scale (`scale`); any finite value, zero included, is accepted here.
@@ -503,7 +529,7 @@ impl Object {
     /// The model matrix `T * Rz * Ry * Rx * S`.
     pub fn model_matrix(&self) -> Mat4 {
         let [rx, ry, rz] = self.rotate_deg.map(f32::to_radians);
-        Mat4::from_translation(self.translate.into())
+        Mat4::from_translation(DVec3::from(self.translate).as_vec3())
             * Mat4::from_rotation_z(rz)
             * Mat4::from_rotation_y(ry)
             * Mat4::from_rotation_x(rx)
@@ -513,7 +539,7 @@ impl Object {
     /// [`Object::model_matrix`] in double precision.
     pub fn model_matrix_f64(&self) -> DMat4 {
         let [rx, ry, rz] = self.rotate_deg.map(|d| f64::from(d).to_radians());
-        DMat4::from_translation(dvec(self.translate))
+        DMat4::from_translation(self.translate.into())
             * DMat4::from_rotation_z(rz)
             * DMat4::from_rotation_y(ry)
             * DMat4::from_rotation_x(rx)
@@ -738,6 +764,8 @@ pub struct Overrides {
     pub shaders: Option<ShaderSet>,
     /// Replaces `render.flat_method`.
     pub flat_method: Option<FlatMethod>,
+    /// Replaces `render.origin`.
+    pub origin: Option<Origin>,
     /// Replaces `output.width` and `output.height` (see [`parse_size`]).
     pub size: Option<(u32, u32)>,
     /// Replaces all objects with one object drawing this mesh (see [`Scene::apply`]).
@@ -834,6 +862,27 @@ impl Scene {
         Ok(())
     }
 
+    /// The same scene moved by `offset` (world space): the camera's eye and target, point
+    /// lights and objects move; directions (`up`, directional lights, spot directions) stay.
+    /// Sums are taken in f64; the result is validated (each coordinate within
+    /// +-[`MAX_COORDINATE`]).
+    pub fn translated(&self, offset: DVec3) -> Result<Scene> {
+        let shift = |p: &mut [f64; 3]| *p = (DVec3::from(*p) + offset).to_array();
+        let mut next = self.clone();
+        shift(&mut next.camera.eye);
+        shift(&mut next.camera.target);
+        for light in &mut next.lights {
+            if let Light::Point { position, .. } = light {
+                shift(position);
+            }
+        }
+        for object in &mut next.objects {
+            shift(&mut object.translate);
+        }
+        next.validate()?;
+        Ok(next)
+    }
+
     /// Checks every value's range; the error names the offending key, such as
     /// `object[0].material.shininess`.
     pub fn validate(&self) -> Result<()> {
@@ -849,8 +898,8 @@ impl Scene {
         check_colour("output.background", out.background)?;
 
         let cam = &self.camera;
-        check_vec("camera.eye", cam.eye)?;
-        check_vec("camera.target", cam.target)?;
+        check_position("camera.eye", cam.eye)?;
+        check_position("camera.target", cam.target)?;
         check_vec("camera.up", cam.up)?;
         check_finite("camera.fovy_deg", cam.fovy_deg)?;
         check_finite("camera.near", cam.near)?;
@@ -879,7 +928,7 @@ impl Scene {
                 ),
             ));
         }
-        let view = dvec(cam.target) - dvec(cam.eye);
+        let view = DVec3::from(cam.target) - DVec3::from(cam.eye);
         if view.length_squared() == 0.0 {
             return Err(Error::invalid(
                 "camera.target",
@@ -901,7 +950,7 @@ impl Scene {
         for (i, light) in self.lights.iter().enumerate() {
             match light {
                 Light::Point { position, .. } => {
-                    check_vec(&format!("light[{i}].position"), *position)?
+                    check_position(&format!("light[{i}].position"), *position)?
                 }
                 Light::Directional { direction, .. } => {
                     let key = format!("light[{i}].direction");
@@ -1176,7 +1225,7 @@ fn validate_object(key: &str, object: &Object) -> Result<()> {
             }
         }
     }
-    check_vec(&format!("{key}.translate"), object.translate)?;
+    check_position(&format!("{key}.translate"), object.translate)?;
     check_vec(&format!("{key}.rotate_deg"), object.rotate_deg)?;
     check_vec(&format!("{key}.scale"), object.scale)?;
     let m = &object.material;
@@ -1239,6 +1288,19 @@ fn check_vec(key: &str, v: [f32; 3]) -> Result<()> {
         Err(Error::invalid(
             key,
             format!("every component must be a finite number, got {v:?}"),
+        ))
+    }
+}
+
+fn check_position(key: &str, v: [f64; 3]) -> Result<()> {
+    if v.iter().all(|c| c.is_finite() && c.abs() <= MAX_COORDINATE) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            key,
+            format!(
+                "every component must be a finite number within +-{MAX_COORDINATE:e}, got {v:?}"
+            ),
         ))
     }
 }
@@ -1349,7 +1411,7 @@ struct RawLight {
     #[serde(rename = "type", default)]
     kind: LightType,
     #[serde(default)]
-    position: Option<Spanned<[f32; 3]>>,
+    position: Option<Spanned<[f64; 3]>>,
     #[serde(default)]
     direction: Option<Spanned<[f32; 3]>>,
     #[serde(default = "default_light_ambient")]
@@ -1426,7 +1488,7 @@ struct RawObject {
     #[serde(default)]
     minor_radius: Option<Spanned<f32>>,
     #[serde(default)]
-    translate: [f32; 3],
+    translate: [f64; 3],
     #[serde(default)]
     rotate_deg: [f32; 3],
     #[serde(default = "ones")]
@@ -1472,11 +1534,11 @@ impl RawScene {
 
 impl RawLight {
     fn resolve(self, text: &str, label: &Path, key: &str) -> Result<(Light, LightParams)> {
-        let misplaced = |name: &str, value: &Spanned<[f32; 3]>, kind: &str, instead: &str| {
+        let misplaced = |name: &str, span: Range<usize>, kind: &str, instead: &str| {
             at(
                 text,
                 label,
-                value.span(),
+                span,
                 format!(
                     "{key}.{name}: `{name}` does not apply to a {kind} light (it takes `{instead}`)"
                 ),
@@ -1492,7 +1554,7 @@ impl RawLight {
         let light = match self.kind {
             LightType::Point => {
                 if let Some(d) = &self.direction {
-                    return Err(misplaced("direction", d, "point", "position"));
+                    return Err(misplaced("direction", d.span(), "point", "position"));
                 }
                 let position = self
                     .position
@@ -1506,7 +1568,7 @@ impl RawLight {
             }
             LightType::Directional => {
                 if let Some(p) = &self.position {
-                    return Err(misplaced("position", p, "directional", "direction"));
+                    return Err(misplaced("position", p.span(), "directional", "direction"));
                 }
                 let direction = self
                     .direction
@@ -1754,6 +1816,7 @@ minor_radius = 0.5
                 reflection: ReflectionModel::Phong,
                 shaders: ShaderSet::Corrected,
                 flat_method: FlatMethod::Geometry,
+                origin: Origin::Camera,
             }
         );
         assert_eq!(
@@ -1957,6 +2020,39 @@ minor_radius = 0.5
         let two = "[[light]]\n[[light]]\n[render]\nshaders = \"tutorial\"\n";
         let e = parse(&format!("{two}{CUBE}")).unwrap_err().to_string();
         assert!(e.contains("exactly one light"), "{e}");
+    }
+
+    #[test]
+    fn origin_is_parsed_and_checked() {
+        let s = parse(&format!("[render]\norigin = \"world\"\n{CUBE}")).unwrap();
+        assert_eq!(s.render.origin, Origin::World);
+        assert_eq!(parse(CUBE).unwrap().render.origin, Origin::Camera);
+        let m = scene_message(&format!("[render]\norigin = \"eye\"\n{CUBE}"));
+        assert!(
+            m.starts_with("line 2, column 10") && m.contains("`eye`"),
+            "{m}"
+        );
+        assert!(m.contains("`camera` or `world`"), "{m}");
+    }
+
+    #[test]
+    fn positions_are_f64_within_max_coordinate() {
+        // 1e6 + 0.1 is not an f32 (spacing 0.0625 there): kept exactly as f64 parses it.
+        let s = parse(&format!("[camera]\neye = [1000000.1, 0.0, 3.0]\n{CUBE}")).unwrap();
+        assert_eq!(s.camera.eye[0], 1000000.1);
+        for (text, key) in [
+            ("[camera]\neye = [2e9, 0.0, 3.0]\n", "camera.eye"),
+            ("[camera]\ntarget = [0.0, -1.5e9, 0.0]\n", "camera.target"),
+            (
+                "[[light]]\nposition = [1e10, 0.0, 0.0]\n",
+                "light[0].position",
+            ),
+        ] {
+            let m = error(&format!("{text}{CUBE}"));
+            assert!(m.contains(key) && m.contains("1e9"), "{m}");
+        }
+        let m = error("[[object]]\nprimitive = \"cube\"\ntranslate = [0.0, 0.0, 1e300]\n");
+        assert!(m.contains("object[0].translate"), "{m}");
     }
 
     #[test]

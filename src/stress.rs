@@ -21,9 +21,13 @@
 //! vector, `pow(0, 0)`), so for it each case says in which combinations it reaches one;
 //! there the result is recorded (NaN counts, LSB) but not required to agree.
 //!
-//! [`stability_report`] renders every case and writes the table of STABILITY.md.
+//! [`far`] measures precision far from the origin (the same scene translated by up to 1e7).
+//!
+//! [`stability_report`] renders every case and the far-from-origin study and writes
+//! STABILITY.md.
 
 mod cases;
+pub mod far;
 mod random;
 mod report;
 

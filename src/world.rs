@@ -77,6 +77,22 @@ impl LoadedScene {
         Ok(LoadedScene { scene, objects })
     }
 
+    /// The same scene moved by `offset` (see [`Scene::translated`]); meshes and textures are
+    /// shared, each model matrix gets `T(offset)` in front, in f64.
+    pub fn translated(&self, offset: glam::DVec3) -> Result<Self> {
+        let scene = self.scene.translated(offset)?;
+        let shift = DMat4::from_translation(offset);
+        let objects = self
+            .objects
+            .iter()
+            .map(|o| LoadedObject {
+                model: shift * o.model,
+                ..o.clone()
+            })
+            .collect();
+        Ok(LoadedScene { scene, objects })
+    }
+
     /// Total triangles over all objects.
     pub fn triangle_count(&self) -> usize {
         self.objects.iter().map(|o| o.mesh.triangle_count()).sum()

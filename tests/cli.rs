@@ -643,6 +643,58 @@ fn size_flag_is_honoured() {
 }
 
 #[test]
+fn origin_flag_far_from_the_origin() {
+    // The default scene moved 1e6 away: camera-relative (the default) renders the image the
+    // scene renders at the origin; --origin world, the tutorial's world coordinates, does not.
+    let d = TempDir::new("origin");
+    let far = "[camera]\neye = [577350.0, 577350.0, 577353.0]\ntarget = [577350.0, 577350.0, \
+               577350.0]\n[[light]]\nposition = [577352.1, 577351.9, 577352.3]\n\
+               ambient = [0.1, 0.1, 0.1]\n[[object]]\nprimitive = \"bunny\"\n\
+               translate = [577350.0, 577350.0, 577350.0]\n";
+    let near = "[[light]]\nposition = [2.1, 1.9, 2.3]\nambient = [0.1, 0.1, 0.1]\n\
+                [[object]]\nprimitive = \"bunny\"\n";
+    let far = scene(&d, "far.toml", far);
+    let near = scene(&d, "near.toml", near);
+    let mut images = Vec::new();
+    for (scene, origin, out) in [
+        (&near, "camera", "near.png"),
+        (&far, "camera", "far-camera.png"),
+        (&far, "world", "far-world.png"),
+    ] {
+        let args = [
+            "render", scene, "--origin", origin, "--size", "160x120", "-o", out,
+        ];
+        let run = run_in(d.path(), &args);
+        assert_success(&args, &run);
+        images.push(open_png(&d.join(out)));
+    }
+    let within_1 = |a: &image::RgbImage, b: &image::RgbImage| {
+        let close = a
+            .pixels()
+            .zip(b.pixels())
+            .filter(|(p, q)| (0..3).all(|i| p[i].abs_diff(q[i]) <= 1))
+            .count();
+        close as f64 / a.pixels().len() as f64
+    };
+    assert!(lit_fraction(&images[0]) > 0.05);
+    let camera = within_1(&images[0], &images[1]);
+    let world = within_1(&images[0], &images[2]);
+    assert!(camera >= 0.999, "camera-relative: {camera}");
+    assert!(world < 0.99, "world coordinates at 1e6: {world}");
+
+    // A value that is not one is a usage error (clap's exit status 2), naming both.
+    let args = ["render", &near, "--origin", "eye", "-o", "bad.png"];
+    let run = run_in(d.path(), &args);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--origin") && stderr.contains("'eye'"),
+        "{stderr}"
+    );
+    assert!(!d.join("bad.png").exists());
+}
+
+#[test]
 fn existing_output_is_replaced() {
     let d = TempDir::new("replace");
     d.write("out.png", OLD_OUTPUT);

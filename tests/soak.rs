@@ -230,46 +230,75 @@ fn killed_mid_render_leaves_no_file() {
     );
 }
 
+/// Whether process `pid` holds a file open in `dir` (other than the scene): the image
+/// being written, an anonymous O_TMPFILE file (`DIR/#INODE (deleted)`) or the fallback's
+/// named temporary file.
+fn writing_in(pid: u32, dir: &Path) -> bool {
+    let Ok(fds) = std::fs::read_dir(format!("/proc/{pid}/fd")) else {
+        return false;
+    };
+    fds.filter_map(|e| e.ok())
+        .filter_map(|e| std::fs::read_link(e.path()).ok())
+        .any(|target| target.starts_with(dir) && !target.ends_with("big.toml"))
+}
+
 /// SIGKILL while the PNG is being written: the output is never partial (the rename is
-/// atomic), and no temporary file may be left behind either.
+/// atomic), and no temporary file may be left behind either (`output::write_atomically`
+/// writes an anonymous O_TMPFILE file and names it only once complete).
 ///
-/// Fails today: `output::write_atomically` writes `.out.png.<pid>.tmp` next to the
-/// output and renames it when complete; a process killed between the two leaves that
-/// file, and nothing removes it later.
+/// Each round watches the render's open files in /proc and, once it holds a file open in
+/// the output directory, kills it after one of several delays, so that kills land at
+/// several points of the write and fsync (or after them). At least one kill must land
+/// while that file was still open, or the test proves nothing.
 #[test]
-#[ignore = "known gap (issue 6 note): a SIGKILL between write and rename leaves .NAME.PID.tmp; needs O_TMPFILE + linkat"]
 fn killed_while_writing_leaves_no_partial_output_nor_temporary_file() {
+    use std::os::unix::process::ExitStatusExt;
+    const DELAYS_MS: [u64; 5] = [0, 1, 3, 10, 30];
+    const SIGKILL: i32 = 9;
     let dir = TempDir::new("kill-write");
     let scene = write_big_scene(&dir, 6144);
-    let mut child = spawn_render(&dir, &scene);
-    let pid = child.id();
-    let tmp = format!(".out.png.{pid}.tmp");
-    let deadline = Instant::now() + Duration::from_secs(60);
-    let mut caught = false;
-    while Instant::now() < deadline {
-        if dir.join(&tmp).exists() {
-            child.kill().unwrap(); // SIGKILL, while the temporary file exists
-            caught = true;
-            break;
+    let watched = dir.canonicalize().unwrap();
+    let mut rounds = Vec::new();
+    let mut caught = 0;
+    for delay in DELAYS_MS {
+        let _ = std::fs::remove_file(dir.join("out.png"));
+        let mut child = spawn_render(&dir, &scene);
+        let pid = child.id();
+        let deadline = Instant::now() + Duration::from_secs(30);
+        let mut seen = false;
+        while Instant::now() < deadline && child.try_wait().unwrap().is_none() {
+            if writing_in(pid, &watched) {
+                seen = true;
+                break;
+            }
+            std::thread::sleep(Duration::from_micros(100));
         }
-        if child.try_wait().unwrap().is_some() {
-            break;
+        let mut open_at_kill = false;
+        if seen {
+            std::thread::sleep(Duration::from_millis(delay));
+            open_at_kill = writing_in(pid, &watched);
         }
-        std::thread::sleep(Duration::from_micros(200));
+        let _ = child.kill(); // SIGKILL
+        let status = child.wait().unwrap();
+        let mid_write = open_at_kill && status.signal() == Some(SIGKILL);
+        caught += usize::from(mid_write);
+        rounds.push(format!(
+            "delay {delay} ms: writing seen {seen}, still open {open_at_kill}, {status}"
+        ));
+        let files = listing(&dir);
+        // Whatever else, out.png is either absent or complete: never a partial PNG.
+        if files.iter().any(|f| f == "out.png") {
+            image::open(dir.join("out.png")).expect("out.png is a complete PNG");
+        }
+        assert!(
+            files.iter().all(|f| f == "big.toml" || f == "out.png"),
+            "a render killed {delay} ms into writing (still open: {mid_write}) left a temporary \
+             file: {files:?}"
+        );
     }
-    let _ = child.kill();
-    child.wait().unwrap();
-    let files = listing(&dir);
     assert!(
-        caught,
-        "never saw {tmp} before the process ended: {files:?}"
+        caught >= 1,
+        "no kill landed while the image was being written: {rounds:#?}"
     );
-    // Whatever else, out.png is either absent or complete: never a partial PNG.
-    if files.iter().any(|f| f == "out.png") {
-        image::open(dir.join("out.png")).expect("out.png is a complete PNG");
-    }
-    assert!(
-        !files.iter().any(|f| f.ends_with(".tmp")),
-        "a killed render left its temporary file: {files:?}"
-    );
+    eprintln!("{caught} kills while writing: {rounds:#?}");
 }

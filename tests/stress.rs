@@ -11,11 +11,12 @@
 
 use std::cell::RefCell;
 
+use blinn_phong::backend::{Backend, Backends};
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+use blinn_phong::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
 use blinn_phong::render::Renderer;
 use blinn_phong::skip::Skips;
-use blinn_phong::stress::{self, COMBOS, Combo, RandomParams};
+use blinn_phong::stress::{self, COMBOS, Combo, RandomParams, far};
 use proptest::prelude::*;
 
 /// A renderer on the device `BLINN_PHONG_DEVICE` names; panics (these tests never skip)
@@ -305,5 +306,84 @@ proptest! {
         });
         let sample = sample.map_err(|e| TestCaseError::fail(format!("{p:?}: {e}")))?;
         prop_assert!(sample.passed(), "{:?}: {}", p, sample.failures.join("; "));
+    }
+}
+
+// ------------------------------------------------- precision far from the origin ---
+
+fn backends() -> Backends {
+    Backends::new(DeviceSelector::from_flag_or_env(None))
+}
+
+#[test]
+fn far_scene_is_not_blank() {
+    // Two blank images agree at any offset: the scene must show the bunny and its highlight.
+    let mut b = backends();
+    for config in far::configurations() {
+        let image = b
+            .render(config.backend, &far::far_scene(&config).unwrap())
+            .unwrap_or_else(|e| panic!("{config} did not render: {e}"));
+        let lit = image.pixels().filter(|p| p[0] > 20).count();
+        let bright = image.pixels().filter(|p| p[0] > 200).count();
+        let total = image.pixels().len();
+        assert!(lit > total / 10, "{config}: {lit} of {total} pixels lit");
+        assert!(bright > 0, "{config}: no highlight");
+    }
+}
+
+#[test]
+fn far_from_origin_camera_relative_holds_every_offset_up_to_1e6() {
+    let mut b = backends();
+    let mut failures = Vec::new();
+    let mut rows = 0;
+    for config in far::configurations() {
+        if config.origin != Origin::Camera {
+            continue;
+        }
+        rows += 1;
+        let row = far::measure(&mut b, &config, &far::OFFSETS)
+            .unwrap_or_else(|e| panic!("{config} did not render: {e}"));
+        assert_eq!(row.samples.len(), far::OFFSETS.len());
+        for s in row.samples.iter().filter(|s| s.offset <= 1e6) {
+            if s.within_1_lsb < 0.999 {
+                failures.push(format!(
+                    "{config} at {:e}: {:.3}% within 1 LSB (max {} LSB)",
+                    s.offset,
+                    s.within_1_lsb * 100.0,
+                    s.max_lsb
+                ));
+            }
+        }
+    }
+    assert_eq!(rows, 7, "gl x 3 sets, legacy, reference");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn far_from_origin_world_coordinates_lose_what_the_camera_frame_keeps() {
+    // The same measurement fails where f32 cannot hold the scene: world coordinates sent as
+    // the tutorial sends them, 1e6 from the origin (spacing 0.0625). Measured on llvmpipe:
+    // about 70% of pixels within 1 LSB; camera-relative, 100%.
+    let mut b = backends();
+    for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
+        for (origin, holds) in [(Origin::World, false), (Origin::Camera, true)] {
+            let config = far::Config {
+                backend: Backend::Gl,
+                set,
+                shading: ShadingModel::Phong,
+                origin,
+            };
+            let row = far::measure(&mut b, &config, &[1e6]).unwrap();
+            let s = row.samples[0];
+            assert_eq!(
+                s.holds(),
+                holds,
+                "{config} origin={origin}: {:.3}% within 1 LSB",
+                s.within_1_lsb * 100.0
+            );
+            if !holds {
+                assert!(s.within_1_lsb < 0.95 && s.max_lsb > 50, "{s:?}");
+            }
+        }
     }
 }

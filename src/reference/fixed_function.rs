@@ -130,7 +130,7 @@ mod slot {
 /// `object` in `frame`, rounded to f32 as it sends them.
 pub(crate) fn program(variant: &Variant, frame: &FrameUniforms, object: &LoadedObject) -> Program {
     let f = |v: [f32; 3]| DVec3::from(v.map(f64::from));
-    let m = FixedFunctionMatrices::new(frame, &object.model);
+    let m = FixedFunctionMatrices::new(frame, &frame.model(&object.model));
     let model = FixedFunctionModel::new(&frame.lighting);
     let material = object.material.front();
     let side = |s: &crate::scene::FaceMaterial| Material {

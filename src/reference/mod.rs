@@ -324,13 +324,15 @@ fn program(variant: &Variant, frame: &FrameUniforms, object: &LoadedObject) -> B
     }
 }
 
-/// `u_modelMat`, `u_viewMat`, `u_projMat`, `u_normalMat` for `object`.
+/// `u_modelMat`, `u_viewMat`, `u_projMat`, `u_normalMat` for `object` (relative to the
+/// frame's origin, as the GL renderer sends them).
 fn matrices(frame: &FrameUniforms, object: &LoadedObject, p: Precision) -> Matrices {
+    let model = frame.model(&object.model);
     Matrices {
-        model: p.mat4(&object.model),
+        model: p.mat4(&model),
         view: p.mat4(&frame.view),
         proj: p.mat4(&frame.proj),
-        normal: p.mat3(&normal_matrix(&object.model)),
+        normal: p.mat3(&normal_matrix(&model)),
     }
 }
 

@@ -10,7 +10,7 @@ use super::{
     ACCURACY, BACKGROUND, Bound, Case, Combo, Frame, Kind, Property, SIZE, Tutorial, invalid,
 };
 use crate::error::Result;
-use crate::lighting::{ReflectionModel, ShadingModel};
+use crate::lighting::{Origin, ReflectionModel, ShadingModel};
 use crate::mesh::Mesh;
 use crate::scene::Scene;
 use crate::world::LoadedScene;
@@ -129,6 +129,22 @@ fn sphere_scene_with(mesh: Mesh) -> Result<LoadedScene> {
         32.0,
         mesh,
     )
+}
+
+/// Why the exact-coincidence cases are rendered with `origin = "world"`.
+pub const EXACT_COINCIDENCE_WHY: &str = "n-dot-l-zero and light-at-point need a value that \
+    is exactly 0 where the shader computes it: the light in the surface's plane, the light at a \
+    vertex. They hold in the frame where the plane passes through the origin (z = 0 \
+    interpolates to exactly 0); in the default camera-relative frame the plane is at z = -3, \
+    which the per-fragment interpolation reproduces only to within f32 rounding, so N.L is \
+    about 1e-7 instead of 0 (diffuse 1e-6, 0 LSB). Those two cases are therefore rendered \
+    with origin = world; every other case uses the default, origin = camera";
+
+/// `scene` with `render.origin = "world"` (see [`EXACT_COINCIDENCE_WHY`]).
+fn in_world_frame(scene: Result<LoadedScene>) -> Result<LoadedScene> {
+    let mut scene = scene?;
+    scene.scene.render.origin = Origin::World;
+    Ok(scene)
 }
 
 /// Sets object 0's model matrix.
@@ -350,15 +366,16 @@ pub fn cases() -> Vec<Case> {
         Case {
             name: "n-dot-l-zero",
             hazard: "N.L exactly 0: a point light in the surface's plane",
-            defined: "ambient only: diffuse 0 and no specular (the test is N.L > 0, strictly)",
+            defined: "ambient only: diffuse 0 and no specular (the test is N.L > 0, strictly); \
+                      rendered with origin = world (see the note on exact coincidences)",
             tutorial_note: "same",
             scene: || {
-                mesh_scene(
+                in_world_frame(mesh_scene(
                     "eye = [0.0, 0.0, 3.0]",
                     "position = [3.0, 0.0, 0.0]",
                     32.0,
                     grid(4, Vec3::Z),
-                )
+                ))
             },
             kind: render_with(Tutorial::Agrees, ambient_only),
         },
@@ -385,18 +402,19 @@ pub fn cases() -> Vec<Case> {
         Case {
             name: "light-at-point",
             hazard: "a point light exactly at a shaded vertex (L = 0)",
-            defined: "L = safeNormalize(0) = 0: that point is lit by ambient only",
+            defined: "L = safeNormalize(0) = 0: that point is lit by ambient only; rendered \
+                      with origin = world (see the note on exact coincidences)",
             tutorial_note: "normalize(0) at the vertex: undefined; the reference's NaN \
                             spreads over its triangles, llvmpipe gives ambient only",
             scene: || {
                 // The light is at the grid's centre vertex; the rest of the grid has
                 // N.L = 0 (the light is in its plane), so the whole image is ambient only.
-                mesh_scene(
+                in_world_frame(mesh_scene(
                     "eye = [0.0, 0.0, 3.0]",
                     "position = [0.0, 0.0, 0.0]",
                     32.0,
                     grid(4, Vec3::Z),
-                )
+                ))
             },
             kind: render_with(Tutorial::Undefined(always), ambient_only),
         },
@@ -463,27 +481,30 @@ pub fn cases() -> Vec<Case> {
         Case {
             name: "denormal-normals",
             hazard: "unit normals scaled by 1e-40 (every component an f32 denormal)",
-            defined: "the direction is kept (safeNormalize divides by the largest component \
-                      first), so the sphere is lit as with unit normals",
-            tutorial_note: "normalize of a vector whose squared length underflows: driver-defined",
+            defined: "the direction is kept: normals are normalized on the CPU in f64 before \
+                      upload (mesh::unit_normal), so the sphere is lit as with unit normals on \
+                      every driver (llvmpipe flushes f32 denormals to zero)",
+            tutorial_note: "same (every set receives the normalized normals)",
             scene: || sphere_scene_with(sphere_normals(|_, n| n * 1e-40)?),
-            kind: render(Tutorial::Undefined(smooth_normals)),
+            kind: render(Tutorial::Agrees),
         },
         Case {
             name: "tiny-normals",
             hazard: "unit normals scaled by 1e-20 (normal floats whose squared length underflows)",
-            defined: "the direction is kept, lit as with unit normals",
-            tutorial_note: "normalize: dot(v, v) underflows to 0 (inf on llvmpipe): driver-defined",
+            defined: "the direction is kept (normalized on the CPU in f64), lit as with unit \
+                      normals",
+            tutorial_note: "same (every set receives the normalized normals)",
             scene: || sphere_scene_with(sphere_normals(|_, n| n * 1e-20)?),
-            kind: render(Tutorial::Undefined(smooth_normals)),
+            kind: render(Tutorial::Agrees),
         },
         Case {
             name: "huge-normals",
             hazard: "unit normals scaled by 1e30 (squared length overflows f32)",
-            defined: "the direction is kept, lit as with unit normals",
-            tutorial_note: "normalize: dot(v, v) overflows to inf: driver-defined",
+            defined: "the direction is kept (normalized on the CPU in f64), lit as with unit \
+                      normals",
+            tutorial_note: "same (every set receives the normalized normals)",
             scene: || sphere_scene_with(sphere_normals(|_, n| n * 1e30)?),
-            kind: render(Tutorial::Undefined(smooth_normals)),
+            kind: render(Tutorial::Agrees),
         },
         Case {
             name: "non-finite-normals",
@@ -690,19 +711,21 @@ pub fn cases() -> Vec<Case> {
             hazard: "a floor of two triangles 2e5 across, reaching behind the camera (clipped \
                      by the near plane), lit by a point light 1 above it",
             defined: "clipped and lit per fragment from the interpolated world position",
-            tutorial_note: "same; 2 LSB on 0.22% of the pixels (its L and V are normalized \
-                            per vertex and interpolated across the triangle)",
+            tutorial_note: "same; 2 LSB on 1.8% of the pixels (its L and V are normalized \
+                            per vertex and interpolated across the triangle; 0.22% with \
+                            origin = world)",
             scene: || huge_floor(1e5),
             kind: Kind::Render {
                 bound: ACCURACY,
                 wide: None,
                 property: Some(at_most_material_sum),
                 twin: None,
-                // Measured: 2 LSB on 0.22% of the pixels (Phong shading and reflection),
-                // from L and V normalized per vertex and interpolated across 2e5.
+                // Measured: 2 LSB on 1.75% of the pixels (Phong shading and reflection;
+                // 0.22% with origin = world), from L and V normalized per vertex and
+                // interpolated across 2e5, which llvmpipe does in f32.
                 tutorial: Tutorial::Bound(Bound {
                     max_lsb: 2,
-                    share_over_1: 0.005,
+                    share_over_1: 0.03,
                     coverage_mismatches: 0,
                 }),
             },
@@ -718,7 +741,7 @@ pub fn cases() -> Vec<Case> {
                 bound: Bound {
                     max_lsb: 12,
                     share_over_1: 0.30,
-                    coverage_mismatches: 32,
+                    coverage_mismatches: 8,
                 },
                 wide: Some(HUGE_TRIANGLES_WHY),
                 property: Some(at_most_material_sum),
@@ -726,7 +749,7 @@ pub fn cases() -> Vec<Case> {
                 tutorial: Tutorial::Bound(Bound {
                     max_lsb: 40,
                     share_over_1: 0.60,
-                    coverage_mismatches: 32,
+                    coverage_mismatches: 8,
                 }),
             },
         },
@@ -736,14 +759,15 @@ pub fn cases() -> Vec<Case> {
 /// Why huge-triangles-1e6 holds a wider bound than the accuracy bound.
 pub const HUGE_TRIANGLES_WHY: &str = "llvmpipe clips and interpolates in f32, the \
     reference in f64. Coordinates of a triangle 2e6 across are resolved to about \
-    1e6 * 2^-24 = 0.06 units, which near the camera (near = 0.1) is a large part of a pixel: \
-    27 pixels at the image's right edge are left uncovered by GL (the reference covers them; \
-    the floor is infinite in effect), and the interpolated world position is off enough for \
-    per-fragment lighting to differ by up to 9 LSB (Phong shading; flat and Gouraud agree). \
-    Measured on llvmpipe (Mesa 22.3.6) with the floor at 2e5 across: no difference; 6e5: 64 \
-    uncovered pixels; 2e6: 27; cut into 16 x 16 quads at 2e6: none. The bound is the \
-    measurement plus a margin; meshes with triangles over about 1e6 times the near distance \
-    should be tessellated";
+    1e6 * 2^-24 = 0.06 units, which near the camera (near = 0.1) is a large part of a pixel, \
+    and the interpolated world position is off enough for per-fragment lighting to differ \
+    by up to 6 LSB (Phong shading; flat and Gouraud agree). Measured on llvmpipe (Mesa \
+    22.3.6): with the default camera-relative coordinates, coverage agrees exactly; with \
+    origin = world, 27 pixels at the image's right edge are left uncovered by GL (the \
+    reference covers them) and lighting differs by up to 9 LSB. The floor at 2e5 across: no \
+    difference; cut into 16 x 16 quads at 2e6: none. The bound is the measurement plus a \
+    margin; meshes with triangles over about 1e6 times the near distance should be \
+    tessellated";
 
 /// The floor of huge-triangles: the plane primitive (2 triangles) scaled by `s` in x and z.
 fn huge_floor(s: f32) -> Result<LoadedScene> {

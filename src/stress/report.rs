@@ -2,11 +2,13 @@
 
 use std::fmt::Write as _;
 
+use super::cases::EXACT_COINCIDENCE_WHY;
+use super::far;
 use super::random::{RANDOM_RANGES, RANDOM_SILHOUETTE_TIES, check_random, random_params};
 use super::{Case, Kind, SIZE, Sample, cases, run_case};
+use crate::backend::Backends;
 use crate::error::Result;
-use crate::lighting::ShaderSet;
-use crate::render::Renderer;
+use crate::lighting::{Origin, ShaderSet};
 use crate::skip::Skips;
 
 /// How many randomised scenes the report renders.
@@ -22,7 +24,8 @@ pub struct Report {
 
 /// Renders every case with both sets and [`REPORT_RANDOM_SCENES`] random scenes, and
 /// writes the tables of STABILITY.md.
-pub fn stability_report(renderer: &mut Renderer) -> Result<Report> {
+pub fn stability_report(backends: &mut Backends) -> Result<Report> {
+    let renderer = backends.gl()?;
     let info = renderer.info();
     let mut failures = Vec::new();
     let mut all: Vec<(Case, Vec<Sample>, Vec<Sample>)> = Vec::new();
@@ -61,6 +64,8 @@ pub fn stability_report(renderer: &mut Renderer) -> Result<Report> {
     for p in &randoms {
         skipped_samples.push(check_random(renderer, p)?);
     }
+    let far_rows = far::measure_all(backends)?;
+    failures.extend(far::failures(&far_rows));
 
     let mut md = String::new();
     let _ = writeln!(
@@ -214,6 +219,8 @@ pub fn stability_report(renderer: &mut Renderer) -> Result<Report> {
          {RANDOM_SILHOUETTE_TIES} silhouette pixels more than 2 LSB off (see the notes).\n"
     );
 
+    far_section(&mut md, &far_rows);
+
     let _ = writeln!(md, "## Notes\n");
     let _ = writeln!(
         md,
@@ -270,18 +277,113 @@ pub fn stability_report(renderer: &mut Renderer) -> Result<Report> {
     })
 }
 
+/// The far-from-origin tables: the largest offset each set holds, then every sample.
+fn far_section(md: &mut String, rows: &[far::Row]) {
+    let d = far::direction();
+    let (w, h) = far::FAR_SIZE;
+    let _ = writeln!(md, "## Precision far from the origin\n");
+    let _ = writeln!(
+        md,
+        "The bundled default scene (the bunny under one point light) at {w}x{h}, rendered at \
+         the origin and translated by 1e3 .. 1e7 along ({:.4}, {:.4}, {:.4}) (camera, light \
+         and object together; a direction with no round component, so no coordinate is exact \
+         by luck), each translated image compared with the untranslated one by the same \
+         backend. A configuration **holds** an offset when at least {:.1}% of all pixels are \
+         within 1 LSB in every channel; it is required to hold every offset up to {:e} with \
+         `origin = \"camera\"` (the default: matrices composed in f64 and sent relative to the \
+         eye, `src/frame.rs`). `origin = \"world\"` sends world coordinates, as the tutorial \
+         does. `src/stress/far.rs`; `tests/stress.rs` checks the same.\n",
+        d.x,
+        d.y,
+        d.z,
+        far::REQUIRED_SHARE * 100.0,
+        far::REQUIRED_UP_TO
+    );
+    let _ = writeln!(
+        md,
+        "Largest offset held (every smaller one held too; `-`: not 1e3):\n"
+    );
+    let _ = writeln!(
+        md,
+        "| backend, shader set | origin = camera | origin = world |"
+    );
+    let _ = writeln!(md, "|---|---:|---:|");
+    let mut groups: Vec<(crate::backend::Backend, ShaderSet)> = Vec::new();
+    for r in rows {
+        let key = (r.config.backend, r.config.set);
+        if !groups.contains(&key) {
+            groups.push(key);
+        }
+    }
+    for (backend, set) in groups {
+        // The least any of the group's shading models holds.
+        let held = |origin: Origin| {
+            let mut it = rows.iter().filter(|r| {
+                (r.config.backend, r.config.set, r.config.origin) == (backend, set, origin)
+            });
+            let first = it.next().map(far::Row::holds_up_to);
+            it.fold(first.flatten(), |acc, r| match (acc, r.holds_up_to()) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                _ => None,
+            })
+        };
+        let name = match backend {
+            crate::backend::Backend::Legacy => "legacy (fixed-function pipeline)".to_owned(),
+            b => format!("{b}, {set}"),
+        };
+        let _ = writeln!(
+            md,
+            "| {name} | {} | {} |",
+            far::offset_label(held(Origin::Camera)),
+            far::offset_label(held(Origin::World))
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nWith world coordinates the tutorial and corrected sets receive `u_modelMat` with \
+         the translation in it and `u_viewMat` with `-eye` in it, each rounded to f32, and \
+         multiply them on the GPU in f32: the vertices move by up to half the f32 spacing at \
+         the offset (0.03 at 1e6). The fixed-function set and the legacy pipeline receive \
+         the modelview, `view * model` composed in f64 and rounded once (what \
+         `glLoadMatrixf` takes), so their geometry holds; only the world-space light \
+         position, rounded to f32 and carried into eye space by the f32 view matrix, moves, \
+         which shows from 1e6. The reference rounds the uniforms as GL receives them and \
+         computes in f64, so it loses what the rounding loses. Camera-relative, every \
+         backend renders the same image at 1e7 as at the origin.\n"
+    );
+    let _ = writeln!(
+        md,
+        "\nEvery sample: the share of pixels within 1 LSB of the untranslated image (the \
+         largest difference in LSB):\n"
+    );
+    let mut header = "| configuration | origin |".to_owned();
+    let mut rule = "|---|---|".to_owned();
+    for o in far::OFFSETS {
+        let _ = write!(header, " {o:e} |");
+        rule.push_str("---:|");
+    }
+    let _ = writeln!(md, "{header} holds up to |\n{rule}---:|");
+    for r in rows {
+        let mut line = format!("| {} | {} |", r.config, r.config.origin);
+        for s in &r.samples {
+            let _ = write!(line, " {:.3}% ({}) |", s.within_1_lsb * 100.0, s.max_lsb);
+        }
+        let _ = writeln!(md, "{line} {} |", far::offset_label(r.holds_up_to()));
+    }
+    let _ = writeln!(md);
+}
+
 /// The seed of the report's random scenes.
 pub const REPORT_SEED: u64 = 0x5EED_0006;
 
 /// What the tables alone do not say, in STABILITY.md's notes.
 pub const NOTES: &[&str] = &[
-    "**Denormal normals (FAIL, corrected set).** The corrected shaders' `safeNormalize` \
-     divides by the largest component first, so that a tiny normal keeps its direction, and \
-     the reference does exactly that. llvmpipe flushes denormal floats to zero (GLSL allows \
-     it), so a normal whose components are all denormal reaches `safeNormalize` as zero and \
-     the surface is lit by ambient only: GL and the reference differ by up to 197 LSB under \
-     Gouraud and Phong shading (flat shading uses the face normal and agrees). Normals of \
-     1e-20 (small but normal floats) keep their direction on both (`tiny-normals`).",
+    "**Tiny, denormal and huge normals.** Vertex normals are normalized on the CPU in f64 \
+     before upload (`mesh::unit_normal`, the reference does the same), so a normal scaled by \
+     1e-40 (every component an f32 denormal, which llvmpipe flushes to zero), 1e-20 (squared \
+     length underflows) or 1e30 (overflows) reaches every shader set as the unit vector it \
+     points along; only a zero normal stays zero. Before that change, llvmpipe lit the \
+     denormal sphere by ambient only (197 LSB from the reference).",
     "**NaN in the tutorial set.** Where the tutorial's shaders normalize a zero vector \
      (zero normals, the light at a vertex, L = -V), llvmpipe's `clamp` and `dot(N, L) > 0` \
      drop the NaN: no NaN reached its framebuffer in any case (ambient only instead). The \
@@ -312,6 +414,5 @@ pub const NOTES: &[&str] = &[
      193 LSB on 18 pixels of a torus scaled [243, 0.008, 3]). The random scenes keep the \
      scale's anisotropy within 100; the fixed cases with extreme scales (scale-1e-3-1-1e3, \
      singular-scale) show one side only.",
-    "**Not covered here.** Precision far from the origin (the same scene translated by up to \
-     1e7, issue 6 item 3) needs camera-relative matrices and is not measured yet.",
+    EXACT_COINCIDENCE_WHY,
 ];

@@ -1,7 +1,7 @@
 //! What the viewer's keys and mouse change, kept apart from the window: the modes, the
 //! orbit, the lights and the window size, and the scene and title they give.
 
-use glam::{Quat, Vec3};
+use glam::{DVec3, Quat, Vec3};
 use winit::keyboard::{Key, KeyCode, NamedKey, PhysicalKey};
 
 use super::orbit::Orbit;
@@ -220,11 +220,12 @@ impl ViewState {
 /// (radians), stopping short of the axis. A point light moves on its sphere about the
 /// target; a directional light's direction turns the same way (the light "moves" as a
 /// point light infinitely far away would).
-pub fn rotate_light(light: &mut Light, target: Vec3, up: Vec3, yaw: f32, pitch: f32) {
+pub fn rotate_light(light: &mut Light, target: DVec3, up: Vec3, yaw: f32, pitch: f32) {
     match light {
         Light::Point { position, .. } => {
-            let offset = Vec3::from(*position) - target;
-            *position = (target + rotate_towards_light(offset, up, yaw, pitch)).to_array();
+            let offset = (DVec3::from(*position) - target).as_vec3();
+            let turned = rotate_towards_light(offset, up, yaw, pitch).as_dvec3();
+            *position = (target + turned).to_array();
         }
         Light::Directional { direction, .. } => {
             // Turn the vector *to* the light, so up always raises the light.
@@ -336,30 +337,30 @@ mod tests {
         let Light::Point { position, .. } = light else {
             unreachable!()
         };
-        let before = Vec3::from(position);
-        rotate_light(&mut light, Vec3::ZERO, Vec3::Y, LIGHT_STEP, 0.0);
+        let before = DVec3::from(position).as_vec3();
+        rotate_light(&mut light, DVec3::ZERO, Vec3::Y, LIGHT_STEP, 0.0);
         let Light::Point { position, .. } = light else {
             unreachable!()
         };
-        let after = Vec3::from(position);
+        let after = DVec3::from(position).as_vec3();
         assert!((after.length() - before.length()).abs() < 1e-5);
         assert!((after.y - before.y).abs() < 1e-5, "yaw keeps the height");
         let flat = |v: Vec3| glam::Vec2::new(v.x, v.z);
         let turned = flat(after).angle_to(flat(before)).abs();
         assert!((turned - LIGHT_STEP).abs() < 1e-4, "{turned}");
 
-        rotate_light(&mut light, Vec3::ZERO, Vec3::Y, 0.0, LIGHT_STEP);
+        rotate_light(&mut light, DVec3::ZERO, Vec3::Y, 0.0, LIGHT_STEP);
         let Light::Point { position, .. } = light else {
             unreachable!()
         };
-        assert!(position[1] > after.y, "up raises the light");
+        assert!(position[1] > f64::from(after.y), "up raises the light");
         for _ in 0..40 {
-            rotate_light(&mut light, Vec3::ZERO, Vec3::Y, 0.0, LIGHT_STEP);
+            rotate_light(&mut light, DVec3::ZERO, Vec3::Y, 0.0, LIGHT_STEP);
         }
         let Light::Point { position, .. } = light else {
             unreachable!()
         };
-        let dir = Vec3::from(position).normalize();
+        let dir = DVec3::from(position).as_vec3().normalize();
         assert!(
             dir.dot(Vec3::Y) <= LIGHT_POLE_MARGIN.cos() + 1e-5,
             "stops short of the pole"
@@ -374,7 +375,7 @@ mod tests {
             diffuse: [1.0; 3],
             specular: [1.0; 3],
         };
-        rotate_light(&mut light, Vec3::ZERO, Vec3::Y, 0.0, LIGHT_STEP);
+        rotate_light(&mut light, DVec3::ZERO, Vec3::Y, 0.0, LIGHT_STEP);
         let Light::Directional { direction, .. } = light else {
             unreachable!()
         };

@@ -1,6 +1,6 @@
 //! The orbit camera: yaw and pitch about the scene camera's target, distance by zoom.
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 use crate::scene::Camera;
 
@@ -14,7 +14,8 @@ const MAX_PITCH: f32 = 89.0 * std::f32::consts::PI / 180.0;
 /// elevation above the plane perpendicular to `up`, and `distance` the sphere's radius.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Orbit {
-    target: Vec3,
+    /// World space, f64 like the scene's positions (the offsets about it are f32).
+    target: DVec3,
     up: Vec3,
     /// Horizontal direction of yaw 0, perpendicular to `up`.
     forward: Vec3,
@@ -27,16 +28,16 @@ pub struct Orbit {
     max_distance: f32,
     /// The scene's own eye, returned exactly until the orbit first moves (so the first frame
     /// is the image `blinn-phong render` makes).
-    initial_eye: Option<Vec3>,
+    initial_eye: Option<DVec3>,
 }
 
 impl Orbit {
     /// The orbit through `camera`'s eye about its target.
     pub fn from_camera(camera: &Camera) -> Self {
-        let target = Vec3::from(camera.target);
-        let eye = Vec3::from(camera.eye);
+        let target = DVec3::from(camera.target);
+        let eye = DVec3::from(camera.eye);
         let up = Vec3::from(camera.up).normalize_or(Vec3::Y);
-        let offset = eye - target;
+        let offset = (eye - target).as_vec3();
         let distance = offset.length().max(f32::MIN_POSITIVE);
         let dir = offset / distance;
         let pitch = dir.dot(up).clamp(-1.0, 1.0).asin();
@@ -62,18 +63,18 @@ impl Orbit {
     }
 
     /// The eye position now.
-    pub fn eye(&self) -> Vec3 {
+    pub fn eye(&self) -> DVec3 {
         if let Some(eye) = self.initial_eye {
             return eye;
         }
         let (sy, cy) = self.yaw.sin_cos();
         let (sp, cp) = self.pitch.sin_cos();
         let dir = cp * (cy * self.forward + sy * self.side) + sp * self.up;
-        self.target + self.distance * dir
+        self.target + (self.distance * dir).as_dvec3()
     }
 
     /// The target the eye looks at.
-    pub fn target(&self) -> Vec3 {
+    pub fn target(&self) -> DVec3 {
         self.target
     }
 
@@ -123,14 +124,14 @@ impl Orbit {
 mod tests {
     use super::*;
 
-    fn camera(eye: [f32; 3]) -> Camera {
+    fn camera(eye: [f64; 3]) -> Camera {
         Camera {
             eye,
             ..Camera::default()
         }
     }
 
-    fn close(a: Vec3, b: Vec3) -> bool {
+    fn close(a: DVec3, b: DVec3) -> bool {
         (a - b).length() < 1e-4
     }
 
@@ -145,14 +146,14 @@ mod tests {
     fn a_full_turn_comes_back_and_keeps_the_distance() {
         let cam = camera([0.3, 1.1, 2.7]);
         let mut orbit = Orbit::from_camera(&cam);
-        let d = orbit.distance();
+        let d = f64::from(orbit.distance());
         orbit.rotate(std::f32::consts::FRAC_PI_2, 0.0);
         assert!(((orbit.eye() - orbit.target()).length() - d).abs() < 1e-4);
-        assert!(!close(orbit.eye(), Vec3::from(cam.eye)));
+        assert!(!close(orbit.eye(), DVec3::from(cam.eye)));
         for _ in 0..3 {
             orbit.rotate(std::f32::consts::FRAC_PI_2, 0.0);
         }
-        assert!(close(orbit.eye(), Vec3::from(cam.eye)), "{}", orbit.eye());
+        assert!(close(orbit.eye(), DVec3::from(cam.eye)), "{}", orbit.eye());
     }
 
     #[test]
@@ -161,14 +162,14 @@ mod tests {
         orbit.rotate(std::f32::consts::FRAC_PI_2, 0.0);
         // Seen with +Y up from +Z, a quarter turn puts the eye on +X.
         assert!(
-            close(orbit.eye(), Vec3::new(3.0, 0.0, 0.0)),
+            close(orbit.eye(), DVec3::new(3.0, 0.0, 0.0)),
             "{}",
             orbit.eye()
         );
         orbit.rotate(0.0, 10.0);
         assert!((orbit.pitch() - MAX_PITCH).abs() < 1e-6);
         let dir = (orbit.eye() - orbit.target()).normalize();
-        assert!(dir.dot(Vec3::Y) < 1.0 - 1e-5);
+        assert!(dir.dot(DVec3::Y) < 1.0 - 1e-5);
     }
 
     #[test]
@@ -180,6 +181,6 @@ mod tests {
         assert!((orbit.distance() - 0.2).abs() < 1e-5, "twice near = 0.2");
         orbit.zoom(-1000.0);
         assert!((orbit.distance() - 50.0).abs() < 1e-3, "half far = 50");
-        assert!(close(orbit.eye(), Vec3::new(0.0, 0.0, 50.0)));
+        assert!(close(orbit.eye(), DVec3::new(0.0, 0.0, 50.0)));
     }
 }

@@ -92,8 +92,8 @@ impl Camera {
     /// The camera of `scene`, from the same f32 values the GPU gets.
     pub fn of(scene: &Scene) -> Self {
         let c = &scene.camera;
-        let eye = d3(c.eye);
-        let forward = (d3(c.target) - eye).normalize();
+        let eye = DVec3::from(c.eye);
+        let forward = (DVec3::from(c.target) - eye).normalize();
         let right = forward.cross(d3(c.up)).normalize();
         let up = right.cross(forward);
         let (w, h) = (
