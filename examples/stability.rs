@@ -141,7 +141,7 @@ fn run(
             let case = stress::case(name).ok_or_else(|| {
                 blinn_phong::Error::invalid("--case", format!("no case {name:?}"))
             })?;
-            for set in [ShaderSet::Corrected, ShaderSet::Tutorial] {
+            for set in stress::SETS {
                 for s in stress::run_case(renderer, &case, set)? {
                     let m = &s.metrics;
                     println!(
@@ -156,14 +156,14 @@ fn run(
                         s.gl_nonfinite,
                         s.reference_nonfinite,
                         s.defined,
-                        if s.passed() {
-                            String::new()
-                        } else {
-                            format!(" FAIL: {}", s.failures.join("; "))
+                        match (&s.refused, s.passed()) {
+                            (_, false) => format!(" FAIL: {}", s.failures.join("; ")),
+                            (Some(why), true) => format!(", refused: {why}"),
+                            (None, true) => String::new(),
                         }
                     );
                     ok &= s.passed();
-                    if let Some(dir) = dump {
+                    if let (Some(dir), None) = (dump, &s.refused) {
                         write_images(renderer, dir, &case, set, s.combo)?;
                     }
                 }

@@ -28,6 +28,26 @@ pub struct Hit {
     pub normal: DVec3,
     /// Texture coordinates, in the primitive's mesh parametrization.
     pub texcoord: DVec2,
+    /// Which smooth patch of the object's surface was hit: the normal is continuous
+    /// within a patch and jumps between two (a crease). The cube's face, 0..6 in the mesh's
+    /// face order (+X, -X, +Y, -Y, +Z, -Z); 0 for the sphere, plane and torus, which are
+    /// one patch each.
+    pub patch: u32,
+}
+
+/// One primitive's hit in its object space, before the model matrix places it.
+#[derive(Clone, Copy, Debug)]
+struct LocalHit {
+    /// Distance along the ray (the world distance: the ray is not renormalized).
+    t: f64,
+    /// Object-space position.
+    position: DVec3,
+    /// Object-space normal.
+    normal: DVec3,
+    /// Texture coordinates.
+    texcoord: DVec2,
+    /// The surface patch, as [`Hit::patch`].
+    patch: u32,
 }
 
 /// The exact surface of one primitive, in object space.
@@ -57,14 +77,8 @@ impl Surface {
         }
     }
 
-    /// The nearest hit with t in (t_min, t_max): (t, object-space position, normal, texcoord).
-    fn intersect(
-        self,
-        o: DVec3,
-        d: DVec3,
-        t_min: f64,
-        t_max: f64,
-    ) -> Option<(f64, DVec3, DVec3, DVec2)> {
+    /// The nearest hit with t in (t_min, t_max).
+    fn intersect(self, o: DVec3, d: DVec3, t_min: f64, t_max: f64) -> Option<LocalHit> {
         match self {
             Surface::Sphere => {
                 // |o + t d|^2 = 1, solved with the numerically stable quadratic.
@@ -79,7 +93,13 @@ impl Surface {
                     .into_iter()
                     .find(|t| *t > t_min && *t < t_max)?;
                 let p = o + d * t;
-                Some((t, p, p, sphere_texcoord(p)))
+                Some(LocalHit {
+                    t,
+                    position: p,
+                    normal: p,
+                    texcoord: sphere_texcoord(p),
+                    patch: 0,
+                })
             }
             Surface::Plane => {
                 if d.y == 0.0 {
@@ -87,13 +107,12 @@ impl Surface {
                 }
                 let t = -o.y / d.y;
                 let p = o + d * t;
-                (t > t_min && t < t_max && p.x.abs() <= 1.0 && p.z.abs() <= 1.0).then(|| {
-                    (
-                        t,
-                        p,
-                        DVec3::Y,
-                        DVec2::new((p.x + 1.0) / 2.0, (1.0 - p.z) / 2.0),
-                    )
+                (t > t_min && t < t_max && p.x.abs() <= 1.0 && p.z.abs() <= 1.0).then(|| LocalHit {
+                    t,
+                    position: p,
+                    normal: DVec3::Y,
+                    texcoord: DVec2::new((p.x + 1.0) / 2.0, (1.0 - p.z) / 2.0),
+                    patch: 0,
                 })
             }
             Surface::Cube => {
@@ -107,13 +126,14 @@ impl Surface {
                 }
                 let t = [t0, t1].into_iter().find(|t| *t > t_min && *t < t_max)?;
                 let p = o + d * t;
-                let (n, u, v) = cube_face(p);
-                Some((
+                let (face, [n, u, v]) = cube_face(p);
+                Some(LocalHit {
                     t,
-                    p,
-                    n,
-                    DVec2::new((p.dot(u) + 1.0) / 2.0, (p.dot(v) + 1.0) / 2.0),
-                ))
+                    position: p,
+                    normal: n,
+                    texcoord: DVec2::new((p.dot(u) + 1.0) / 2.0, (p.dot(v) + 1.0) / 2.0),
+                    patch: face,
+                })
             }
             Surface::Torus { major, minor } => torus_hit(major, minor, o, d, t_min, t_max),
         }
@@ -131,26 +151,29 @@ fn sphere_texcoord(p: DVec3) -> DVec2 {
     )
 }
 
-/// The cube face a surface point lies on: (normal, u, v), the mesh's own table.
-fn cube_face(p: DVec3) -> (DVec3, DVec3, DVec3) {
+/// The cube's faces, (normal, u, v) each, in the mesh's own order (src/mesh/primitives.rs).
+const CUBE_FACES: [[DVec3; 3]; 6] = [
+    [DVec3::X, DVec3::NEG_Z, DVec3::Y],
+    [DVec3::NEG_X, DVec3::Z, DVec3::Y],
+    [DVec3::Y, DVec3::X, DVec3::NEG_Z],
+    [DVec3::NEG_Y, DVec3::X, DVec3::Z],
+    [DVec3::Z, DVec3::X, DVec3::Y],
+    [DVec3::NEG_Z, DVec3::NEG_X, DVec3::Y],
+];
+
+/// The cube face a surface point lies on: its index into [`CUBE_FACES`] and its entry.
+fn cube_face(p: DVec3) -> (u32, [DVec3; 3]) {
     let a = p.abs();
-    if a.x >= a.y && a.x >= a.z {
-        if p.x > 0.0 {
-            (DVec3::X, DVec3::NEG_Z, DVec3::Y)
-        } else {
-            (DVec3::NEG_X, DVec3::Z, DVec3::Y)
-        }
+    let face = if a.x >= a.y && a.x >= a.z {
+        if p.x > 0.0 { 0 } else { 1 }
     } else if a.y >= a.z {
-        if p.y > 0.0 {
-            (DVec3::Y, DVec3::X, DVec3::NEG_Z)
-        } else {
-            (DVec3::NEG_Y, DVec3::X, DVec3::Z)
-        }
+        if p.y > 0.0 { 2 } else { 3 }
     } else if p.z > 0.0 {
-        (DVec3::Z, DVec3::X, DVec3::Y)
+        4
     } else {
-        (DVec3::NEG_Z, DVec3::NEG_X, DVec3::Y)
-    }
+        5
+    };
+    (face, CUBE_FACES[face as usize])
 }
 
 /// Ray-torus intersection: the implicit f(p) = (|p.xz| - R)^2 + p.y^2 - r^2 is sampled
@@ -164,7 +187,7 @@ fn torus_hit(
     d: DVec3,
     t_min: f64,
     t_max: f64,
-) -> Option<(f64, DVec3, DVec3, DVec2)> {
+) -> Option<LocalHit> {
     let f = |t: f64| {
         let p = o + d * t;
         let q = DVec2::new(p.x, p.z).length() - major;
@@ -201,7 +224,13 @@ fn torus_hit(
             let tau = std::f64::consts::TAU;
             let phi = (-p.z).atan2(p.x).rem_euclid(tau);
             let psi = p.y.atan2(radial.length() - major).rem_euclid(tau);
-            return Some((t, p, n, DVec2::new(phi / tau, psi / tau)));
+            return Some(LocalHit {
+                t,
+                position: p,
+                normal: n,
+                texcoord: DVec2::new(phi / tau, psi / tau),
+                patch: 0,
+            });
         }
         lo = hi;
         f_lo = f_hi;
@@ -264,13 +293,14 @@ pub fn trace(scene: &LoadedScene) -> Result<Vec<Option<Hit>>> {
                 let o = inverses[k].transform_point3(eye);
                 let d = inverses[k].transform_vector3(dir);
                 let t_max = best.map_or(f64::INFINITY, |b| b.t);
-                if let Some((t, p, n, uv)) = surface.intersect(o, d, near, t_max) {
+                if let Some(local) = surface.intersect(o, d, near, t_max) {
                     best = Some(Hit {
                         object: k,
-                        t,
-                        position: models[k].transform_point3(p),
-                        normal: normals[k] * n,
-                        texcoord: uv,
+                        t: local.t,
+                        position: models[k].transform_point3(local.position),
+                        normal: normals[k] * local.normal,
+                        texcoord: local.texcoord,
+                        patch: local.patch,
                     });
                 }
             }
@@ -279,11 +309,25 @@ pub fn trace(scene: &LoadedScene) -> Result<Vec<Option<Hit>>> {
         .collect())
 }
 
-/// Pixels on or next to the analytic silhouette: a pixel whose 3x3 neighbourhood holds a
-/// different object (or background). Tessellation moves the silhouette, so comparisons of
-/// shading error leave these pixels out and count them apart.
+/// Pixels on or next to an analytic silhouette or crease: a pixel whose 3x3 neighbourhood
+/// holds a different object, background, or another [`Hit::patch`] of the same object (a
+/// cube's edge, where the normal jumps). Tessellation and rasterization move silhouettes
+/// and edges by a fraction of a pixel, so a pixel there can take the other side's colour;
+/// comparisons of shading error leave these pixels out and count them apart.
+///
+/// `hits` is [`trace`]'s output for a `width x height` image (row-major, top row first).
+///
+/// # Panics
+///
+/// When `hits.len()` is not `width * height`.
 pub fn silhouette_mask(hits: &[Option<Hit>], width: usize, height: usize) -> Vec<bool> {
-    let id = |x: usize, y: usize| hits[y * width + x].map(|h| h.object);
+    assert_eq!(
+        hits.len(),
+        width * height,
+        "silhouette_mask: {} hits for a {width}x{height} image",
+        hits.len()
+    );
+    let id = |x: usize, y: usize| hits[y * width + x].map(|h| (h.object, h.patch));
     (0..width * height)
         .map(|i| {
             let (x, y) = (i % width, i / width);
@@ -333,4 +377,58 @@ pub fn shade(scene: &LoadedScene, hits: &[Option<Hit>]) -> Result<image::RgbaIma
 pub fn render(scene: &LoadedScene) -> Result<image::RgbaImage> {
     let hits = trace(scene)?;
     shade(scene, &hits)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hit(object: usize, patch: u32) -> Option<Hit> {
+        Some(Hit {
+            object,
+            t: 1.0,
+            position: DVec3::ZERO,
+            normal: DVec3::Z,
+            texcoord: DVec2::ZERO,
+            patch,
+        })
+    }
+
+    #[test]
+    fn the_mask_marks_creases_within_an_object_as_well_as_silhouettes() {
+        // 8 x 3: object 0's patch 0 | object 0's patch 1 | object 1 | background, 2 columns
+        // each. Every column next to a change is masked, in every row.
+        let row = [
+            hit(0, 0),
+            hit(0, 0),
+            hit(0, 1),
+            hit(0, 1),
+            hit(1, 0),
+            hit(1, 0),
+            None,
+            None,
+        ];
+        let hits: Vec<_> = (0..3).flat_map(|_| row).collect();
+        let mask = silhouette_mask(&hits, 8, 3);
+        let expected = [false, true, true, true, true, true, true, false];
+        for y in 0..3 {
+            assert_eq!(mask[8 * y..8 * y + 8], expected, "row {y}");
+        }
+    }
+
+    #[test]
+    fn cube_faces_follow_the_mesh_order() {
+        let points = [
+            DVec3::X,
+            DVec3::NEG_X,
+            DVec3::Y,
+            DVec3::NEG_Y,
+            DVec3::Z,
+            DVec3::NEG_Z,
+        ];
+        for (i, p) in points.into_iter().enumerate() {
+            let (face, [n, _, _]) = cube_face(p * 0.5 + DVec3::new(p.z, p.x, p.y).abs() * 0.1);
+            assert_eq!((face as usize, n), (i, p));
+        }
+    }
 }

@@ -10,7 +10,7 @@
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
 use crate::lighting::Origin;
-use crate::scene::{Light, LightParams, Lighting, NormalMode, Scene};
+use crate::scene::{Light, LightSource, Lighting, NormalMode, Scene};
 
 /// One light as the shaders see it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,61 +35,25 @@ pub struct LightUniforms {
 }
 
 impl LightUniforms {
-    /// The shader-side form of a scene light (directional: normalized, reversed), with no
-    /// attenuation and no cone, in world coordinates.
-    pub fn from_light(light: &Light) -> Self {
-        Self::with_params(light, &LightParams::default(), DVec3::ZERO)
-    }
-
-    /// The shader-side form of a scene light with its fixed-function parameters, its
+    /// The shader-side form of a scene light (directional: normalized, reversed), its
     /// position taken relative to `origin`.
-    pub fn with_params(light: &Light, params: &LightParams, origin: DVec3) -> Self {
+    pub fn from_light(light: &Light, origin: DVec3) -> Self {
         let v = |a: [f32; 3]| DVec3::from(a.map(f64::from));
-        let mut u = Self::colours_and_position(light, origin);
-        u.attenuation = v(params.attenuation);
-        u.spot_direction = v(params.spot_direction);
-        u.spot_exponent = f64::from(params.spot_exponent);
-        u.spot_cutoff_deg = f64::from(params.spot_cutoff_deg);
-        u
-    }
-
-    fn colours_and_position(light: &Light, origin: DVec3) -> Self {
-        let v = |a: [f32; 3]| DVec3::from(a.map(f64::from));
-        let d = LightParams::default();
-        let (attenuation, spot_direction) = (v(d.attenuation), v(d.spot_direction));
-        let spot_exponent = f64::from(d.spot_exponent);
-        let spot_cutoff_deg = f64::from(d.spot_cutoff_deg);
-        match light {
-            Light::Point {
-                position,
-                ambient,
-                diffuse,
-                specular,
-            } => LightUniforms {
-                position: (DVec3::from(*position) - origin).extend(1.0),
-                ambient: v(*ambient),
-                diffuse: v(*diffuse),
-                specular: v(*specular),
-                attenuation,
-                spot_direction,
-                spot_exponent,
-                spot_cutoff_deg,
-            },
-            Light::Directional {
-                direction,
-                ambient,
-                diffuse,
-                specular,
-            } => LightUniforms {
-                position: (-v(*direction).normalize_or_zero()).extend(0.0),
-                ambient: v(*ambient),
-                diffuse: v(*diffuse),
-                specular: v(*specular),
-                attenuation,
-                spot_direction,
-                spot_exponent,
-                spot_cutoff_deg,
-            },
+        let position = match light.source {
+            LightSource::Point { position } => (DVec3::from(position) - origin).extend(1.0),
+            LightSource::Directional { direction } => {
+                (-v(direction).normalize_or_zero()).extend(0.0)
+            }
+        };
+        LightUniforms {
+            position,
+            ambient: v(light.ambient),
+            diffuse: v(light.diffuse),
+            specular: v(light.specular),
+            attenuation: v(light.attenuation),
+            spot_direction: v(light.spot_direction),
+            spot_exponent: f64::from(light.spot_exponent),
+            spot_cutoff_deg: f64::from(light.spot_cutoff_deg),
         }
     }
 }
@@ -131,8 +95,7 @@ impl FrameUniforms {
             lights: scene
                 .lights
                 .iter()
-                .enumerate()
-                .map(|(i, l)| LightUniforms::with_params(l, &scene.light_params(i), origin))
+                .map(|l| LightUniforms::from_light(l, origin))
                 .collect(),
             lighting: scene.lighting,
         }

@@ -186,20 +186,11 @@ impl Renderer {
         let skips = self.skips;
         let gl = self.gl.clone();
         let frame = FrameUniforms::new(s);
-        // Primitives give one object each: when the counts match, the shape tells.
-        let shapes: Vec<Option<bool>> = if s.objects.len() == scene.objects.len() {
-            s.objects
-                .iter()
-                .map(|o| crate::skip::shape_is_closed(&o.shape))
-                .collect()
-        } else {
-            vec![None; scene.objects.len()]
-        };
+        // The shape, or the mesh (checked once per mesh); the reference asks the same.
+        let closed = crate::skip::closed_objects(scene, &skips, |m| self.mesh_closed(m));
         let mut objects = Vec::with_capacity(scene.objects.len());
-        for (object, shape_closed) in scene.objects.iter().zip(shapes) {
+        for (object, closed) in scene.objects.iter().zip(closed) {
             let variant = variant_with(&options, scene, object, &skips);
-            let closed = skips.cull_back_faces
-                && shape_closed.unwrap_or_else(|| self.mesh_closed(&object.mesh));
             let mesh = if variant.needs_face_normals() {
                 GpuMesh::new(&gl, &object.mesh.flat_shaded())?
             } else {
@@ -398,11 +389,8 @@ impl GpuScene {
         let frustum = self.frustum;
         let o = &mut self.objects[index];
         o.world = o.bounds.transformed(model);
-        // A mirrored model turns the winding around; a mesh cut by the near plane shows
-        // its inside: cull neither.
-        o.cull = o.closed
-            && glam::DMat3::from_mat4(*model).determinant() > 0.0
-            && frustum.beyond_near(&o.world);
+        // The one decision the reference takes too (not mirrored, beyond the near plane).
+        o.cull = crate::skip::culls_back_faces(&skips, o.closed, model, &o.bounds, &frustum);
         o.visible = !skips.frustum_cull || frustum.intersects(&o.world);
     }
 
@@ -442,7 +430,10 @@ fn set_frame_uniforms(program: &Program, f: &FrameUniforms, set: ShaderSet, ligh
                 ambient: glam::DVec3::ZERO,
                 diffuse: glam::DVec3::ZERO,
                 specular: glam::DVec3::ZERO,
-                ..crate::frame::LightUniforms::from_light(&crate::scene::Light::default())
+                ..crate::frame::LightUniforms::from_light(
+                    &crate::scene::Light::default(),
+                    glam::DVec3::ZERO,
+                )
             };
             let mut lights = f.lights.clone();
             lights.resize(light_count.max(lights.len()), zero);
@@ -531,12 +522,10 @@ pub fn variant_with(
         );
     }
     let corrected = options.shaders == ShaderSet::Corrected;
-    let all_directional = !lights.is_empty()
-        && lights
-            .iter()
-            .all(|l| matches!(l, crate::scene::Light::Directional { .. }));
+    let all_directional =
+        !lights.is_empty() && lights.iter().all(crate::scene::Light::is_directional);
     let no_specular =
-        object.material.specular == [0.0; 3] || lights.iter().all(|l| l.specular() == [0.0; 3]);
+        object.material.specular == [0.0; 3] || lights.iter().all(|l| l.specular == [0.0; 3]);
     Variant {
         set: options.shaders,
         shading: options.shading,

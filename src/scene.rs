@@ -144,9 +144,6 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// The fixed-function light model (`[lighting]`).
     pub lighting: Lighting,
-    /// The fixed-function parameters of each light (`attenuation`, `spot_*`), by index into
-    /// `lights`; a light without an entry takes the defaults (see [`Scene::light_params`]).
-    pub light_params: Vec<LightParams>,
     /// The directory relative paths were resolved against (not part of the file).
     pub base_dir: PathBuf,
 }
@@ -382,10 +379,38 @@ impl Lighting {
     }
 }
 
-/// The fixed-function parameters of one `[[light]]`: distance attenuation and spot cone.
-/// The defaults are OpenGL's, which leave a light unattenuated and without a cone.
+/// The fixed-function pipeline's limit on shininess and spot exponents.
+pub const MAX_FIXED_FUNCTION_EXPONENT: f32 = 128.0;
+
+/// Where a light is (`type`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LightParams {
+pub enum LightSource {
+    /// `type = "point"`: a light at `position`, world space.
+    Point {
+        /// World-space position.
+        position: [f64; 3],
+    },
+    /// `type = "directional"`: a light infinitely far away.
+    Directional {
+        /// The direction the light travels (from the light towards the scene), world space,
+        /// nonzero, not necessarily normalized.
+        direction: [f32; 3],
+    },
+}
+
+/// One `[[light]]`: where it is, its intensities, and the fixed-function pipeline's
+/// distance attenuation and spot cone (OpenGL's defaults leave a light unattenuated and
+/// without a cone; the tutorial and corrected sets refuse other values).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    /// Point or directional, with its position or direction.
+    pub source: LightSource,
+    /// Ambient intensity (`u_lightAmbientIntensity`), components `>= 0`.
+    pub ambient: [f32; 3],
+    /// Diffuse intensity (`u_lightDiffuseIntensity`), components `>= 0`.
+    pub diffuse: [f32; 3],
+    /// Specular intensity (`u_lightSpecularIntensity`), components `>= 0`.
+    pub specular: [f32; 3],
     /// `GL_CONSTANT_`, `GL_LINEAR_` and `GL_QUADRATIC_ATTENUATION` (`attenuation`): the light
     /// is scaled by `1 / (k_c + k_l d + k_q d^2)` at distance `d`; ignored for directional
     /// lights, as OpenGL does. Components `>= 0`, not all zero.
@@ -399,95 +424,76 @@ pub struct LightParams {
     pub spot_cutoff_deg: f32,
 }
 
-impl Default for LightParams {
-    fn default() -> Self {
-        LightParams {
-            attenuation: [1.0, 0.0, 0.0],
-            spot_direction: [0.0, 0.0, -1.0],
-            spot_exponent: 0.0,
-            spot_cutoff_deg: 180.0,
-        }
-    }
-}
-
-impl LightParams {
-    /// Whether the light has a cone (`spot_cutoff_deg != 180`).
-    pub fn is_spot(&self) -> bool {
-        self.spot_cutoff_deg != 180.0
-    }
-
-    /// Whether the attenuation differs from (1, 0, 0).
-    pub fn is_attenuated(&self) -> bool {
-        self.attenuation != [1.0, 0.0, 0.0]
-    }
-}
-
-/// The fixed-function pipeline's limit on shininess and spot exponents.
-pub const MAX_FIXED_FUNCTION_EXPONENT: f32 = 128.0;
-
-/// One `[[light]]`, by its `type`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Light {
-    /// `type = "point"`: a light at `position`.
-    Point {
-        /// World-space position.
-        position: [f64; 3],
-        /// Ambient intensity (`u_lightAmbientIntensity`), components `>= 0`.
-        ambient: [f32; 3],
-        /// Diffuse intensity (`u_lightDiffuseIntensity`), components `>= 0`.
-        diffuse: [f32; 3],
-        /// Specular intensity (`u_lightSpecularIntensity`), components `>= 0`.
-        specular: [f32; 3],
-    },
-    /// `type = "directional"`: a light infinitely far away.
-    Directional {
-        /// The direction the light travels (from the light towards the scene), world space,
-        /// nonzero, not necessarily normalized.
-        direction: [f32; 3],
-        /// Ambient intensity (`u_lightAmbientIntensity`), components `>= 0`.
-        ambient: [f32; 3],
-        /// Diffuse intensity (`u_lightDiffuseIntensity`), components `>= 0`.
-        diffuse: [f32; 3],
-        /// Specular intensity (`u_lightSpecularIntensity`), components `>= 0`.
-        specular: [f32; 3],
-    },
-}
-
 impl Default for Light {
-    /// The default light: a point light at `[2, 2, 2]`, ambient 0.2, diffuse and specular 1.
+    /// The default light: a point light at `[2, 2, 2]`, ambient 0.2, diffuse and specular 1,
+    /// no attenuation, no cone.
     fn default() -> Self {
-        Light::Point {
-            position: DEFAULT_LIGHT_POSITION,
+        Light {
+            source: LightSource::Point {
+                position: DEFAULT_LIGHT_POSITION,
+            },
             ambient: DEFAULT_LIGHT_AMBIENT,
             diffuse: [1.0; 3],
             specular: [1.0; 3],
+            attenuation: DEFAULT_ATTENUATION,
+            spot_direction: DEFAULT_SPOT_DIRECTION,
+            spot_exponent: 0.0,
+            spot_cutoff_deg: NO_CONE,
         }
     }
 }
 
 impl Light {
-    /// The ambient intensity, whatever the kind.
-    pub fn ambient(&self) -> [f32; 3] {
-        match self {
-            Light::Point { ambient, .. } | Light::Directional { ambient, .. } => *ambient,
+    /// The default light (see [`Light::default`]) at `position`.
+    pub fn point(position: [f64; 3]) -> Self {
+        Light {
+            source: LightSource::Point { position },
+            ..Light::default()
         }
     }
 
-    /// The diffuse intensity, whatever the kind.
-    pub fn diffuse(&self) -> [f32; 3] {
-        match self {
-            Light::Point { diffuse, .. } | Light::Directional { diffuse, .. } => *diffuse,
+    /// The default light's intensities, travelling along `direction`.
+    pub fn directional(direction: [f32; 3]) -> Self {
+        Light {
+            source: LightSource::Directional { direction },
+            ..Light::default()
         }
     }
 
-    /// The specular intensity, whatever the kind.
-    pub fn specular(&self) -> [f32; 3] {
-        match self {
-            Light::Point { specular, .. } | Light::Directional { specular, .. } => *specular,
+    /// This light with the given ambient, diffuse and specular intensities.
+    pub fn with_intensities(
+        self,
+        ambient: [f32; 3],
+        diffuse: [f32; 3],
+        specular: [f32; 3],
+    ) -> Self {
+        Light {
+            ambient,
+            diffuse,
+            specular,
+            ..self
         }
+    }
+
+    /// Whether it is a directional light.
+    pub fn is_directional(&self) -> bool {
+        matches!(self.source, LightSource::Directional { .. })
+    }
+
+    /// Whether the light has a cone (`spot_cutoff_deg != 180`).
+    pub fn is_spot(&self) -> bool {
+        self.spot_cutoff_deg != NO_CONE
+    }
+
+    /// Whether the attenuation differs from (1, 0, 0).
+    pub fn is_attenuated(&self) -> bool {
+        self.attenuation != DEFAULT_ATTENUATION
     }
 }
 
+const DEFAULT_ATTENUATION: [f32; 3] = [1.0, 0.0, 0.0];
+const DEFAULT_SPOT_DIRECTION: [f32; 3] = [0.0, 0.0, -1.0];
+const NO_CONE: f32 = 180.0;
 const DEFAULT_LIGHT_AMBIENT: [f32; 3] = [0.2; 3];
 const DEFAULT_LIGHT_POSITION: [f64; 3] = [2.0, 2.0, 2.0];
 const DEFAULT_LIGHT_DIRECTION: [f32; 3] = [-1.0, -1.0, -1.0];
@@ -825,12 +831,6 @@ impl Scene {
         .expect("the bundled default scene is valid")
     }
 
-    /// The fixed-function parameters of light `i`: its entry in [`Scene::light_params`], or
-    /// the defaults (no attenuation, no cone) when it has none.
-    pub fn light_params(&self, i: usize) -> LightParams {
-        self.light_params.get(i).copied().unwrap_or_default()
-    }
-
     /// Applies command-line overrides, then validates the result; on error the scene is
     /// left unchanged.
     ///
@@ -872,7 +872,7 @@ impl Scene {
         shift(&mut next.camera.eye);
         shift(&mut next.camera.target);
         for light in &mut next.lights {
-            if let Light::Point { position, .. } = light {
+            if let LightSource::Point { position } = &mut light.source {
                 shift(position);
             }
         }
@@ -948,22 +948,22 @@ impl Scene {
 
         check_light_count(self.render.shaders, self.lights.len())?;
         for (i, light) in self.lights.iter().enumerate() {
-            match light {
-                Light::Point { position, .. } => {
-                    check_position(&format!("light[{i}].position"), *position)?
+            match light.source {
+                LightSource::Point { position } => {
+                    check_position(&format!("light[{i}].position"), position)?
                 }
-                Light::Directional { direction, .. } => {
+                LightSource::Directional { direction } => {
                     let key = format!("light[{i}].direction");
-                    check_vec(&key, *direction)?;
-                    if *direction == [0.0; 3] {
+                    check_vec(&key, direction)?;
+                    if direction == [0.0; 3] {
                         return Err(Error::invalid(key, "must be nonzero"));
                     }
                 }
             }
-            check_colour(&format!("light[{i}].ambient"), light.ambient())?;
-            check_colour(&format!("light[{i}].diffuse"), light.diffuse())?;
-            check_colour(&format!("light[{i}].specular"), light.specular())?;
-            validate_light_params(&format!("light[{i}]"), &self.light_params(i))?;
+            check_colour(&format!("light[{i}].ambient"), light.ambient)?;
+            check_colour(&format!("light[{i}].diffuse"), light.diffuse)?;
+            check_colour(&format!("light[{i}].specular"), light.specular)?;
+            validate_light_params(&format!("light[{i}]"), light)?;
         }
         if let Some(a) = self.lighting.global_ambient {
             check_colour("lighting.global_ambient", a)?;
@@ -1047,8 +1047,7 @@ impl Scene {
                 ),
             );
         }
-        for i in 0..self.lights.len() {
-            let p = self.light_params(i);
+        for (i, p) in self.lights.iter().enumerate() {
             if p.is_attenuated() {
                 return refuse(
                     format!("light[{i}].attenuation"),
@@ -1110,7 +1109,7 @@ pub fn check_fixed_exponent(key: &str, v: f32) -> Result<()> {
     }
 }
 
-fn validate_light_params(key: &str, p: &LightParams) -> Result<()> {
+fn validate_light_params(key: &str, p: &Light) -> Result<()> {
     let k = format!("{key}.attenuation");
     check_colour(&k, p.attenuation)?;
     if p.attenuation == [0.0; 3] {
@@ -1431,15 +1430,15 @@ struct RawLight {
 }
 
 fn default_attenuation() -> [f32; 3] {
-    LightParams::default().attenuation
+    DEFAULT_ATTENUATION
 }
 
 fn default_spot_direction() -> [f32; 3] {
-    LightParams::default().spot_direction
+    DEFAULT_SPOT_DIRECTION
 }
 
 fn default_spot_cutoff() -> f32 {
-    LightParams::default().spot_cutoff_deg
+    NO_CONE
 }
 
 fn default_light_ambient() -> [f32; 3] {
@@ -1499,15 +1498,13 @@ struct RawObject {
 
 impl RawScene {
     fn resolve(self, text: &str, base_dir: &Path, label: &Path) -> Result<Scene> {
-        let (lights, light_params) = match self.lights {
-            None => (vec![Light::default()], vec![LightParams::default()]),
+        let lights = match self.lights {
+            None => vec![Light::default()],
             Some(lights) => lights
                 .into_iter()
                 .enumerate()
                 .map(|(i, l)| l.into_inner().resolve(text, label, &format!("light[{i}]")))
-                .collect::<Result<Vec<_>>>()?
-                .into_iter()
-                .unzip(),
+                .collect::<Result<Vec<_>>>()?,
         };
         let objects = self
             .objects
@@ -1526,14 +1523,13 @@ impl RawScene {
             lights,
             objects,
             lighting: self.lighting,
-            light_params,
             base_dir: base_dir.to_path_buf(),
         })
     }
 }
 
 impl RawLight {
-    fn resolve(self, text: &str, label: &Path, key: &str) -> Result<(Light, LightParams)> {
+    fn resolve(self, text: &str, label: &Path, key: &str) -> Result<Light> {
         let misplaced = |name: &str, span: Range<usize>, kind: &str, instead: &str| {
             at(
                 text,
@@ -1544,14 +1540,7 @@ impl RawLight {
                 ),
             )
         };
-        let (ambient, diffuse, specular) = (self.ambient, self.diffuse, self.specular);
-        let params = LightParams {
-            attenuation: self.attenuation,
-            spot_direction: self.spot_direction,
-            spot_exponent: self.spot_exponent,
-            spot_cutoff_deg: self.spot_cutoff_deg,
-        };
-        let light = match self.kind {
+        let source = match self.kind {
             LightType::Point => {
                 if let Some(d) = &self.direction {
                     return Err(misplaced("direction", d.span(), "point", "position"));
@@ -1559,12 +1548,7 @@ impl RawLight {
                 let position = self
                     .position
                     .map_or(DEFAULT_LIGHT_POSITION, Spanned::into_inner);
-                Light::Point {
-                    position,
-                    ambient,
-                    diffuse,
-                    specular,
-                }
+                LightSource::Point { position }
             }
             LightType::Directional => {
                 if let Some(p) = &self.position {
@@ -1573,15 +1557,19 @@ impl RawLight {
                 let direction = self
                     .direction
                     .map_or(DEFAULT_LIGHT_DIRECTION, Spanned::into_inner);
-                Light::Directional {
-                    direction,
-                    ambient,
-                    diffuse,
-                    specular,
-                }
+                LightSource::Directional { direction }
             }
         };
-        Ok((light, params))
+        Ok(Light {
+            source,
+            ambient: self.ambient,
+            diffuse: self.diffuse,
+            specular: self.specular,
+            attenuation: self.attenuation,
+            spot_direction: self.spot_direction,
+            spot_exponent: self.spot_exponent,
+            spot_cutoff_deg: self.spot_cutoff_deg,
+        })
     }
 }
 
@@ -1822,18 +1810,8 @@ minor_radius = 0.5
         assert_eq!(
             s.lights,
             vec![
-                Light::Point {
-                    position: [3.0, 4.0, 5.0],
-                    ambient: [0.1; 3],
-                    diffuse: [0.9, 0.8, 0.7],
-                    specular: [0.5; 3],
-                },
-                Light::Directional {
-                    direction: [0.0, -1.0, 0.0],
-                    ambient: [0.2; 3],
-                    diffuse: [1.0; 3],
-                    specular: [1.0; 3],
-                },
+                Light::point([3.0, 4.0, 5.0]).with_intensities([0.1; 3], [0.9, 0.8, 0.7], [0.5; 3]),
+                Light::directional([0.0, -1.0, 0.0]),
             ]
         );
         assert_eq!(s.objects.len(), 3);
@@ -1944,12 +1922,7 @@ minor_radius = 0.5
         assert_eq!(s.render.flat_method, FlatMethod::Duplicate);
         assert_eq!(
             s.lights,
-            vec![Light::Point {
-                position: [2.0; 3],
-                ambient: [0.2; 3],
-                diffuse: [1.0; 3],
-                specular: [1.0; 3],
-            }]
+            vec![Light::point([2.0; 3]).with_intensities([0.2; 3], [1.0; 3], [1.0; 3])]
         );
         let o = &s.objects[0];
         assert_eq!(o.shape, Shape::Cube);
@@ -1993,23 +1966,17 @@ minor_radius = 0.5
     #[test]
     fn light_type_defaults_to_point_and_directional_has_a_default_direction() {
         let s = parse(&format!("[[light]]\nposition = [1.0, 0.0, 0.0]\n{CUBE}")).unwrap();
-        assert!(matches!(
-            s.lights[0],
-            Light::Point {
-                position: [1.0, 0.0, 0.0],
-                ..
+        assert_eq!(
+            s.lights[0].source,
+            LightSource::Point {
+                position: [1.0, 0.0, 0.0]
             }
-        ));
-        assert_eq!(s.lights[0].ambient(), [0.2; 3]);
+        );
+        assert_eq!(s.lights[0].ambient, [0.2; 3]);
         let s = parse(&format!("[[light]]\ntype = \"directional\"\n{CUBE}")).unwrap();
         assert_eq!(
             s.lights[0],
-            Light::Directional {
-                direction: [-1.0; 3],
-                ambient: [0.2; 3],
-                diffuse: [1.0; 3],
-                specular: [1.0; 3]
-            }
+            Light::directional([-1.0; 3]).with_intensities([0.2; 3], [1.0; 3], [1.0; 3])
         );
         // An explicit empty array is refused: every shader set needs at least one light.
         let e = parse(&format!("light = []\n{CUBE}"))
@@ -2548,7 +2515,7 @@ minor_radius = 0.5
         assert_eq!(l.fixed_global_ambient(), [0.2; 3]);
         assert!(!l.fixed_local_viewer() && !l.two_sided && !l.fixed_separate_specular());
         assert_eq!(l.fixed_normals(), NormalMode::None);
-        let p = s.light_params(0);
+        let p = &s.lights[0];
         assert_eq!(
             (
                 p.attenuation,
@@ -2559,7 +2526,10 @@ minor_radius = 0.5
             ([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], 0.0, 180.0)
         );
         assert!(!p.is_spot() && !p.is_attenuated());
-        assert_eq!(s.light_params(7), LightParams::default());
+        assert_eq!(
+            *p,
+            Light::default().with_intensities(p.ambient, p.diffuse, p.specular)
+        );
         let m = s.objects[0].material.resolve(None);
         assert_eq!(m.emission, [0.0; 3]);
         assert_eq!(m.back, m.front());
@@ -2586,17 +2556,19 @@ minor_radius = 0.5
                 normals: Some(NormalMode::Rescale),
             }
         );
+        let l = &s.lights[0];
         assert_eq!(
-            s.light_params(0),
-            LightParams {
-                attenuation: [0.5, 0.25, 0.125],
-                spot_direction: [0.0, -1.0, 0.0],
-                spot_exponent: 10.0,
-                spot_cutoff_deg: 45.0,
-            }
+            (
+                l.attenuation,
+                l.spot_direction,
+                l.spot_exponent,
+                l.spot_cutoff_deg
+            ),
+            ([0.5, 0.25, 0.125], [0.0, -1.0, 0.0], 10.0, 45.0)
         );
-        assert!(s.light_params(0).is_spot() && s.light_params(0).is_attenuated());
-        assert_eq!(s.light_params(1), LightParams::default());
+        assert!(l.is_spot() && l.is_attenuated());
+        let d = &s.lights[1];
+        assert!(!d.is_spot() && !d.is_attenuated() && d.is_directional());
         let m = s.objects[0].material.resolve(None);
         assert_eq!(m.emission, [0.1, 0.0, 0.0]);
         // Unset back values are the front's.
@@ -2727,16 +2699,10 @@ minor_radius = 0.5
         assert_eq!(s.objects[0].shape, Shape::Bunny);
         assert_eq!(s.camera.eye, [0.0, 0.0, 3.0]);
         assert_eq!(s.lights.len(), 1);
-        assert!(matches!(
+        assert_eq!(
             s.lights[0],
-            Light::Point {
-                position: [2.0, 2.0, 2.0],
-                ..
-            }
-        ));
-        assert_eq!(s.lights[0].ambient(), [0.1; 3]);
-        assert_eq!(s.lights[0].diffuse(), [1.0; 3]);
-        assert_eq!(s.lights[0].specular(), [1.0; 3]);
+            Light::point([2.0; 3]).with_intensities([0.1; 3], [1.0; 3], [1.0; 3])
+        );
         let m = s.objects[0].material.resolve(None);
         assert_eq!(m.diffuse, [0.75, 0.7, 0.65]);
         assert_eq!(m.specular, [0.6; 3]);

@@ -6,7 +6,10 @@
 //!   attribute), zero specular (no specular code), the scene's light count (no loop over
 //!   unused lights), directional lights only (no light vector from the position);
 //! - back-face culling of closed meshes ([`is_closed`]), where nothing can show their
-//!   inside: not mirrored, and entirely in front of the near plane;
+//!   inside: not mirrored, and entirely in front of the near plane. One predicate decides
+//!   it per object ([`culls_back_faces`], on the closedness of [`closed_objects`]), and
+//!   both the GL renderer and the CPU reference (`crate::reference::render_linear_with`)
+//!   call it, so that they cull the same objects;
 //! - frustum culling of objects whose bounding sphere is outside the view ([`Frustum`]);
 //! - front-to-back order, so that early depth rejection skips hidden fragments;
 //! - uniforms and state set only when they change ([`Tracker`]).
@@ -15,12 +18,14 @@
 //! an inverse ([`uniform_scale`]).
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
 use crate::mesh::Mesh;
 use crate::scene::Shape;
 use crate::shaders::Variant;
+use crate::world::LoadedScene;
 
 /// Which skips the renderer applies. [`Default`] is all of them; [`Skips::NONE`] none (the
 /// general shader, every object drawn in scene order with no culling, every uniform set
@@ -125,6 +130,58 @@ pub fn is_closed(mesh: &Mesh) -> bool {
     edges.sort_unstable();
     reversed.sort_unstable();
     !edges.is_empty() && edges.windows(2).all(|w| w[0] != w[1]) && edges == reversed
+}
+
+/// Per loaded object of `scene`, whether its mesh is closed, as back-face culling takes
+/// it: from the scene's [`Shape`] ([`shape_is_closed`]) when the scene's objects and the
+/// loaded ones correspond one to one (each primitive gives one object), else from
+/// `mesh_closed` — [`is_closed`], or a cache of it (the GL renderer keeps one per mesh).
+///
+/// With `skips.cull_back_faces` off nothing is culled whatever the answer, so no mesh is
+/// looked at and every object counts as open.
+pub fn closed_objects(
+    scene: &LoadedScene,
+    skips: &Skips,
+    mut mesh_closed: impl FnMut(&Arc<Mesh>) -> bool,
+) -> Vec<bool> {
+    if !skips.cull_back_faces {
+        return vec![false; scene.objects.len()];
+    }
+    let shapes = &scene.scene.objects;
+    let by_shape = shapes.len() == scene.objects.len();
+    scene
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            by_shape
+                .then(|| shape_is_closed(&shapes[i].shape))
+                .flatten()
+                .unwrap_or_else(|| mesh_closed(&o.mesh))
+        })
+        .collect()
+}
+
+/// Whether an object is drawn with its back faces culled: `skips` cull back faces, its
+/// mesh is `closed` ([`closed_objects`]), its `model` matrix — as the object is rendered,
+/// relative to the frame's origin — does not mirror (a mirror turns the winding around),
+/// and its bounding sphere (`bounds`, in object space) under `model` lies entirely beyond
+/// the near plane of `frustum` (a mesh cut by the near plane shows its inside).
+///
+/// The GL renderer enables `GL_CULL_FACE` for the object exactly when this holds; the
+/// reference then drops the triangles GL drops, those clockwise in window coordinates
+/// (counter-clockwise front faces, `glFrontFace(GL_CCW)`).
+pub fn culls_back_faces(
+    skips: &Skips,
+    closed: bool,
+    model: &DMat4,
+    bounds: &BoundingSphere,
+    frustum: &Frustum,
+) -> bool {
+    skips.cull_back_faces
+        && closed
+        && DMat3::from_mat4(*model).determinant() > 0.0
+        && frustum.beyond_near(&bounds.transformed(model))
 }
 
 /// A sphere that contains a mesh.
@@ -320,6 +377,75 @@ mod tests {
             !f.beyond_near(&at(0.0, 0.0, 2.5, 1.0)),
             "cut by the near plane"
         );
+    }
+
+    #[test]
+    fn culling_needs_a_closed_unmirrored_mesh_beyond_the_near_plane() {
+        // Camera at z = 3 looking at the origin, near plane at 0.1.
+        let view =
+            glam::dcamera::rh::view::look_at_mat4(DVec3::new(0.0, 0.0, 3.0), DVec3::ZERO, DVec3::Y);
+        let proj =
+            glam::dcamera::rh::proj::opengl::perspective(45f64.to_radians(), 1.0, 0.1, 100.0);
+        let f = Frustum::new(&(proj * view));
+        let unit = BoundingSphere::of_mesh(&cube());
+        let at = |z: f64| DMat4::from_translation(DVec3::new(0.0, 0.0, z));
+        let cull = |skips: &Skips, closed: bool, model: &DMat4| {
+            culls_back_faces(skips, closed, model, &unit, &f)
+        };
+        let all = Skips::ALL;
+        assert!(
+            cull(&all, true, &DMat4::IDENTITY),
+            "closed, in front: culled"
+        );
+        assert!(!cull(&all, false, &DMat4::IDENTITY), "open mesh");
+        let mirrored = DMat4::from_scale(DVec3::new(-1.0, 1.0, 1.0));
+        assert!(!cull(&all, true, &mirrored), "mirrored model");
+        // Two mirrors are a rotation.
+        let twice = DMat4::from_scale(DVec3::new(-1.0, -1.0, 1.0));
+        assert!(cull(&all, true, &twice), "two mirrors");
+        assert!(!cull(&all, true, &DMat4::ZERO), "singular model");
+        // The cube's sphere (radius sqrt 3) reaches the near plane at z = 3 - 0.1 - sqrt 3.
+        assert!(cull(&all, true, &at(1.0)));
+        assert!(!cull(&all, true, &at(1.5)), "crossing the near plane");
+        assert!(!cull(&all, true, &at(3.0)), "around the camera");
+        assert!(!cull(&all, true, &at(5.0)), "behind the camera");
+        let off = Skips {
+            cull_back_faces: false,
+            ..Skips::ALL
+        };
+        assert!(!cull(&off, true, &DMat4::IDENTITY), "skip off");
+        assert!(!cull(&Skips::NONE, true, &DMat4::IDENTITY), "no skips");
+    }
+
+    #[test]
+    fn closedness_from_the_shape_when_objects_match_else_from_the_mesh() {
+        let text = "[[object]]\nprimitive = \"cube\"\n[[object]]\nprimitive = \"plane\"\n";
+        let s = crate::scene::Scene::from_toml_str(
+            text,
+            std::path::Path::new("."),
+            std::path::Path::new("<test>"),
+        )
+        .unwrap();
+        let mut loaded = LoadedScene::load(s).unwrap();
+        let asked = std::cell::Cell::new(0);
+        let ask = |m: &Arc<Mesh>| {
+            asked.set(asked.get() + 1);
+            is_closed(m)
+        };
+        // The shape tells: a plane is open whatever its mesh, and no mesh is looked at.
+        loaded.objects[1].mesh = Arc::new(sphere(8, 4).unwrap());
+        assert_eq!(closed_objects(&loaded, &Skips::ALL, ask), [true, false]);
+        assert_eq!(closed_objects(&loaded, &Skips::NONE, ask), [false, false]);
+        assert_eq!(asked.get(), 0);
+        // Counts that differ (an OBJ of several parts): each mesh is looked at.
+        let mut extra = loaded.objects[0].clone();
+        extra.mesh = Arc::new(plane(2).unwrap());
+        loaded.objects.push(extra);
+        assert_eq!(
+            closed_objects(&loaded, &Skips::ALL, ask),
+            [true, true, false]
+        );
+        assert_eq!(asked.get(), 3);
     }
 
     #[test]

@@ -3,8 +3,9 @@
 //!
 //! A [`Case`] names one hazard (shininess 0, a zero normal, L = -V, a singular scale...),
 //! builds its scene, and states the behaviour the corrected shader set defines for it and
-//! what the tutorial set does. [`run_case`] renders the case with both shader sets under
-//! every shading / reflection combination ([`COMBOS`]), on OpenGL into an `RGBA32F`
+//! what the tutorial set does. [`run_case`] renders the case with a shader set under
+//! every shading / reflection combination it has ([`combos`]: the 8 of [`COMBOS`], the
+//! fixed-function set's 2), on OpenGL into an `RGBA32F`
 //! framebuffer (so values are seen before the 8-bit clamp) and on the f64 reference, and
 //! [`Sample::failures`] checks the result:
 //!
@@ -122,6 +123,43 @@ pub const COMBOS: [Combo; 8] = {
     ]
 };
 
+/// The combinations of the fixed-function set: what the pipeline can draw (flat and
+/// Gouraud shading, the Blinn-Phong reflection model).
+pub const FIXED_FUNCTION_COMBOS: [Combo; 2] = [
+    combo(
+        ShadingModel::Flat,
+        FlatMethod::Duplicate,
+        ReflectionModel::BlinnPhong,
+    ),
+    combo(
+        ShadingModel::Gouraud,
+        FlatMethod::Duplicate,
+        ReflectionModel::BlinnPhong,
+    ),
+];
+
+/// Every shader set the suite checks, in the order of the tables.
+pub const SETS: [ShaderSet; 3] = [
+    ShaderSet::Corrected,
+    ShaderSet::Tutorial,
+    ShaderSet::FixedFunction,
+];
+
+/// The combinations `set` is rendered with: [`COMBOS`], or [`FIXED_FUNCTION_COMBOS`].
+pub fn combos(set: ShaderSet) -> &'static [Combo] {
+    match set {
+        ShaderSet::FixedFunction => &FIXED_FUNCTION_COMBOS,
+        _ => &COMBOS,
+    }
+}
+
+/// What the fixed-function set is held to on every rendered case: its own equations
+/// (Mesa's, mirrored in `src/reference/fixed_function.rs`, see LEGACY.md), no NaN/Inf, the
+/// case's bound against the reference. Its light model adds the global ambient term and
+/// lights in eye space, so the corrected set's properties of the image do not apply.
+pub const FIXED_FUNCTION_NOTE: &str = "the fixed-function equations (Mesa's, mirrored by \
+    the reference; LEGACY.md): finite, within the bound";
+
 /// A rendered image as the checks see it: linear RGB in f64 (GL's f32 values widened),
 /// and the reference's coverage.
 pub struct Frame<'a> {
@@ -221,6 +259,9 @@ pub struct Sample {
     /// Whether a check of the reference's own image failed (NaN/Inf, the defined
     /// behaviour's property, the twin); a GL-vs-reference difference counts against GL.
     pub reference_failed: bool,
+    /// The set refused the scene with this message (the fixed-function set's limits, e.g.
+    /// a shininess over 128): its defined behaviour, nothing rendered.
+    pub refused: Option<String>,
 }
 
 impl Sample {
@@ -314,7 +355,7 @@ fn render_both(
     set_options(&mut scene, set, combo);
     Ok(Rendered {
         gl: render_gl_float(renderer, &scene)?,
-        reference: reference::render_linear(&scene)?,
+        reference: reference::render_linear_with(&scene, &renderer.skips())?,
     })
 }
 
@@ -355,6 +396,7 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
                 bound: ACCURACY,
                 reference_failed: !failures.is_empty(),
                 failures,
+                refused: None,
             }]);
         }
         Kind::Render {
@@ -366,8 +408,37 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
         } => (bound, property, twin, tutorial),
     };
     let mut samples = Vec::new();
-    for combo in COMBOS {
-        let r = render_both(renderer, case.scene, set, combo)?;
+    for &combo in combos(set) {
+        let r = match render_both(renderer, case.scene, set, combo) {
+            Ok(r) => r,
+            // The fixed-function set refuses what the pipeline cannot take: recorded, both
+            // backends must refuse alike.
+            Err(e) if set == ShaderSet::FixedFunction => {
+                let mut scene = (case.scene)()?;
+                set_options(&mut scene, set, combo);
+                let failures = match reference::render_linear_with(&scene, &renderer.skips()) {
+                    Ok(_) => vec![format!("GL refused ({e}) but the reference rendered")],
+                    Err(_) => Vec::new(),
+                };
+                samples.push(Sample {
+                    case: case.name,
+                    set,
+                    combo,
+                    gl_nonfinite: 0,
+                    reference_nonfinite: 0,
+                    metrics: empty_metrics(),
+                    covered: 0,
+                    silhouette_ties: 0,
+                    defined: true,
+                    bound,
+                    failures,
+                    reference_failed: false,
+                    refused: Some(e.to_string()),
+                });
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
         let (w, h) = (r.reference.width, r.reference.height);
         let gl8 = quantize(&r.gl, w, h);
         let ref8 = r.reference.to_rgba8();
@@ -385,7 +456,9 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
             .filter(|v| !v.is_finite())
             .count();
         let (defined, bound) = match (set, tutorial) {
-            (ShaderSet::Corrected, _) | (_, Tutorial::Agrees) => (true, bound),
+            (ShaderSet::Corrected | ShaderSet::FixedFunction, _) | (_, Tutorial::Agrees) => {
+                (true, bound)
+            }
             (_, Tutorial::Undefined(f)) => (!f(combo), bound),
             (_, Tutorial::Bound(b)) => (true, b),
         };
@@ -450,6 +523,7 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
             bound,
             failures,
             reference_failed,
+            refused: None,
         });
     }
     Ok(samples)

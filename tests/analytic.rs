@@ -9,6 +9,8 @@ use blinn_phong::gl::DeviceSelector;
 use blinn_phong::lighting::ShadingModel;
 use blinn_phong::world::LoadedScene;
 
+mod common;
+
 /// GL with `shading` on a sphere of `segments` against the exact sphere, silhouette masked.
 fn against_exact(
     backends: &mut Backends,
@@ -285,4 +287,117 @@ fn compare_bad_input_is_one_line_and_exit_2() {
         assert!(stderr.starts_with("blinn-phong: error:"), "{stderr}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A pixel is masked when its 3x3 neighbourhood holds another object or background: the
+/// mask as it was before [`analytic::Hit::patch`], which leaves a cube's edges unmasked.
+fn object_only_mask(hits: &[Option<analytic::Hit>], width: usize, height: usize) -> Vec<bool> {
+    let id = |x: usize, y: usize| hits[y * width + x].map(|h| h.object);
+    (0..width * height)
+        .map(|i| {
+            let (x, y) = (i % width, i / width);
+            (y.saturating_sub(1)..(y + 2).min(height)).any(|yy| {
+                (x.saturating_sub(1)..(x + 2).min(width)).any(|xx| id(xx, yy) != id(x, y))
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn flat_cube_matches_the_exact_cube_away_from_silhouettes_and_edges() {
+    // flat-cube.toml: a directional light, so flat shading lights each face with its exact
+    // normal and the image is the exact one except where a pixel centre lies within
+    // rounding of an edge and the rasterizer gives it the other face (at 256x192, one
+    // pixel 119 LSB off; at 640x480, 51 LSB), or the background.
+    let path = std::path::Path::new(common::ROOT).join("assets/scenes/flat-cube.toml");
+    let mut backends = Backends::new(DeviceSelector::Auto);
+    let mut worst_unmasked_crease = 0;
+    for (w, h) in [(256, 192), (640, 480), (1024, 768)] {
+        let mut scene = blinn_phong::scene::Scene::load(&path).unwrap();
+        (scene.output.width, scene.output.height) = (w as u32, h as u32);
+        let camera = common::Camera::of(&scene);
+        let loaded = LoadedScene::load(scene).unwrap();
+        let hits = analytic::trace(&loaded).unwrap();
+        let mask = analytic::silhouette_mask(&hits, w, h);
+        let old_mask = object_only_mask(&hits, w, h);
+        let exact = analytic::shade(&loaded, &hits).unwrap();
+        let background = loaded
+            .scene
+            .output
+            .background
+            .map(blinn_phong::reference::to_unorm8);
+        // Crease pixels: masked for a change of face, not of object.
+        let crease = mask
+            .iter()
+            .zip(&old_mask)
+            .filter(|(m, o)| **m && !**o)
+            .count();
+        // The three edges between the visible faces +X, +Y and +Z meet at (1, 1, 1).
+        let corner = glam::DVec3::ONE;
+        let edges = [
+            glam::DVec3::new(1.0, 1.0, -1.0),
+            glam::DVec3::new(-1.0, 1.0, 1.0),
+            glam::DVec3::new(1.0, -1.0, 1.0),
+        ];
+        let edge_px: f64 = edges
+            .iter()
+            .map(|e| (camera.project(*e) - camera.project(corner)).length())
+            .sum();
+        for backend in [Backend::Gl, Backend::Reference] {
+            let image = backends.render(backend, &loaded).unwrap();
+            let metrics = |mask: &[bool]| {
+                compare(
+                    &image,
+                    &exact,
+                    &CompareOptions {
+                        background: Some(background),
+                        mask: Some(mask),
+                    },
+                )
+                .unwrap()
+            };
+            let (before, after) = (metrics(&old_mask), metrics(&mask));
+            eprintln!(
+                "{w}x{h} {backend} flat cube vs exact: objects-only mask max {} LSB \
+                 ({} masked); with creases max {} LSB ({} masked: {crease} on edges, \
+                 {edge_px:.0} px of visible edges)",
+                before.max_abs_lsb, before.masked_pixels, after.max_abs_lsb, after.masked_pixels
+            );
+            worst_unmasked_crease = worst_unmasked_crease.max(before.max_abs_lsb);
+            assert!(
+                after.compared_pixels > w * h / 6,
+                "{w}x{h} {backend}: {after:?}"
+            );
+            assert_eq!(after.coverage_mismatches, 0, "{w}x{h} {backend}: {after:?}");
+            assert!(
+                after.max_abs_lsb <= 2,
+                "{w}x{h} {backend}: away from silhouettes and edges the flat cube is within \
+                 2 LSB of the exact one: {after:?}"
+            );
+        }
+        // Every pixel a visible edge passes through is masked...
+        for e in edges {
+            for k in 0..=1000 {
+                let p = corner.lerp(e, f64::from(k) / 1000.0);
+                let (x, y) = camera.pixel_of(p);
+                assert!(
+                    mask[y as usize * w + x as usize],
+                    "{w}x{h}: edge point {p} at pixel ({x}, {y}) is not masked"
+                );
+            }
+        }
+        // ...and the crease band is a few pixels wide: at least one pixel per pixel of edge
+        // length, at most a 3x3 box's worth (3 px across, more on a diagonal).
+        assert!(
+            crease as f64 >= edge_px && (crease as f64) <= 4.5 * edge_px,
+            "{w}x{h}: {crease} crease pixels for {edge_px:.0} px of edges"
+        );
+    }
+    // The sizes include one where an edge pixel takes the other face: the case the crease
+    // mask is for (a mask of objects alone lets it through).
+    assert!(
+        worst_unmasked_crease > 2,
+        "no size put an edge pixel on the other face ({worst_unmasked_crease} LSB): the test \
+         no longer exercises the crease mask"
+    );
 }

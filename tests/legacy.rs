@@ -574,12 +574,9 @@ fn colours_are_clamped_per_vertex_before_interpolation() {
     // Below saturation the clamp does nothing.
     let dim = changed(&scene, |s| {
         for l in &mut s.lights {
-            if let blinn_phong::scene::Light::Point {
-                diffuse, specular, ..
-            } = l
-            {
-                *diffuse = diffuse.map(|c| c * 0.4);
-                *specular = specular.map(|c| c * 0.4);
+            if !l.is_directional() {
+                l.diffuse = l.diffuse.map(|c| c * 0.4);
+                l.specular = l.specular.map(|c| c * 0.4);
             }
         }
     });
@@ -640,8 +637,8 @@ fn shininess_zero_is_the_limit_of_a_vanishing_exponent() {
         for o in &mut sc.objects {
             o.material.shininess = Some(s);
         }
-        sc.light_params[0].spot_cutoff_deg = 60.0;
-        sc.light_params[0].spot_direction = [-1.0, -1.0, -1.0];
+        sc.lights[0].spot_cutoff_deg = 60.0;
+        sc.lights[0].spot_direction = [-1.0, -1.0, -1.0];
         LoadedScene::load(sc).unwrap()
     };
     let zero = with_shininess(0.0);

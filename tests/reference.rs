@@ -17,15 +17,20 @@
 //! the GL image, the reference image and a difference map are written under
 //! target/test-output/reference/.
 //!
+//! Both backends take the renderer's skips: with the default ones, each culls the back faces
+//! of the same closed meshes (`culling_decision_and_image_match_gl`,
+//! `reference_culls_what_gl_culls`).
+//!
 //! These tests need an EGL OpenGL 3.3 context (llvmpipe will do) and never skip.
 
 use std::path::{Path, PathBuf};
 
-use blinn_phong::gl::DeviceSelector;
+use blinn_phong::gl::{ColorFormat, DeviceSelector};
 use blinn_phong::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
 use blinn_phong::reference::{self, LinearImage};
 use blinn_phong::render::Renderer;
 use blinn_phong::scene::Scene;
+use blinn_phong::skip::Skips;
 use blinn_phong::world::LoadedScene;
 use image::RgbaImage;
 
@@ -416,6 +421,184 @@ fn fill_rule_matches_gl() {
                 &diff,
             );
             panic!("fill rule differs from GL (mirror {mirror}): {stats}");
+        }
+    }
+}
+
+// ------------------------------------------------------------------ back-face culling ---
+
+/// One object each, its camera, and whether the default skips cull its back faces:
+/// closed primitives and the bundled bunny (whose mesh is checked) are culled; a plane is
+/// open; a mirrored model turns the winding around; a sphere the near plane cuts, or seen
+/// from inside, shows its inside.
+const CULLING: [(&str, &str, bool); 8] = [
+    (
+        "sphere",
+        "[[object]]\nprimitive = \"sphere\"\nsegments = 32\nrings = 16\nrotate_deg = [20.0, 30.0, 0.0]\n",
+        true,
+    ),
+    (
+        "cube",
+        "[[object]]\nprimitive = \"cube\"\nrotate_deg = [25.0, -35.0, 0.0]\nscale = [0.8, 0.8, 0.8]\n",
+        true,
+    ),
+    (
+        "torus",
+        "[[object]]\nprimitive = \"torus\"\nrotate_deg = [60.0, 20.0, 0.0]\n",
+        true,
+    ),
+    (
+        "bunny",
+        "[camera]\neye = [0.0, 0.4, 3.2]\n[[object]]\nprimitive = \"bunny\"\nrotate_deg = [0.0, -25.0, 0.0]\n",
+        true,
+    ),
+    (
+        "plane",
+        "[camera]\neye = [0.0, 1.5, 2.5]\n[[object]]\nprimitive = \"plane\"\nsegments = 4\nscale = [1.5, 1.0, 1.5]\n",
+        false,
+    ),
+    (
+        "mirrored-sphere",
+        "[[object]]\nprimitive = \"sphere\"\nsegments = 32\nrings = 16\nscale = [-1.0, 1.0, 1.0]\n",
+        false,
+    ),
+    (
+        "sphere-cut-by-near",
+        "[camera]\neye = [0.3, 0.2, 1.02]\n[[object]]\nprimitive = \"sphere\"\nsegments = 32\nrings = 16\n",
+        false,
+    ),
+    (
+        "inside-sphere",
+        "[camera]\neye = [0.0, 0.0, 0.3]\ntarget = [0.2, 0.0, -1.0]\n[[object]]\nprimitive = \"sphere\"\nsegments = 32\nrings = 16\n",
+        false,
+    ),
+];
+
+/// GL (through an upload, to read its culling decision) and the reference with the same
+/// skips: the GL image and its number of objects drawn with back faces culled.
+fn gl_with(gl: &mut Renderer, loaded: &LoadedScene, skips: Skips) -> (RgbaImage, usize) {
+    gl.set_skips(skips);
+    let gpu = gl.upload(loaded, ColorFormat::Rgba8).expect("GL upload");
+    gl.draw(&gpu).expect("GL draw");
+    let image = gpu
+        .framebuffer()
+        .unwrap()
+        .read_rgba8()
+        .expect("GL readback");
+    gl.set_skips(Skips::default());
+    (image, gpu.culled_count())
+}
+
+/// With the default skips, GL and the reference take the same culling decision per object
+/// ([`blinn_phong::skip::culls_back_faces`]) and agree within the accuracy bound; with
+/// none, neither culls and they agree as well.
+#[test]
+fn culling_decision_and_image_match_gl() {
+    let mut gl = renderer();
+    let light = LIGHTS[0].1;
+    let mut failures = Vec::new();
+    for (name, object, culled) in CULLING {
+        for shading in [ShadingModel::Flat, ShadingModel::Phong] {
+            let loaded = load(&scene_toml(object, light, ShaderSet::Corrected, shading));
+            for (skips_name, skips, expect) in [
+                ("default", Skips::default(), culled),
+                ("none", Skips::NONE, false),
+            ] {
+                let name = format!("culling-{name}-{shading}-{skips_name}");
+                assert_eq!(
+                    reference::culled_objects(&loaded, &skips),
+                    [expect],
+                    "{name}: the reference's decision"
+                );
+                let (actual, gl_culled) = gl_with(&mut gl, &loaded, skips);
+                assert_eq!(gl_culled, usize::from(expect), "{name}: GL's decision");
+                let linear = reference::render_linear_with(&loaded, &skips)
+                    .unwrap_or_else(|e| panic!("{name}: reference: {e}"));
+                let (stats, diff) = compare(&actual, &linear);
+                println!("  {name:58} {stats}");
+                assert!(stats.covered > 2000, "{name}: covers {}", stats.covered);
+                if !stats.passes() || std::env::var_os(WRITE_ALL).is_some() {
+                    write_images(&name, &actual, &linear.to_rgba8(), &diff);
+                }
+                if !stats.passes() {
+                    failures.push(format!("{name}: {stats}"));
+                }
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "over the bounds:\n{}",
+        failures.join("\n")
+    );
+    // `render_linear` is the renderer's default skips.
+    let loaded = load(&scene_toml(
+        CULLING[0].1,
+        light,
+        ShaderSet::Corrected,
+        ShadingModel::Phong,
+    ));
+    assert_eq!(
+        reference::render_linear(&loaded).unwrap(),
+        reference::render_linear_with(&loaded, &gl.skips()).unwrap()
+    );
+}
+
+/// The reference really culls: a cube wound inside out (every triangle clockwise seen from
+/// outside) is closed, so the default skips cull what faces the camera and both backends
+/// show the far faces' insides instead; with no skips both show the near faces. The two
+/// reference images differ on a large part of the cube (measured: 42% of its pixels by
+/// more than 2 LSB), and GL matches each.
+#[test]
+fn reference_culls_what_gl_culls() {
+    let mut gl = renderer();
+    let toml = scene_toml(
+        CULLING[1].1,
+        LIGHTS[0].1,
+        ShaderSet::Corrected,
+        ShadingModel::Phong,
+    );
+    let mut loaded = load(&toml);
+    let mut mesh = (*loaded.objects[0].mesh).clone();
+    for t in mesh.indices.chunks_exact_mut(3) {
+        t.swap(1, 2);
+    }
+    assert!(
+        blinn_phong::skip::is_closed(&mesh),
+        "inside out, still closed"
+    );
+    loaded.objects[0].mesh = std::sync::Arc::new(mesh);
+
+    let culled = reference::render_linear_with(&loaded, &Skips::default()).unwrap();
+    let both = reference::render_linear_with(&loaded, &Skips::NONE).unwrap();
+    assert_eq!(culled.covered_count(), both.covered_count(), "same outline");
+    let changed = culled
+        .to_rgba8()
+        .pixels()
+        .zip(both.to_rgba8().pixels())
+        .filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 2))
+        .count();
+    println!(
+        "inside-out cube: culling changes {changed} of {} covered pixels",
+        culled.covered_count()
+    );
+    assert!(
+        changed * 4 > culled.covered_count(),
+        "culling changes only {changed} of {} pixels",
+        culled.covered_count()
+    );
+    for (skips_name, skips, linear, expect) in [
+        ("default", Skips::default(), &culled, 1),
+        ("none", Skips::NONE, &both, 0),
+    ] {
+        let (actual, gl_culled) = gl_with(&mut gl, &loaded, skips);
+        assert_eq!(gl_culled, expect, "{skips_name}: GL's decision");
+        let (stats, diff) = compare(&actual, linear);
+        println!("  inside-out-cube-{skips_name:45} {stats}");
+        if !stats.passes() {
+            let name = format!("inside-out-cube-{skips_name}");
+            write_images(&name, &actual, &linear.to_rgba8(), &diff);
+            panic!("{name}: {stats}");
         }
     }
 }

@@ -251,24 +251,19 @@ fn each_scene_shows_its_feature() {
 
     let plane = s("large-triangle.toml");
     assert_eq!(plane.objects[0].shape, Shape::Plane { segments: 1 });
-    assert!(matches!(plane.lights[..], [Light::Point { .. }]));
+    assert!(matches!(plane.lights[..], [l] if !l.is_directional()));
 
     let cube = s("flat-cube.toml");
     assert_eq!(cube.objects[0].shape, Shape::Cube);
     assert_eq!(cube.render.shading, ShadingModel::Flat);
 
     let directional = s("directional-light.toml");
-    assert!(
-        directional
-            .lights
-            .iter()
-            .any(|l| matches!(l, Light::Directional { .. }))
-    );
+    assert!(directional.lights.iter().any(Light::is_directional));
 
     let multi = s("multiple-lights.toml");
     assert_eq!(multi.render.shaders, ShaderSet::Corrected);
     assert_eq!(multi.lights.len(), 3);
-    let colours: Vec<[f32; 3]> = multi.lights.iter().map(Light::diffuse).collect();
+    let colours: Vec<[f32; 3]> = multi.lights.iter().map(|l| l.diffuse).collect();
     assert!(
         colours[0] != colours[1] && colours[1] != colours[2] && colours[0] != colours[2],
         "multiple-lights.toml: the three lights should have different colours, {colours:?}"
@@ -281,9 +276,9 @@ fn each_scene_shows_its_feature() {
     assert_eq!(tutorial.render.shaders, ShaderSet::Tutorial);
     assert_eq!(tutorial.lights.len(), 1);
     let l = tutorial.lights[0];
-    assert_eq!(l.ambient(), [0.6, 0.3, 0.0]);
-    assert_eq!(l.diffuse(), [1.0, 0.5, 0.0]);
-    assert_eq!(l.specular(), [0.0, 1.0, 0.0]);
+    assert_eq!(l.ambient, [0.6, 0.3, 0.0]);
+    assert_eq!(l.diffuse, [1.0, 0.5, 0.0]);
+    assert_eq!(l.specular, [0.0, 1.0, 0.0]);
 }
 
 /// The two Gouraud scenes show what the tutorial says: per-vertex lighting misses a

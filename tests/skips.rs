@@ -134,3 +134,30 @@ fn closed_meshes_culled_and_objects_out_of_view_skipped() {
     let gpu = r.upload(&crowd, ColorFormat::Rgba8).unwrap();
     assert_eq!((gpu.visible_count(), gpu.culled_count()), (5, 0));
 }
+
+#[test]
+fn reference_takes_the_renderers_culling_decisions() {
+    let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
+    let crowd = scene(CROWD);
+    for skips in [Skips::ALL, Skips::NONE] {
+        r.set_skips(skips);
+        let gpu = r.upload(&crowd, ColorFormat::Rgba8).unwrap();
+        let culled = blinn_phong::reference::culled_objects(&crowd, &skips);
+        // The sphere at x = 30 is beyond the near plane too, but out of view: GL counts the
+        // objects it draws.
+        let expect = if skips.cull_back_faces {
+            vec![true, true, true, true, false]
+        } else {
+            vec![false; 5]
+        };
+        assert_eq!(culled, expect, "{skips:?}");
+        let visible = [true, true, true, !skips.frustum_cull, true];
+        let culled_visible = culled
+            .iter()
+            .zip(visible)
+            .filter(|(c, v)| **c && *v)
+            .count();
+        assert_eq!(gpu.culled_count(), culled_visible, "{skips:?}");
+    }
+    r.set_skips(Skips::ALL);
+}

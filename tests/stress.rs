@@ -1,7 +1,7 @@
 //! The numerical stress suite (src/stress.rs): one test per hazard, the tutorial set's
 //! documented behaviour, and randomised scenes (proptest).
 //!
-//! Each hazard test renders its case with both shader sets under the 8 shading /
+//! Each hazard test renders its case with every shader set under the shading /
 //! reflection combinations, on OpenGL (RGBA32F framebuffer) and on the f64 reference, and
 //! fails with every failed check listed: NaN/Inf in a float image, GL outside the case's
 //! bound against the reference, the defined behaviour's property, the twin scene. Where the
@@ -32,12 +32,12 @@ fn is_llvmpipe(renderer: &Renderer) -> bool {
     renderer.info().renderer.contains("llvmpipe")
 }
 
-/// Runs the case with both sets and fails listing every failed check.
+/// Runs the case with every set and fails listing every failed check.
 fn check(name: &str) {
     let case = stress::case(name).unwrap_or_else(|| panic!("no stress case {name:?}"));
     let mut r = renderer();
     let mut failures = Vec::new();
-    for set in [ShaderSet::Corrected, ShaderSet::Tutorial] {
+    for set in stress::SETS {
         let samples = stress::run_case(&mut r, &case, set)
             .unwrap_or_else(|e| panic!("{name} ({set}) did not render: {e}"));
         assert!(!samples.is_empty());

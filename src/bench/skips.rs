@@ -79,12 +79,8 @@ fn bunny(shading: ShadingModel, size: (u32, u32)) -> Scene {
 }
 
 fn directional(mut s: Scene) -> Scene {
-    s.lights = vec![Light::Directional {
-        direction: [-1.0, -1.0, -1.0],
-        ambient: [0.1; 3],
-        diffuse: [1.0; 3],
-        specular: [1.0; 3],
-    }];
+    s.lights =
+        vec![Light::directional([-1.0, -1.0, -1.0]).with_intensities([0.1; 3], [1.0; 3], [1.0; 3])];
     s
 }
 

@@ -18,17 +18,53 @@ pub enum ColorFormat {
 /// A framebuffer object with colour and depth renderbuffers, `width x height`.
 pub struct Framebuffer {
     gl: Arc<glow::Context>,
-    fbo: glow::Framebuffer,
-    color: glow::Renderbuffer,
-    depth: glow::Renderbuffer,
+    // The objects are `Some` once `new` returns; `new` fills them in one at a time, so a
+    // step that fails drops a value holding exactly what was created before it, and
+    // `Drop` deletes (and uncounts) just those.
+    fbo: Option<glow::Framebuffer>,
+    color: Option<glow::Renderbuffer>,
+    depth: Option<glow::Renderbuffer>,
     width: u32,
     height: u32,
     format: ColorFormat,
 }
 
+/// The steps of [`Framebuffer::new`] that can fail after an object exists; unit tests make
+/// each fail in turn (see `fail_point`) to check that nothing leaks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Step {
+    CreateFramebuffer,
+    CreateColor,
+    CreateDepth,
+    Allocate,
+    Complete,
+}
+
+#[cfg(test)]
+thread_local! {
+    /// The step the next [`Framebuffer::new`] on this thread fails at (unit tests only).
+    static FAIL_AT: std::cell::Cell<Option<Step>> = const { std::cell::Cell::new(None) };
+}
+
+/// Fails at `step` when a unit test asked for it; always `Ok` outside unit tests.
+#[cfg(test)]
+fn fail_point(step: Step) -> Result<()> {
+    if FAIL_AT.get() == Some(step) {
+        return Err(Error::Gl(format!("injected failure at {step:?}")));
+    }
+    Ok(())
+}
+
+#[cfg(not(test))]
+#[inline(always)]
+fn fail_point(_step: Step) -> Result<()> {
+    Ok(())
+}
+
 impl Framebuffer {
-    /// Creates the framebuffer; fails if the size exceeds the driver's limit or the
-    /// attachments are not complete.
+    /// Creates the framebuffer; fails if the size exceeds the driver's limit, the storage
+    /// cannot be allocated or the attachments are not complete. A failure deletes every
+    /// object created before it and leaves no GL error pending.
     pub fn new(
         gl: &Arc<glow::Context>,
         width: u32,
@@ -40,22 +76,31 @@ impl Framebuffer {
             ColorFormat::Rgba8 => glow::RGBA8,
             ColorFormat::Rgba32F => glow::RGBA32F,
         };
-        // SAFETY: objects are created, bound and attached on the current context; on any
-        // failure the partially built value is dropped, which deletes them.
+        let mut fb = Framebuffer {
+            gl: Arc::clone(gl),
+            fbo: None,
+            color: None,
+            depth: None,
+            width,
+            height,
+            format,
+        };
+        // SAFETY: objects are created, bound and attached on the current context; each is
+        // stored in `fb` (and counted) as soon as it exists, so on any early return `fb` is
+        // dropped, which deletes exactly the objects created so far.
         unsafe {
+            fail_point(Step::CreateFramebuffer)?;
             let fbo = gl.create_framebuffer().map_err(Error::Gl)?;
+            fb.fbo = Some(fbo);
+            super::count_objects(1, true);
+            fail_point(Step::CreateColor)?;
             let color = gl.create_renderbuffer().map_err(Error::Gl)?;
+            fb.color = Some(color);
+            super::count_objects(1, true);
+            fail_point(Step::CreateDepth)?;
             let depth = gl.create_renderbuffer().map_err(Error::Gl)?;
-            let fb = Framebuffer {
-                gl: Arc::clone(gl),
-                fbo,
-                color,
-                depth,
-                width,
-                height,
-                format,
-            };
-            super::count_objects(3, true);
+            fb.depth = Some(depth);
+            super::count_objects(1, true);
             gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fbo));
             gl.bind_renderbuffer(glow::RENDERBUFFER, Some(color));
             gl.renderbuffer_storage(glow::RENDERBUFFER, internal, width as i32, height as i32);
@@ -79,15 +124,20 @@ impl Framebuffer {
                 Some(depth),
             );
             gl.bind_renderbuffer(glow::RENDERBUFFER, None);
+            // Read the error flag first: storage the driver could not allocate
+            // (GL_OUT_OF_MEMORY) also makes the framebuffer incomplete, and the error must
+            // not stay pending for the next, unrelated check.
+            fail_point(Step::Allocate)?;
+            super::check_error(gl, &format!("allocating a {width}x{height} framebuffer"))?;
+            fail_point(Step::Complete)?;
             let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
             if status != glow::FRAMEBUFFER_COMPLETE {
                 return Err(Error::Gl(format!(
                     "framebuffer {width}x{height} incomplete (0x{status:04X})"
                 )));
             }
-            super::check_error(gl, "creating the framebuffer")?;
-            Ok(fb)
         }
+        Ok(fb)
     }
 
     /// Width in pixels.
@@ -104,7 +154,7 @@ impl Framebuffer {
     pub fn bind(&self) {
         // SAFETY: the framebuffer is alive and complete.
         unsafe {
-            self.gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.fbo));
+            self.gl.bind_framebuffer(glow::FRAMEBUFFER, self.fbo);
             self.gl
                 .viewport(0, 0, self.width as i32, self.height as i32);
         }
@@ -114,8 +164,7 @@ impl Framebuffer {
     pub(super) fn bind_for_read(&self) {
         // SAFETY: the framebuffer is alive.
         unsafe {
-            self.gl
-                .bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.fbo));
+            self.gl.bind_framebuffer(glow::READ_FRAMEBUFFER, self.fbo);
             self.gl.pixel_store_i32(glow::PACK_ALIGNMENT, 1);
         }
     }
@@ -152,8 +201,7 @@ impl Framebuffer {
     fn read(&self, ty: u32, out: &mut [u8]) -> Result<()> {
         // SAFETY: `out` holds exactly width*height RGBA texels of `ty` with pack alignment 1.
         unsafe {
-            self.gl
-                .bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.fbo));
+            self.gl.bind_framebuffer(glow::READ_FRAMEBUFFER, self.fbo);
             self.gl.pixel_store_i32(glow::PACK_ALIGNMENT, 1);
             self.gl.read_pixels(
                 0,
@@ -179,12 +227,114 @@ fn flip_rows(pixels: &mut [u8], row: usize) {
 
 impl Drop for Framebuffer {
     fn drop(&mut self) {
-        // SAFETY: the objects were created on this context and are deleted once.
+        // SAFETY: the objects were created on this context; `take` deletes each once.
         unsafe {
-            self.gl.delete_framebuffer(self.fbo);
-            self.gl.delete_renderbuffer(self.color);
-            self.gl.delete_renderbuffer(self.depth);
+            if let Some(fbo) = self.fbo.take() {
+                self.gl.delete_framebuffer(fbo);
+                super::count_objects(1, false);
+            }
+            for rb in [self.color.take(), self.depth.take()].into_iter().flatten() {
+                self.gl.delete_renderbuffer(rb);
+                super::count_objects(1, false);
+            }
         }
-        super::count_objects(3, false);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gl::{DeviceSelector, HeadlessContext, live_objects};
+
+    /// The context `BLINN_PHONG_DEVICE` names (auto when unset); panics when there is none:
+    /// this test never skips.
+    fn context() -> HeadlessContext {
+        let device = DeviceSelector::from_flag_or_env(None);
+        HeadlessContext::new(&device).unwrap_or_else(|e| {
+            panic!(
+                "could not create a headless EGL OpenGL 3.3 context on {device:?}: {e}\n\
+                 This test needs EGL (Debian: libegl1 libegl-mesa0 libgl1-mesa-dri); it does \
+                 not skip."
+            )
+        })
+    }
+
+    /// The GL error flag, read and cleared.
+    fn pending_error(gl: &glow::Context) -> u32 {
+        // SAFETY: glGetError has no preconditions.
+        unsafe { gl.get_error() }
+    }
+
+    /// The only unit test that creates GL objects: `live_objects` counts over the whole
+    /// process, so its checks are exact only while no other thread creates any.
+    #[test]
+    fn a_framebuffer_that_fails_to_build_frees_what_it_created() {
+        let ctx = context();
+        let gl = ctx.gl();
+        let before = live_objects();
+        let fb = Framebuffer::new(gl, 16, 8, ColorFormat::Rgba8).expect("a small framebuffer");
+        assert_eq!(live_objects(), before + 3, "a framebuffer is 3 objects");
+        drop(fb);
+        assert_eq!(live_objects(), before);
+
+        // A failure after each creation step: nothing stays alive.
+        for step in [
+            Step::CreateFramebuffer,
+            Step::CreateColor,
+            Step::CreateDepth,
+            Step::Allocate,
+            Step::Complete,
+        ] {
+            FAIL_AT.set(Some(step));
+            let result = Framebuffer::new(gl, 16, 8, ColorFormat::Rgba32F);
+            FAIL_AT.set(None);
+            let err = result
+                .err()
+                .unwrap_or_else(|| panic!("{step:?} did not fail"));
+            assert!(err.to_string().contains("injected"), "{step:?}: {err}");
+            assert_eq!(live_objects(), before, "{step:?} leaked: {err}");
+        }
+
+        // Larger than GL_MAX_RENDERBUFFER_SIZE: refused before anything is created.
+        // SAFETY: a plain state query.
+        let max = unsafe { gl.get_parameter_i32(glow::MAX_RENDERBUFFER_SIZE) } as u32;
+        for (w, h) in [(max + 1, 8), (8, max + 1), (0, 8)] {
+            let err = Framebuffer::new(gl, w, h, ColorFormat::Rgba8).err();
+            assert!(err.is_some(), "{w}x{h} (limit {max}) was accepted");
+            assert_eq!(live_objects(), before, "{w}x{h}");
+        }
+
+        // At the limit on both sides, in float: 16 bytes x max^2 (4 GiB at 16384), more than
+        // llvmpipe allocates for one resource, so the framebuffer is incomplete
+        // after all three objects exist. A hardware device may allocate it.
+        let huge = Framebuffer::new(gl, max, max, ColorFormat::Rgba32F);
+        eprintln!(
+            "{max}x{max} RGBA32F on {}: {}",
+            ctx.device().describe(),
+            match &huge {
+                Ok(_) => "allocated".to_owned(),
+                Err(e) => e.to_string(),
+            }
+        );
+        if ctx.device().is_software() {
+            assert!(huge.is_err(), "llvmpipe allocated {max}x{max} RGBA32F");
+        }
+        drop(huge);
+        assert_eq!(live_objects(), before, "the over-large framebuffer leaked");
+        assert_eq!(
+            pending_error(gl),
+            glow::NO_ERROR,
+            "a failure left a GL error"
+        );
+
+        // The context still works after the failures.
+        let fb = Framebuffer::new(gl, 4, 4, ColorFormat::Rgba8).expect("after the failures");
+        fb.bind();
+        // SAFETY: state setting on the current context, which `fb` is bound on.
+        unsafe { gl.clear_color(0.0, 1.0, 0.0, 1.0) };
+        crate::gl::clear(gl);
+        assert_eq!(fb.read_rgba8().unwrap().get_pixel(0, 0).0, [0, 255, 0, 255]);
+        drop(fb);
+        assert_eq!(live_objects(), before);
     }
 }

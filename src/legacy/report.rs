@@ -12,7 +12,7 @@ use crate::bench::{FrameStats, ms, time_frames};
 use crate::compare::{CompareOptions, Metrics, compare, difference_map};
 use crate::error::Result;
 use crate::lighting::{ShaderSet, ShadingModel};
-use crate::scene::{Light, Overrides, Scene};
+use crate::scene::{Overrides, Scene};
 use crate::world::LoadedScene;
 
 /// A change to a scene, with its label for the tables.
@@ -76,12 +76,9 @@ pub const CASES: &[Case] = &[
                   is brighter between them. With the light dimmed below saturation they agree.",
         variant: Some(("with the light at 40 %", |s| {
             for l in &mut s.lights {
-                if let Light::Point {
-                    diffuse, specular, ..
-                } = l
-                {
-                    *diffuse = diffuse.map(|c| c * 0.4);
-                    *specular = specular.map(|c| c * 0.4);
+                if !l.is_directional() {
+                    l.diffuse = l.diffuse.map(|c| c * 0.4);
+                    l.specular = l.specular.map(|c| c * 0.4);
                 }
             }
         })),
@@ -279,8 +276,8 @@ fn shininess_zero_section(backends: &mut Backends, scenes_dir: &Path) -> Result<
     for o in &mut s.objects {
         o.material.shininess = Some(0.0);
     }
-    s.light_params[0].spot_cutoff_deg = 60.0;
-    s.light_params[0].spot_direction = [-1.0, -1.0, -1.0];
+    s.lights[0].spot_cutoff_deg = 60.0;
+    s.lights[0].spot_direction = [-1.0, -1.0, -1.0];
     let scene = LoadedScene::load(s)?;
     let bg = background(&scene.scene);
     let legacy = backends.render(Backend::Legacy, &scene)?;

@@ -15,6 +15,10 @@
 //!   bottom edges in GL's y-up window coordinates) on positions snapped to 1/256 pixel,
 //!   perspective-correct interpolation, `flat` varyings from the provoking (last) vertex,
 //!   depth test `GL_LESS` on a 24-bit buffer: see `raster.rs`;
+//! - back-face culling where the GL renderer enables it: the object decision is
+//!   [`crate::skip::culls_back_faces`], the one the GL renderer takes, for the skips given
+//!   ([`render_linear_with`]; the renderer's default skips otherwise), and the triangles
+//!   dropped are those GL drops, clockwise in window coordinates (`raster.rs`);
 //! - `GL_LINEAR` / `GL_REPEAT` texture sampling on the bottom-up upload: `texture.rs`;
 //! - the framebuffer: `round(clamp(c, 0, 1) * 255)` per channel ([`LinearImage::to_rgba8`]).
 //!
@@ -22,6 +26,8 @@
 //! result does not depend on the number of threads.
 
 use std::borrow::Cow;
+use std::collections::HashMap;
+use std::sync::Arc;
 
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 use rayon::prelude::*;
@@ -33,6 +39,7 @@ use crate::mesh::Mesh;
 use crate::render::variant_for;
 use crate::scene::RenderOptions;
 use crate::shaders::Variant;
+use crate::skip::{BoundingSphere, Frustum, Skips};
 use crate::world::{LoadedObject, LoadedScene};
 
 mod corrected;
@@ -108,21 +115,42 @@ pub fn to_unorm8(c: impl Into<f64>) -> u8 {
 }
 
 /// Renders `scene` to an 8-bit image, top row first, as the GL renderer's
-/// [`crate::render::Renderer::render`] does.
+/// [`crate::render::Renderer::render`] does with its default skips ([`Skips::default`]:
+/// back faces of closed meshes culled).
 ///
 /// Refuses the scenes the GL renderer refuses: the tutorial shader set takes exactly one
 /// light, the corrected set 1 to [`crate::shaders::MAX_LIGHTS`].
 pub fn render(scene: &LoadedScene) -> Result<image::RgbaImage> {
-    Ok(render_linear(scene)?.to_rgba8())
+    render_with(scene, &Skips::default())
+}
+
+/// [`render`] as a GL renderer with `skips` ([`crate::render::Renderer::skips`]) draws.
+pub fn render_with(scene: &LoadedScene, skips: &Skips) -> Result<image::RgbaImage> {
+    Ok(render_linear_with(scene, skips)?.to_rgba8())
 }
 
 /// Renders `scene` in f64, giving each pixel's colour before the framebuffer's clamp and
-/// quantization, and the coverage mask. Same validation as [`render`].
+/// quantization, and the coverage mask, as the GL renderer does with its default skips.
+/// Same validation as [`render`].
 pub fn render_linear(scene: &LoadedScene) -> Result<LinearImage> {
+    render_linear_with(scene, &Skips::default())
+}
+
+/// [`render_linear`] as a GL renderer with `skips` draws: [`Skips::NONE`] draws both sides
+/// of every triangle, [`Skips::ALL`] culls the back faces of the objects
+/// [`culled_objects`] names.
+///
+/// Of the skips, only `cull_back_faces` changes what the reference computes. Frustum
+/// culling drops only objects that clipping would leave empty; the specialised shader
+/// variants compute what the general one does (the reference takes the specialised
+/// variant either way); and the reference draws in scene order, so `front_to_back` only
+/// matters where two objects tie exactly in the depth buffer.
+pub fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearImage> {
     let s = &scene.scene;
     check_lights(&s.render, scene)?;
     let (width, height) = (s.output.width, s.output.height);
     let frame = FrameUniforms::new(s);
+    let culled = culled_with_frame(scene, skips, &frame);
 
     let mut programs: Vec<Box<dyn Shader>> = Vec::with_capacity(scene.objects.len());
     let mut setups = Vec::new();
@@ -158,7 +186,8 @@ pub fn render_linear(scene: &LoadedScene) -> Result<LinearImage> {
                 // default): `flat` varyings come from it, for every piece after clipping.
                 let flat = tri[2].flat;
                 let poly = raster::clip_triangle(&tri);
-                raster::setup_polygon(&poly, flat, index, width, height, &mut out);
+                let cull = culled[index];
+                raster::setup_polygon(&poly, flat, index, cull, width, height, &mut out);
                 out
             })
             .collect();
@@ -189,6 +218,40 @@ pub fn render_linear(scene: &LoadedScene) -> Result<LinearImage> {
         pixels,
         covered,
     })
+}
+
+/// Per object of `scene`, whether a GL renderer with `skips` draws it with back faces
+/// culled: [`crate::skip::culls_back_faces`] on the closedness of
+/// [`crate::skip::closed_objects`], with the model matrix, bounds and view frustum the GL
+/// renderer uses. (The GL renderer's [`crate::render::GpuScene::culled_count`] counts the
+/// visible ones.)
+pub fn culled_objects(scene: &LoadedScene, skips: &Skips) -> Vec<bool> {
+    culled_with_frame(scene, skips, &FrameUniforms::new(&scene.scene))
+}
+
+fn culled_with_frame(scene: &LoadedScene, skips: &Skips, frame: &FrameUniforms) -> Vec<bool> {
+    // Objects that share a mesh (the parts of one file loaded twice) check it once.
+    let mut checked: HashMap<*const Mesh, bool> = HashMap::new();
+    let closed = crate::skip::closed_objects(scene, skips, |mesh| {
+        *checked
+            .entry(Arc::as_ptr(mesh))
+            .or_insert_with(|| crate::skip::is_closed(mesh))
+    });
+    let frustum = Frustum::new(&(frame.proj * frame.view));
+    scene
+        .objects
+        .iter()
+        .zip(closed)
+        .map(|(object, closed)| {
+            crate::skip::culls_back_faces(
+                skips,
+                closed,
+                &frame.model(&object.model),
+                &BoundingSphere::of_mesh(&object.mesh),
+                &frustum,
+            )
+        })
+        .collect()
 }
 
 /// The three vertices of the triangle with indices `t`; `None` if an index is out of

@@ -253,11 +253,13 @@ fn snap(c: f64) -> i64 {
 
 /// Triangulates a clipped polygon as a fan around its first vertex and appends the
 /// triangles that cover any area to `out`. `flat` is the original triangle's provoking
-/// vertex's flat varyings (GL keeps them for every piece of a clipped primitive).
+/// vertex's flat varyings (GL keeps them for every piece of a clipped primitive). With
+/// `cull_back`, back faces are dropped (see [`setup_triangle`]).
 pub(crate) fn setup_polygon(
     poly: &[ClipVertex],
     flat: FlatVaryings,
     object: usize,
+    cull_back: bool,
     width: u32,
     height: u32,
     out: &mut Vec<Setup>,
@@ -268,16 +270,27 @@ pub(crate) fn setup_polygon(
     }
     for k in 1..poly.len().saturating_sub(1) {
         let tri = [&poly[0], &poly[k], &poly[k + 1]];
-        if let Some(s) = setup_triangle(tri, flat, object, width, height) {
+        if let Some(s) = setup_triangle(tri, flat, object, cull_back, width, height) {
             out.push(s);
         }
     }
 }
 
+/// One triangle's setup; `None` where it draws nothing: zero area on the fixed-point grid,
+/// or, with `cull_back`, a back face.
+///
+/// Back faces are those clockwise in GL's window coordinates (y up), the winding given by
+/// the sign of the fixed-point area: the GL renderer sets `glFrontFace(GL_CCW)` and
+/// `glCullFace(GL_BACK)`, and llvmpipe culls each triangle by the sign of the same area on
+/// the same snapped positions (`lp_setup_tri.c`; its `area` is this one negated, as its
+/// edge vectors run the other way). The pieces of a triangle the view volume clips are
+/// culled one by one, as here; Mesa's draw module tests them first on their unsnapped
+/// positions, which can only disagree for a sliver thinner than the 1/256 pixel grid.
 fn setup_triangle(
     v: [&ClipVertex; 3],
     flat: FlatVaryings,
     object: usize,
+    cull_back: bool,
     width: u32,
     height: u32,
 ) -> Option<Setup> {
@@ -293,7 +306,10 @@ fn setup_triangle(
         // (llvmpipe too) draws nothing.
         return None;
     }
-    // Culling is off, so both windings are drawn: edges are built on the counter-clockwise
+    if cull_back && area < 0 {
+        return None;
+    }
+    // Without culling both windings are drawn: edges are built on the counter-clockwise
     // order of the vertices, which for a clockwise triangle swaps vertices 1 and 2. The
     // varyings keep the original order (interpolation does not depend on the winding).
     let order = if area > 0 { [0, 1, 2] } else { [0, 2, 1] };
@@ -493,7 +509,7 @@ mod tests {
     fn setups_of(tris: &[[ClipVertex; 3]], w: u32, h: u32) -> Vec<Setup> {
         let mut out = Vec::new();
         for t in tris {
-            setup_polygon(&clip_triangle(t), [0.0; 6], 0, w, h, &mut out);
+            setup_polygon(&clip_triangle(t), [0.0; 6], 0, false, w, h, &mut out);
         }
         out
     }
@@ -591,6 +607,27 @@ mod tests {
     }
 
     #[test]
+    fn culling_drops_clockwise_triangles_only() {
+        // Counter-clockwise in window coordinates (y up): a front face.
+        let ccw = [vertex(-0.5, -0.5), vertex(0.5, -0.5), vertex(0.0, 0.5)];
+        let cw = [ccw[0], ccw[2], ccw[1]];
+        let count = |t: &[ClipVertex; 3], cull: bool| {
+            let mut out = Vec::new();
+            setup_polygon(&clip_triangle(t), [0.0; 6], 0, cull, 8, 8, &mut out);
+            out.len()
+        };
+        assert_eq!((count(&ccw, false), count(&cw, false)), (1, 1));
+        assert_eq!((count(&ccw, true), count(&cw, true)), (1, 0));
+        // The pieces of a clipped triangle keep its winding: all kept, or all culled.
+        let front = [vertex(-4.0, -4.0), vertex(4.0, -4.0), vertex(0.0, 4.0)];
+        let back = [front[0], front[2], front[1]];
+        let mut out = Vec::new();
+        setup_polygon(&clip_triangle(&front), [0.0; 6], 0, true, 8, 8, &mut out);
+        assert!(out.len() > 1, "clipped into several pieces");
+        assert_eq!(count(&back, true), 0);
+    }
+
+    #[test]
     fn depth_test_keeps_the_nearest_and_the_first_of_equals() {
         let tri = |z: f64| {
             [
@@ -602,7 +639,8 @@ mod tests {
         // Drawn: z = 0.5, then 0.25 (nearer, wins), then 0.25 again (equal: LESS fails).
         let mut setups = Vec::new();
         for (n, z) in [0.5, 0.25, 0.25].into_iter().enumerate() {
-            setup_polygon(&clip_triangle(&tri(z)), [0.0; 6], n, 4, 4, &mut setups);
+            let poly = clip_triangle(&tri(z));
+            setup_polygon(&poly, [0.0; 6], n, false, 4, 4, &mut setups);
         }
         let img = draw(&setups, 4, 4, |s, _, _| DVec3::splat(s.object as f64));
         assert!(img.iter().all(|p| *p == Some(DVec3::ONE)));

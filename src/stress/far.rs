@@ -109,7 +109,7 @@ pub fn far_scene(config: &Config) -> Result<LoadedScene> {
     (scene.output.width, scene.output.height) = FAR_SIZE;
     scene.camera.eye = FAR_EYE;
     for light in &mut scene.lights {
-        if let crate::scene::Light::Point { position, .. } = light {
+        if let crate::scene::LightSource::Point { position } = &mut light.source {
             *position = FAR_LIGHT;
         }
     }

@@ -199,13 +199,13 @@ pub fn silhouette_mask(reference: &LinearImage, gl: &[[f32; 4]]) -> Vec<bool> {
 /// Inf, GL within [`ACCURACY`] of the reference off the silhouette, and at most
 /// [`RANDOM_SILHOUETTE_TIES`] silhouette pixels more than 2 LSB off.
 ///
-/// GL renders with the renderer's current skips; the reference draws every triangle on
-/// both sides, as GL does with [`crate::skip::Skips::NONE`] (with the default skips, GL
-/// culls the back faces of closed meshes and differs at some depth ties, see STABILITY.md).
+/// Both backends render with the renderer's current skips: the reference culls the back
+/// faces GL culls ([`crate::skip::culls_back_faces`]), and with
+/// [`crate::skip::Skips::NONE`] both draw every triangle on both sides.
 pub fn check_random(renderer: &mut Renderer, p: &RandomParams) -> Result<Sample> {
     let scene = random_scene(p)?;
     let gl = render_gl_float(renderer, &scene)?;
-    let reference = reference::render_linear(&scene)?;
+    let reference = reference::render_linear_with(&scene, &renderer.skips())?;
     let (w, h) = (reference.width, reference.height);
     let mask = silhouette_mask(&reference, &gl);
     let (gl8, ref8) = (quantize(&gl, w, h), reference.to_rgba8());
@@ -263,5 +263,6 @@ pub fn check_random(renderer: &mut Renderer, p: &RandomParams) -> Result<Sample>
         bound: ACCURACY,
         failures,
         reference_failed,
+        refused: None,
     })
 }

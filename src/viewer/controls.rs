@@ -6,7 +6,7 @@ use winit::keyboard::{Key, KeyCode, NamedKey, PhysicalKey};
 
 use super::orbit::Orbit;
 use crate::lighting::{ReflectionModel, ShaderSet, ShadingModel};
-use crate::scene::{Light, RenderOptions, Scene};
+use crate::scene::{Light, LightSource, RenderOptions, Scene};
 
 /// How far one arrow key press moves the light, in radians (10 degrees).
 pub const LIGHT_STEP: f32 = 10.0 * std::f32::consts::PI / 180.0;
@@ -152,19 +152,49 @@ impl ViewState {
     }
 
     fn cycle_shaders(&mut self) -> bool {
-        let next = match self.render.shaders {
-            ShaderSet::Tutorial => ShaderSet::Corrected,
-            ShaderSet::Corrected | ShaderSet::FixedFunction => ShaderSet::Tutorial,
-        };
-        let n = self.lights.len();
-        if next == ShaderSet::Tutorial && n != 1 {
-            self.note = Some(format!(
-                "tutorial shaders skipped: they take exactly one light, the scene has {n}"
-            ));
-            return false;
+        const ORDER: [ShaderSet; 3] = [
+            ShaderSet::Corrected,
+            ShaderSet::Tutorial,
+            ShaderSet::FixedFunction,
+        ];
+        let at = ORDER
+            .iter()
+            .position(|s| *s == self.render.shaders)
+            .unwrap_or(0);
+        let mut skipped = Vec::new();
+        for k in 1..ORDER.len() {
+            let next = ORDER[(at + k) % ORDER.len()];
+            match self.refusal(next) {
+                None => {
+                    self.render.shaders = next;
+                    self.note = (!skipped.is_empty()).then(|| skipped.join("; "));
+                    return true;
+                }
+                Some(why) => skipped.push(format!("{next} shaders skipped: {why}")),
+            }
         }
-        self.render.shaders = next;
-        true
+        self.note = Some(skipped.join("; "));
+        false
+    }
+
+    /// Why `set` cannot draw this state, where the controls can tell (the renderer's own
+    /// refusals, such as a shininess over 128 for the fixed-function set, come back from
+    /// the upload and restore the last state that worked).
+    fn refusal(&self, set: ShaderSet) -> Option<String> {
+        let n = self.lights.len();
+        match set {
+            ShaderSet::Tutorial if n != 1 => {
+                Some(format!("they take exactly one light, the scene has {n}"))
+            }
+            ShaderSet::FixedFunction if self.render.shading == ShadingModel::Phong => Some(
+                "the fixed-function pipeline has no per-fragment shading (press 1 or 2)".into(),
+            ),
+            ShaderSet::FixedFunction if self.render.reflection == ReflectionModel::Phong => Some(
+                "the fixed-function pipeline has the Blinn-Phong reflection model only (press B)"
+                    .into(),
+            ),
+            _ => None,
+        }
     }
 
     /// Advances auto-rotation by `seconds`; returns whether it is on.
@@ -221,13 +251,13 @@ impl ViewState {
 /// target; a directional light's direction turns the same way (the light "moves" as a
 /// point light infinitely far away would).
 pub fn rotate_light(light: &mut Light, target: DVec3, up: Vec3, yaw: f32, pitch: f32) {
-    match light {
-        Light::Point { position, .. } => {
+    match &mut light.source {
+        LightSource::Point { position } => {
             let offset = (DVec3::from(*position) - target).as_vec3();
             let turned = rotate_towards_light(offset, up, yaw, pitch).as_dvec3();
             *position = (target + turned).to_array();
         }
-        Light::Directional { direction, .. } => {
+        LightSource::Directional { direction } => {
             // Turn the vector *to* the light, so up always raises the light.
             let to_light = -Vec3::from(*direction);
             *direction = (-rotate_towards_light(to_light, up, yaw, pitch)).to_array();
@@ -308,6 +338,36 @@ mod tests {
     }
 
     #[test]
+    fn shader_cycle_reaches_the_fixed_function_set_where_it_can_draw() {
+        let base = bunny();
+        let mut state = ViewState::new(&base);
+        assert!(state.apply(Action::Shading(ShadingModel::Gouraud)));
+        let mut seen = Vec::new();
+        for _ in 0..3 {
+            assert!(state.apply(Action::CycleShaders));
+            seen.push(state.render.shaders);
+        }
+        assert_eq!(
+            seen,
+            [
+                ShaderSet::Tutorial,
+                ShaderSet::FixedFunction,
+                ShaderSet::Corrected
+            ]
+        );
+        // Under Phong shading it is skipped, and the title says why.
+        assert!(state.apply(Action::Shading(ShadingModel::Phong)));
+        assert!(state.apply(Action::CycleShaders));
+        assert!(state.apply(Action::CycleShaders));
+        assert_eq!(state.render.shaders, ShaderSet::Corrected);
+        assert!(
+            state.title(None).contains("fixed-function shaders skipped"),
+            "{}",
+            state.title(None)
+        );
+    }
+
+    #[test]
     fn shader_cycle_skips_the_tutorial_set_with_several_lights() {
         let base = bunny();
         let mut state = ViewState::new(&base);
@@ -334,12 +394,12 @@ mod tests {
     #[test]
     fn arrows_turn_a_point_light_about_the_target() {
         let mut light = Light::default();
-        let Light::Point { position, .. } = light else {
+        let LightSource::Point { position } = light.source else {
             unreachable!()
         };
         let before = DVec3::from(position).as_vec3();
         rotate_light(&mut light, DVec3::ZERO, Vec3::Y, LIGHT_STEP, 0.0);
-        let Light::Point { position, .. } = light else {
+        let LightSource::Point { position } = light.source else {
             unreachable!()
         };
         let after = DVec3::from(position).as_vec3();
@@ -350,14 +410,14 @@ mod tests {
         assert!((turned - LIGHT_STEP).abs() < 1e-4, "{turned}");
 
         rotate_light(&mut light, DVec3::ZERO, Vec3::Y, 0.0, LIGHT_STEP);
-        let Light::Point { position, .. } = light else {
+        let LightSource::Point { position } = light.source else {
             unreachable!()
         };
         assert!(position[1] > f64::from(after.y), "up raises the light");
         for _ in 0..40 {
             rotate_light(&mut light, DVec3::ZERO, Vec3::Y, 0.0, LIGHT_STEP);
         }
-        let Light::Point { position, .. } = light else {
+        let LightSource::Point { position } = light.source else {
             unreachable!()
         };
         let dir = DVec3::from(position).as_vec3().normalize();
@@ -369,14 +429,9 @@ mod tests {
 
     #[test]
     fn up_raises_a_directional_light() {
-        let mut light = Light::Directional {
-            direction: [0.0, 0.0, -1.0],
-            ambient: [0.1; 3],
-            diffuse: [1.0; 3],
-            specular: [1.0; 3],
-        };
+        let mut light = Light::directional([0.0, 0.0, -1.0]);
         rotate_light(&mut light, DVec3::ZERO, Vec3::Y, 0.0, LIGHT_STEP);
-        let Light::Directional { direction, .. } = light else {
+        let LightSource::Directional { direction } = light.source else {
             unreachable!()
         };
         assert!(
