@@ -70,7 +70,8 @@ impl LoadedScene {
                     mesh: Arc::new(part.mesh),
                     material,
                     texture,
-                    model,
+                    // The part's positions are relative to its file's local origin.
+                    model: model * DMat4::from_translation(part.origin),
                 });
             }
         }
@@ -151,6 +152,7 @@ fn load_shape(shape: &Shape, budget: usize) -> Result<Vec<MeshPart>> {
             name: name.to_owned(),
             mesh,
             material: None,
+            origin: glam::DVec3::ZERO,
         }]
     };
     Ok(match shape {

@@ -387,3 +387,67 @@ fn far_from_origin_world_coordinates_lose_what_the_camera_frame_keeps() {
         }
     }
 }
+
+#[test]
+fn far_from_origin_in_the_mesh_file_itself() {
+    // A mesh whose own coordinates are 1e6 from zero (a georeferenced model): the loader
+    // parses vertices in f64 and stores them relative to a local origin near the first
+    // vertex, and the model matrix puts that origin back in f64. The bunny written that
+    // far away renders as the bundled bunny does at the origin.
+    let config = far::Config {
+        backend: Backend::Gl,
+        set: ShaderSet::Corrected,
+        shading: ShadingModel::Phong,
+        origin: Origin::Camera,
+    };
+    let base = far::far_scene(&config).unwrap();
+    let offset = far::direction() * 1e6;
+    let obj = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/models/bunny.obj"
+    ))
+    .unwrap();
+    let moved: String = obj
+        .lines()
+        .map(|line| match line.strip_prefix("v ") {
+            Some(rest) => {
+                let p: Vec<f64> = rest
+                    .split_whitespace()
+                    .map(|t| f64::from(t.parse::<f32>().unwrap()))
+                    .collect();
+                format!(
+                    "v {:?} {:?} {:?}\n",
+                    p[0] + offset.x,
+                    p[1] + offset.y,
+                    p[2] + offset.z
+                )
+            }
+            None => format!("{line}\n"),
+        })
+        .collect();
+    let dir = std::env::temp_dir().join(format!("bp-far-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bunny-far.obj");
+    std::fs::write(&path, moved).unwrap();
+
+    let mut scene = base.scene.translated(offset).unwrap();
+    scene.objects[0].shape = blinn_phong::scene::Shape::Mesh(path);
+    scene.objects[0].translate = [0.0; 3];
+    let far_scene = blinn_phong::world::LoadedScene::load(scene).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let mesh = &far_scene.objects[0].mesh;
+    assert!(
+        mesh.positions.iter().all(|p| p.length() < 256.0),
+        "positions are stored relative to the local origin"
+    );
+
+    let mut b = backends();
+    let near = b.render(Backend::Gl, &base).unwrap();
+    let far_image = b.render(Backend::Gl, &far_scene).unwrap();
+    let (share, max) = far::within_1_lsb(&near, &far_image).unwrap();
+    assert!(
+        share >= 0.999,
+        "{:.3}% of pixels within 1 LSB (max {max} LSB)",
+        share * 100.0
+    );
+}

@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 mod obj;
 pub mod primitives;
 
-pub use obj::{MeshPart, ObjMaterial, load_obj, load_obj_str};
+pub use obj::{LOCAL_ORIGIN_GRID, MeshPart, ObjMaterial, load_obj, load_obj_str, local_origin};
 pub use primitives::{cube, plane, sphere, torus};
 /// The normal a backend draws with: `n` normalized in f64 (zero stays zero). Done on the
 /// CPU so that tiny and denormal normals keep their direction on every driver (llvmpipe

@@ -5,12 +5,16 @@
 //! normalized copy of the text in which all indices are absolute and in range, all numbers
 //! are finite and every statement has the shape `tobj` expects. `tobj` then does the
 //! triangulation, the single-index vertex merge and the split into parts.
+//!
+//! Vertex positions are read in f64 and written relative to the file's local origin
+//! ([`LOCAL_ORIGIN_GRID`]), so that the f32 positions only hold offsets within the mesh
+//! however far from zero the file's coordinates are; [`MeshPart::origin`] carries it.
 
 use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use glam::{Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 
 use super::Mesh;
 use crate::error::{Error, Result};
@@ -42,6 +46,23 @@ pub struct MeshPart {
     pub mesh: Mesh,
     /// The material named by the `usemtl` in force for these faces, if any.
     pub material: Option<ObjMaterial>,
+    /// Where the mesh's object space has its origin in the file's coordinates: positions
+    /// are stored relative to it (see [`LOCAL_ORIGIN_GRID`]); the object's model matrix
+    /// puts it back, in f64, as `model * T(origin)`.
+    pub origin: DVec3,
+}
+
+/// The grid a file's local origin is snapped to: the multiple of this spacing nearest the
+/// file's first vertex. Vertex positions are parsed in f64 and stored in f32 relative to
+/// that origin, so a mesh whose own coordinates are far from zero (a georeferenced model at
+/// 1e6) keeps its detail: f32 then only holds the offsets within the mesh. A file whose
+/// first vertex is within half a grid step of zero (most assets) keeps the origin at zero
+/// and its positions exactly as f32 reads them.
+pub const LOCAL_ORIGIN_GRID: f64 = 256.0;
+
+/// [`LOCAL_ORIGIN_GRID`]'s origin for a first vertex at `p`.
+pub fn local_origin(p: DVec3) -> DVec3 {
+    (p / LOCAL_ORIGIN_GRID).round() * LOCAL_ORIGIN_GRID
 }
 
 /// Loads an OBJ file and the MTL files it names with `mtllib` (resolved relative to the
@@ -124,9 +145,23 @@ fn numbers(rest: &str, what: &str) -> std::result::Result<Vec<f32>, String> {
         .collect()
 }
 
+/// Parses whitespace-separated `f64`s that are finite as `f32` too (vertex positions:
+/// parsed in f64 so that a local origin can be subtracted before rounding).
+fn numbers_f64(rest: &str, what: &str) -> std::result::Result<Vec<f64>, String> {
+    rest.split_whitespace()
+        .map(|t| match t.parse::<f64>() {
+            Ok(x) if (x as f32).is_finite() => Ok(x),
+            Ok(_) => Err(format!("{what} {t:?} is not finite")),
+            Err(_) => Err(format!("{what} {t:?} is not a number")),
+        })
+        .collect()
+}
+
 /// The OBJ text rewritten for `tobj`, plus what the pre-pass learned.
 struct Prepared {
     text: String,
+    /// The local origin subtracted from every vertex ([`local_origin`] of the first).
+    origin: DVec3,
     /// Each material library's `tobj` result, keyed by the `mtllib` argument.
     libraries: HashMap<String, tobj::MTLLoadResult>,
     /// All materials in the order `tobj` numbers them (concatenated per `mtllib` statement).
@@ -191,6 +226,7 @@ fn prepare_obj(
     max_triangles: usize,
     mtl_dir: Option<&Path>,
 ) -> Result<Prepared> {
+    let mut origin: Option<DVec3> = None;
     let mut out = String::with_capacity(text.len());
     let mut counts = Counts::default();
     let mut triangles: usize = 0;
@@ -204,10 +240,10 @@ fn prepare_obj(
         let (kw, rest) = statement(raw);
         match kw {
             "v" => {
-                let vals = numbers(rest, "vertex coordinate").map_err(err)?;
+                let vals = numbers_f64(rest, "vertex coordinate").map_err(err)?;
                 let p = match vals.len() {
-                    3 | 6 => Vec3::new(vals[0], vals[1], vals[2]),
-                    4 if vals[3] != 0.0 => Vec3::new(vals[0], vals[1], vals[2]) / vals[3],
+                    3 | 6 => DVec3::new(vals[0], vals[1], vals[2]),
+                    4 if vals[3] != 0.0 => DVec3::new(vals[0], vals[1], vals[2]) / vals[3],
                     4 => return Err(err("vertex w is zero".into())),
                     k => {
                         return Err(err(format!(
@@ -216,10 +252,12 @@ fn prepare_obj(
                         )));
                     }
                 };
-                if !p.is_finite() {
+                if !p.as_vec3().is_finite() {
                     return Err(err("vertex x/w, y/w, z/w is not finite".into()));
                 }
+                let o = *origin.get_or_insert_with(|| local_origin(p));
                 counts.v += 1;
+                let p = (p - o).as_vec3();
                 let _ = writeln!(out, "v {:e} {:e} {:e}", p.x, p.y, p.z);
             }
             "vt" => {
@@ -337,6 +375,7 @@ fn prepare_obj(
     }
     Ok(Prepared {
         text: out,
+        origin: origin.unwrap_or(DVec3::ZERO),
         libraries,
         materials,
     })
@@ -520,6 +559,7 @@ fn load(
             name,
             mesh,
             material,
+            origin: prepared.origin,
         });
     }
     if parts.is_empty() {
@@ -534,6 +574,28 @@ mod tests {
     use super::*;
 
     const MAX: usize = 1_000_000;
+
+    #[test]
+    fn far_vertices_are_stored_relative_to_a_local_origin() {
+        // 1e6 + 0.3 is no f32 (spacing 0.0625): parsed in f64, the origin is the multiple
+        // of 256 nearest the first vertex, and the f32 positions hold only the offsets.
+        let parts =
+            load_str("v 1000000.3 -2000000.7 5.25\nv 1000001.3 -2000000.7 5.25\nv 1000000.3 -1999999.7 5.25\nf 1 2 3\n")
+                .unwrap();
+        let o = parts[0].origin;
+        assert_eq!(o, DVec3::new(999936.0, -2000128.0, 0.0));
+        let p = parts[0].mesh.positions[0].as_dvec3() + o;
+        assert!(
+            (p - DVec3::new(1000000.3, -2000000.7, 5.25)).length() < 2e-5,
+            "{p}"
+        );
+        let q = parts[0].mesh.positions[1] - parts[0].mesh.positions[0];
+        assert_eq!(q, Vec3::X, "edges are exact at this scale");
+        // Near zero nothing moves: positions are what f32 reads.
+        let near = load_str("v 100.3 -0.7 5.25\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        assert_eq!(near[0].origin, DVec3::ZERO);
+        assert_eq!(near[0].mesh.positions[0], Vec3::new(100.3, -0.7, 5.25));
+    }
 
     fn load_str(text: &str) -> Result<Vec<MeshPart>> {
         load_obj_str("test.obj", text, MAX)
