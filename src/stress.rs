@@ -265,6 +265,34 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// A sample with nothing rendered (input refused by the loaders, or by the set with
+    /// the message `refused`); a failure in `failures` counts against both backends (they
+    /// did not refuse alike, or not as the case requires).
+    fn unrendered(
+        case: &'static str,
+        set: ShaderSet,
+        combo: Combo,
+        bound: Bound,
+        failures: Vec<String>,
+        refused: Option<String>,
+    ) -> Self {
+        Sample {
+            case,
+            set,
+            combo,
+            gl_nonfinite: 0,
+            reference_nonfinite: 0,
+            metrics: empty_metrics(),
+            covered: 0,
+            silhouette_ties: 0,
+            defined: true,
+            bound,
+            reference_failed: !failures.is_empty(),
+            failures,
+            refused,
+        }
+    }
+
     /// Whether every check passed.
     pub fn passed(&self) -> bool {
         self.failures.is_empty()
@@ -383,21 +411,9 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
                 Err(e) if e.to_string().contains(needle) => Vec::new(),
                 Err(e) => vec![format!("refused, but the message {e:?} lacks {needle:?}")],
             };
-            return Ok(vec![Sample {
-                case: case.name,
-                set,
-                combo: COMBOS[0],
-                gl_nonfinite: 0,
-                reference_nonfinite: 0,
-                metrics: empty_metrics(),
-                covered: 0,
-                silhouette_ties: 0,
-                defined: true,
-                bound: ACCURACY,
-                reference_failed: !failures.is_empty(),
-                failures,
-                refused: None,
-            }]);
+            return Ok(vec![Sample::unrendered(
+                case.name, set, COMBOS[0], ACCURACY, failures, None,
+            )]);
         }
         Kind::Render {
             bound,
@@ -420,21 +436,14 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
                     Ok(_) => vec![format!("GL refused ({e}) but the reference rendered")],
                     Err(_) => Vec::new(),
                 };
-                samples.push(Sample {
-                    case: case.name,
+                samples.push(Sample::unrendered(
+                    case.name,
                     set,
                     combo,
-                    gl_nonfinite: 0,
-                    reference_nonfinite: 0,
-                    metrics: empty_metrics(),
-                    covered: 0,
-                    silhouette_ties: 0,
-                    defined: true,
                     bound,
                     failures,
-                    reference_failed: false,
-                    refused: Some(e.to_string()),
-                });
+                    Some(e.to_string()),
+                ));
                 continue;
             }
             Err(e) => return Err(e),

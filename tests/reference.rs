@@ -239,6 +239,25 @@ fn compare(gl: &RgbaImage, reference: &LinearImage) -> (Stats, RgbaImage) {
     (s, map)
 }
 
+/// Compares one GL image with the reference's, prints the figures, writes the images when
+/// over the bounds (or when `WRITE_ALL` is set) and records a failure.
+fn check_pair(
+    name: &str,
+    actual: &RgbaImage,
+    linear: &LinearImage,
+    failures: &mut Vec<String>,
+) -> Stats {
+    let (stats, diff) = compare(actual, linear);
+    println!("  {name:58} {stats}");
+    if !stats.passes() || std::env::var_os(WRITE_ALL).is_some() {
+        write_images(name, actual, &linear.to_rgba8(), &diff);
+    }
+    if !stats.passes() {
+        failures.push(format!("{name}: {stats}"));
+    }
+    stats
+}
+
 fn output_dir() -> PathBuf {
     Path::new(ROOT).join("target/test-output/reference")
 }
@@ -360,14 +379,7 @@ fn several_lights_match_gl() {
             name += &format!("-{reflection}");
             let actual = gl.render(&loaded).expect("GL render");
             let linear = reference::render_linear(&loaded).expect("reference render");
-            let (stats, diff) = compare(&actual, &linear);
-            println!("  {name:58} {stats}");
-            if !stats.passes() || std::env::var_os(WRITE_ALL).is_some() {
-                write_images(&name, &actual, &linear.to_rgba8(), &diff);
-            }
-            if !stats.passes() {
-                failures.push(format!("{name}: {stats}"));
-            }
+            check_pair(&name, &actual, &linear, &mut failures);
         }
     }
     assert!(
@@ -514,15 +526,8 @@ fn culling_decision_and_image_match_gl() {
                 assert_eq!(gl_culled, usize::from(expect), "{name}: GL's decision");
                 let linear = reference::render_linear_with(&loaded, &skips)
                     .unwrap_or_else(|e| panic!("{name}: reference: {e}"));
-                let (stats, diff) = compare(&actual, &linear);
-                println!("  {name:58} {stats}");
+                let stats = check_pair(&name, &actual, &linear, &mut failures);
                 assert!(stats.covered > 2000, "{name}: covers {}", stats.covered);
-                if !stats.passes() || std::env::var_os(WRITE_ALL).is_some() {
-                    write_images(&name, &actual, &linear.to_rgba8(), &diff);
-                }
-                if !stats.passes() {
-                    failures.push(format!("{name}: {stats}"));
-                }
             }
         }
     }
