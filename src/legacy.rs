@@ -225,6 +225,8 @@ struct UploadedObject {
     modelview: [f32; 16],
     front: FaceMaterial,
     back: FaceMaterial,
+    /// Drawn with back faces culled ([`crate::skip::cull_decisions`]).
+    cull: bool,
 }
 
 impl Pipeline {
@@ -280,8 +282,10 @@ impl Pipeline {
         let frame = FrameUniforms::new(s);
         let framebuffer =
             Framebuffer::new(gl, s.output.width, s.output.height, ColorFormat::Rgba8)?;
+        // Back faces are culled where the other backends cull them (the default skips).
+        let culled = crate::skip::cull_decisions(scene, &crate::skip::Skips::default(), &frame);
         let mut objects = Vec::with_capacity(scene.objects.len());
-        for object in &scene.objects {
+        for (object, cull) in scene.objects.iter().zip(culled) {
             let texture = object
                 .texture
                 .as_deref()
@@ -294,6 +298,7 @@ impl Pipeline {
                     .modelview,
                 front: object.material.front(),
                 back: object.material.back,
+                cull,
             });
         }
         let matrices = FixedFunctionMatrices::new(&frame, &glam::DMat4::IDENTITY);
@@ -353,6 +358,7 @@ impl Pipeline {
         });
         self.ctx.check_error("setting the fixed-function lights")?;
         for object in &up.objects {
+            crate::gl::set_back_face_culling(gl, object.cull);
             ff.load_matrix(MatrixMode::ModelView, &object.modelview);
             for (face, mat) in [(Face::Front, &object.front), (Face::Back, &object.back)] {
                 ff.material(face, Colour::Ambient, rgba(mat.ambient));

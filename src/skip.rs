@@ -22,6 +22,7 @@ use std::sync::Arc;
 
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
+use crate::frame::FrameUniforms;
 use crate::mesh::Mesh;
 use crate::scene::Shape;
 use crate::shaders::Variant;
@@ -182,6 +183,36 @@ pub fn culls_back_faces(
         && closed
         && DMat3::from_mat4(*model).determinant() > 0.0
         && frustum.beyond_near(&bounds.transformed(model))
+}
+
+/// Per object of `scene`, whether it is drawn with back faces culled under `skips` in
+/// `frame`: [`culls_back_faces`] on the closedness of [`closed_objects`] (a mesh shared by
+/// several objects is checked once), with each object's model matrix relative to the
+/// frame's origin and its bounding sphere. The decision every backend takes: the reference
+/// renderer and the legacy pipeline call this; the GL renderer makes the same calls per
+/// object as it places them (turntables move them).
+pub fn cull_decisions(scene: &LoadedScene, skips: &Skips, frame: &FrameUniforms) -> Vec<bool> {
+    let mut checked: HashMap<*const Mesh, bool> = HashMap::new();
+    let closed = closed_objects(scene, skips, |mesh| {
+        *checked
+            .entry(Arc::as_ptr(mesh))
+            .or_insert_with(|| is_closed(mesh))
+    });
+    let frustum = Frustum::new(&(frame.proj * frame.view));
+    scene
+        .objects
+        .iter()
+        .zip(closed)
+        .map(|(object, closed)| {
+            culls_back_faces(
+                skips,
+                closed,
+                &frame.model(&object.model),
+                &BoundingSphere::of_mesh(&object.mesh),
+                &frustum,
+            )
+        })
+        .collect()
 }
 
 /// A sphere that contains a mesh.

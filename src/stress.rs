@@ -42,6 +42,7 @@ pub use report::{NOTES, REPORT_RANDOM_SCENES, REPORT_SEED, Report, stability_rep
 use crate::compare::{CompareOptions, Metrics, compare};
 use crate::error::{Error, Result};
 use crate::gl::ColorFormat;
+use crate::legacy::LegacyRenderer;
 use crate::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
 use crate::reference::{self, LinearImage, to_unorm8};
 use crate::render::Renderer;
@@ -51,7 +52,10 @@ use crate::world::LoadedScene;
 pub const SIZE: u32 = 64;
 
 /// The clear colour of every stress scene: no lit pixel of these scenes takes this value.
-pub const BACKGROUND: [f32; 3] = [0.3, 0.1, 0.6];
+/// Whole 8-bit steps (77, 26, 153)/255, so that an RGBA8 framebuffer (the legacy
+/// pipeline's) stores exactly what quantizing the float value gives: 0.3 and 0.1 are
+/// half-way between two steps, where drivers may round either way.
+pub const BACKGROUND: [f32; 3] = [77.0 / 255.0, 26.0 / 255.0, 153.0 / 255.0];
 
 /// The accuracy bound of the GL-vs-reference comparison (8-bit, after the same clamp and
 /// rounding on both sides).
@@ -532,6 +536,117 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
             bound,
             failures,
             reference_failed,
+            refused: None,
+        });
+    }
+    Ok(samples)
+}
+
+/// Cases on which Mesa's fixed-function pipeline does not take the behaviour the shader
+/// sets and the reference define, with what it does instead: the legacy rows record the
+/// difference (`differs`) and do not require agreement.
+pub const LEGACY_DIVERGES: &[(&str, &str)] = &[(
+    "singular-scale",
+    "Mesa replaces the inverse of a singular modelview with the identity (`matrix_invert` in \
+     src/mesa/math/m_matrix.c), so the pipeline lights with the untransformed object-space \
+     normals; the shader sets and the reference use the adjugate, which keeps the surviving \
+     directions",
+)];
+
+/// What Mesa's pipeline does instead on `case`, where it differs ([`LEGACY_DIVERGES`]).
+pub fn legacy_divergence(case: &str) -> Option<&'static str> {
+    LEGACY_DIVERGES
+        .iter()
+        .find(|(name, _)| *name == case)
+        .map(|(_, why)| *why)
+}
+
+/// Renders `case` on the legacy fixed-function pipeline under [`FIXED_FUNCTION_COMBOS`]
+/// and checks each image against the reference's fixed-function set (8-bit: the pipeline's
+/// framebuffer is RGBA8, so NaN cannot be seen there and the NaN column is the
+/// reference's). A scene the pipeline refuses must be refused by the reference too.
+///
+/// The samples carry [`ShaderSet::FixedFunction`]; the report labels them `legacy`.
+pub fn run_legacy_case(legacy: &LegacyRenderer, case: &Case) -> Result<Vec<Sample>> {
+    let set = ShaderSet::FixedFunction;
+    let bound = match case.kind {
+        Kind::Refused(needle) => {
+            let failures = match (case.scene)() {
+                Ok(_) => vec!["the input was accepted".to_owned()],
+                Err(e) if e.to_string().contains(needle) => Vec::new(),
+                Err(e) => vec![format!("refused, but the message {e:?} lacks {needle:?}")],
+            };
+            return Ok(vec![Sample::unrendered(
+                case.name,
+                set,
+                FIXED_FUNCTION_COMBOS[0],
+                ACCURACY,
+                failures,
+                None,
+            )]);
+        }
+        Kind::Render { bound, .. } => bound,
+    };
+    let mut samples = Vec::new();
+    for &combo in &FIXED_FUNCTION_COMBOS {
+        let mut scene = (case.scene)()?;
+        set_options(&mut scene, set, combo);
+        let reference = reference::render_linear(&scene);
+        let pipeline = match legacy.render(&scene) {
+            Ok(image) => image,
+            Err(e) => {
+                let failures = match reference {
+                    Ok(_) => vec![format!(
+                        "the pipeline refused ({e}) but the reference rendered"
+                    )],
+                    Err(_) => Vec::new(),
+                };
+                samples.push(Sample::unrendered(
+                    case.name,
+                    set,
+                    combo,
+                    bound,
+                    failures,
+                    Some(e.to_string()),
+                ));
+                continue;
+            }
+        };
+        let reference = reference?;
+        let opts = CompareOptions {
+            background: Some(background8()),
+            mask: None,
+        };
+        let metrics = compare(&pipeline, &reference.to_rgba8(), &opts)?;
+        let reference_nonfinite = reference
+            .pixels
+            .iter()
+            .flatten()
+            .filter(|v| !v.is_finite())
+            .count();
+        let defined = legacy_divergence(case.name).is_none();
+        let mut failures = Vec::new();
+        if reference_nonfinite > 0 {
+            failures.push(format!(
+                "{reference_nonfinite} NaN/Inf channels in the reference image"
+            ));
+        }
+        if let (true, Err(e)) = (defined, within(&metrics, &bound)) {
+            failures.push(format!("legacy vs reference: {e}"));
+        }
+        samples.push(Sample {
+            case: case.name,
+            set,
+            combo,
+            gl_nonfinite: 0,
+            reference_nonfinite,
+            metrics,
+            covered: reference.covered_count(),
+            silhouette_ties: 0,
+            defined,
+            bound,
+            reference_failed: reference_nonfinite > 0,
+            failures,
             refused: None,
         });
     }

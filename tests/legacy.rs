@@ -1048,3 +1048,38 @@ fn a_missing_compatibility_profile_is_a_clear_error() {
         "{line}"
     );
 }
+
+#[test]
+fn the_legacy_pipeline_culls_what_the_other_backends_cull() {
+    // A cube turned inside out (every triangle wound the other way): still closed, so with
+    // the default skips every backend culls its back faces, which are now the near ones,
+    // and shows the inside. The legacy pipeline must take the same decision
+    // (skip::cull_decisions) and match the reference; drawing both sides looks different.
+    let text = format!(
+        "{OUTPUT}[render]\nshaders = \"fixed-function\"\nshading = \"gouraud\"\n\
+         [camera]\neye = [2.0, 1.5, 3.0]\n{POINT}[[object]]\nprimitive = \"cube\"\n\
+         rotate_deg = [10.0, 30.0, 0.0]\n"
+    );
+    let mut loaded = load(&text);
+    let mut mesh = (*loaded.objects[0].mesh).clone();
+    for t in mesh.indices.chunks_exact_mut(3) {
+        t.swap(1, 2);
+    }
+    loaded.objects[0].mesh = std::sync::Arc::new(mesh);
+    assert_eq!(
+        blinn_phong::reference::culled_objects(&loaded, &blinn_phong::skip::Skips::default()),
+        [true]
+    );
+    let pipeline = legacy().render(&loaded).expect("legacy render");
+    let culled = blinn_phong::reference::render(&loaded).expect("reference");
+    let both = blinn_phong::reference::render_linear_with(&loaded, &blinn_phong::skip::Skips::NONE)
+        .expect("reference")
+        .to_rgba8();
+    let m = metrics(&pipeline, &culled);
+    assert!(within_bounds(&m), "legacy vs the culling reference: {m:?}");
+    let m = metrics(&pipeline, &both);
+    assert!(
+        m.share_over_1_lsb > 0.2,
+        "culling should change the image: {m:?}"
+    );
+}

@@ -28,6 +28,14 @@ fn renderer() -> Renderer {
     })
 }
 
+/// The legacy fixed-function pipeline on the same device; panics like [`renderer`].
+fn legacy() -> blinn_phong::legacy::LegacyRenderer {
+    let device = DeviceSelector::from_flag_or_env(None);
+    blinn_phong::legacy::LegacyRenderer::new(&device).unwrap_or_else(|e| {
+        panic!("could not create a compatibility-profile context on {device:?}: {e}")
+    })
+}
+
 fn is_llvmpipe(renderer: &Renderer) -> bool {
     renderer.info().renderer.contains("llvmpipe")
 }
@@ -45,6 +53,14 @@ fn check(name: &str) {
             for f in &s.failures {
                 failures.push(format!("{set} {}: {f}", s.combo));
             }
+        }
+    }
+    let samples = stress::run_legacy_case(&legacy(), &case)
+        .unwrap_or_else(|e| panic!("{name} (legacy) did not render: {e}"));
+    assert!(!samples.is_empty());
+    for s in samples {
+        for f in &s.failures {
+            failures.push(format!("legacy {}: {f}", s.combo));
         }
     }
     assert!(

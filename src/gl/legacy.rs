@@ -569,7 +569,12 @@ impl LegacyMesh {
         let index_count = i32::try_from(mesh.indices.len())
             .map_err(|_| Error::invalid("mesh", "more indices than OpenGL can draw at once"))?;
         let positions: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
-        let normals: Vec<f32> = mesh.normals.iter().flat_map(|n| n.to_array()).collect();
+        // The unit normals every backend draws with (`mesh::unit_normal`).
+        let normals: Vec<f32> = mesh
+            .normals
+            .iter()
+            .flat_map(|&n| crate::mesh::unit_normal(n).to_array())
+            .collect();
         let texcoords: Option<Vec<f32>> = mesh
             .texcoords
             .as_ref()

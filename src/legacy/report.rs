@@ -294,7 +294,17 @@ fn shininess_zero_section(backends: &mut Backends, scenes_dir: &Path) -> Result<
          |---|---:|---:|---:|---:|\n",
     );
     md += &row("fixed-function set", &m);
-    md += "\nThe parity tests keep shininess 0 to unattenuated lights.\n\n";
+    md += "\nThe parity tests keep shininess 0 to unattenuated lights.\n\n\
+           A **singular modelview** (a scale of 0 on one axis) has no inverse; Mesa's \
+           `matrix_invert` (`src/mesa/math/m_matrix.c`) then stores the identity as the \
+           inverse, so the pipeline lights with the untransformed object-space normals. \
+           The fixed-function set, like every backend here, uses the adjugate of the \
+           modelview's 3x3, which keeps the directions the flattened surface still has: \
+           STABILITY.md's `singular-scale` legacy row measures the difference (about 100 LSB \
+           on nearly every pixel).\n\n\
+           Normals reach the pipeline as every backend uploads them, normalized on the CPU \
+           in f64 (`mesh::unit_normal`), so GL_NORMALIZE and GL_RESCALE_NORMAL only undo \
+           the modelview's scale.\n\n";
     Ok(md)
 }
 

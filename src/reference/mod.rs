@@ -26,8 +26,6 @@
 //! result does not depend on the number of threads.
 
 use std::borrow::Cow;
-use std::collections::HashMap;
-use std::sync::Arc;
 
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 use rayon::prelude::*;
@@ -39,7 +37,7 @@ use crate::mesh::Mesh;
 use crate::render::variant_for;
 use crate::scene::RenderOptions;
 use crate::shaders::Variant;
-use crate::skip::{BoundingSphere, Frustum, Skips};
+use crate::skip::Skips;
 use crate::world::{LoadedObject, LoadedScene};
 
 mod corrected;
@@ -230,28 +228,7 @@ pub fn culled_objects(scene: &LoadedScene, skips: &Skips) -> Vec<bool> {
 }
 
 fn culled_with_frame(scene: &LoadedScene, skips: &Skips, frame: &FrameUniforms) -> Vec<bool> {
-    // Objects that share a mesh (the parts of one file loaded twice) check it once.
-    let mut checked: HashMap<*const Mesh, bool> = HashMap::new();
-    let closed = crate::skip::closed_objects(scene, skips, |mesh| {
-        *checked
-            .entry(Arc::as_ptr(mesh))
-            .or_insert_with(|| crate::skip::is_closed(mesh))
-    });
-    let frustum = Frustum::new(&(frame.proj * frame.view));
-    scene
-        .objects
-        .iter()
-        .zip(closed)
-        .map(|(object, closed)| {
-            crate::skip::culls_back_faces(
-                skips,
-                closed,
-                &frame.model(&object.model),
-                &BoundingSphere::of_mesh(&object.mesh),
-                &frustum,
-            )
-        })
-        .collect()
+    crate::skip::cull_decisions(scene, skips, frame)
 }
 
 /// The three vertices of the triangle with indices `t`; `None` if an index is out of

@@ -5,7 +5,9 @@ use std::fmt::Write as _;
 use super::cases::EXACT_COINCIDENCE_WHY;
 use super::far;
 use super::random::{RANDOM_RANGES, RANDOM_SILHOUETTE_TIES, check_random, random_params};
-use super::{Case, FIXED_FUNCTION_NOTE, Kind, SETS, SIZE, Sample, cases, run_case};
+use super::{
+    Case, FIXED_FUNCTION_NOTE, Kind, SETS, SIZE, Sample, cases, run_case, run_legacy_case,
+};
 use crate::backend::Backends;
 use crate::error::Result;
 use crate::lighting::{Origin, ShaderSet};
@@ -31,7 +33,7 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
     let renderer = backends.gl()?;
     let info = renderer.info();
     let mut failures = Vec::new();
-    let mut all: Vec<(Case, Vec<SetSamples>)> = Vec::new();
+    let mut all: Vec<(Case, Vec<SetSamples>, Vec<Sample>)> = Vec::new();
     for case in cases() {
         let mut by_set = Vec::new();
         for set in SETS {
@@ -43,8 +45,19 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
             }
             by_set.push((set, samples));
         }
-        all.push((case, by_set));
+        all.push((case, by_set, Vec::new()));
     }
+    // The legacy pipeline against the reference's fixed-function set.
+    let legacy = backends.legacy()?;
+    for (case, _, samples) in &mut all {
+        *samples = run_legacy_case(legacy, case)?;
+        for s in samples.iter() {
+            for f in &s.failures {
+                failures.push(format!("{} legacy {}: {f}", s.case, s.combo));
+            }
+        }
+    }
+    let renderer = backends.gl()?;
     // The random scenes are checked with no skips (the reference has none), and measured
     // with the renderer's skips too.
     let randoms = random_params(REPORT_SEED, REPORT_RANDOM_SCENES);
@@ -96,6 +109,12 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
     );
     let _ = writeln!(
         md,
+        "The **legacy** rows are OpenGL's own fixed-function pipeline (`--backend legacy`, a \
+         compatibility context) under the same 2 combinations against the reference's \
+         fixed-function set: its framebuffer is RGBA8, so it cannot show NaN (`n/a`).\n"
+    );
+    let _ = writeln!(
+        md,
         "Columns: **max LSB**: the largest 8-bit difference of GL from the reference over the \
          combinations (reference rows: `-`, they are the reference); **>1 LSB**: the largest \
          share of compared pixels more than 1 LSB off; **NaN/Inf**: non-finite channels summed \
@@ -117,7 +136,7 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
         "| hazard | backend | max LSB | >1 LSB | NaN/Inf | result | behaviour |"
     );
     let _ = writeln!(md, "|---|---|---:|---:|---:|---|---|");
-    for (case, by_set) in &all {
+    for (case, by_set, legacy) in &all {
         for (set, samples) in by_set {
             let set_refusal = samples.iter().find_map(|s| s.refused.as_deref());
             let note = match (set, set_refusal) {
@@ -178,10 +197,11 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
                 case.name
             );
         }
+        let _ = writeln!(md, "{}", legacy_row(case, legacy));
     }
 
     let _ = writeln!(md, "\n## The hazards\n");
-    for (case, _) in &all {
+    for (case, _, _) in &all {
         let wide = match case.kind {
             Kind::Render {
                 wide: Some(why),
@@ -251,23 +271,25 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
         "| hazard | set | combination | max LSB | >1 LSB | coverage diff. | covered | NaN/Inf GL | NaN/Inf ref | result |"
     );
     let _ = writeln!(md, "|---|---|---|---:|---:|---:|---:|---:|---:|---|");
-    for (case, by_set) in &all {
+    for (case, by_set, legacy) in &all {
         if matches!(case.kind, Kind::Refused(_)) {
             continue;
         }
-        for s in by_set.iter().flat_map(|(_, samples)| samples) {
-            let result = if !s.passed() {
-                "FAIL"
-            } else if !s.defined {
-                "undefined"
-            } else {
-                "pass"
+        let rows = by_set
+            .iter()
+            .flat_map(|(set, samples)| samples.iter().map(move |s| (set.to_string(), s)))
+            .chain(legacy.iter().map(|s| ("legacy".to_owned(), s)));
+        for (set, s) in rows {
+            let result = match (s.passed(), s.defined, set.as_str()) {
+                (false, _, _) => "FAIL",
+                (true, false, "legacy") => "differs (Mesa)",
+                (true, false, _) => "undefined",
+                (true, true, _) => "pass",
             };
             let _ = writeln!(
                 md,
-                "| {} | {} | {} | {} | {:.2}% | {} | {} | {} | {} | {result} |",
+                "| {} | {set} | {} | {} | {:.2}% | {} | {} | {} | {} | {result} |",
                 s.case,
-                s.set,
                 s.combo,
                 s.metrics.max_abs_lsb,
                 s.metrics.share_over_1_lsb * 100.0,
@@ -288,6 +310,46 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
         markdown: md,
         failures,
     })
+}
+
+/// The hazard table's row of the legacy pipeline (8-bit: no NaN column of its own).
+fn legacy_row(case: &Case, samples: &[Sample]) -> String {
+    let refusal = samples.iter().find_map(|s| s.refused.as_deref());
+    let refused =
+        matches!(case.kind, Kind::Refused(_)) || samples.iter().all(|s| s.refused.is_some());
+    let diverges = super::legacy_divergence(case.name);
+    let result = match (samples.iter().any(|s| !s.passed()), refused, diverges) {
+        (true, _, _) => "FAIL",
+        (false, true, _) => "refused",
+        (false, false, Some(_)) => "differs (Mesa)",
+        (false, false, None) => "pass",
+    };
+    let note = match (refusal, diverges) {
+        (_, Some(why)) => why.to_owned(),
+        (Some(why), None) => format!("refused: {why}"),
+        (None, None) if matches!(case.kind, Kind::Refused(_)) => case.tutorial_note.to_owned(),
+        (None, None) => "the fixed-function pipeline (8-bit framebuffer) against the reference's \
+                 fixed-function set, within the bound"
+            .to_owned(),
+    };
+    let (lsb, over) = if refused {
+        ("-".to_owned(), "-".to_owned())
+    } else {
+        let max = samples
+            .iter()
+            .map(|s| s.metrics.max_abs_lsb)
+            .max()
+            .unwrap_or(0);
+        let share = samples
+            .iter()
+            .map(|s| s.metrics.share_over_1_lsb)
+            .fold(0.0, f64::max);
+        (max.to_string(), format!("{:.2}%", share * 100.0))
+    };
+    format!(
+        "| {} | legacy | {lsb} | {over} | n/a | {result} | {note} |",
+        case.name
+    )
 }
 
 /// The far-from-origin tables: the largest offset each set holds, then every sample.
