@@ -109,6 +109,11 @@ struct CompareArgs {
     /// Fail (exit 1) when any channel differs by more than this many LSB.
     #[arg(long)]
     max_lsb: Option<u8>,
+    /// Leave out the pixels on and next to the exact silhouettes and creases (the analytic
+    /// backend's, so the scene must hold primitives only): where tessellation moves an edge,
+    /// a pixel compares two different surfaces. Masked pixels are counted apart.
+    #[arg(long)]
+    mask_silhouette: bool,
     /// For two PNGs: the background colour R,G,B (0-255) that marks uncovered pixels.
     #[arg(long, value_name = "R,G,B")]
     background: Option<String>,
@@ -381,12 +386,21 @@ fn parse_rgb(text: &str) -> Result<[u8; 3]> {
 
 /// Returns whether the images are within the bounds.
 fn compare(args: &CompareArgs) -> Result<bool> {
+    let mut mask = None;
     let (a, b, background) = match args.inputs.as_slice() {
-        [a, b] if is_png(a) && is_png(b) => (
-            read_png(a)?,
-            read_png(b)?,
-            args.background.as_deref().map(parse_rgb).transpose()?,
-        ),
+        [a, b] if is_png(a) && is_png(b) => {
+            if args.mask_silhouette {
+                return Err(Error::invalid(
+                    "--mask-silhouette",
+                    "needs a scene (the exact silhouettes come from it), not two images",
+                ));
+            }
+            (
+                read_png(a)?,
+                read_png(b)?,
+                args.background.as_deref().map(parse_rgb).transpose()?,
+            )
+        }
         [] | [_] => {
             let scene = load_scene(args.inputs.first().map(PathBuf::as_path), &args.overrides)?;
             let background = scene
@@ -394,6 +408,15 @@ fn compare(args: &CompareArgs) -> Result<bool> {
                 .background
                 .map(blinn_phong::reference::to_unorm8);
             let loaded = LoadedScene::load(scene)?;
+            if args.mask_silhouette {
+                let (w, h) = (loaded.scene.output.width, loaded.scene.output.height);
+                let hits = blinn_phong::analytic::trace(&loaded).map_err(|e| {
+                    Error::invalid("--mask-silhouette", format!("no exact silhouette: {e}"))
+                })?;
+                mask = Some(blinn_phong::analytic::silhouette_mask(
+                    &hits, w as usize, h as usize,
+                ));
+            }
             let mut backends =
                 Backends::new(DeviceSelector::from_flag_or_env(args.device.as_deref()));
             (
@@ -411,7 +434,7 @@ fn compare(args: &CompareArgs) -> Result<bool> {
     };
     let opts = CompareOptions {
         background,
-        mask: None,
+        mask: mask.as_deref(),
     };
     let metrics = blinn_phong::compare::compare(&a, &b, &opts)?;
     if let Some(path) = &args.diff {

@@ -165,6 +165,55 @@ fn compare_exit_codes_follow_the_bounds() {
 }
 
 #[test]
+fn compare_can_leave_out_the_exact_silhouettes_and_creases() {
+    // The flat cube against the exact cube at 256x192: a pixel on an edge goes to the other
+    // face (far off); with --mask-silhouette the edges are left out and counted apart.
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/flat-cube.toml");
+    let base = [
+        "compare",
+        scene,
+        "--size",
+        "256x192",
+        "--backend",
+        "gl",
+        "--against",
+        "analytic",
+        "--max-lsb",
+        "2",
+        "--json",
+    ];
+    let raw = run(&base);
+    assert_eq!(raw.status.code(), Some(1), "an edge pixel is over 2 LSB");
+    let masked = run(&[&base[..], &["--mask-silhouette"]].concat());
+    let json = String::from_utf8_lossy(&masked.stdout);
+    assert_eq!(masked.status.code(), Some(0), "{json}");
+    let masked_pixels = json
+        .split("\"masked_pixels\":")
+        .nth(1)
+        .and_then(|t| t.split([',', '}']).next())
+        .and_then(|t| t.trim().parse::<usize>().ok())
+        .unwrap_or_else(|| panic!("no masked_pixels in {json}"));
+    assert!(masked_pixels > 100, "{json}");
+    // A mesh has no exact silhouette, and two images none at all: exit 2, one line.
+    let dir = std::env::temp_dir().join(format!("bp-mask-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("a.png");
+    image::RgbaImage::new(4, 4).save(&png).unwrap();
+    let png = png.to_str().unwrap();
+    for args in [
+        vec!["compare", "--mask-silhouette", "--size", "32x24"],
+        vec!["compare", png, png, "--mask-silhouette"],
+    ] {
+        let out = run(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains("--mask-silhouette"), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn compare_two_pngs_writes_a_difference_map() {
     let dir = std::env::temp_dir().join(format!("bp-cmp-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
