@@ -282,10 +282,13 @@ impl Pipeline {
         let frame = FrameUniforms::new(s);
         let framebuffer =
             Framebuffer::new(gl, s.output.width, s.output.height, ColorFormat::Rgba8)?;
-        // Back faces are culled where the other backends cull them (the default skips).
-        let culled = crate::skip::cull_decisions(scene, &crate::skip::Skips::default(), &frame);
+        // Back faces culled and objects drawn in the order the other backends take with
+        // the default skips (depth ties go to the object drawn first).
+        let skips = crate::skip::Skips::default();
+        let culled = crate::skip::cull_decisions(scene, &skips, &frame);
         let mut objects = Vec::with_capacity(scene.objects.len());
-        for (object, cull) in scene.objects.iter().zip(culled) {
+        for i in crate::skip::draw_order(scene, &skips, &frame) {
+            let (object, cull) = (&scene.objects[i], culled[i]);
             let texture = object
                 .texture
                 .as_deref()

@@ -399,10 +399,10 @@ impl GpuScene {
     fn sort(&mut self) {
         if self.skips.front_to_back && self.objects.len() > 1 {
             let view = self.frame.view;
-            let depth = |o: &GpuObject| -(view.transform_point3(o.world.centre).z);
             let objects = &self.objects;
-            self.order
-                .sort_by(|&a, &b| depth(&objects[a]).total_cmp(&depth(&objects[b])));
+            crate::skip::sort_front_to_back(&mut self.order, |i| {
+                crate::skip::view_depth(&view, &objects[i].world)
+            });
         }
     }
 }

@@ -1083,3 +1083,39 @@ fn the_legacy_pipeline_culls_what_the_other_backends_cull() {
         "culling should change the image: {m:?}"
     );
 }
+
+#[test]
+fn the_legacy_pipeline_draws_in_the_other_backends_order() {
+    // Two objects share two triangles (exact depth ties); the second has a triangle behind
+    // the camera that pulls its bounding sphere towards the eye, so the shared draw order
+    // (skip::draw_order, nearest first) puts it first and it wins the ties (GL_LESS).
+    let text = format!(
+        "{OUTPUT}[render]\nshaders = \"fixed-function\"\nshading = \"gouraud\"\n\
+         [camera]\neye = [0.0, 0.0, 3.0]\n[[light]]\nposition = [0.0, 0.0, 3.0]\n\
+         [[object]]\nprimitive = \"plane\"\nrotate_deg = [90.0, 0.0, 0.0]\n\
+         [object.material]\ndiffuse = [1.0, 0.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n\
+         [[object]]\nprimitive = \"plane\"\nrotate_deg = [90.0, 0.0, 0.0]\n\
+         [object.material]\ndiffuse = [0.0, 1.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n"
+    );
+    let mut loaded = load(&text);
+    let mut mesh = (*loaded.objects[1].mesh).clone();
+    let base = mesh.positions.len() as u32;
+    for p in [[0.0, 4.0, 0.0], [0.1, 4.0, 0.0], [0.0, 4.0, 0.1]] {
+        mesh.positions.push(glam::Vec3::from(p));
+        mesh.normals.push(glam::Vec3::Y);
+        if let Some(t) = mesh.texcoords.as_mut() {
+            t.push(glam::Vec2::ZERO);
+        }
+    }
+    mesh.indices.extend([base, base + 1, base + 2]);
+    loaded.objects[1].mesh = std::sync::Arc::new(mesh);
+    let pipeline = legacy().render(&loaded).expect("legacy render");
+    let centre = pipeline.get_pixel(128, 128).0;
+    assert!(
+        centre[1] > 200 && centre[0] < 150,
+        "centre {centre:?}: the green object wins"
+    );
+    let reference = blinn_phong::reference::render(&loaded).expect("reference");
+    let m = metrics(&pipeline, &reference);
+    assert!(within_bounds(&m), "legacy vs reference: {m:?}");
+}

@@ -607,3 +607,67 @@ fn reference_culls_what_gl_culls() {
         }
     }
 }
+
+#[test]
+fn exact_depth_ties_go_to_the_object_drawn_first_in_gls_order() {
+    // Two objects share the same two triangles (bit-identical depths); the second also has
+    // a triangle behind the camera (clipped away) that pulls its bounding sphere's centre
+    // towards the eye. With front_to_back, GL draws it first and it wins every tie (LESS);
+    // in scene order the first object wins. The reference must draw in GL's order.
+    let toml = format!(
+        "[output]\nwidth = {SIZE}\nheight = {SIZE}\nbackground = [1.0, 0.0, 1.0]\n\
+         [render]\nshading = \"gouraud\"\n[camera]\neye = [0.0, 0.0, 3.0]\n\
+         [[light]]\nposition = [0.0, 0.0, 3.0]\n\
+         [[object]]\nprimitive = \"plane\"\nrotate_deg = [90.0, 0.0, 0.0]\n\
+         [object.material]\ndiffuse = [1.0, 0.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n\
+         [[object]]\nprimitive = \"plane\"\nrotate_deg = [90.0, 0.0, 0.0]\n\
+         [object.material]\ndiffuse = [0.0, 1.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n"
+    );
+    let mut loaded = load(&toml);
+    let mut mesh = (*loaded.objects[1].mesh).clone();
+    let base = mesh.positions.len() as u32;
+    for p in [[0.0, 4.0, 0.0], [0.1, 4.0, 0.0], [0.0, 4.0, 0.1]] {
+        mesh.positions.push(glam::Vec3::from(p));
+        mesh.normals.push(glam::Vec3::Y);
+        if let Some(t) = mesh.texcoords.as_mut() {
+            t.push(glam::Vec2::ZERO);
+        }
+    }
+    mesh.indices.extend([base, base + 1, base + 2]);
+    loaded.objects[1].mesh = std::sync::Arc::new(mesh);
+
+    let mut gl = renderer();
+    // Lit: the diffuse channel near 255, the others at the ambient 51 (the background is
+    // magenta).
+    let lit = |img: &RgbaImage, c: usize| {
+        img.pixels()
+            .filter(|p| p[c] > 200 && (0..3).all(|k| k == c || p[k] < 100))
+            .count()
+    };
+    let green = |img: &RgbaImage| lit(img, 1);
+    let red = |img: &RgbaImage| lit(img, 0);
+    let mut failures = Vec::new();
+    for (name, skips, winner_is_green) in [
+        ("front-to-back", Skips::default(), true),
+        ("scene-order", Skips::NONE, false),
+    ] {
+        let (actual, _) = gl_with(&mut gl, &loaded, skips);
+        let linear = reference::render_linear_with(&loaded, &skips).expect("reference");
+        let ours = linear.to_rgba8();
+        for (who, img) in [("GL", &actual), ("reference", &ours)] {
+            let (g, r) = (green(img), red(img));
+            let won = if winner_is_green { g } else { r };
+            assert!(
+                won > 1000 && g.min(r) == 0,
+                "{name}, {who}: {g} green and {r} red pixels"
+            );
+        }
+        check_pair(
+            &format!("depth-ties-{name}"),
+            &actual,
+            &linear,
+            &mut failures,
+        );
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -138,11 +138,11 @@ pub fn render_linear(scene: &LoadedScene) -> Result<LinearImage> {
 /// of every triangle, [`Skips::ALL`] culls the back faces of the objects
 /// [`culled_objects`] names.
 ///
-/// Of the skips, only `cull_back_faces` changes what the reference computes. Frustum
-/// culling drops only objects that clipping would leave empty; the specialised shader
-/// variants compute what the general one does (the reference takes the specialised
-/// variant either way); and the reference draws in scene order, so `front_to_back` only
-/// matters where two objects tie exactly in the depth buffer.
+/// Of the skips, `cull_back_faces` changes what the reference computes, and
+/// `front_to_back` the order it draws in ([`crate::skip::draw_order`], as GL does: it
+/// matters where two objects tie exactly in the depth buffer). Frustum culling drops only
+/// objects that clipping would leave empty; the specialised shader variants compute what
+/// the general one does (the reference takes the specialised variant either way).
 pub fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearImage> {
     let s = &scene.scene;
     check_lights(&s.render, scene)?;
@@ -151,7 +151,7 @@ pub fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearIm
     let culled = culled_with_frame(scene, skips, &frame);
 
     let mut programs: Vec<Box<dyn Shader>> = Vec::with_capacity(scene.objects.len());
-    let mut setups = Vec::new();
+    let mut by_object = Vec::with_capacity(scene.objects.len());
     for (index, object) in scene.objects.iter().enumerate() {
         let variant = variant_for(&s.render, scene, object);
         let program = program(&variant, &frame, object);
@@ -189,9 +189,14 @@ pub fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearIm
                 out
             })
             .collect();
-        setups.extend(pieces.into_iter().flatten());
+        by_object.push(pieces.into_iter().flatten().collect::<Vec<_>>());
         programs.push(program);
     }
+    // Drawn in GL's order: ties in the depth buffer go to the object drawn first.
+    let setups: Vec<raster::Setup> = crate::skip::draw_order(scene, skips, &frame)
+        .into_iter()
+        .flat_map(|i| std::mem::take(&mut by_object[i]))
+        .collect();
 
     // Rasterization, depth test, fragment stage.
     let gl_rows = raster::draw(&setups, width, height, |setup, i, j| {

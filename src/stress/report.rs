@@ -487,8 +487,8 @@ pub const NOTES: &[&str] = &[
      most 1 LSB off the silhouette (2 scenes fail on a single coverage mismatch each, as \
      they do with no skips). Before, with the reference drawing both sides: 45 scenes \
      with a silhouette pixel over 2 LSB, and one interior pixel at 16 LSB (a fold of the \
-     bunny). The reference draws objects in scene order, GL nearest first (`front_to_back`): \
-     that shows only where two objects tie exactly in the depth buffer.",
+     bunny). Every backend also draws in the same order (`skip::draw_order`: nearest first with \
+     `front_to_back`), so exact depth ties between objects go to the same one.",
     "**Flattened closed surfaces.** A closed surface flattened below about 1/100 of its \
      size (at near = distance / 100) has its two sides within a few steps of the 24-bit \
      depth buffer and z-fights; GL and the reference break the ties differently (measured: \
