@@ -18,7 +18,8 @@
 // reflectance or every light's specular intensity is zero (the term is zero anyway);
 // LIGHTS_DIRECTIONAL where every light is directional.
 
-// u_lightPosition[i]: world-space position (w = 1), or direction to the light (w = 0)
+// u_lightPosition[i]: position (w = 1) or direction to the light (w = 0); positions, like
+// u_cameraPosition and u_modelMat, are world space relative to the eye by default (frame.rs)
 uniform vec4 u_lightPosition[LIGHT_COUNT];
 uniform vec3 u_cameraPosition;
 

@@ -14,7 +14,7 @@
 // Kept as the tutorial does it: world-space lighting, L and V normalized per vertex and
 // interpolated, the texture multiplying all three terms, pow(0, 0) left to the driver.
 
-// position of light and camera
+// position of light and camera (world space relative to the eye by default: src/frame.rs)
 uniform vec3 u_lightPosition;
 uniform vec3 u_cameraPosition;
 
