@@ -199,7 +199,7 @@ pub type SceneBuilder = fn() -> Result<LoadedScene>;
 pub enum Kind {
     /// A scene rendered and checked.
     Render {
-        /// The GL-vs-reference bound (both sets, where the set's result is defined).
+        /// The GL-vs-reference bound (every set, where the set's result is defined).
         bound: Bound,
         /// Why `bound` is wider than [`ACCURACY`], where it is.
         wide: Option<&'static str>,

@@ -312,7 +312,8 @@ proptest! {
     fn random_scenes_are_finite_and_agree(p in random_params()) {
         let sample = RENDERER.with(|cell| {
             let mut cell = cell.borrow_mut();
-            // No skips: GL draws both sides of every object, as the reference does.
+            // No skips: both backends draw both sides of every object (check_random gives
+            // the reference the renderer's skips).
             let r = cell.get_or_insert_with(|| {
                 let mut r = renderer();
                 r.set_skips(Skips::NONE);
