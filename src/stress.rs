@@ -403,22 +403,24 @@ pub fn render_case(
     Ok((r.gl, r.reference))
 }
 
-/// Renders `case` with `set` under every combination of [`COMBOS`] and checks each.
+/// The sample of a [`Kind::Refused`] case: building its scene must fail with an error
+/// whose message contains `needle` (recorded under the set's first combination).
+fn refused_as_required(case: &Case, set: ShaderSet, needle: &str) -> Sample {
+    let failures = match (case.scene)() {
+        Ok(_) => vec!["the input was accepted".to_owned()],
+        Err(e) if e.to_string().contains(needle) => Vec::new(),
+        Err(e) => vec![format!("refused, but the message {e:?} lacks {needle:?}")],
+    };
+    Sample::unrendered(case.name, set, combos(set)[0], ACCURACY, failures, None)
+}
+
+/// Renders `case` with `set` under every combination of [`combos`] and checks each.
 ///
-/// A [`Kind::Refused`] case gives one sample per set with the combination of
-/// `COMBOS[0]`, failing unless the scene is refused with the expected message.
+/// A [`Kind::Refused`] case gives one sample, failing unless the scene is refused with the
+/// expected message.
 pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<Vec<Sample>> {
     let (bound, property, twin, tutorial) = match case.kind {
-        Kind::Refused(needle) => {
-            let failures = match (case.scene)() {
-                Ok(_) => vec!["the input was accepted".to_owned()],
-                Err(e) if e.to_string().contains(needle) => Vec::new(),
-                Err(e) => vec![format!("refused, but the message {e:?} lacks {needle:?}")],
-            };
-            return Ok(vec![Sample::unrendered(
-                case.name, set, COMBOS[0], ACCURACY, failures, None,
-            )]);
-        }
+        Kind::Refused(needle) => return Ok(vec![refused_as_required(case, set, needle)]),
         Kind::Render {
             bound,
             property,
@@ -461,13 +463,7 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
         };
         let metrics = compare(&gl8, &ref8, &opts)?;
         let gl_nonfinite = count_nonfinite(&r.gl);
-        let reference_nonfinite = r
-            .reference
-            .pixels
-            .iter()
-            .flatten()
-            .filter(|v| !v.is_finite())
-            .count();
+        let reference_nonfinite = r.reference.nonfinite_count();
         let (defined, bound) = match (set, tutorial) {
             (ShaderSet::Corrected | ShaderSet::FixedFunction, _) | (_, Tutorial::Agrees) => {
                 (true, bound)
@@ -570,21 +566,7 @@ pub fn legacy_divergence(case: &str) -> Option<&'static str> {
 pub fn run_legacy_case(legacy: &LegacyRenderer, case: &Case) -> Result<Vec<Sample>> {
     let set = ShaderSet::FixedFunction;
     let bound = match case.kind {
-        Kind::Refused(needle) => {
-            let failures = match (case.scene)() {
-                Ok(_) => vec!["the input was accepted".to_owned()],
-                Err(e) if e.to_string().contains(needle) => Vec::new(),
-                Err(e) => vec![format!("refused, but the message {e:?} lacks {needle:?}")],
-            };
-            return Ok(vec![Sample::unrendered(
-                case.name,
-                set,
-                FIXED_FUNCTION_COMBOS[0],
-                ACCURACY,
-                failures,
-                None,
-            )]);
-        }
+        Kind::Refused(needle) => return Ok(vec![refused_as_required(case, set, needle)]),
         Kind::Render { bound, .. } => bound,
     };
     let mut samples = Vec::new();
@@ -618,12 +600,7 @@ pub fn run_legacy_case(legacy: &LegacyRenderer, case: &Case) -> Result<Vec<Sampl
             mask: None,
         };
         let metrics = compare(&pipeline, &reference.to_rgba8(), &opts)?;
-        let reference_nonfinite = reference
-            .pixels
-            .iter()
-            .flatten()
-            .filter(|v| !v.is_finite())
-            .count();
+        let reference_nonfinite = reference.nonfinite_count();
         let defined = legacy_divergence(case.name).is_none();
         let mut failures = Vec::new();
         if reference_nonfinite > 0 {

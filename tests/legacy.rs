@@ -19,6 +19,7 @@ use blinn_phong::lighting::{ShaderSet, ShadingModel};
 use blinn_phong::scene::{Overrides, Scene};
 use blinn_phong::shaders::Variant;
 use blinn_phong::world::LoadedScene;
+use common::legacy;
 use image::RgbaImage;
 
 /// A background no lit pixel of these scenes produces, so that coverage is exact.
@@ -33,16 +34,6 @@ const MAX_LSB: u8 = 2;
 
 fn device() -> DeviceSelector {
     DeviceSelector::from_flag_or_env(None)
-}
-
-fn legacy() -> LegacyRenderer {
-    LegacyRenderer::new(&device()).unwrap_or_else(|e| {
-        panic!(
-            "could not create a compatibility-profile context for the legacy backend: {e}\n\
-             These tests need EGL and Mesa (Debian: libegl1 libegl-mesa0 libgl1-mesa-dri); \
-             they do not skip."
-        )
-    })
 }
 
 fn load(toml: &str) -> LoadedScene {
@@ -1090,25 +1081,11 @@ fn the_legacy_pipeline_draws_in_the_other_backends_order() {
     // the camera that pulls its bounding sphere towards the eye, so the shared draw order
     // (skip::draw_order, nearest first) puts it first and it wins the ties (GL_LESS).
     let text = format!(
-        "{OUTPUT}[render]\nshaders = \"fixed-function\"\nshading = \"gouraud\"\n\
-         [camera]\neye = [0.0, 0.0, 3.0]\n[[light]]\nposition = [0.0, 0.0, 3.0]\n\
-         [[object]]\nprimitive = \"plane\"\nrotate_deg = [90.0, 0.0, 0.0]\n\
-         [object.material]\ndiffuse = [1.0, 0.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n\
-         [[object]]\nprimitive = \"plane\"\nrotate_deg = [90.0, 0.0, 0.0]\n\
-         [object.material]\ndiffuse = [0.0, 1.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n"
+        "{OUTPUT}[render]\nshaders = \"fixed-function\"\nshading = \"gouraud\"\n{}",
+        common::TIED_PLANES
     );
     let mut loaded = load(&text);
-    let mut mesh = (*loaded.objects[1].mesh).clone();
-    let base = mesh.positions.len() as u32;
-    for p in [[0.0, 4.0, 0.0], [0.1, 4.0, 0.0], [0.0, 4.0, 0.1]] {
-        mesh.positions.push(glam::Vec3::from(p));
-        mesh.normals.push(glam::Vec3::Y);
-        if let Some(t) = mesh.texcoords.as_mut() {
-            t.push(glam::Vec2::ZERO);
-        }
-    }
-    mesh.indices.extend([base, base + 1, base + 2]);
-    loaded.objects[1].mesh = std::sync::Arc::new(mesh);
+    common::pull_towards_the_eye(&mut loaded, 1);
     let pipeline = legacy().render(&loaded).expect("legacy render");
     let centre = pipeline.get_pixel(128, 128).0;
     assert!(

@@ -23,18 +23,20 @@
 //!
 //! These tests need an EGL OpenGL 3.3 context (llvmpipe will do) and never skip.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
-use blinn_phong::gl::{ColorFormat, DeviceSelector};
+use blinn_phong::gl::ColorFormat;
 use blinn_phong::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
 use blinn_phong::reference::{self, LinearImage};
 use blinn_phong::render::Renderer;
-use blinn_phong::scene::Scene;
 use blinn_phong::skip::Skips;
 use blinn_phong::world::LoadedScene;
 use image::RgbaImage;
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+use common::{ROOT, renderer};
+
 const SIZE: u32 = 256;
 /// Magenta: the clear colour, which no lit pixel of the test scenes has.
 const BACKGROUND: [u8; 3] = [255, 0, 255];
@@ -47,21 +49,8 @@ const MAX_LSB: u8 = 2;
 const MAX_OVER_1_LSB: f64 = 0.01 / 100.0;
 const MAX_COVERAGE_MISMATCH: f64 = 0.05 / 100.0;
 
-fn renderer() -> Renderer {
-    let device = DeviceSelector::from_flag_or_env(None);
-    Renderer::new(&device).unwrap_or_else(|e| {
-        panic!(
-            "could not create a headless EGL OpenGL 3.3 context on {device:?}: {e}\n\
-             This test needs EGL (Debian: libegl1 libegl-mesa0 libgl1-mesa-dri); it does \
-             not skip."
-        )
-    })
-}
-
 fn load(toml: &str) -> LoadedScene {
-    let scene = Scene::from_toml_str(toml, Path::new(ROOT), Path::new("<reference test>"))
-        .unwrap_or_else(|e| panic!("test scene does not parse: {e}\n{toml}"));
-    LoadedScene::load(scene).unwrap_or_else(|e| panic!("loading the test scene: {e}"))
+    LoadedScene::load(common::scene(toml)).unwrap_or_else(|e| panic!("loading the test scene: {e}"))
 }
 
 /// The objects and cameras of the comparison, as TOML.
@@ -616,25 +605,11 @@ fn exact_depth_ties_go_to_the_object_drawn_first_in_gls_order() {
     // in scene order the first object wins. The reference must draw in GL's order.
     let toml = format!(
         "[output]\nwidth = {SIZE}\nheight = {SIZE}\nbackground = [1.0, 0.0, 1.0]\n\
-         [render]\nshading = \"gouraud\"\n[camera]\neye = [0.0, 0.0, 3.0]\n\
-         [[light]]\nposition = [0.0, 0.0, 3.0]\n\
-         [[object]]\nprimitive = \"plane\"\nrotate_deg = [90.0, 0.0, 0.0]\n\
-         [object.material]\ndiffuse = [1.0, 0.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n\
-         [[object]]\nprimitive = \"plane\"\nrotate_deg = [90.0, 0.0, 0.0]\n\
-         [object.material]\ndiffuse = [0.0, 1.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n"
+         [render]\nshading = \"gouraud\"\n{}",
+        common::TIED_PLANES
     );
     let mut loaded = load(&toml);
-    let mut mesh = (*loaded.objects[1].mesh).clone();
-    let base = mesh.positions.len() as u32;
-    for p in [[0.0, 4.0, 0.0], [0.1, 4.0, 0.0], [0.0, 4.0, 0.1]] {
-        mesh.positions.push(glam::Vec3::from(p));
-        mesh.normals.push(glam::Vec3::Y);
-        if let Some(t) = mesh.texcoords.as_mut() {
-            t.push(glam::Vec2::ZERO);
-        }
-    }
-    mesh.indices.extend([base, base + 1, base + 2]);
-    loaded.objects[1].mesh = std::sync::Arc::new(mesh);
+    common::pull_towards_the_eye(&mut loaded, 1);
 
     let mut gl = renderer();
     // Lit: the diffuse channel near 255, the others at the ambient 51 (the background is

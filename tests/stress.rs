@@ -9,6 +9,8 @@
 //! STABILITY.md and not required to agree; the tests below the hazard list pin down what it
 //! is on llvmpipe and in the reference.
 
+mod common;
+
 use std::cell::RefCell;
 
 use blinn_phong::backend::{Backend, Backends};
@@ -17,24 +19,8 @@ use blinn_phong::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, Shad
 use blinn_phong::render::Renderer;
 use blinn_phong::skip::Skips;
 use blinn_phong::stress::{self, COMBOS, Combo, RandomParams, far};
+use common::{legacy, renderer};
 use proptest::prelude::*;
-
-/// A renderer on the device `BLINN_PHONG_DEVICE` names; panics (these tests never skip)
-/// when no EGL / OpenGL 3.3 context can be created.
-fn renderer() -> Renderer {
-    let device = DeviceSelector::from_flag_or_env(None);
-    Renderer::new(&device).unwrap_or_else(|e| {
-        panic!("could not create a headless OpenGL 3.3 context on {device:?}: {e}")
-    })
-}
-
-/// The legacy fixed-function pipeline on the same device; panics like [`renderer`].
-fn legacy() -> blinn_phong::legacy::LegacyRenderer {
-    let device = DeviceSelector::from_flag_or_env(None);
-    blinn_phong::legacy::LegacyRenderer::new(&device).unwrap_or_else(|e| {
-        panic!("could not create a compatibility-profile context on {device:?}: {e}")
-    })
-}
 
 fn is_llvmpipe(renderer: &Renderer) -> bool {
     renderer.info().renderer.contains("llvmpipe")

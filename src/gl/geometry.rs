@@ -16,6 +16,32 @@ pub struct GpuMesh {
     bytes: usize,
 }
 
+/// A mesh's vertex arrays as every backend uploads them: positions, the unit normals of
+/// [`crate::mesh::unit_normal`] (normalized in f64, so tiny and denormal normals keep their
+/// direction on every driver), and texcoords when the mesh has them; flat f32.
+pub(super) struct VertexData {
+    pub(super) positions: Vec<f32>,
+    pub(super) normals: Vec<f32>,
+    pub(super) texcoords: Option<Vec<f32>>,
+}
+
+impl VertexData {
+    pub(super) fn of(mesh: &Mesh) -> Self {
+        VertexData {
+            positions: mesh.positions.iter().flat_map(|p| p.to_array()).collect(),
+            normals: mesh
+                .normals
+                .iter()
+                .flat_map(|&n| crate::mesh::unit_normal(n).to_array())
+                .collect(),
+            texcoords: mesh
+                .texcoords
+                .as_ref()
+                .map(|t| t.iter().flat_map(|t| t.to_array()).collect()),
+        }
+    }
+}
+
 /// Attribute locations, as the tutorial's vertex shader declares them.
 const POSITION: u32 = 0;
 const NORMAL: u32 = 1;
@@ -39,17 +65,11 @@ impl GpuMesh {
             };
             super::count_objects(1, true);
             gl.bind_vertex_array(Some(vao));
-            let positions: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
-            let normals: Vec<f32> = mesh
-                .normals
-                .iter()
-                .flat_map(|&n| crate::mesh::unit_normal(n).to_array())
-                .collect();
-            gpu.attribute(POSITION, 3, &positions)?;
-            gpu.attribute(NORMAL, 3, &normals)?;
-            if let Some(tc) = &mesh.texcoords {
-                let tc: Vec<f32> = tc.iter().flat_map(|t| t.to_array()).collect();
-                gpu.attribute(TEXCOORD, 2, &tc)?;
+            let data = VertexData::of(mesh);
+            gpu.attribute(POSITION, 3, &data.positions)?;
+            gpu.attribute(NORMAL, 3, &data.normals)?;
+            if let Some(tc) = &data.texcoords {
+                gpu.attribute(TEXCOORD, 2, tc)?;
             }
             let ebo = gl.create_buffer().map_err(Error::Gl)?;
             gpu.buffers.push(ebo);
@@ -97,12 +117,12 @@ impl GpuMesh {
     }
 }
 
-fn bytes_of_f32(v: &[f32]) -> &[u8] {
+pub(super) fn bytes_of_f32(v: &[f32]) -> &[u8] {
     // SAFETY: f32 has no padding and any byte pattern is a valid u8.
     unsafe { std::slice::from_raw_parts(v.as_ptr().cast(), std::mem::size_of_val(v)) }
 }
 
-fn bytes_of_u32(v: &[u32]) -> &[u8] {
+pub(super) fn bytes_of_u32(v: &[u32]) -> &[u8] {
     // SAFETY: as above.
     unsafe { std::slice::from_raw_parts(v.as_ptr().cast(), std::mem::size_of_val(v)) }
 }

@@ -20,6 +20,7 @@ use glutin::prelude::*;
 use super::context::{
     DeviceInfo, DeviceSelector, GlInfo, RawContext, create_raw, first_device, gl_info,
 };
+use super::geometry::{VertexData, bytes_of_f32, bytes_of_u32};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 
@@ -568,29 +569,24 @@ impl LegacyMesh {
     pub fn new(gl: &Arc<glow::Context>, mesh: &Mesh) -> Result<Self> {
         let index_count = i32::try_from(mesh.indices.len())
             .map_err(|_| Error::invalid("mesh", "more indices than OpenGL can draw at once"))?;
-        let positions: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
-        // The unit normals every backend draws with (`mesh::unit_normal`).
-        let normals: Vec<f32> = mesh
-            .normals
-            .iter()
-            .flat_map(|&n| crate::mesh::unit_normal(n).to_array())
-            .collect();
-        let texcoords: Option<Vec<f32>> = mesh
-            .texcoords
-            .as_ref()
-            .map(|t| t.iter().flat_map(|t| t.to_array()).collect());
+        // The arrays every backend uploads (unit normals included).
+        let VertexData {
+            positions,
+            normals,
+            texcoords,
+        } = VertexData::of(mesh);
         let mut out = LegacyMesh {
             gl: Arc::clone(gl),
             buffers: Vec::with_capacity(4),
             index_count,
         };
         let mut data = vec![
-            (glow::ARRAY_BUFFER, bytes_of(&positions)),
-            (glow::ARRAY_BUFFER, bytes_of(&normals)),
-            (glow::ELEMENT_ARRAY_BUFFER, bytes_of(&mesh.indices)),
+            (glow::ARRAY_BUFFER, bytes_of_f32(&positions)),
+            (glow::ARRAY_BUFFER, bytes_of_f32(&normals)),
+            (glow::ELEMENT_ARRAY_BUFFER, bytes_of_u32(&mesh.indices)),
         ];
         if let Some(t) = &texcoords {
-            data.push((glow::ARRAY_BUFFER, bytes_of(t)));
+            data.push((glow::ARRAY_BUFFER, bytes_of_f32(t)));
         }
         for (target, bytes) in data {
             // SAFETY: a new buffer is filled from a byte slice of exactly its length; the
@@ -653,11 +649,6 @@ impl Drop for LegacyMesh {
         }
         super::count_objects(self.buffers.len(), false);
     }
-}
-
-fn bytes_of<T: Copy>(v: &[T]) -> &[u8] {
-    // SAFETY: used for f32 and u32 only, which have no padding; any byte is a valid u8.
-    unsafe { std::slice::from_raw_parts(v.as_ptr().cast(), std::mem::size_of_val(v)) }
 }
 
 #[cfg(test)]

@@ -80,6 +80,15 @@ impl LinearImage {
         self.covered.iter().filter(|&&c| c).count()
     }
 
+    /// The number of NaN or infinite channels.
+    pub fn nonfinite_count(&self) -> usize {
+        self.pixels
+            .iter()
+            .flatten()
+            .filter(|v| !v.is_finite())
+            .count()
+    }
+
     /// The 8-bit image the GL renderer's RGBA8 framebuffer would hold: each channel
     /// through [`to_unorm8`], alpha 255 (the shaders write 1; the clear writes 1).
     pub fn to_rgba8(&self) -> image::RgbaImage {
@@ -148,7 +157,7 @@ pub fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearIm
     check_lights(&s.render, scene)?;
     let (width, height) = (s.output.width, s.output.height);
     let frame = FrameUniforms::new(s);
-    let culled = culled_with_frame(scene, skips, &frame);
+    let culled = crate::skip::cull_decisions(scene, skips, &frame);
 
     let mut programs: Vec<Box<dyn Shader>> = Vec::with_capacity(scene.objects.len());
     let mut by_object = Vec::with_capacity(scene.objects.len());
@@ -229,11 +238,7 @@ pub fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearIm
 /// renderer uses. (The GL renderer's [`crate::render::GpuScene::culled_count`] counts the
 /// visible ones.)
 pub fn culled_objects(scene: &LoadedScene, skips: &Skips) -> Vec<bool> {
-    culled_with_frame(scene, skips, &FrameUniforms::new(&scene.scene))
-}
-
-fn culled_with_frame(scene: &LoadedScene, skips: &Skips, frame: &FrameUniforms) -> Vec<bool> {
-    crate::skip::cull_decisions(scene, skips, frame)
+    crate::skip::cull_decisions(scene, skips, &FrameUniforms::new(&scene.scene))
 }
 
 /// The three vertices of the triangle with indices `t`; `None` if an index is out of

@@ -224,12 +224,7 @@ pub fn check_random(renderer: &mut Renderer, p: &RandomParams) -> Result<Sample>
         .filter(|((a, b), m)| **m && (0..3).any(|c| a[c].abs_diff(b[c]) > 2))
         .count();
     let gl_nonfinite = count_nonfinite(&gl);
-    let reference_nonfinite = reference
-        .pixels
-        .iter()
-        .flatten()
-        .filter(|v| !v.is_finite())
-        .count();
+    let reference_nonfinite = reference.nonfinite_count();
     let mut failures = Vec::new();
     let reference_failed = reference_nonfinite > 0;
     if gl_nonfinite > 0 {

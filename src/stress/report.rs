@@ -160,32 +160,12 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
             let gl_result = result(samples.iter().any(|s| !s.passed()));
             let ref_result = result(samples.iter().any(|s| s.reference_failed));
             let refused = matches!(case.kind, Kind::Refused(_)) || refused_all;
-            let max = samples
-                .iter()
-                .map(|s| s.metrics.max_abs_lsb)
-                .max()
-                .unwrap_or(0);
-            let share = samples
-                .iter()
-                .map(|s| s.metrics.share_over_1_lsb)
-                .fold(0.0, f64::max);
-            let gl_nan: usize = samples.iter().map(|s| s.gl_nonfinite).sum();
-            let ref_nan: usize = samples.iter().map(|s| s.reference_nonfinite).sum();
-            let (lsb, over, gl_nan, ref_nan) = if refused {
-                (
-                    "-".to_owned(),
-                    "-".to_owned(),
-                    "-".to_owned(),
-                    "-".to_owned(),
-                )
-            } else {
-                (
-                    max.to_string(),
-                    format!("{:.2}%", share * 100.0),
-                    gl_nan.to_string(),
-                    ref_nan.to_string(),
-                )
+            let (lsb, over) = worst_cells(samples, refused);
+            let nan = |f: fn(&Sample) -> usize| match refused {
+                true => "-".to_owned(),
+                false => samples.iter().map(f).sum::<usize>().to_string(),
             };
+            let (gl_nan, ref_nan) = (nan(|s| s.gl_nonfinite), nan(|s| s.reference_nonfinite));
             let _ = writeln!(
                 md,
                 "| {} | gl-{set} | {lsb} | {over} | {gl_nan} | {gl_result} | {note} |",
@@ -312,6 +292,24 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
     })
 }
 
+/// The hazard table's "max LSB" and ">1 LSB" cells: the largest difference and the largest
+/// share of pixels over 1 LSB over `samples` (`-` where the case was refused).
+fn worst_cells(samples: &[Sample], refused: bool) -> (String, String) {
+    if refused {
+        return ("-".to_owned(), "-".to_owned());
+    }
+    let max = samples
+        .iter()
+        .map(|s| s.metrics.max_abs_lsb)
+        .max()
+        .unwrap_or(0);
+    let share = samples
+        .iter()
+        .map(|s| s.metrics.share_over_1_lsb)
+        .fold(0.0, f64::max);
+    (max.to_string(), format!("{:.2}%", share * 100.0))
+}
+
 /// The hazard table's row of the legacy pipeline (8-bit: no NaN column of its own).
 fn legacy_row(case: &Case, samples: &[Sample]) -> String {
     let refusal = samples.iter().find_map(|s| s.refused.as_deref());
@@ -332,20 +330,7 @@ fn legacy_row(case: &Case, samples: &[Sample]) -> String {
                  fixed-function set, within the bound"
             .to_owned(),
     };
-    let (lsb, over) = if refused {
-        ("-".to_owned(), "-".to_owned())
-    } else {
-        let max = samples
-            .iter()
-            .map(|s| s.metrics.max_abs_lsb)
-            .max()
-            .unwrap_or(0);
-        let share = samples
-            .iter()
-            .map(|s| s.metrics.share_over_1_lsb)
-            .fold(0.0, f64::max);
-        (max.to_string(), format!("{:.2}%", share * 100.0))
-    };
+    let (lsb, over) = worst_cells(samples, refused);
     format!(
         "| {} | legacy | {lsb} | {over} | n/a | {result} | {note} |",
         case.name

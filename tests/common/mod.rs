@@ -21,6 +21,19 @@ pub fn renderer() -> Renderer {
     renderer_on(&DeviceSelector::from_flag_or_env(None))
 }
 
+/// The legacy fixed-function pipeline on the device `BLINN_PHONG_DEVICE` names; panics,
+/// naming the reason, when no compatibility-profile context can be created.
+pub fn legacy() -> blinn_phong::legacy::LegacyRenderer {
+    blinn_phong::legacy::LegacyRenderer::new(&DeviceSelector::from_flag_or_env(None))
+        .unwrap_or_else(|e| {
+            panic!(
+                "could not create a compatibility-profile context for the legacy backend: \
+                 {e}\nThese tests need EGL and Mesa (Debian: libegl1 libegl-mesa0 \
+                 libgl1-mesa-dri); they do not skip."
+            )
+        })
+}
+
 /// A renderer on `device`; panics loudly when the context cannot be created.
 pub fn renderer_on(device: &DeviceSelector) -> Renderer {
     match Renderer::new(device) {
@@ -325,4 +338,33 @@ pub fn mask_image(width: u32, height: u32, mask: &[bool]) -> RgbaImage {
         };
         Rgba([v, v, v, 255])
     })
+}
+
+/// The depth-tie scenes' camera, light and objects, as TOML: the eye at (0, 0, 3) and two
+/// planes facing it in z = 0 with the same two triangles (bit-identical depths), the first
+/// red, the second green. [`pull_towards_the_eye`] then makes the second the nearer one in
+/// the front-to-back draw order.
+pub const TIED_PLANES: &str = "[camera]\neye = [0.0, 0.0, 3.0]\n\
+    [[light]]\nposition = [0.0, 0.0, 3.0]\n\
+    [[object]]\nprimitive = \"plane\"\nrotate_deg = [90.0, 0.0, 0.0]\n\
+    [object.material]\ndiffuse = [1.0, 0.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n\
+    [[object]]\nprimitive = \"plane\"\nrotate_deg = [90.0, 0.0, 0.0]\n\
+    [object.material]\ndiffuse = [0.0, 1.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\n";
+
+/// Adds to object `index` of `scene` a small triangle behind the eye of [`TIED_PLANES`]
+/// (world z = 4, clipped away): it draws nothing but pulls the object's bounding sphere
+/// towards the eye, so `front_to_back` draws it first.
+pub fn pull_towards_the_eye(scene: &mut LoadedScene, index: usize) {
+    let mut mesh = (*scene.objects[index].mesh).clone();
+    let base = mesh.positions.len() as u32;
+    // Object y is world z under the planes' rotation.
+    for p in [[0.0, 4.0, 0.0], [0.1, 4.0, 0.0], [0.0, 4.0, 0.1]] {
+        mesh.positions.push(glam::Vec3::from(p));
+        mesh.normals.push(glam::Vec3::Y);
+        if let Some(t) = mesh.texcoords.as_mut() {
+            t.push(glam::Vec2::ZERO);
+        }
+    }
+    mesh.indices.extend([base, base + 1, base + 2]);
+    scene.objects[index].mesh = std::sync::Arc::new(mesh);
 }
