@@ -297,6 +297,26 @@ impl Sample {
         }
     }
 
+    /// A scene `who` refused with `error` (the set's limits): its defined behaviour when
+    /// the reference refuses it too, a failure when `reference_rendered`.
+    fn refused(
+        case: &'static str,
+        set: ShaderSet,
+        combo: Combo,
+        bound: Bound,
+        who: &str,
+        error: &Error,
+        reference_rendered: bool,
+    ) -> Self {
+        let failures = match reference_rendered {
+            true => vec![format!(
+                "{who} refused ({error}) but the reference rendered"
+            )],
+            false => Vec::new(),
+        };
+        Sample::unrendered(case, set, combo, bound, failures, Some(error.to_string()))
+    }
+
     /// Whether every check passed.
     pub fn passed(&self) -> bool {
         self.failures.is_empty()
@@ -438,17 +458,15 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
             Err(e) if set == ShaderSet::FixedFunction => {
                 let mut scene = (case.scene)()?;
                 set_options(&mut scene, set, combo);
-                let failures = match reference::render_linear_with(&scene, &renderer.skips()) {
-                    Ok(_) => vec![format!("GL refused ({e}) but the reference rendered")],
-                    Err(_) => Vec::new(),
-                };
-                samples.push(Sample::unrendered(
+                let reference = reference::render_linear_with(&scene, &renderer.skips());
+                samples.push(Sample::refused(
                     case.name,
                     set,
                     combo,
                     bound,
-                    failures,
-                    Some(e.to_string()),
+                    "GL",
+                    &e,
+                    reference.is_ok(),
                 ));
                 continue;
             }
@@ -577,19 +595,15 @@ pub fn run_legacy_case(legacy: &LegacyRenderer, case: &Case) -> Result<Vec<Sampl
         let pipeline = match legacy.render(&scene) {
             Ok(image) => image,
             Err(e) => {
-                let failures = match reference {
-                    Ok(_) => vec![format!(
-                        "the pipeline refused ({e}) but the reference rendered"
-                    )],
-                    Err(_) => Vec::new(),
-                };
-                samples.push(Sample::unrendered(
+                let rendered = reference.is_ok();
+                samples.push(Sample::refused(
                     case.name,
                     set,
                     combo,
                     bound,
-                    failures,
-                    Some(e.to_string()),
+                    "the pipeline",
+                    &e,
+                    rendered,
                 ));
                 continue;
             }
