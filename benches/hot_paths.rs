@@ -7,11 +7,11 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
-use blinn_phong::bench::six_combinations;
+use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::gl::{ColorFormat, DeviceSelector};
-use blinn_phong::render::Renderer;
+use blinn_phong::lab::bench::six_combinations;
 use blinn_phong::scene::Scene;
-use blinn_phong::world::LoadedScene;
+use blinn_phong::scene::load::LoadedScene;
 
 const BUNNY_OBJ: &str = include_str!("../assets/models/bunny.obj");
 
@@ -66,7 +66,7 @@ fn reference(c: &mut Criterion) {
     let loaded = LoadedScene::load(bunny(size)).unwrap();
     c.bench_function(
         &format!("reference renderer bunny {}x{}", size.0, size.1),
-        |b| b.iter(|| black_box(blinn_phong::reference::render(&loaded).unwrap())),
+        |b| b.iter(|| black_box(blinn_phong::backend::reference::render(&loaded).unwrap())),
     );
 }
 
@@ -74,7 +74,8 @@ fn load_and_upload(c: &mut Criterion) {
     c.bench_function("OBJ load (bundled bunny)", |b| {
         b.iter(|| {
             black_box(
-                blinn_phong::mesh::load_obj_str("bunny", black_box(BUNNY_OBJ), 20_000_000).unwrap(),
+                blinn_phong::scene::mesh::load_obj_str("bunny", black_box(BUNNY_OBJ), 20_000_000)
+                    .unwrap(),
             )
         })
     });
@@ -92,12 +93,12 @@ fn normal_matrix(c: &mut Criterion) {
         glam::DVec3::ONE,
     );
     c.bench_function("normal_matrix (rotation x uniform scale)", |b| {
-        b.iter(|| black_box(blinn_phong::frame::normal_matrix(black_box(&m))))
+        b.iter(|| black_box(blinn_phong::scene::frame::normal_matrix(black_box(&m))))
     });
     c.bench_function("uniform-scale test + M / s^2 (the skip not taken)", |b| {
         b.iter(|| {
             let m3 = glam::DMat3::from_mat4(*black_box(&m));
-            black_box(blinn_phong::skip::uniform_scale(&m3).map(|s| m3 * (1.0 / (s * s))))
+            black_box(blinn_phong::scene::skip::uniform_scale(&m3).map(|s| m3 * (1.0 / (s * s))))
         })
     });
 }

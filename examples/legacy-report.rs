@@ -14,7 +14,7 @@ use blinn_phong::gl::DeviceSelector;
 fn main() -> blinn_phong::Result<()> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut backends = Backends::new(DeviceSelector::from_flag_or_env(None));
-    let md = blinn_phong::legacy::report::report(
+    let md = blinn_phong::lab::legacy_report::report(
         &mut backends,
         &root.join("assets/scenes"),
         &root.join("docs/legacy"),

@@ -9,10 +9,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use blinn_phong::backend::Backends;
+use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lighting::ShaderSet;
-use blinn_phong::render::Renderer;
-use blinn_phong::stress;
+use blinn_phong::lab::stress;
+use blinn_phong::scene::lighting::ShaderSet;
 
 fn main() -> ExitCode {
     let mut output = PathBuf::from("STABILITY.md");
@@ -106,7 +106,7 @@ fn far() -> ExitCode {
 fn random_scenes(n: usize) -> blinn_phong::Result<bool> {
     let mut renderer = Renderer::new(&DeviceSelector::from_flag_or_env(None))?;
     if std::env::var_os("STRESS_DEFAULT_SKIPS").is_none() {
-        renderer.set_skips(blinn_phong::skip::Skips::NONE);
+        renderer.set_skips(blinn_phong::scene::skip::Skips::NONE);
     }
     let mut failed = 0;
     let mut worst = 0;
@@ -197,11 +197,11 @@ fn write_images(
     let (w, h) = (reference.width, reference.height);
     let gl8 = stress::quantize(&gl, w, h);
     let ref8 = reference.to_rgba8();
-    let opts = blinn_phong::compare::CompareOptions {
-        background: Some(stress::BACKGROUND.map(blinn_phong::reference::to_unorm8)),
+    let opts = blinn_phong::lab::compare::CompareOptions {
+        background: Some(stress::BACKGROUND.map(blinn_phong::backend::reference::to_unorm8)),
         mask: None,
     };
-    let diff = blinn_phong::compare::difference_map(&gl8, &ref8, &opts);
+    let diff = blinn_phong::lab::compare::difference_map(&gl8, &ref8, &opts);
     let name = format!("{}-{set}-{combo}", case.name).replace('/', "-");
     for (tag, img) in [("gl", gl8), ("ref", ref8), ("diff", diff)] {
         let big = image::imageops::resize(

@@ -5,17 +5,18 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+use blinn_phong::backend::opengl::Renderer;
+use blinn_phong::backend::opengl::turntable::{Sink, Turntable};
 use blinn_phong::backend::{Backend, Backends};
-use blinn_phong::bench::frontier::Frontier;
-use blinn_phong::bench::{six_combinations, time_frames};
-use blinn_phong::compare::{CompareOptions, difference_map};
 use blinn_phong::gl::{DeviceSelector, HeadlessContext, list_devices};
-use blinn_phong::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+use blinn_phong::lab::bench::frontier::Frontier;
+use blinn_phong::lab::bench::{six_combinations, time_frames};
+use blinn_phong::lab::compare::{CompareOptions, difference_map};
+use blinn_phong::pipeline::Variant;
+use blinn_phong::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+use blinn_phong::scene::load::LoadedScene;
 use blinn_phong::scene::{Overrides, Scene, parse_size};
-use blinn_phong::shaders::Variant;
-use blinn_phong::turntable::{Sink, Turntable};
-use blinn_phong::world::LoadedScene;
-use blinn_phong::{Error, Result, output, render::Renderer};
+use blinn_phong::{Error, Result, output};
 
 #[derive(Parser)]
 #[command(
@@ -298,8 +299,12 @@ fn render(args: &RenderArgs) -> Result<()> {
         } else {
             Turntable::pipelined(frames)
         };
-        let stats =
-            blinn_phong::turntable::run(&mut Renderer::new(&device)?, &loaded, &sink, &turntable)?;
+        let stats = blinn_phong::backend::opengl::turntable::run(
+            &mut Renderer::new(&device)?,
+            &loaded,
+            &sink,
+            &turntable,
+        )?;
         eprintln!(
             "{} frames in {:.2} s ({:.1} frames/s)",
             stats.frames,
@@ -367,7 +372,7 @@ fn is_png(p: &Path) -> bool {
 }
 
 fn read_png(path: &Path) -> Result<image::RgbaImage> {
-    blinn_phong::mesh::load_texture(path)
+    blinn_phong::scene::mesh::load_texture(path)
 }
 
 fn parse_rgb(text: &str) -> Result<[u8; 3]> {
@@ -406,14 +411,14 @@ fn compare(args: &CompareArgs) -> Result<bool> {
             let background = scene
                 .output
                 .background
-                .map(blinn_phong::reference::to_unorm8);
+                .map(blinn_phong::backend::reference::to_unorm8);
             let loaded = LoadedScene::load(scene)?;
             if args.mask_silhouette {
                 let (w, h) = (loaded.scene.output.width, loaded.scene.output.height);
-                let hits = blinn_phong::analytic::trace(&loaded).map_err(|e| {
+                let hits = blinn_phong::backend::analytic::trace(&loaded).map_err(|e| {
                     Error::invalid("--mask-silhouette", format!("no exact silhouette: {e}"))
                 })?;
-                mask = Some(blinn_phong::analytic::silhouette_mask(
+                mask = Some(blinn_phong::backend::analytic::silhouette_mask(
                     &hits, w as usize, h as usize,
                 ));
             }
@@ -436,7 +441,7 @@ fn compare(args: &CompareArgs) -> Result<bool> {
         background,
         mask: mask.as_deref(),
     };
-    let metrics = blinn_phong::compare::compare(&a, &b, &opts)?;
+    let metrics = blinn_phong::lab::compare::compare(&a, &b, &opts)?;
     if let Some(path) = &args.diff {
         output::write_png(path, &difference_map(&a, &b, &opts))?;
     }
@@ -453,17 +458,18 @@ fn accuracy(output: &Path, size: u32, sweep_size: u32, device: Option<&str>) -> 
     let gl = backends.gl()?.info();
     let renderer = format!("{} ({})", gl.renderer, gl.version);
     eprintln!("accuracy: GL against the reference, every combination at {size}x{size}");
-    let matrix = blinn_phong::accuracy::gl_vs_reference(&mut backends, size)?;
+    let matrix = blinn_phong::lab::accuracy::gl_vs_reference(&mut backends, size)?;
     eprintln!("accuracy: tessellation sweep at {sweep_size}x{sweep_size}");
     let segments = [8, 16, 32, 64, 128, 256, 512, 1024];
-    let sweep = blinn_phong::accuracy::tessellation_sweep(&mut backends, &segments, sweep_size)?;
-    let md = blinn_phong::accuracy::report(&matrix, &sweep, size, sweep_size, &renderer);
+    let sweep =
+        blinn_phong::lab::accuracy::tessellation_sweep(&mut backends, &segments, sweep_size)?;
+    let md = blinn_phong::lab::accuracy::report(&matrix, &sweep, size, sweep_size, &renderer);
     output::write_atomically(output, md.as_bytes())
 }
 
 fn stress(output: &Path, device: Option<&str>) -> Result<bool> {
     let mut backends = Backends::new(DeviceSelector::from_flag_or_env(device));
-    let report = blinn_phong::stress::stability_report(&mut backends)?;
+    let report = blinn_phong::lab::stress::stability_report(&mut backends)?;
     output::write_atomically(output, report.markdown.as_bytes())?;
     for f in &report.failures {
         eprintln!("blinn-phong stress: FAIL {f}");
@@ -473,7 +479,9 @@ fn stress(output: &Path, device: Option<&str>) -> Result<bool> {
 
 fn view(args: &ViewArgs) -> Result<()> {
     let scene = load_scene(args.scene.as_deref(), &args.overrides)?;
-    blinn_phong::viewer::run(blinn_phong::viewer::ViewOptions::new(scene))
+    blinn_phong::backend::opengl::viewer::run(
+        blinn_phong::backend::opengl::viewer::ViewOptions::new(scene),
+    )
 }
 
 fn bench(args: &BenchArgs) -> Result<()> {
@@ -495,8 +503,12 @@ fn bench(args: &BenchArgs) -> Result<()> {
                 .frontier
                 .clone()
                 .unwrap_or_else(|| args.out.join("frontier.toml"));
-            let table =
-                blinn_phong::bench::sweep_suite(&mut renderer, args.quick, &args.out, &frontier)?;
+            let table = blinn_phong::lab::bench::sweep_suite(
+                &mut renderer,
+                args.quick,
+                &args.out,
+                &frontier,
+            )?;
             println!("cheapest configuration within each RMSE budget (LSB):");
             print!("{table}");
             println!(
@@ -507,22 +519,25 @@ fn bench(args: &BenchArgs) -> Result<()> {
             Ok(())
         }
         Suite::Skips => {
-            let table = blinn_phong::bench::skips_suite(&mut renderer, args.quick, &args.out)?;
+            let table = blinn_phong::lab::bench::skips_suite(&mut renderer, args.quick, &args.out)?;
             print!("{table}");
             Ok(())
         }
         Suite::Targets => {
-            let table = blinn_phong::bench::targets_suite(&mut renderer, args.quick, &args.out)?;
+            let table =
+                blinn_phong::lab::bench::targets_suite(&mut renderer, args.quick, &args.out)?;
             print!("{table}");
             Ok(())
         }
         Suite::Turntable => {
-            let table = blinn_phong::bench::turntable_suite(&mut renderer, args.quick, &args.out)?;
+            let table =
+                blinn_phong::lab::bench::turntable_suite(&mut renderer, args.quick, &args.out)?;
             print!("{table}");
             Ok(())
         }
         Suite::Scaling => {
-            let slopes = blinn_phong::bench::scaling_suite(&mut renderer, args.quick, &args.out)?;
+            let slopes =
+                blinn_phong::lab::bench::scaling_suite(&mut renderer, args.quick, &args.out)?;
             print!("{slopes}");
             Ok(())
         }

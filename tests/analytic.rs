@@ -1,13 +1,13 @@
 //! Shading models against the exact surface (`--backend analytic`), and `compare`'s exit
 //! codes.
 
-use blinn_phong::accuracy::sphere_scene;
-use blinn_phong::analytic;
+use blinn_phong::backend::analytic;
 use blinn_phong::backend::{Backend, Backends};
-use blinn_phong::compare::{CompareOptions, Metrics, compare};
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lighting::ShadingModel;
-use blinn_phong::world::LoadedScene;
+use blinn_phong::lab::accuracy::sphere_scene;
+use blinn_phong::lab::compare::{CompareOptions, Metrics, compare};
+use blinn_phong::scene::lighting::ShadingModel;
+use blinn_phong::scene::load::LoadedScene;
 
 mod common;
 
@@ -27,7 +27,7 @@ fn against_exact(
         .scene
         .output
         .background
-        .map(blinn_phong::reference::to_unorm8);
+        .map(blinn_phong::backend::reference::to_unorm8);
     compare(
         &image,
         &exact,
@@ -295,8 +295,8 @@ fn tutorial_vertex_normalized_l_and_v_err_more_than_corrected_on_a_near_light() 
             .unwrap();
         compare(&image, &exact, &opts).unwrap().rmse_lsb
     };
-    let tutorial = rmse(blinn_phong::lighting::ShaderSet::Tutorial);
-    let corrected = rmse(blinn_phong::lighting::ShaderSet::Corrected);
+    let tutorial = rmse(blinn_phong::scene::lighting::ShaderSet::Tutorial);
+    let corrected = rmse(blinn_phong::scene::lighting::ShaderSet::Corrected);
     eprintln!(
         "near light, plane of 2x2 quads, RMSE vs analytic: tutorial {tutorial:.3}, corrected {corrected:.3}"
     );
@@ -374,7 +374,7 @@ fn flat_cube_matches_the_exact_cube_away_from_silhouettes_and_edges() {
             .scene
             .output
             .background
-            .map(blinn_phong::reference::to_unorm8);
+            .map(blinn_phong::backend::reference::to_unorm8);
         // Crease pixels: masked for a change of face, not of object.
         let crease = mask
             .iter()

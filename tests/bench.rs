@@ -3,12 +3,12 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use blinn_phong::bench::frontier::Frontier;
+use blinn_phong::backend::opengl::Renderer;
+use blinn_phong::backend::opengl::turntable::{Sink, Turntable, frame_path};
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::render::Renderer;
+use blinn_phong::lab::bench::frontier::Frontier;
 use blinn_phong::scene::Scene;
-use blinn_phong::turntable::{Sink, Turntable, frame_path};
-use blinn_phong::world::LoadedScene;
+use blinn_phong::scene::load::LoadedScene;
 
 const BIN: &str = env!("CARGO_BIN_EXE_blinn-phong");
 
@@ -184,8 +184,9 @@ fn pipelined_and_plain_turntables_write_the_same_frames() {
     let b = Sink::Pngs(dir.join("b.png"));
     let mut piped = Turntable::pipelined(frames);
     piped.in_flight = 2;
-    blinn_phong::turntable::run(&mut r, &loaded, &a, &piped).unwrap();
-    blinn_phong::turntable::run(&mut r, &loaded, &b, &Turntable::plain(frames)).unwrap();
+    blinn_phong::backend::opengl::turntable::run(&mut r, &loaded, &a, &piped).unwrap();
+    blinn_phong::backend::opengl::turntable::run(&mut r, &loaded, &b, &Turntable::plain(frames))
+        .unwrap();
     let mut distinct = std::collections::HashSet::new();
     for i in 0..frames {
         let x = std::fs::read(frame_path(&dir.join("a.png"), i)).unwrap();

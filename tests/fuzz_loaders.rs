@@ -19,9 +19,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::time::Duration;
 
-use blinn_phong::mesh::{load_obj, load_obj_str, load_texture};
 use blinn_phong::scene::Scene;
-use blinn_phong::world::{DEFAULT_MAX_TRIANGLES, LoadedScene};
+use blinn_phong::scene::load::{DEFAULT_MAX_TRIANGLES, LoadedScene};
+use blinn_phong::scene::mesh::{load_obj, load_obj_str, load_texture};
 use proptest::prelude::*;
 use proptest::sample::Index;
 
@@ -37,7 +37,7 @@ const ALLOC_LIMIT: usize = 64 << 20;
 /// Textures: an image format stores its size in a header, and decoders allocate the image
 /// before reading its data, so a small (or truncated) file may cost up to the texture
 /// loader's limit, and no more.
-const TEXTURE_ALLOC_LIMIT: usize = blinn_phong::mesh::MAX_TEXTURE_BYTES as usize;
+const TEXTURE_ALLOC_LIMIT: usize = blinn_phong::scene::mesh::MAX_TEXTURE_BYTES as usize;
 
 // ------------------------------------------------------------ allocation watch ---
 

@@ -11,14 +11,14 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use blinn_phong::Error;
+use blinn_phong::backend::legacy::LegacyRenderer;
 use blinn_phong::backend::{Backend, Backends};
-use blinn_phong::compare::{CompareOptions, Metrics, compare, difference_map};
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::legacy::LegacyRenderer;
-use blinn_phong::lighting::{ShaderSet, ShadingModel};
+use blinn_phong::lab::compare::{CompareOptions, Metrics, compare, difference_map};
+use blinn_phong::pipeline::Variant;
+use blinn_phong::scene::lighting::{ShaderSet, ShadingModel};
+use blinn_phong::scene::load::LoadedScene;
 use blinn_phong::scene::{Overrides, Scene};
-use blinn_phong::shaders::Variant;
-use blinn_phong::world::LoadedScene;
 use common::legacy;
 use image::RgbaImage;
 
@@ -405,7 +405,7 @@ fn fixed_function_set_matches_the_legacy_pipeline_and_the_reference() {
         let got = gl
             .render(&scene)
             .unwrap_or_else(|e| panic!("{}: fixed-function set: {e}", c.name));
-        let reference = blinn_phong::reference::render(&scene)
+        let reference = blinn_phong::backend::reference::render(&scene)
             .unwrap_or_else(|e| panic!("{}: reference: {e}", c.name));
         let pairs = [
             ("gl-vs-legacy", &want, &got),
@@ -1058,14 +1058,20 @@ fn the_legacy_pipeline_culls_what_the_other_backends_cull() {
     }
     loaded.objects[0].mesh = std::sync::Arc::new(mesh);
     assert_eq!(
-        blinn_phong::reference::culled_objects(&loaded, &blinn_phong::skip::Skips::default()),
+        blinn_phong::backend::reference::culled_objects(
+            &loaded,
+            &blinn_phong::scene::skip::Skips::default()
+        ),
         [true]
     );
     let pipeline = legacy().render(&loaded).expect("legacy render");
-    let culled = blinn_phong::reference::render(&loaded).expect("reference");
-    let both = blinn_phong::reference::render_linear_with(&loaded, &blinn_phong::skip::Skips::NONE)
-        .expect("reference")
-        .to_rgba8();
+    let culled = blinn_phong::backend::reference::render(&loaded).expect("reference");
+    let both = blinn_phong::backend::reference::render_linear_with(
+        &loaded,
+        &blinn_phong::scene::skip::Skips::NONE,
+    )
+    .expect("reference")
+    .to_rgba8();
     let m = metrics(&pipeline, &culled);
     assert!(within_bounds(&m), "legacy vs the culling reference: {m:?}");
     let m = metrics(&pipeline, &both);
@@ -1092,7 +1098,7 @@ fn the_legacy_pipeline_draws_in_the_other_backends_order() {
         centre[1] > 200 && centre[0] < 150,
         "centre {centre:?}: the green object wins"
     );
-    let reference = blinn_phong::reference::render(&loaded).expect("reference");
+    let reference = blinn_phong::backend::reference::render(&loaded).expect("reference");
     let m = metrics(&pipeline, &reference);
     assert!(within_bounds(&m), "legacy vs reference: {m:?}");
 }

@@ -1,4 +1,4 @@
-//! The GL renderer against the CPU reference renderer (`blinn_phong::reference`).
+//! The GL renderer against the CPU reference renderer (`blinn_phong::backend::reference`).
 //!
 //! Every combination of shader set (tutorial, corrected), shading (flat by both methods,
 //! Gouraud, Phong), reflection model (Phong, Blinn-Phong) and light (point, directional) is
@@ -27,12 +27,12 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
+use blinn_phong::backend::opengl::Renderer;
+use blinn_phong::backend::reference::{self, LinearImage};
 use blinn_phong::gl::ColorFormat;
-use blinn_phong::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
-use blinn_phong::reference::{self, LinearImage};
-use blinn_phong::render::Renderer;
-use blinn_phong::skip::Skips;
-use blinn_phong::world::LoadedScene;
+use blinn_phong::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+use blinn_phong::scene::load::LoadedScene;
+use blinn_phong::scene::skip::Skips;
 use image::RgbaImage;
 
 use common::{ROOT, renderer};
@@ -491,7 +491,7 @@ fn gl_with(gl: &mut Renderer, loaded: &LoadedScene, skips: Skips) -> (RgbaImage,
 }
 
 /// With the default skips, GL and the reference take the same culling decision per object
-/// ([`blinn_phong::skip::culls_back_faces`]) and agree within the accuracy bound; with
+/// ([`blinn_phong::scene::skip::culls_back_faces`]) and agree within the accuracy bound; with
 /// none, neither culls and they agree as well.
 #[test]
 fn culling_decision_and_image_match_gl() {
@@ -558,7 +558,7 @@ fn reference_culls_what_gl_culls() {
         t.swap(1, 2);
     }
     assert!(
-        blinn_phong::skip::is_closed(&mesh),
+        blinn_phong::scene::skip::is_closed(&mesh),
         "inside out, still closed"
     );
     loaded.objects[0].mesh = std::sync::Arc::new(mesh);

@@ -7,9 +7,9 @@ mod common;
 
 use std::collections::HashSet;
 
-use blinn_phong::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+use blinn_phong::pipeline::Variant;
 use blinn_phong::scene::Scene;
-use blinn_phong::shaders::Variant;
+use blinn_phong::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
 use common::{
     Camera, check, count_over, coverage, mask_image, ray_plane, ray_sphere, render_scene, renderer,
     rgb, rgb_u8, scene, to_u8,

@@ -4,11 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
+use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lighting::{ShaderSet, ShadingModel};
-use blinn_phong::render::Renderer;
+use blinn_phong::scene::lighting::{ShaderSet, ShadingModel};
+use blinn_phong::scene::load::LoadedScene;
 use blinn_phong::scene::{DEFAULT_SCENE_TOML, Light, Overrides, Scene, Shape};
-use blinn_phong::world::LoadedScene;
 
 /// The scenes the project promises, one per feature.
 const EXPECTED: [&str; 12] = [

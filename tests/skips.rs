@@ -4,12 +4,12 @@
 
 use std::path::Path;
 
+use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::gl::ColorFormat;
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::render::Renderer;
 use blinn_phong::scene::Scene;
-use blinn_phong::skip::Skips;
-use blinn_phong::world::LoadedScene;
+use blinn_phong::scene::load::LoadedScene;
+use blinn_phong::scene::skip::Skips;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
@@ -142,7 +142,7 @@ fn reference_takes_the_renderers_culling_decisions() {
     for skips in [Skips::ALL, Skips::NONE] {
         r.set_skips(skips);
         let gpu = r.upload(&crowd, ColorFormat::Rgba8).unwrap();
-        let culled = blinn_phong::reference::culled_objects(&crowd, &skips);
+        let culled = blinn_phong::backend::reference::culled_objects(&crowd, &skips);
         // The sphere at x = 30 is beyond the near plane too, but out of view: GL counts the
         // objects it draws.
         let expect = if skips.cull_back_faces {

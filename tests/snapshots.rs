@@ -17,7 +17,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use blinn_phong::gl::{DEVICE_ENV, DeviceSelector};
-use blinn_phong::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+use blinn_phong::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
 use blinn_phong::scene::{Overrides, Scene};
 use image::RgbaImage;
 

@@ -5,10 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::gl::{ColorFormat, DeviceSelector, live_objects};
-use blinn_phong::render::Renderer;
 use blinn_phong::scene::Scene;
-use blinn_phong::world::LoadedScene;
+use blinn_phong::scene::load::LoadedScene;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 const BIN: &str = env!("CARGO_BIN_EXE_blinn-phong");
@@ -77,7 +77,7 @@ fn soak_1000_frames_and_100_reloads_free_everything() {
             .expect("soak scene parses");
         let mut loaded = LoadedScene::load(scene).expect("soak scene loads");
         // Alternate the shading model so every variant is drawn (programs are cached).
-        loaded.scene.render.shading = blinn_phong::stress::COMBOS[reload % 8].shading;
+        loaded.scene.render.shading = blinn_phong::lab::stress::COMBOS[reload % 8].shading;
         let format = if reload % 2 == 0 {
             ColorFormat::Rgba8
         } else {

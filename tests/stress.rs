@@ -13,12 +13,12 @@ mod common;
 
 use std::cell::RefCell;
 
+use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::backend::{Backend, Backends};
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
-use blinn_phong::render::Renderer;
-use blinn_phong::skip::Skips;
-use blinn_phong::stress::{self, COMBOS, Combo, RandomParams, far};
+use blinn_phong::lab::stress::{self, COMBOS, Combo, RandomParams, far};
+use blinn_phong::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+use blinn_phong::scene::skip::Skips;
 use common::{legacy, renderer};
 use proptest::prelude::*;
 
@@ -436,7 +436,7 @@ fn far_from_origin_in_the_mesh_file_itself() {
     let mut scene = base.scene.translated(offset).unwrap();
     scene.objects[0].shape = blinn_phong::scene::Shape::Mesh(path);
     scene.objects[0].translate = [0.0; 3];
-    let far_scene = blinn_phong::world::LoadedScene::load(scene).unwrap();
+    let far_scene = blinn_phong::scene::load::LoadedScene::load(scene).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
     let mesh = &far_scene.objects[0].mesh;
     assert!(

@@ -5,7 +5,7 @@ use std::sync::Arc;
 use glow::HasContext;
 
 use crate::error::{Error, Result};
-use crate::mesh::Mesh;
+use crate::scene::mesh::Mesh;
 
 /// A mesh uploaded as separate attribute buffers plus a `u32` index buffer.
 pub struct GpuMesh {
@@ -17,7 +17,7 @@ pub struct GpuMesh {
 }
 
 /// A mesh's vertex arrays as every backend uploads them: positions, the unit normals of
-/// [`crate::mesh::unit_normal`] (normalized in f64, so tiny and denormal normals keep their
+/// [`crate::scene::mesh::unit_normal`] (normalized in f64, so tiny and denormal normals keep their
 /// direction on every driver), and texcoords when the mesh has them; flat f32.
 pub(super) struct VertexData {
     pub(super) positions: Vec<f32>,
@@ -32,7 +32,7 @@ impl VertexData {
             normals: mesh
                 .normals
                 .iter()
-                .flat_map(|&n| crate::mesh::unit_normal(n).to_array())
+                .flat_map(|&n| crate::scene::mesh::unit_normal(n).to_array())
                 .collect(),
             texcoords: mesh
                 .texcoords

@@ -22,7 +22,7 @@ use super::context::{
 };
 use super::geometry::{VertexData, bytes_of_f32, bytes_of_u32};
 use crate::error::{Error, Result};
-use crate::mesh::Mesh;
+use crate::scene::mesh::Mesh;
 
 // Enumerants of the compatibility profile (OpenGL 2.1 specification, table 6.x); glow
 // carries only the core profile's.

@@ -26,7 +26,7 @@ use crate::error::{Error, Result};
 
 /// A winit window with a current OpenGL 3.3 core context on its surface.
 ///
-/// Drop every GL object made on [`WindowContext::gl`] (a [`crate::render::Renderer`], its
+/// Drop every GL object made on [`WindowContext::gl`] (a [`crate::backend::opengl::Renderer`], its
 /// scenes) before this value: the context goes with it.
 pub struct WindowContext {
     gl: Arc<glow::Context>,

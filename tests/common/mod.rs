@@ -5,10 +5,10 @@
 
 use std::path::{Path, PathBuf};
 
+use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::render::Renderer;
 use blinn_phong::scene::Scene;
-use blinn_phong::world::LoadedScene;
+use blinn_phong::scene::load::LoadedScene;
 use glam::{DVec2, DVec3};
 use image::{Rgba, RgbaImage};
 
@@ -23,8 +23,8 @@ pub fn renderer() -> Renderer {
 
 /// The legacy fixed-function pipeline on the device `BLINN_PHONG_DEVICE` names; panics,
 /// naming the reason, when no compatibility-profile context can be created.
-pub fn legacy() -> blinn_phong::legacy::LegacyRenderer {
-    blinn_phong::legacy::LegacyRenderer::new(&DeviceSelector::from_flag_or_env(None))
+pub fn legacy() -> blinn_phong::backend::legacy::LegacyRenderer {
+    blinn_phong::backend::legacy::LegacyRenderer::new(&DeviceSelector::from_flag_or_env(None))
         .unwrap_or_else(|e| {
             panic!(
                 "could not create a compatibility-profile context for the legacy backend: \

@@ -1,0 +1,371 @@
+//! Turntables: `render --frames N` draws the scene N times, every object turned a further
+//! 360/N degrees about the world's Y axis each frame, and writes numbered PNGs
+//! (`out.png` -> `out-0000.png`, `out-0001.png`, ...) or one animated GIF (`spin.gif`).
+//!
+//! The pipelined loop keeps the renderer busy: each frame's pixels are copied into a pixel
+//! buffer object (2 or 3 in flight) and picked up a few frames later, and encoding (PNG, or
+//! GIF palette quantization) runs on worker threads, so that frames per second approach
+//! 1 / max(render, encode) rather than 1 / (render + read + encode), the plain loop's.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, Sender, channel, sync_channel};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use glam::DMat4;
+
+use crate::backend::opengl::Renderer;
+use crate::error::{Error, Result};
+use crate::gl::{ColorFormat, PixelBuffers};
+use crate::scene::load::LoadedScene;
+
+/// Where the frames go.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Sink {
+    /// Numbered PNGs next to this path (`out.png` -> `out-0000.png`, ...).
+    Pngs(PathBuf),
+    /// One animated GIF.
+    Gif(PathBuf),
+}
+
+impl Sink {
+    /// The sink for an output path: `.png` gives numbered PNGs, `.gif` an animated GIF.
+    pub fn for_output(path: &Path) -> Result<Sink> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("png") => Ok(Sink::Pngs(path.to_path_buf())),
+            Some("gif") => Ok(Sink::Gif(path.to_path_buf())),
+            _ => Err(Error::Image {
+                path: path.into(),
+                message: "a turntable is written as numbered .png files or one .gif".into(),
+            }),
+        }
+    }
+}
+
+/// The path of frame `index` of a numbered-PNG turntable: `out.png` -> `out-0007.png`.
+pub fn frame_path(output: &Path, index: usize) -> PathBuf {
+    let stem = output
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    output.with_file_name(format!("{stem}-{index:04}.png"))
+}
+
+/// How a turntable is drawn.
+#[derive(Clone, Copy, Debug)]
+pub struct Turntable {
+    /// Frames (360/frames degrees apart).
+    pub frames: usize,
+    /// Pixel buffers and encoder threads (else the plain render-read-encode loop).
+    pub pipelined: bool,
+    /// Readbacks in flight (pixel buffers), 2 or 3.
+    pub in_flight: usize,
+    /// Encoder threads.
+    pub encoders: usize,
+}
+
+impl Turntable {
+    /// The pipelined turntable: 3 readbacks in flight, one encoder per core (at least 2).
+    pub fn pipelined(frames: usize) -> Self {
+        let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+        Turntable {
+            frames,
+            pipelined: true,
+            in_flight: 3,
+            encoders: cores.max(2),
+        }
+    }
+
+    /// The plain loop: render, read, encode, write, one frame after the other.
+    pub fn plain(frames: usize) -> Self {
+        Turntable {
+            frames,
+            pipelined: false,
+            in_flight: 1,
+            encoders: 0,
+        }
+    }
+}
+
+/// What a turntable run took.
+#[derive(Clone, Copy, Debug)]
+pub struct Stats {
+    /// Frames written.
+    pub frames: usize,
+    /// From the first draw to the last file written.
+    pub elapsed: Duration,
+}
+
+impl Stats {
+    /// Frames per second.
+    pub fn fps(&self) -> f64 {
+        self.frames as f64 / self.elapsed.as_secs_f64()
+    }
+}
+
+/// The model matrix of an object in frame `index` of `frames`: turned about world Y.
+pub fn turned(model: &DMat4, index: usize, frames: usize) -> DMat4 {
+    let angle = std::f64::consts::TAU * index as f64 / frames.max(1) as f64;
+    DMat4::from_rotation_y(angle) * *model
+}
+
+/// A frame made ready for the sink on a worker thread.
+enum Encoded {
+    /// Written to its PNG.
+    Written,
+    /// Quantized for the GIF, to be written in order.
+    GifFrame(gif::Frame<'static>),
+}
+
+/// GIF frame delay, hundredths of a second (25 frames/s).
+const GIF_DELAY: u16 = 4;
+
+fn encode(sink: &Sink, index: usize, image: image::RgbaImage) -> Result<Encoded> {
+    match sink {
+        Sink::Pngs(base) => {
+            crate::output::write_png(&frame_path(base, index), &image)?;
+            Ok(Encoded::Written)
+        }
+        Sink::Gif(path) => {
+            let (w, h) = image.dimensions();
+            let (w, h) = match (u16::try_from(w), u16::try_from(h)) {
+                (Ok(w), Ok(h)) => (w, h),
+                _ => {
+                    return Err(Error::Image {
+                        path: path.clone(),
+                        message: "a GIF is at most 65535 pixels on a side".into(),
+                    });
+                }
+            };
+            let mut rgba = image.into_raw();
+            let mut frame = gif::Frame::from_rgba_speed(w, h, &mut rgba, 10);
+            frame.delay = GIF_DELAY;
+            // LZW-compress here, on the worker, so the in-order writer only copies bytes.
+            frame.make_lzw_pre_encoded();
+            Ok(Encoded::GifFrame(frame))
+        }
+    }
+}
+
+/// Writes a GIF's frames in order as they arrive (out of order) and the file at the end.
+struct GifWriter {
+    path: PathBuf,
+    encoder: gif::Encoder<Vec<u8>>,
+    pending: BTreeMap<usize, gif::Frame<'static>>,
+    next: usize,
+}
+
+impl GifWriter {
+    fn new(path: &Path, (w, h): (u32, u32)) -> Result<Self> {
+        let err = |e: &dyn std::fmt::Display| Error::Image {
+            path: path.into(),
+            message: e.to_string(),
+        };
+        let (w, h) = (
+            u16::try_from(w).map_err(|e| err(&e))?,
+            u16::try_from(h).map_err(|e| err(&e))?,
+        );
+        let mut encoder = gif::Encoder::new(Vec::new(), w, h, &[]).map_err(|e| err(&e))?;
+        encoder
+            .set_repeat(gif::Repeat::Infinite)
+            .map_err(|e| err(&e))?;
+        Ok(GifWriter {
+            path: path.into(),
+            encoder,
+            pending: BTreeMap::new(),
+            next: 0,
+        })
+    }
+
+    fn add(&mut self, index: usize, frame: gif::Frame<'static>) -> Result<()> {
+        self.pending.insert(index, frame);
+        while let Some(frame) = self.pending.remove(&self.next) {
+            self.encoder
+                .write_lzw_pre_encoded_frame(&frame)
+                .map_err(|e| Error::Image {
+                    path: self.path.clone(),
+                    message: e.to_string(),
+                })?;
+            self.next += 1;
+        }
+        Ok(())
+    }
+
+    fn finish(self) -> Result<()> {
+        let bytes = self.encoder.into_inner().map_err(|e| Error::Image {
+            path: self.path.clone(),
+            message: e.to_string(),
+        })?;
+        crate::output::write_atomically(&self.path, &bytes)
+    }
+}
+
+/// Takes encoded frames: nothing for PNGs (already written), in-order writing for a GIF.
+struct Finisher {
+    gif: Option<GifWriter>,
+}
+
+impl Finisher {
+    fn new(sink: &Sink, size: (u32, u32)) -> Result<Self> {
+        Ok(Finisher {
+            gif: match sink {
+                Sink::Gif(path) => Some(GifWriter::new(path, size)?),
+                Sink::Pngs(_) => None,
+            },
+        })
+    }
+
+    fn add(&mut self, index: usize, encoded: Encoded) -> Result<()> {
+        match (encoded, self.gif.as_mut()) {
+            (Encoded::GifFrame(f), Some(g)) => g.add(index, f),
+            _ => Ok(()),
+        }
+    }
+
+    fn finish(self) -> Result<()> {
+        match self.gif {
+            Some(g) => g.finish(),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Draws the turntable of `scene` into `sink`.
+pub fn run(
+    renderer: &mut Renderer,
+    scene: &LoadedScene,
+    sink: &Sink,
+    turntable: &Turntable,
+) -> Result<Stats> {
+    let frames = turntable.frames;
+    if frames == 0 {
+        return Err(Error::invalid("--frames", "must be at least 1"));
+    }
+    let size = (scene.scene.output.width, scene.scene.output.height);
+    let mut gpu = renderer.upload(scene, ColorFormat::Rgba8)?;
+    let models: Vec<DMat4> = scene.objects.iter().map(|o| o.model).collect();
+    let place = |gpu: &mut crate::backend::opengl::GpuScene, i: usize| {
+        for (k, m) in models.iter().enumerate() {
+            gpu.set_model(k, &turned(m, i, frames));
+        }
+    };
+    let start = Instant::now();
+    if !turntable.pipelined {
+        let mut finisher = Finisher::new(sink, size)?;
+        for i in 0..frames {
+            place(&mut gpu, i);
+            renderer.draw(&gpu)?;
+            let image = gpu.framebuffer()?.read_rgba8()?;
+            finisher.add(i, encode(sink, i, image)?)?;
+        }
+        finisher.finish()?;
+        return Ok(Stats {
+            frames,
+            elapsed: start.elapsed(),
+        });
+    }
+    let gl = renderer
+        .headless()
+        .map(|h| Arc::clone(h.gl()))
+        .ok_or_else(|| Error::Gl("a turntable needs a headless renderer".into()))?;
+    let mut pbos = PixelBuffers::new(&gl, size.0, size.1, turntable.in_flight.clamp(1, 8))?;
+    let workers = turntable.encoders.max(1);
+    std::thread::scope(|scope| -> Result<()> {
+        // Bounded: at most a few decoded frames wait for an encoder.
+        let (jobs, job_rx) = sync_channel::<(usize, image::RgbaImage)>(workers);
+        let job_rx = Arc::new(Mutex::new(job_rx));
+        let (done_tx, done_rx): (Sender<(usize, Result<Encoded>)>, Receiver<_>) = channel();
+        for _ in 0..workers {
+            let job_rx = Arc::clone(&job_rx);
+            let done_tx = done_tx.clone();
+            scope.spawn(move || {
+                loop {
+                    let job = job_rx.lock().map(|rx| rx.recv());
+                    let Ok(Ok((i, image))) = job else { break };
+                    if done_tx.send((i, encode(sink, i, image))).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(done_tx);
+        let finisher = scope.spawn(move || -> Result<()> {
+            let mut finisher = Finisher::new(sink, size)?;
+            let mut first_error = None;
+            for (i, r) in done_rx {
+                let r = r.and_then(|e| finisher.add(i, e));
+                if let Err(e) = r {
+                    first_error.get_or_insert(e);
+                }
+            }
+            match first_error {
+                Some(e) => Err(e),
+                None => finisher.finish(),
+            }
+        });
+        let mut in_flight = std::collections::VecDeque::new();
+        let mut render = || -> Result<()> {
+            for i in 0..frames {
+                place(&mut gpu, i);
+                renderer.draw(&gpu)?;
+                if in_flight.len() == pbos.len() {
+                    let (j, slot) = in_flight.pop_front().expect("ring is full");
+                    let image = pbos.finish(slot)?;
+                    jobs.send((j, image))
+                        .map_err(|_| Error::Gl("the encoders stopped".into()))?;
+                }
+                let slot = pbos.start(gpu.framebuffer()?)?;
+                in_flight.push_back((i, slot));
+            }
+            while let Some((j, slot)) = in_flight.pop_front() {
+                let image = pbos.finish(slot)?;
+                jobs.send((j, image))
+                    .map_err(|_| Error::Gl("the encoders stopped".into()))?;
+            }
+            Ok(())
+        };
+        let rendered = render();
+        drop(jobs);
+        let finished = finisher
+            .join()
+            .unwrap_or_else(|_| Err(Error::Gl("an encoder thread panicked".into())));
+        rendered.and(finished)
+    })?;
+    Ok(Stats {
+        frames,
+        elapsed: start.elapsed(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbered_frames_and_sinks() {
+        assert_eq!(
+            frame_path(Path::new("dir/out.png"), 7),
+            PathBuf::from("dir/out-0007.png")
+        );
+        assert_eq!(
+            Sink::for_output(Path::new("a.GIF")).unwrap(),
+            Sink::Gif("a.GIF".into())
+        );
+        assert!(Sink::for_output(Path::new("a.jpg")).is_err());
+    }
+
+    #[test]
+    fn a_full_turn_comes_back() {
+        let m = DMat4::from_translation(glam::DVec3::new(1.0, 2.0, 3.0));
+        let back = turned(&m, 12, 12);
+        assert!(back.abs_diff_eq(m, 1e-12));
+        let quarter = turned(&DMat4::IDENTITY, 1, 4);
+        let x = quarter.transform_vector3(glam::DVec3::X);
+        assert!((x - glam::DVec3::NEG_Z).length() < 1e-12);
+    }
+}

@@ -1,0 +1,323 @@
+//! The corrected shader set in f64: glsl/corrected/lighting.glsl, then the stage mains of
+//! shader.vert, shader.geom and shader.frag, function by function and in the same order,
+//! so that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
+//!
+//! The `#define`s of the variant (SHADING_*, REFLECTION_*, FLAT_GEOMETRY, USE_TEXTURE,
+//! LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
+//! [`Program::lights`]); the uniforms are the fields of [`Program`], named after them.
+
+use glam::{DVec2, DVec3, DVec4};
+
+use super::raster::{ClipVertex, FlatVaryings, Varyings};
+use super::texture::Texture;
+use super::{Matrices, Shader, VertexInput, get2, get3, put2, put3};
+use crate::scene::lighting::{ReflectionModel, ShadingModel};
+
+/// The variant's `#define`s (but LIGHT_COUNT).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Defines {
+    /// SHADING_FLAT, SHADING_GOURAUD or SHADING_PHONG.
+    pub shading: ShadingModel,
+    /// REFLECTION_PHONG or REFLECTION_BLINN_PHONG.
+    pub reflection: ReflectionModel,
+    /// FLAT_GEOMETRY: flat shading through the geometry shader.
+    pub flat_geometry: bool,
+    /// USE_TEXTURE: the texcoord attribute and `u_diffuseTexture` are used.
+    pub use_texture: bool,
+}
+
+/// Light `i`'s uniforms: element `i` of each uniform array.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Light {
+    /// `u_lightPosition[i]`: position (w = 1) or direction to the light (w = 0).
+    pub position: DVec4,
+    /// `u_lightAmbientIntensity[i]`.
+    pub ambient_intensity: DVec3,
+    /// `u_lightDiffuseIntensity[i]`.
+    pub diffuse_intensity: DVec3,
+    /// `u_lightSpecularIntensity[i]`.
+    pub specular_intensity: DVec3,
+}
+
+/// One program of the corrected set with its uniforms set.
+pub(crate) struct Program {
+    /// The `#define`s it was built with.
+    pub defines: Defines,
+    /// `u_modelMat`, `u_viewMat`, `u_projMat`, `u_normalMat`.
+    pub matrices: Matrices,
+    /// The light arrays; LIGHT_COUNT is their length.
+    pub lights: Vec<Light>,
+    /// `u_cameraPosition`.
+    pub camera_position: DVec3,
+    /// `u_matAmbientReflectance`.
+    pub mat_ambient_reflectance: DVec3,
+    /// `u_matDiffuseReflectance`.
+    pub mat_diffuse_reflectance: DVec3,
+    /// `u_matSpecularReflectance`.
+    pub mat_specular_reflectance: DVec3,
+    /// `u_matShininess`.
+    pub mat_shininess: f64,
+    /// `u_diffuseTexture` (sampled only with USE_TEXTURE).
+    pub diffuse_texture: Texture,
+}
+
+/// Where each stage's `out` variables live in [`Varyings`] / [`FlatVaryings`].
+mod slot {
+    // SHADING_PHONG: vertex -> fragment.
+    pub const V_WORLD_POSITION: usize = 0;
+    pub const V_NORMAL: usize = 3;
+    // SHADING_GOURAUD: vertex -> fragment; SHADING_FLAT: the same in the flat varyings.
+    pub const V_AMBIENT_DIFFUSE: usize = 0;
+    pub const V_SPECULAR: usize = 3;
+    // USE_TEXTURE: `v_texcoord` after the others (flat shading has no smooth others).
+    pub const V_TEXCOORD: usize = 6;
+    pub const V_TEXCOORD_FLAT: usize = 0;
+    // FLAT_GEOMETRY: vertex -> geometry.
+    pub const G_WORLD_POSITION: usize = 0;
+    pub const G_OBJECT_POSITION: usize = 3;
+    pub const G_TEXCOORD: usize = 6;
+}
+
+/// GLSL `reflect(I, N)`: `I - 2 dot(N, I) N`.
+fn reflect(i: DVec3, n: DVec3) -> DVec3 {
+    i - 2.0 * n.dot(i) * n
+}
+
+// ---- lighting.glsl ----
+
+/// GLSL: `safeNormalize`.
+// `!(m > 0.0)` as in the GLSL: true for NaN too.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+fn safe_normalize(v: DVec3) -> DVec3 {
+    let m = v.x.abs().max(v.y.abs()).max(v.z.abs());
+    if !(m > 0.0) || m.is_infinite() {
+        return DVec3::ZERO;
+    }
+    let v = v / m;
+    v * (1.0 / v.dot(v).sqrt())
+}
+
+/// GLSL: `specularPower`.
+fn specular_power(x: f64, shininess: f64) -> f64 {
+    if shininess == 0.0 {
+        1.0
+    } else {
+        x.powf(shininess)
+    }
+}
+
+impl Program {
+    /// GLSL: `ambientLighting`.
+    fn ambient_lighting(&self, i: usize) -> DVec3 {
+        self.mat_ambient_reflectance * self.lights[i].ambient_intensity
+    }
+
+    /// GLSL: `diffuseLighting`.
+    fn diffuse_lighting(&self, i: usize, n: DVec3, l: DVec3) -> DVec3 {
+        let diffuse_term = n.dot(l).clamp(0.0, 1.0);
+        self.mat_diffuse_reflectance * self.lights[i].diffuse_intensity * diffuse_term
+    }
+
+    /// GLSL: `specularLighting`.
+    // `!(dot(N, L) > 0.0)` as in the GLSL: true for NaN too.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    fn specular_lighting(&self, i: usize, n: DVec3, l: DVec3, v: DVec3) -> DVec3 {
+        if !(n.dot(l) > 0.0) {
+            return DVec3::ZERO;
+        }
+        let specular_term = match self.defines.reflection {
+            ReflectionModel::BlinnPhong => {
+                let h = safe_normalize(l + v);
+                specular_power(n.dot(h).clamp(0.0, 1.0), self.mat_shininess)
+            }
+            ReflectionModel::Phong => {
+                let r = reflect(-l, n);
+                specular_power(v.dot(r).clamp(0.0, 1.0), self.mat_shininess)
+            }
+        };
+        self.mat_specular_reflectance * self.lights[i].specular_intensity * specular_term
+    }
+
+    /// GLSL: `directionToLight`.
+    fn direction_to_light(&self, i: usize, world_position: DVec3) -> DVec3 {
+        let p = self.lights[i].position;
+        safe_normalize(if p.w == 0.0 {
+            p.truncate()
+        } else {
+            p.truncate() - world_position
+        })
+    }
+
+    /// GLSL: `lightingAt`; returns `(ambientDiffuse, specular)`.
+    fn lighting_at(&self, world_position: DVec3, normal: DVec3) -> (DVec3, DVec3) {
+        let n = safe_normalize(normal);
+        let v = safe_normalize(self.camera_position - world_position);
+        let mut ambient_diffuse = DVec3::ZERO;
+        let mut specular = DVec3::ZERO;
+        for i in 0..self.lights.len() {
+            let l = self.direction_to_light(i, world_position);
+            ambient_diffuse += self.ambient_lighting(i) + self.diffuse_lighting(i, n, l);
+            specular += self.specular_lighting(i, n, l, v);
+        }
+        (ambient_diffuse, specular)
+    }
+}
+
+// ---- shader.vert, shader.geom, shader.frag ----
+
+impl Shader for Program {
+    /// GLSL: shader.vert `main`.
+    fn vertex(&self, input: &VertexInput) -> ClipVertex {
+        let m = &self.matrices;
+        let world_position = m.model * input.position.extend(1.0);
+        let world = world_position.truncate();
+        let normal = safe_normalize(m.normal * input.normal);
+        let mut out = ClipVertex::at(m.proj * m.view * world_position);
+        let flat_geometry = self.defines.flat_geometry;
+        match self.defines.shading {
+            ShadingModel::Phong => {
+                put3(&mut out.smooth, slot::V_WORLD_POSITION, world);
+                put3(&mut out.smooth, slot::V_NORMAL, normal);
+            }
+            ShadingModel::Flat if flat_geometry => {
+                put3(&mut out.smooth, slot::G_WORLD_POSITION, world);
+                put3(&mut out.smooth, slot::G_OBJECT_POSITION, input.position);
+            }
+            ShadingModel::Gouraud => {
+                let (ambient_diffuse, specular) = self.lighting_at(world, normal);
+                put3(&mut out.smooth, slot::V_AMBIENT_DIFFUSE, ambient_diffuse);
+                put3(&mut out.smooth, slot::V_SPECULAR, specular);
+            }
+            ShadingModel::Flat => {
+                let (ambient_diffuse, specular) = self.lighting_at(world, normal);
+                put3(&mut out.flat, slot::V_AMBIENT_DIFFUSE, ambient_diffuse);
+                put3(&mut out.flat, slot::V_SPECULAR, specular);
+            }
+        }
+        if self.defines.use_texture {
+            let at = match self.defines.shading {
+                ShadingModel::Flat if flat_geometry => slot::G_TEXCOORD,
+                ShadingModel::Flat => slot::V_TEXCOORD_FLAT,
+                _ => slot::V_TEXCOORD,
+            };
+            put2(&mut out.smooth, at, input.texcoord);
+        }
+        out
+    }
+
+    fn has_geometry_shader(&self) -> bool {
+        self.defines.shading == ShadingModel::Flat && self.defines.flat_geometry
+    }
+
+    /// GLSL: shader.geom `main`.
+    fn geometry(&self, input: &[ClipVertex; 3]) -> [ClipVertex; 3] {
+        let object = |k: usize| get3(&input[k].smooth, slot::G_OBJECT_POSITION);
+        let face_normal =
+            self.matrices.normal * (object(1) - object(0)).cross(object(2) - object(0));
+        let world = get3(&input[2].smooth, slot::G_WORLD_POSITION);
+        let (ambient_diffuse, specular) = self.lighting_at(world, face_normal);
+        std::array::from_fn(|i| {
+            let mut out = ClipVertex::at(input[i].position);
+            put3(&mut out.flat, slot::V_AMBIENT_DIFFUSE, ambient_diffuse);
+            put3(&mut out.flat, slot::V_SPECULAR, specular);
+            if self.defines.use_texture {
+                let texcoord = get2(&input[i].smooth, slot::G_TEXCOORD);
+                put2(&mut out.smooth, slot::V_TEXCOORD_FLAT, texcoord);
+            }
+            out
+        })
+    }
+
+    /// GLSL: shader.frag `main`, reading the varyings.
+    fn fragment(&self, smooth: &Varyings, flat: &FlatVaryings) -> DVec3 {
+        let (input, texcoord_slot) = match self.defines.shading {
+            ShadingModel::Phong => (
+                FragmentInput::Phong {
+                    world_position: get3(smooth, slot::V_WORLD_POSITION),
+                    normal: get3(smooth, slot::V_NORMAL),
+                },
+                slot::V_TEXCOORD,
+            ),
+            ShadingModel::Gouraud => (
+                FragmentInput::Lit {
+                    ambient_diffuse: get3(smooth, slot::V_AMBIENT_DIFFUSE),
+                    specular: get3(smooth, slot::V_SPECULAR),
+                },
+                slot::V_TEXCOORD,
+            ),
+            ShadingModel::Flat => (
+                FragmentInput::Lit {
+                    ambient_diffuse: get3(flat, slot::V_AMBIENT_DIFFUSE),
+                    specular: get3(flat, slot::V_SPECULAR),
+                },
+                slot::V_TEXCOORD_FLAT,
+            ),
+        };
+        self.fragment_main(input, get2(smooth, texcoord_slot))
+    }
+}
+
+/// shader.frag's inputs but `v_texcoord`: by `#if defined(SHADING_PHONG)`.
+pub(crate) enum FragmentInput {
+    /// SHADING_PHONG: `v_worldPosition`, `v_normal`.
+    Phong {
+        /// `v_worldPosition`.
+        world_position: DVec3,
+        /// `v_normal`.
+        normal: DVec3,
+    },
+    /// Gouraud and flat shading: `v_ambientDiffuse`, `v_specular`.
+    Lit {
+        /// `v_ambientDiffuse`.
+        ambient_diffuse: DVec3,
+        /// `v_specular`.
+        specular: DVec3,
+    },
+}
+
+impl Program {
+    /// GLSL: shader.frag `main`, on its inputs.
+    pub(crate) fn fragment_main(&self, input: FragmentInput, v_texcoord: DVec2) -> DVec3 {
+        let (ambient_diffuse, specular) = match input {
+            FragmentInput::Phong {
+                world_position,
+                normal,
+            } => self.lighting_at(world_position, normal),
+            FragmentInput::Lit {
+                ambient_diffuse,
+                specular,
+            } => (ambient_diffuse, specular),
+        };
+        let diffuse_color = if self.defines.use_texture {
+            self.diffuse_texture.sample(v_texcoord)
+        } else {
+            DVec3::ONE
+        };
+        diffuse_color * ambient_diffuse + specular
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn safe_normalize_keeps_direction_of_tiny_and_huge_vectors_and_zero() {
+        assert_eq!(safe_normalize(DVec3::ZERO), DVec3::ZERO);
+        assert_eq!(
+            safe_normalize(DVec3::new(f64::INFINITY, 0.0, 0.0)),
+            DVec3::ZERO
+        );
+        for s in [1e-310, 1.0, 1e300] {
+            let n = safe_normalize(DVec3::new(3.0, 0.0, 4.0) * s);
+            assert!((n - DVec3::new(0.6, 0.0, 0.8)).length() < 1e-15, "{s}: {n}");
+        }
+    }
+
+    #[test]
+    fn specular_power_of_zero_shininess_is_one() {
+        assert_eq!(specular_power(0.0, 0.0), 1.0);
+        assert_eq!(specular_power(0.0, 2.0), 0.0);
+        assert_eq!(specular_power(0.5, 2.0), 0.25);
+    }
+}

@@ -1,0 +1,479 @@
+//! Before/after measurements of each skip of [`crate::scene::skip`], in one run: each experiment
+//! draws one scene with the skip off (before) and on (after), alternating in rounds so
+//! that a change in the machine's load falls on both, and checks that the images are the
+//! same.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use glam::{DMat3, DMat4, DQuat, DVec3};
+
+use crate::backend::opengl::Renderer;
+use crate::error::Result;
+use crate::gl::ColorFormat;
+use crate::lab::bench::{FrameStats, ms};
+use crate::scene::lighting::ShadingModel;
+use crate::scene::load::LoadedScene;
+use crate::scene::skip::Skips;
+use crate::scene::{Light, Scene};
+
+/// One skip's measurement.
+#[derive(Clone, Debug)]
+pub struct Measurement {
+    /// What is skipped.
+    pub skip: String,
+    /// The scene it was measured on.
+    pub scene: String,
+    /// Frame times with the skip off.
+    pub before: FrameStats,
+    /// Frame times with the skip on.
+    pub after: FrameStats,
+    /// Largest channel difference between the two images, LSB.
+    pub max_diff: u8,
+}
+
+impl Measurement {
+    /// Time saved, as a share of the time before (negative: slower).
+    pub fn gain(&self) -> f64 {
+        1.0 - self.after.median.as_secs_f64() / self.before.median.as_secs_f64()
+    }
+}
+
+/// How an experiment's frames are drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Mode {
+    /// Skips before and after.
+    Skips(Skips, Skips),
+    /// Before: each frame is also read back; after: not.
+    Readback,
+}
+
+struct Experiment {
+    skip: &'static str,
+    scene: String,
+    loaded: LoadedScene,
+    mode: Mode,
+}
+
+fn with(off: impl Fn(&mut Skips)) -> Mode {
+    let mut before = Skips::ALL;
+    off(&mut before);
+    Mode::Skips(before, Skips::ALL)
+}
+
+fn parse(text: &str, label: &str) -> Result<Scene> {
+    Scene::from_toml_str(
+        text,
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        Path::new(label),
+    )
+}
+
+fn bunny(shading: ShadingModel, size: (u32, u32)) -> Scene {
+    let mut s = Scene::bundled_default();
+    s.render.shading = shading;
+    s.output.width = size.0;
+    s.output.height = size.1;
+    s
+}
+
+fn directional(mut s: Scene) -> Scene {
+    s.lights =
+        vec![Light::directional([-1.0, -1.0, -1.0]).with_intensities([0.1; 3], [1.0; 3], [1.0; 3])];
+    s
+}
+
+fn unspecular(mut s: Scene) -> Scene {
+    for o in &mut s.objects {
+        o.material.specular = Some([0.0; 3]);
+    }
+    s
+}
+
+/// `n x m` objects of `shape` (TOML lines) on a grid in the plane z = 0, `step` apart.
+fn grid_scene(
+    shape: &str,
+    (n, m): (usize, usize),
+    step: f64,
+    scale: f64,
+    eye_z: f64,
+    size: (u32, u32),
+    shading: ShadingModel,
+) -> String {
+    let mut t = format!(
+        "[output]\nwidth = {}\nheight = {}\n[camera]\neye = [0.0, 0.0, {eye_z}]\n\
+         [render]\nshading = \"{shading}\"\n[[light]]\nposition = [2.0, 2.0, 12.0]\n",
+        size.0, size.1
+    );
+    for i in 0..n {
+        for j in 0..m {
+            let x = (i as f64 - (n - 1) as f64 / 2.0) * step;
+            let y = (j as f64 - (m - 1) as f64 / 2.0) * step;
+            let _ = write!(
+                t,
+                "[[object]]\n{shape}\ntranslate = [{x:.4}, {y:.4}, 0.0]\nrotate_deg = [20.0, 30.0, 0.0]\nscale = [{scale}, {scale}, {scale}]\n"
+            );
+        }
+    }
+    t
+}
+
+/// Spheres one behind the other along the view axis, listed farthest first (the worst
+/// order for early depth rejection), each covering most of the image.
+fn depth_stack(count: usize, size: (u32, u32)) -> String {
+    let mut t = format!(
+        "[output]\nwidth = {}\nheight = {}\n[camera]\neye = [0.0, 0.0, 3.0]\n\
+         [render]\nshading = \"phong\"\n[[light]]\nposition = [2.0, 2.0, 4.0]\n",
+        size.0, size.1
+    );
+    for k in 0..count {
+        let z = -(count as f64 - 1.0 - k as f64) * 0.6;
+        let _ = write!(
+            t,
+            "[[object]]\nprimitive = \"sphere\"\nsegments = 64\nrings = 32\ntranslate = [{:.2}, 0.0, {z:.2}]\n",
+            0.1 * k as f64
+        );
+    }
+    t
+}
+
+fn experiments(quick: bool) -> Result<Vec<Experiment>> {
+    let big = if quick { (256, 192) } else { (1024, 768) };
+    let load = |s: Scene| LoadedScene::load(s);
+    let size_label = format!("{}x{}", big.0, big.1);
+    let mut out = Vec::new();
+    let mut push = |skip: &'static str, scene: String, loaded: LoadedScene, mode: Mode| {
+        out.push(Experiment {
+            skip,
+            scene,
+            loaded,
+            mode,
+        })
+    };
+    let all_specialisations = |s: &mut Skips| {
+        s.specialise_texture = false;
+        s.specialise_specular = false;
+        s.specialise_light_count = false;
+        s.specialise_directional = false;
+    };
+    push(
+        "none (control: the same before and after, the noise floor)",
+        format!("bunny, phong, {size_label}"),
+        load(bunny(ShadingModel::Phong, big))?,
+        Mode::Skips(Skips::ALL, Skips::ALL),
+    );
+    for shading in [ShadingModel::Phong, ShadingModel::Gouraud] {
+        push(
+            "specialised variant vs the general shader (no texture, no specular, 1 light)",
+            format!("bunny, specular 0, {shading}, {size_label}"),
+            load(unspecular(bunny(shading, big)))?,
+            with(all_specialisations),
+        );
+        push(
+            "no texture: no sampler, no texcoord",
+            format!("bunny, {shading}, {size_label}"),
+            load(bunny(shading, big))?,
+            with(|s| s.specialise_texture = false),
+        );
+        push(
+            "zero specular: NO_SPECULAR",
+            format!("bunny, specular 0, {shading}, {size_label}"),
+            load(unspecular(bunny(shading, big)))?,
+            with(|s| s.specialise_specular = false),
+        );
+        push(
+            "one light: LIGHT_COUNT 1, not 8",
+            format!("bunny, {shading}, {size_label}"),
+            load(bunny(shading, big))?,
+            with(|s| s.specialise_light_count = false),
+        );
+        push(
+            "directional only: LIGHTS_DIRECTIONAL",
+            format!("bunny, directional light, {shading}, {size_label}"),
+            load(directional(bunny(shading, big)))?,
+            with(|s| s.specialise_directional = false),
+        );
+    }
+    push(
+        "back-face culling (closed mesh)",
+        format!("bunny, phong, {size_label}"),
+        load(bunny(ShadingModel::Phong, big))?,
+        with(|s| s.cull_back_faces = false),
+    );
+    let sphere_segments = if quick { 64 } else { 512 };
+    let mut sphere =
+        crate::lab::accuracy::sphere_scene(sphere_segments, ShadingModel::Gouraud, 256)?;
+    sphere.output.width = big.0;
+    sphere.output.height = big.1;
+    push(
+        "back-face culling (closed mesh)",
+        format!("sphere {sphere_segments} segments, gouraud, {size_label}"),
+        load(sphere)?,
+        with(|s| s.cull_back_faces = false),
+    );
+    let (cols, rows) = if quick { (6, 3) } else { (21, 9) };
+    push(
+        "frustum culling",
+        format!(
+            "{} spheres of 64 segments, {} in view, gouraud, {size_label}",
+            cols * rows,
+            "about half"
+        ),
+        load(parse(
+            &grid_scene(
+                "primitive = \"sphere\"\nsegments = 64\nrings = 32",
+                (cols, rows),
+                1.1,
+                0.4,
+                6.0,
+                big,
+                ShadingModel::Gouraud,
+            ),
+            "frustum grid",
+        )?)?,
+        with(|s| s.frustum_cull = false),
+    );
+    let stack = if quick { 3 } else { 6 };
+    push(
+        "front-to-back order",
+        format!("{stack} overlapping spheres listed far to near, phong, {size_label}"),
+        load(parse(&depth_stack(stack, big), "depth stack")?)?,
+        with(|s| s.front_to_back = false),
+    );
+    let (n, m) = if quick { (5, 5) } else { (25, 20) };
+    push(
+        "uniforms and state set only when they change",
+        format!("{} small cubes, gouraud, 256x192", n * m),
+        load(parse(
+            &grid_scene(
+                "primitive = \"cube\"",
+                (n, m),
+                0.3,
+                0.1,
+                8.0,
+                (256, 192),
+                ShadingModel::Gouraud,
+            ),
+            "cube grid",
+        )?)?,
+        with(|s| s.redundant_state = false),
+    );
+    push(
+        "uniforms and state set only when they change",
+        format!("bunny, phong, {size_label}"),
+        load(bunny(ShadingModel::Phong, big))?,
+        with(|s| s.redundant_state = false),
+    );
+    push(
+        "no readback when no image is asked for",
+        format!("bunny, phong, {size_label}"),
+        load(bunny(ShadingModel::Phong, big))?,
+        Mode::Readback,
+    );
+    Ok(out)
+}
+
+/// Times `frames` frames of `scene` under `skips` (`readback`: each frame read back too),
+/// after `warmup`; returns the times and the image.
+fn frames(
+    renderer: &mut Renderer,
+    scene: &LoadedScene,
+    skips: Skips,
+    readback: bool,
+    warmup: usize,
+    frames: usize,
+) -> Result<(Vec<Duration>, image::RgbaImage)> {
+    renderer.set_skips(skips);
+    let gpu = renderer.upload(scene, ColorFormat::Rgba8);
+    renderer.set_skips(Skips::ALL);
+    let gpu = gpu?;
+    for _ in 0..warmup {
+        renderer.draw(&gpu)?;
+        renderer.finish();
+    }
+    let mut times = Vec::with_capacity(frames);
+    for _ in 0..frames {
+        let start = Instant::now();
+        renderer.draw(&gpu)?;
+        if readback {
+            std::hint::black_box(gpu.framebuffer()?.read_rgba8()?);
+        } else {
+            renderer.finish();
+        }
+        times.push(start.elapsed());
+    }
+    renderer.draw(&gpu)?;
+    Ok((times, gpu.framebuffer()?.read_rgba8()?))
+}
+
+/// Runs every experiment: `rounds` alternations of `per_round` frames before and after.
+pub fn run(
+    renderer: &mut Renderer,
+    quick: bool,
+    progress: impl FnMut(usize, usize, &str),
+) -> Result<Vec<Measurement>> {
+    run_matching(renderer, quick, "", progress)
+}
+
+/// The specialised variant against the general shader on the untextured, specular-free
+/// bunny with Phong shading (a target of the issue).
+pub fn specialised_vs_general(renderer: &mut Renderer, quick: bool) -> Result<Measurement> {
+    run_matching(renderer, quick, "specialised variant", |_, _, _| {})?
+        .into_iter()
+        .next()
+        .ok_or_else(|| crate::Error::invalid("bench", "no such experiment"))
+}
+
+/// Runs the experiments whose skip starts with `prefix` (all for "").
+fn run_matching(
+    renderer: &mut Renderer,
+    quick: bool,
+    prefix: &str,
+    mut progress: impl FnMut(usize, usize, &str),
+) -> Result<Vec<Measurement>> {
+    let (rounds, per_round) = if quick { (1, 3) } else { (4, 12) };
+    let list: Vec<Experiment> = experiments(quick)?
+        .into_iter()
+        .filter(|e| e.skip.starts_with(prefix))
+        .collect();
+    let total = list.len();
+    let mut out = Vec::with_capacity(total);
+    for e in list {
+        let (before, after, readback) = match e.mode {
+            Mode::Skips(b, a) => (b, a, false),
+            Mode::Readback => (Skips::ALL, Skips::ALL, true),
+        };
+        let (mut tb, mut ta) = (Vec::new(), Vec::new());
+        let mut max_diff = 0;
+        for _ in 0..rounds {
+            let (t, img_b) = frames(renderer, &e.loaded, before, readback, 2, per_round)?;
+            tb.extend(t);
+            let (t, img_a) = frames(renderer, &e.loaded, after, false, 2, per_round)?;
+            ta.extend(t);
+            max_diff = img_a
+                .as_raw()
+                .iter()
+                .zip(img_b.as_raw())
+                .map(|(x, y)| x.abs_diff(*y))
+                .fold(max_diff, u8::max);
+        }
+        out.push(Measurement {
+            skip: e.skip.to_owned(),
+            scene: e.scene,
+            before: FrameStats::from_times(tb),
+            after: FrameStats::from_times(ta),
+            max_diff,
+        });
+        progress(out.len(), total, e.skip);
+    }
+    Ok(out)
+}
+
+/// The normal matrix of a rotation times a uniform scale: nanoseconds per call of
+/// `normal_matrix` (singularity test, inverse, transpose) and of the skip it could take
+/// (test for a rotation times a uniform scale s, then M / s^2).
+pub fn normal_matrix_ns(calls: usize) -> (f64, f64) {
+    let models: Vec<DMat4> = (0..64)
+        .map(|i| {
+            DMat4::from_scale_rotation_translation(
+                DVec3::splat(0.5 + f64::from(i) / 64.0),
+                DQuat::from_euler(glam::EulerRot::XYZ, 0.1 * f64::from(i), 0.3, 0.7),
+                DVec3::new(f64::from(i), 0.0, 1.0),
+            )
+        })
+        .collect();
+    let time = |f: &dyn Fn(&DMat4) -> DMat3| {
+        let start = Instant::now();
+        let mut acc = 0.0;
+        for k in 0..calls {
+            acc += f(std::hint::black_box(&models[k % models.len()])).x_axis.x;
+        }
+        std::hint::black_box(acc);
+        start.elapsed().as_secs_f64() * 1e9 / calls as f64
+    };
+    let skipped = |m: &DMat4| {
+        let m3 = DMat3::from_mat4(*m);
+        match crate::scene::skip::uniform_scale(&m3) {
+            Some(s) => m3 * (1.0 / (s * s)),
+            None => crate::scene::frame::normal_matrix(m),
+        }
+    };
+    let (mut before, mut after) = (Vec::new(), Vec::new());
+    for _ in 0..5 {
+        before.push(time(&crate::scene::frame::normal_matrix));
+        after.push(time(&skipped));
+    }
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    (median(before), median(after))
+}
+
+/// The noise floor of a run: the control's |gain| (the same skips before and after), at
+/// least 3%.
+pub fn noise_floor(measurements: &[Measurement]) -> f64 {
+    measurements
+        .iter()
+        .find(|m| m.skip.starts_with("none (control"))
+        .map_or(0.0, |m| m.gain().abs())
+        .max(0.03)
+}
+
+/// The Markdown table of the measurements, with the normal-matrix line; "verdict" holds a
+/// gain against the run's noise floor ([`noise_floor`]).
+pub fn table(measurements: &[Measurement], normal: (f64, f64)) -> String {
+    let noise = noise_floor(measurements);
+    let verdict = |gain: f64| {
+        if gain > noise {
+            "faster"
+        } else if gain < -noise {
+            "slower"
+        } else {
+            "no measurable gain"
+        }
+    };
+    let mut s = String::from(
+        "| skip | scene | before ms | after ms | gain | verdict | image diff LSB |\n\
+         |---|---|---:|---:|---:|---|---:|\n",
+    );
+    for m in measurements {
+        let control = m.skip.starts_with("none (control");
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3} | {:.3} | {:+.1}% | {} | {} |",
+            m.skip,
+            m.scene,
+            ms(m.before.median),
+            ms(m.after.median),
+            100.0 * m.gain(),
+            if control {
+                "noise floor"
+            } else {
+                verdict(m.gain())
+            },
+            m.max_diff
+        );
+    }
+    let g = 1.0 - normal.1 / normal.0;
+    let _ = writeln!(
+        s,
+        "| no normal-matrix inverse (rotation x uniform scale; not applied) | CPU, per object per upload or move | {:.1} ns | {:.1} ns | {:+.1}% | {} | - |",
+        normal.0,
+        normal.1,
+        100.0 * g,
+        if g > 0.03 {
+            "faster"
+        } else {
+            "slower: not applied"
+        }
+    );
+    let _ = writeln!(
+        s,
+        "\nNoise floor of this run: {:.1}% (the control's difference, at least 3%); a gain \
+         within it is reported as no measurable gain.",
+        100.0 * noise
+    );
+    s
+}
