@@ -272,10 +272,13 @@ fn load_scene(path: Option<&Path>, overrides: &OverrideArgs) -> Result<Scene> {
         None => Scene::bundled_default(),
     };
     let overrides = overrides.to_overrides()?;
-    scene.apply(&overrides).map_err(|e| match path {
-        Some(p) => e.in_file(p),
-        None => e,
-    })?;
+    scene
+        .apply(&overrides)
+        .and_then(|()| blinn_phong::pipeline::check_scene(&scene, scene.render.shaders))
+        .map_err(|e| match path {
+            Some(p) => e.in_file(p),
+            None => e,
+        })?;
     Ok(scene)
 }
 

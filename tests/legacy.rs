@@ -653,7 +653,7 @@ fn every_fixed_function_variant_compiles_with_its_uniforms() {
     let mut gl = common::renderer();
     let variants: Vec<Variant> = Variant::all()
         .into_iter()
-        .filter(|v| v.set == ShaderSet::FixedFunction)
+        .filter(|v| v.set() == ShaderSet::FixedFunction)
         .collect();
     assert_eq!(variants.len(), 12);
     let mut failures = Vec::new();
@@ -697,11 +697,11 @@ fn every_fixed_function_variant_compiles_with_its_uniforms() {
             "u_backMatSpecularReflectance",
             "u_backMatShininess",
         ];
-        if v.textured {
+        if v.textured() {
             want.push("u_diffuseTexture");
         }
         let missing: Vec<&str> = want.into_iter().filter(|u| !p.has_uniform(u)).collect();
-        if !missing.is_empty() || (!v.textured && p.has_uniform("u_diffuseTexture")) {
+        if !missing.is_empty() || (!v.textured() && p.has_uniform("u_diffuseTexture")) {
             failures.push(format!(
                 "{}: missing {missing:?}; active {:?}",
                 v.name(),
@@ -737,12 +737,15 @@ fn invalid(e: Error) -> (String, String) {
     match e {
         Error::Invalid { what, message } => (what, message),
         Error::Scene { message, .. } => (String::new(), message),
+        Error::Refused { key, refusal, .. } => (key, refusal.to_string()),
         other => panic!("expected a refusal naming a key, got {other:?}"),
     }
 }
 
 fn parse(toml: &str) -> Result<Scene, Error> {
-    Scene::from_toml_str(toml, Path::new(common::ROOT), Path::new("<test scene>"))
+    let scene = Scene::from_toml_str(toml, Path::new(common::ROOT), Path::new("<test scene>"))?;
+    blinn_phong::pipeline::check_scene(&scene, scene.render.shaders)?;
+    Ok(scene)
 }
 
 const CUBE: &str = "[[object]]\nprimitive = \"cube\"\n";

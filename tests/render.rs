@@ -225,7 +225,7 @@ fn test_every_shader_variant_compiles_and_links() {
     for v in &all {
         match r.program(*v) {
             // The fixed-function set's uniforms are checked in tests/legacy.rs.
-            Ok(_) if v.set == ShaderSet::FixedFunction => {}
+            Ok(_) if v.set() == ShaderSet::FixedFunction => {}
             Ok(p) => {
                 let mut missing = Vec::new();
                 let mut want = vec![
@@ -245,7 +245,7 @@ fn test_every_shader_variant_compiles_and_links() {
                 ];
                 // The tutorial's fragment shader always samples; the corrected one only
                 // with USE_TEXTURE.
-                let samples = v.set == ShaderSet::Tutorial || v.textured;
+                let samples = v.set() == ShaderSet::Tutorial || v.textured();
                 if samples {
                     want.push("u_diffuseTexture");
                 }
@@ -256,7 +256,7 @@ fn test_every_shader_variant_compiles_and_links() {
                     "u_matSpecularReflectance",
                     "u_matShininess",
                 ];
-                if !v.specular {
+                if !v.specular() {
                     want.retain(|u| !unspecular.contains(u));
                     missing.extend(
                         unspecular
@@ -311,10 +311,10 @@ fn test_every_shader_variant_compiles_and_links() {
                 let n = all
                     .iter()
                     .filter(|v| {
-                        v.set == set
-                            && v.shading == shading
-                            && v.reflection == reflection
-                            && (shading != ShadingModel::Flat || v.flat_method == method)
+                        v.set() == set
+                            && v.shading() == shading
+                            && v.reflection() == reflection
+                            && (shading != ShadingModel::Flat || v.flat_method() == Some(method))
                     })
                     .count();
                 let want = if set == ShaderSet::Tutorial { 2 } else { 16 };

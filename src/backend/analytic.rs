@@ -10,9 +10,10 @@
 use glam::{DMat4, DVec2, DVec3, DVec4};
 use rayon::prelude::*;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Refusal, Result};
 use crate::scene::Shape;
 use crate::scene::frame::{FrameUniforms, normal_matrix};
+use crate::scene::lighting::ShaderSet;
 use crate::scene::load::LoadedScene;
 
 /// What a pixel's ray hit.
@@ -338,6 +339,21 @@ pub fn silhouette_mask(hits: &[Option<Hit>], width: usize, height: usize) -> Vec
         .collect()
 }
 
+/// What the analytic backend refuses: it lights with the corrected set's equations whatever
+/// `shaders` says, so the fixed-function set, and what the corrected set refuses
+/// ([`crate::pipeline::check`]).
+pub fn check(scene: &LoadedScene) -> Result<()> {
+    if scene.scene.render.shaders == ShaderSet::FixedFunction {
+        return Err(Error::refused(
+            "render.shaders",
+            Refusal::NoFixedFunction {
+                backend: "analytic",
+            },
+        ));
+    }
+    crate::pipeline::check(scene, ShaderSet::Corrected).map_err(|e| e.by_backend("analytic"))
+}
+
 /// Lights every hit with the corrected set's equations (Phong shading: exact per pixel)
 /// and writes the image as the framebuffer would: `round(clamp(c, 0, 1) * 255)`.
 pub fn shade(scene: &LoadedScene, hits: &[Option<Hit>]) -> Result<image::RgbaImage> {
@@ -375,6 +391,7 @@ pub fn shade(scene: &LoadedScene, hits: &[Option<Hit>]) -> Result<image::RgbaIma
 
 /// Ray-casts and shades `scene`.
 pub fn render(scene: &LoadedScene) -> Result<image::RgbaImage> {
+    check(scene)?;
     let hits = trace(scene)?;
     shade(scene, &hits)
 }

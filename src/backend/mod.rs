@@ -7,9 +7,8 @@ pub mod reference;
 
 use crate::backend::legacy::LegacyRenderer;
 use crate::backend::opengl::Renderer;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::gl::DeviceSelector;
-use crate::scene::lighting::ShaderSet;
 use crate::scene::load::LoadedScene;
 
 /// Which renderer produces the image.
@@ -75,41 +74,8 @@ impl Backends {
         match backend {
             Backend::Gl => self.gl()?.render(scene),
             Backend::Reference => crate::backend::reference::render(scene),
-            Backend::Analytic => {
-                // It lights with the corrected set's equations whatever `shaders` says.
-                refuse_fixed_function(backend, scene)?;
-                scene
-                    .scene
-                    .check_shader_set(ShaderSet::Corrected)
-                    .map_err(|e| in_backend(backend, e))?;
-                crate::backend::analytic::render(scene)
-            }
+            Backend::Analytic => crate::backend::analytic::render(scene),
             Backend::Legacy => self.legacy()?.render(scene),
         }
-    }
-}
-
-/// Refuses the fixed-function shader set on a backend that does not have it.
-fn refuse_fixed_function(backend: Backend, scene: &LoadedScene) -> Result<()> {
-    if scene.scene.render.shaders == ShaderSet::FixedFunction {
-        return Err(Error::invalid(
-            "render.shaders",
-            format!(
-                "the {backend} backend has no fixed-function shader set; use --backend gl, \
-                 reference or legacy"
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// Names the backend in a refusal.
-fn in_backend(backend: Backend, e: Error) -> Error {
-    match e {
-        Error::Invalid { what, message } => Error::Invalid {
-            what,
-            message: format!("{backend} backend: {message}"),
-        },
-        other => other,
     }
 }

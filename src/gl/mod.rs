@@ -23,7 +23,7 @@ pub use legacy::{
     Colour, CompatContext, Face, FixedFunction, LegacyMesh, MatrixMode, NormalHandling, ShadeModel,
     check_profile,
 };
-pub use program::{Program, ShaderError, ShaderSource, Stage};
+pub use program::{Program, ShaderError, ShaderSource, Stage, Uniform, UniformMismatch};
 pub use readback::PixelBuffers;
 pub use state::{FrameState, bind_default_framebuffer, clear, finish, set_back_face_culling};
 pub use texture::Texture;

@@ -1,4 +1,5 @@
-//! Shader programs: compile, link, and set uniforms by the shaders' own names.
+//! Shader programs: compile, link, check the active uniforms against the table the shader
+//! set declares, and set uniforms through that table's slots (locations resolved once).
 
 use std::collections::HashMap;
 use std::fmt;
@@ -96,11 +97,49 @@ fn numbered(source: &str) -> String {
         .collect()
 }
 
+/// One entry of a shader set's uniform table: its GLSL name and its slot, the index of its
+/// location in the program (resolved once, at link time).
+pub trait Uniform: Copy {
+    /// The uniform's name in the GLSL (arrays by their bare name).
+    fn name(self) -> &'static str;
+    /// The uniform's index in its table.
+    fn slot(self) -> usize;
+}
+
+/// The active uniforms of a linked program differ from what its shader set declares.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UniformMismatch {
+    /// The program's source file(s).
+    pub file: String,
+    /// Uniforms the set declares as used that the program does not have (the compiler
+    /// dropped them, or the name is wrong).
+    pub missing: Vec<String>,
+    /// Active uniforms the set does not declare as used (nothing would set them).
+    pub unexpected: Vec<String>,
+}
+
+impl fmt::Display for UniformMismatch {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: the active uniforms are not those the shader set declares: missing {:?}, \
+             undeclared {:?}",
+            self.file, self.missing, self.unexpected
+        )
+    }
+}
+
+impl std::error::Error for UniformMismatch {}
+
 /// A linked program and the locations of its active uniforms.
 pub struct Program {
     gl: Arc<glow::Context>,
     raw: glow::Program,
+    files: String,
     uniforms: HashMap<String, glow::UniformLocation>,
+    /// Locations by slot of the table given to [`Program::resolve`]; `None` for a uniform
+    /// the variant does not use.
+    slots: Vec<Option<glow::UniformLocation>>,
 }
 
 impl Program {
@@ -188,9 +227,50 @@ impl Program {
             Ok(Program {
                 gl: Arc::clone(gl),
                 raw,
+                files,
                 uniforms,
+                slots: Vec::new(),
             })
         }
+    }
+
+    /// Resolves the locations of a shader set's uniform table once: `table` lists every
+    /// uniform of the set in slot order, with whether this variant uses it. Fails unless the
+    /// program's active uniforms are exactly the used ones.
+    pub fn resolve<U: Uniform>(&mut self, table: &[(U, bool)]) -> Result<(), UniformMismatch> {
+        let mut missing = Vec::new();
+        let mut slots = vec![None; table.len()];
+        for &(u, used) in table {
+            match (used, self.uniforms.get(u.name())) {
+                (true, Some(l)) => match slots.get_mut(u.slot()) {
+                    Some(slot) => *slot = Some(l.clone()),
+                    // A table whose slots are not its indices: the uniform cannot be set.
+                    None => missing.push(u.name().to_owned()),
+                },
+                (true, None) => missing.push(u.name().to_owned()),
+                (false, _) => {}
+            }
+        }
+        let mut unexpected: Vec<String> = self
+            .uniforms
+            .keys()
+            .filter(|name| {
+                !table
+                    .iter()
+                    .any(|&(u, used)| used && u.name() == name.as_str())
+            })
+            .cloned()
+            .collect();
+        unexpected.sort_unstable();
+        if !missing.is_empty() || !unexpected.is_empty() {
+            return Err(UniformMismatch {
+                file: self.files.clone(),
+                missing,
+                unexpected,
+            });
+        }
+        self.slots = slots;
+        Ok(())
     }
 
     /// Whether the program has an active uniform of this name (arrays by their bare name).
@@ -211,62 +291,67 @@ impl Program {
         unsafe { self.gl.use_program(Some(self.raw)) }
     }
 
-    // Uniform setters: the program must be bound. A name the compiler removed (inactive)
-    // is skipped, as glUniform* does with location -1.
+    // Uniform setters, by the slot of the table given to `resolve`: the program must be
+    // bound. A uniform the variant does not use (declared so) has no location and is not
+    // set; `resolve` has checked that the program does not have it.
 
-    /// Sets an `int` or `sampler2D`.
-    pub fn set_i32(&self, name: &str, v: i32) {
-        if let Some(l) = self.uniforms.get(name) {
+    fn location(&self, u: impl Uniform) -> Option<&glow::UniformLocation> {
+        self.slots.get(u.slot()).and_then(Option::as_ref)
+    }
+
+    /// Sets an `int`, `bool` or `sampler2D`.
+    pub fn set_i32(&self, u: impl Uniform, v: i32) {
+        if let Some(l) = self.location(u) {
             // SAFETY: the location belongs to this (bound) program.
             unsafe { self.gl.uniform_1_i32(Some(l), v) }
         }
     }
 
-    /// Sets a `float` (or a `float[]` from a slice with [`Self::set_f32_array`]).
-    pub fn set_f32(&self, name: &str, v: f32) {
-        self.set_f32_array(name, &[v]);
+    /// Sets a `float`.
+    pub fn set_f32(&self, u: impl Uniform, v: f32) {
+        self.set_f32_array(u, &[v]);
     }
 
     /// Sets a `float[]`.
-    pub fn set_f32_array(&self, name: &str, v: &[f32]) {
-        if let Some(l) = self.uniforms.get(name) {
+    pub fn set_f32_array(&self, u: impl Uniform, v: &[f32]) {
+        if let Some(l) = self.location(u) {
             // SAFETY: as above.
             unsafe { self.gl.uniform_1_f32_slice(Some(l), v) }
         }
     }
 
     /// Sets a `vec3[]` (one or more vectors, flattened).
-    pub fn set_vec3_array(&self, name: &str, v: &[[f32; 3]]) {
-        if let Some(l) = self.uniforms.get(name) {
+    pub fn set_vec3_array(&self, u: impl Uniform, v: &[[f32; 3]]) {
+        if let Some(l) = self.location(u) {
             // SAFETY: as above.
             unsafe { self.gl.uniform_3_f32_slice(Some(l), v.as_flattened()) }
         }
     }
 
     /// Sets a `vec3`.
-    pub fn set_vec3(&self, name: &str, v: [f32; 3]) {
-        self.set_vec3_array(name, &[v]);
+    pub fn set_vec3(&self, u: impl Uniform, v: [f32; 3]) {
+        self.set_vec3_array(u, &[v]);
     }
 
     /// Sets a `vec4[]`.
-    pub fn set_vec4_array(&self, name: &str, v: &[[f32; 4]]) {
-        if let Some(l) = self.uniforms.get(name) {
+    pub fn set_vec4_array(&self, u: impl Uniform, v: &[[f32; 4]]) {
+        if let Some(l) = self.location(u) {
             // SAFETY: as above.
             unsafe { self.gl.uniform_4_f32_slice(Some(l), v.as_flattened()) }
         }
     }
 
     /// Sets a `mat3` from 9 column-major values.
-    pub fn set_mat3(&self, name: &str, m: &[f32; 9]) {
-        if let Some(l) = self.uniforms.get(name) {
+    pub fn set_mat3(&self, u: impl Uniform, m: &[f32; 9]) {
+        if let Some(l) = self.location(u) {
             // SAFETY: as above.
             unsafe { self.gl.uniform_matrix_3_f32_slice(Some(l), false, m) }
         }
     }
 
     /// Sets a `mat4` from 16 column-major values.
-    pub fn set_mat4(&self, name: &str, m: &[f32; 16]) {
-        if let Some(l) = self.uniforms.get(name) {
+    pub fn set_mat4(&self, u: impl Uniform, m: &[f32; 16]) {
+        if let Some(l) = self.location(u) {
             // SAFETY: as above.
             unsafe { self.gl.uniform_matrix_4_f32_slice(Some(l), false, m) }
         }

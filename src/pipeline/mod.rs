@@ -1,37 +1,181 @@
-//! Shader variants: one source file per stage and family under `glsl/`, specialised by
-//! `#define` lines that the loader puts after `#version 330 core`.
+//! The shader sets. Each set is one module that owns everything about it: what it refuses
+//! (naming the key), its typed variant key and the `#define`s that key gives, how a variant
+//! is chosen for an object, its uniform table and upload:
+//!
+//! - [`tutorial`]: the tutorial's shaders as the text means them (one light);
+//! - [`corrected`]: per-fragment L and V, several lights, specialised variants;
+//! - [`fixed_function`]: OpenGL's fixed-function lighting in GLSL 3.30.
+//!
+//! This module is the dispatch: [`Variant`] holds one typed key per set, [`check`] is the
+//! one validation entry point every backend calls, and [`defines`] turns typed defines into
+//! `#define` lines, after `#version 330 core`, in one place.
 
-use crate::gl::{ShaderSource, Stage};
+use std::sync::Arc;
+
+use crate::error::{Error, Refusal, Result};
+use crate::gl::{Program, ShaderSource, Stage};
+use crate::scene::frame::{FrameUniforms, mat3_f32, mat4_f32, normal_matrix};
 use crate::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+use crate::scene::load::{LoadedObject, LoadedScene};
+use crate::scene::skip::Skips;
+use crate::scene::{MAX_LIGHTS, NormalMode, RenderOptions, Scene};
 
-/// The most lights a corrected- or fixed-function-set program takes (the fixed-function
-/// pipeline's 8).
-pub const MAX_LIGHTS: usize = 8;
+use defines::Define;
 
-/// Everything that selects a distinct program. Programs are built once per variant.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Variant {
-    /// Shader family.
-    pub set: ShaderSet,
-    /// Where lighting is evaluated.
-    pub shading: ShadingModel,
-    /// Which specular term.
-    pub reflection: ReflectionModel,
-    /// How flat shading gets its face normal (ignored unless shading is flat).
-    pub flat_method: FlatMethod,
-    /// Number of lights (corrected and fixed-function sets: 1..=8; tutorial set: always 1).
-    pub light_count: usize,
-    /// Every light is directional (tutorial set: `LIGHT_DIRECTIONAL`; corrected set:
-    /// `LIGHTS_DIRECTIONAL`, no light vector from the position).
-    pub directional: bool,
-    /// Corrected and fixed-function sets: sample `u_diffuseTexture` (the tutorial set
-    /// always samples).
-    pub textured: bool,
-    /// Corrected set: with specular code; false gives `NO_SPECULAR`, for objects whose
-    /// specular term is zero (the tutorial set always has it).
-    pub specular: bool,
+/// Declares a set's uniform table: an enum of its uniforms with their GLSL names, in slot
+/// order, implementing [`crate::gl::Uniform`].
+macro_rules! uniform_table {
+    ($(#[$doc:meta])* $name:ident { $($(#[$vdoc:meta])* $var:ident => $glsl:literal,)* }) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum $name {
+            $($(#[$vdoc])* $var,)*
+        }
+
+        impl $name {
+            /// Every uniform of the table, in slot order.
+            pub const ALL: &'static [$name] = &[$($name::$var,)*];
+        }
+
+        impl crate::gl::Uniform for $name {
+            fn name(self) -> &'static str {
+                match self {
+                    $($name::$var => $glsl,)*
+                }
+            }
+
+            fn slot(self) -> usize {
+                self as usize
+            }
+        }
+    };
 }
 
+pub mod corrected;
+pub mod defines;
+pub mod fixed_function;
+pub mod tutorial;
+
+/// Where lighting is evaluated, with the flat method where shading is flat (the tutorial
+/// and corrected sets' keys).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Shading {
+    /// Flat shading, its face normal by `FlatMethod`.
+    Flat(FlatMethod),
+    /// Per-vertex lighting.
+    Gouraud,
+    /// Per-fragment lighting.
+    Phong,
+}
+
+impl Shading {
+    /// From the scene's options.
+    pub fn new(shading: ShadingModel, flat_method: FlatMethod) -> Self {
+        match shading {
+            ShadingModel::Flat => Shading::Flat(flat_method),
+            ShadingModel::Gouraud => Shading::Gouraud,
+            ShadingModel::Phong => Shading::Phong,
+        }
+    }
+
+    /// The shading model.
+    pub fn model(self) -> ShadingModel {
+        match self {
+            Shading::Flat(_) => ShadingModel::Flat,
+            Shading::Gouraud => ShadingModel::Gouraud,
+            Shading::Phong => ShadingModel::Phong,
+        }
+    }
+
+    /// The three shading models, flat by both methods.
+    pub const ALL: [Shading; 4] = [
+        Shading::Flat(FlatMethod::Duplicate),
+        Shading::Flat(FlatMethod::Geometry),
+        Shading::Gouraud,
+        Shading::Phong,
+    ];
+
+    /// The part of a variant's name: `flat-geometry`, `gouraud`, ... after the reflection.
+    fn name(self, set: ShaderSet, reflection: ReflectionModel) -> String {
+        let mut n = format!("{set}-{}-{reflection}", self.model());
+        if let Shading::Flat(method) = self {
+            n += &format!("-{method}");
+        }
+        n
+    }
+
+    /// SHADING_*, REFLECTION_* and FLAT_GEOMETRY, the defines the tutorial and corrected
+    /// sets share, in their order.
+    fn defines(self, reflection: ReflectionModel) -> Vec<Define> {
+        vec![
+            shading_define(self.model()),
+            Define::Bool("REFLECTION_PHONG", reflection == ReflectionModel::Phong),
+            Define::Bool(
+                "REFLECTION_BLINN_PHONG",
+                reflection == ReflectionModel::BlinnPhong,
+            ),
+            Define::Bool("FLAT_GEOMETRY", self == Shading::Flat(FlatMethod::Geometry)),
+        ]
+    }
+}
+
+/// SHADING_FLAT, SHADING_GOURAUD or SHADING_PHONG.
+fn shading_define(shading: ShadingModel) -> Define {
+    Define::Bool(
+        match shading {
+            ShadingModel::Flat => "SHADING_FLAT",
+            ShadingModel::Gouraud => "SHADING_GOURAUD",
+            ShadingModel::Phong => "SHADING_PHONG",
+        },
+        true,
+    )
+}
+
+/// A number of lights a program is built for: 1 to [`MAX_LIGHTS`], no other value is
+/// representable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct LightCount(u8);
+
+impl LightCount {
+    /// One light.
+    pub const ONE: LightCount = LightCount(1);
+    /// [`MAX_LIGHTS`] lights.
+    pub const MAX: LightCount = LightCount(MAX_LIGHTS as u8);
+
+    /// `n` lights; refused (key `light`) outside 1 to [`MAX_LIGHTS`].
+    pub fn new(n: usize) -> Result<Self> {
+        if (1..=MAX_LIGHTS).contains(&n) {
+            Ok(LightCount(n as u8))
+        } else {
+            Err(Error::refused(
+                "light",
+                Refusal::LightCount {
+                    lights: n,
+                    max: MAX_LIGHTS,
+                },
+            ))
+        }
+    }
+
+    /// The count.
+    pub fn get(self) -> usize {
+        usize::from(self.0)
+    }
+}
+
+/// Everything that selects a distinct program: the shader set and its typed key. Programs
+/// are built once per variant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Variant {
+    /// The tutorial set.
+    Tutorial(tutorial::Key),
+    /// The corrected set.
+    Corrected(corrected::Key),
+    /// The fixed-function set.
+    FixedFunction(fixed_function::Key),
+}
+
+/// The GLSL files of one set.
 struct Family {
     dir: &'static str,
     lighting: &'static str,
@@ -40,109 +184,131 @@ struct Family {
     frag: &'static str,
 }
 
-const TUTORIAL: Family = Family {
-    dir: "glsl/tutorial",
-    lighting: include_str!("../../glsl/tutorial/lighting.glsl"),
-    vert: include_str!("../../glsl/tutorial/shader.vert"),
-    geom: include_str!("../../glsl/tutorial/shader.geom"),
-    frag: include_str!("../../glsl/tutorial/shader.frag"),
-};
-
-const CORRECTED: Family = Family {
-    dir: "glsl/corrected",
-    lighting: include_str!("../../glsl/corrected/lighting.glsl"),
-    vert: include_str!("../../glsl/corrected/shader.vert"),
-    geom: include_str!("../../glsl/corrected/shader.geom"),
-    frag: include_str!("../../glsl/corrected/shader.frag"),
-};
-
-// The fixed-function set has no geometry stage: its flat shading is the provoking vertex's
-// lit colour, a `flat` varying.
-const FIXED_FUNCTION: Family = Family {
-    dir: "glsl/fixed-function",
-    lighting: include_str!("../../glsl/fixed-function/lighting.glsl"),
-    vert: include_str!("../../glsl/fixed-function/shader.vert"),
-    geom: "",
-    frag: include_str!("../../glsl/fixed-function/shader.frag"),
-};
-
 impl Variant {
+    /// The variant that draws `object` of `scene` under `options` with the specialisations
+    /// `skips` allows (each set's `Key::for_object`). Fails for a light count no program of
+    /// the set is built for ([`check`] refuses those first).
+    pub fn for_object(
+        options: &RenderOptions,
+        scene: &LoadedScene,
+        object: &LoadedObject,
+        skips: &Skips,
+    ) -> Result<Variant> {
+        let lights = &scene.scene.lights;
+        Ok(match options.shaders {
+            ShaderSet::Tutorial => Variant::Tutorial(tutorial::Key::for_object(options, lights)),
+            ShaderSet::Corrected => {
+                Variant::Corrected(corrected::Key::for_object(options, lights, object, skips)?)
+            }
+            ShaderSet::FixedFunction => {
+                Variant::FixedFunction(fixed_function::Key::for_object(options, lights, object)?)
+            }
+        })
+    }
+
+    /// The shader set.
+    pub fn set(&self) -> ShaderSet {
+        match self {
+            Variant::Tutorial(_) => ShaderSet::Tutorial,
+            Variant::Corrected(_) => ShaderSet::Corrected,
+            Variant::FixedFunction(_) => ShaderSet::FixedFunction,
+        }
+    }
+
+    /// Where lighting is evaluated.
+    pub fn shading(&self) -> ShadingModel {
+        match self {
+            Variant::Tutorial(k) => k.shading.model(),
+            Variant::Corrected(k) => k.shading.model(),
+            Variant::FixedFunction(k) => k.shading,
+        }
+    }
+
+    /// Whether the program samples `u_diffuseTexture` (the tutorial set always does).
+    pub fn samples_texture(&self) -> bool {
+        match self {
+            Variant::Tutorial(_) => true,
+            Variant::Corrected(k) => k.textured,
+            Variant::FixedFunction(k) => k.textured,
+        }
+    }
+
+    /// The corrected and fixed-function sets' USE_TEXTURE (false for the tutorial set,
+    /// which samples without it).
+    pub fn textured(&self) -> bool {
+        !matches!(self, Variant::Tutorial(_)) && self.samples_texture()
+    }
+
+    /// Whether the program has a specular term (false only for the corrected set's
+    /// NO_SPECULAR).
+    pub fn specular(&self) -> bool {
+        match self {
+            Variant::Corrected(k) => k.specular,
+            Variant::Tutorial(_) | Variant::FixedFunction(_) => true,
+        }
+    }
+
+    /// The lights the program takes (the tutorial set: one).
+    pub fn light_count(&self) -> usize {
+        match self {
+            Variant::Tutorial(_) => 1,
+            Variant::Corrected(k) => k.lights.get(),
+            Variant::FixedFunction(k) => k.lights.get(),
+        }
+    }
+
     /// Whether a geometry shader stage is part of the program (never for the
     /// fixed-function set).
     pub fn uses_geometry_shader(&self) -> bool {
-        self.set != ShaderSet::FixedFunction
-            && self.shading == ShadingModel::Flat
-            && self.flat_method == FlatMethod::Geometry
+        self.flat_method() == Some(FlatMethod::Geometry)
     }
 
     /// Whether the mesh must be uploaded with duplicated vertices carrying face normals
     /// (never for the fixed-function set, whose flat shading lights the vertex normals).
     pub fn needs_face_normals(&self) -> bool {
-        self.set != ShaderSet::FixedFunction
-            && self.shading == ShadingModel::Flat
-            && self.flat_method == FlatMethod::Duplicate
+        self.flat_method() == Some(FlatMethod::Duplicate)
     }
 
-    /// The `#define` lines of this variant, in a fixed order.
-    pub fn defines(&self) -> Vec<String> {
-        let mut d = vec![match self.shading {
-            ShadingModel::Flat => "SHADING_FLAT".to_owned(),
-            ShadingModel::Gouraud => "SHADING_GOURAUD".to_owned(),
-            ShadingModel::Phong => "SHADING_PHONG".to_owned(),
-        }];
-        if self.set != ShaderSet::FixedFunction {
-            d.push(match self.reflection {
-                ReflectionModel::Phong => "REFLECTION_PHONG".to_owned(),
-                ReflectionModel::BlinnPhong => "REFLECTION_BLINN_PHONG".to_owned(),
-            });
+    /// Which specular term (the fixed-function set's is Blinn-Phong's).
+    pub fn reflection(&self) -> ReflectionModel {
+        match self {
+            Variant::Tutorial(k) => k.reflection,
+            Variant::Corrected(k) => k.reflection,
+            Variant::FixedFunction(_) => ReflectionModel::BlinnPhong,
         }
-        if self.uses_geometry_shader() {
-            d.push("FLAT_GEOMETRY".to_owned());
+    }
+
+    /// How flat shading gets its face normal: `None` unless the shading is flat, and for the
+    /// fixed-function set (the provoking vertex's colour).
+    pub fn flat_method(&self) -> Option<FlatMethod> {
+        let shading = match self {
+            Variant::Tutorial(k) => k.shading,
+            Variant::Corrected(k) => k.shading,
+            Variant::FixedFunction(_) => return None,
+        };
+        match shading {
+            Shading::Flat(method) => Some(method),
+            Shading::Gouraud | Shading::Phong => None,
         }
-        match self.set {
-            ShaderSet::Tutorial => {
-                if self.directional {
-                    d.push("LIGHT_DIRECTIONAL".to_owned());
-                }
-            }
-            ShaderSet::FixedFunction => {
-                d.push(format!(
-                    "LIGHT_COUNT {}",
-                    self.light_count.clamp(1, MAX_LIGHTS)
-                ));
-                if self.textured {
-                    d.push("USE_TEXTURE".to_owned());
-                }
-            }
-            ShaderSet::Corrected => {
-                d.push(format!(
-                    "LIGHT_COUNT {}",
-                    self.light_count.clamp(1, MAX_LIGHTS)
-                ));
-                if self.textured {
-                    d.push("USE_TEXTURE".to_owned());
-                }
-                if self.directional {
-                    d.push("LIGHTS_DIRECTIONAL".to_owned());
-                }
-                if !self.specular {
-                    d.push("NO_SPECULAR".to_owned());
-                }
-            }
+    }
+
+    /// The typed defines of this variant, in a fixed order.
+    pub fn defines(&self) -> Vec<Define> {
+        match self {
+            Variant::Tutorial(k) => k.defines(),
+            Variant::Corrected(k) => k.defines(),
+            Variant::FixedFunction(k) => k.defines(),
         }
-        d
     }
 
     /// The complete source of every stage, ready for the driver or `glslangValidator`.
     pub fn sources(&self) -> Vec<ShaderSource> {
-        let family = match self.set {
-            ShaderSet::Tutorial => &TUTORIAL,
-            ShaderSet::Corrected => &CORRECTED,
-            ShaderSet::FixedFunction => &FIXED_FUNCTION,
+        let family = match self {
+            Variant::Tutorial(_) => &tutorial::FAMILY,
+            Variant::Corrected(_) => &corrected::FAMILY,
+            Variant::FixedFunction(_) => &fixed_function::FAMILY,
         };
-        let header: String = std::iter::once("#version 330 core\n".to_owned())
-            .chain(self.defines().into_iter().map(|d| format!("#define {d}\n")))
-            .collect();
+        let header = defines::header(&self.defines());
         let mut stages = vec![(Stage::Vertex, "shader.vert", family.vert)];
         if self.uses_geometry_shader() {
             stages.push((Stage::Geometry, "shader.geom", family.geom));
@@ -166,49 +332,41 @@ impl Variant {
     /// A short name for files and messages, e.g. `corrected-phong-blinn-phong-l1-tex` or
     /// `fixed-function-gouraud-l8`.
     pub fn name(&self) -> String {
-        if self.set == ShaderSet::FixedFunction {
-            let mut n = format!("{}-{}-l{}", self.set, self.shading, self.light_count);
-            if self.textured {
-                n += "-tex";
-            }
-            return n;
+        match self {
+            Variant::Tutorial(k) => k.name(),
+            Variant::Corrected(k) => k.name(),
+            Variant::FixedFunction(k) => k.name(),
         }
-        let mut n = format!("{}-{}-{}", self.set, self.shading, self.reflection);
-        if self.shading == ShadingModel::Flat {
-            n += &format!("-{}", self.flat_method);
-        }
-        match self.set {
-            ShaderSet::Tutorial if self.directional => n += "-directional",
-            ShaderSet::Tutorial | ShaderSet::FixedFunction => {}
-            ShaderSet::Corrected => {
-                n += &format!("-l{}", self.light_count);
-                if self.textured {
-                    n += "-tex";
-                }
-                if self.directional {
-                    n += "-dir";
-                }
-                if !self.specular {
-                    n += "-nospec";
-                }
-            }
-        }
-        n
     }
 
-    /// The fixed-function set's variant for `shading`, `light_count` lights and a texture
-    /// or none. Its other fields are fixed: Blinn-Phong (the pipeline's only specular
-    /// term), `flat_method` unused (flat shading is the provoking vertex's colour).
-    pub fn fixed_function(shading: ShadingModel, light_count: usize, textured: bool) -> Variant {
-        Variant {
-            set: ShaderSet::FixedFunction,
-            shading,
-            reflection: ReflectionModel::BlinnPhong,
-            flat_method: FlatMethod::Duplicate,
-            light_count,
-            directional: false,
-            textured,
-            specular: true,
+    /// Compiles and links the program, and checks that its active uniforms are exactly those
+    /// the set declares for this variant (an [`Error::Uniforms`] otherwise).
+    pub fn build(&self, gl: &Arc<glow::Context>) -> Result<Program> {
+        let mut program = Program::new(gl, &self.sources())?;
+        match self {
+            Variant::Tutorial(k) => program.resolve(&k.uniform_table())?,
+            Variant::Corrected(k) => program.resolve(&k.uniform_table())?,
+            Variant::FixedFunction(k) => program.resolve(&k.uniform_table())?,
+        }
+        Ok(program)
+    }
+
+    /// Sets the per-frame uniforms (camera, lights, light model, texture unit) of this
+    /// variant's program, which must be bound.
+    pub fn set_frame_uniforms(&self, program: &Program, frame: &SceneUniforms) {
+        match self {
+            Variant::Tutorial(_) => tutorial::set_frame_uniforms(program, &frame.frame),
+            Variant::Corrected(k) => corrected::set_frame_uniforms(program, &frame.frame, k),
+            Variant::FixedFunction(_) => fixed_function::set_frame_uniforms(program, &frame.fixed),
+        }
+    }
+
+    /// Sets the per-object uniforms of this variant's program, which must be bound.
+    pub fn set_object_uniforms(&self, program: &Program, object: &ObjectUniforms) {
+        match self {
+            Variant::Tutorial(_) => tutorial::set_object_uniforms(program, object),
+            Variant::Corrected(_) => corrected::set_object_uniforms(program, object),
+            Variant::FixedFunction(_) => fixed_function::set_object_uniforms(program, object),
         }
     }
 
@@ -219,69 +377,291 @@ impl Variant {
     pub fn all() -> Vec<Variant> {
         let mut out = Vec::new();
         for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
-            for shading in [
-                ShadingModel::Flat,
-                ShadingModel::Gouraud,
-                ShadingModel::Phong,
-            ] {
-                let methods: &[FlatMethod] = if shading == ShadingModel::Flat {
-                    &[FlatMethod::Duplicate, FlatMethod::Geometry]
-                } else {
-                    &[FlatMethod::Duplicate]
-                };
-                for &flat_method in methods {
-                    for reflection in [ReflectionModel::Phong, ReflectionModel::BlinnPhong] {
-                        let base = Variant {
-                            set,
-                            shading,
-                            reflection,
-                            flat_method,
-                            light_count: 1,
-                            directional: false,
-                            textured: false,
-                            specular: true,
-                        };
-                        match set {
-                            ShaderSet::Tutorial => {
-                                out.push(base);
-                                out.push(Variant {
-                                    directional: true,
-                                    ..base
-                                });
-                            }
-                            ShaderSet::Corrected | ShaderSet::FixedFunction => {
-                                for light_count in [1, MAX_LIGHTS] {
-                                    for textured in [false, true] {
-                                        for directional in [false, true] {
-                                            for specular in [true, false] {
-                                                out.push(Variant {
-                                                    light_count,
-                                                    textured,
-                                                    directional,
-                                                    specular,
-                                                    ..base
-                                                });
-                                            }
-                                        }
-                                    }
-                                }
-                            }
-                        }
+            for shading in Shading::ALL {
+                for reflection in [ReflectionModel::Phong, ReflectionModel::BlinnPhong] {
+                    match set {
+                        ShaderSet::Tutorial => out
+                            .extend(tutorial::Key::all(shading, reflection).map(Variant::Tutorial)),
+                        _ => out.extend(
+                            corrected::Key::all(shading, reflection).map(Variant::Corrected),
+                        ),
                     }
                 }
             }
         }
-        for shading in [
-            ShadingModel::Flat,
-            ShadingModel::Gouraud,
-            ShadingModel::Phong,
-        ] {
-            for light_count in [1, MAX_LIGHTS] {
-                for textured in [false, true] {
-                    out.push(Variant::fixed_function(shading, light_count, textured));
-                }
-            }
-        }
+        out.extend(fixed_function::Key::all().map(Variant::FixedFunction));
         out
+    }
+}
+
+/// A frame's uniforms for every set: the f64 [`FrameUniforms`] and the fixed-function
+/// set's eye-space lights and light model.
+#[derive(Clone, Debug)]
+pub struct SceneUniforms {
+    /// Camera and lights.
+    pub frame: FrameUniforms,
+    /// The lights and light model in the fixed-function set's form (no lights for the
+    /// other sets).
+    pub fixed: fixed_function::FrameLights,
+}
+
+impl SceneUniforms {
+    /// The uniforms of `frame` for `set`.
+    pub fn new(frame: FrameUniforms, set: ShaderSet) -> Self {
+        let fixed = fixed_function::FrameLights::new(&frame, set == ShaderSet::FixedFunction);
+        SceneUniforms { frame, fixed }
+    }
+}
+
+/// The per-object uniforms, rounded to f32 once at upload.
+#[derive(Clone, Debug)]
+pub struct ObjectUniforms {
+    /// `u_modelMat`.
+    pub model: [f32; 16],
+    /// `u_normalMat`.
+    pub normal: [f32; 9],
+    /// `u_matAmbientReflectance`.
+    pub ambient: [f32; 3],
+    /// `u_matDiffuseReflectance`.
+    pub diffuse: [f32; 3],
+    /// `u_matSpecularReflectance`.
+    pub specular: [f32; 3],
+    /// `u_matShininess`.
+    pub shininess: f32,
+    /// The fixed-function set's extras: transforms, emission and the back material.
+    pub fixed: Option<fixed_function::ObjectExtras>,
+}
+
+impl ObjectUniforms {
+    /// The uniforms of `object` at the model matrix `model` (relative to the frame's origin,
+    /// [`FrameUniforms::model`]) for `set`.
+    pub fn new(
+        frame: &FrameUniforms,
+        object: &LoadedObject,
+        model: &glam::DMat4,
+        set: ShaderSet,
+    ) -> Self {
+        let m = &object.material;
+        ObjectUniforms {
+            model: mat4_f32(model),
+            normal: mat3_f32(&normal_matrix(model)),
+            ambient: m.ambient,
+            diffuse: m.diffuse,
+            specular: m.specular,
+            shininess: m.shininess,
+            fixed: (set == ShaderSet::FixedFunction)
+                .then(|| fixed_function::ObjectExtras::new(frame, m, model)),
+        }
+    }
+
+    /// Moves the object to `model` (a turntable).
+    pub fn set_model(&mut self, frame: &FrameUniforms, model: &glam::DMat4) {
+        self.model = mat4_f32(model);
+        self.normal = mat3_f32(&normal_matrix(model));
+        if let Some(fixed) = &mut self.fixed {
+            fixed.matrices = fixed_function::FixedFunctionMatrices::new(frame, model);
+        }
+    }
+}
+
+/// The one check every backend calls before drawing: refuses, naming the key, what `set`
+/// cannot draw of `scene` ([`check_scene`]), and the loaded values it cannot take (the
+/// fixed-function set's limits on MTL shininess).
+pub fn check(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
+    check_scene(&scene.scene, set)?;
+    match set {
+        ShaderSet::FixedFunction => fixed_function::check_loaded(scene),
+        ShaderSet::Tutorial | ShaderSet::Corrected => Ok(()),
+    }
+}
+
+/// Refuses, naming the key, what `set` cannot draw of the scene description: its light
+/// count and the fixed-function state it cannot honour, or for the fixed-function set, a
+/// value outside the pipeline's limits. The CLI calls it right after loading a scene file
+/// so that the message names the file; [`check`] calls it again on what is drawn.
+pub fn check_scene(scene: &Scene, set: ShaderSet) -> Result<()> {
+    LightCount::new(scene.lights.len())?;
+    match set {
+        ShaderSet::Tutorial => tutorial::check(scene),
+        ShaderSet::Corrected => corrected::check(scene),
+        ShaderSet::FixedFunction => fixed_function::check(scene),
+    }
+}
+
+/// The fixed-function state neither the tutorial nor the corrected set can honour, in the
+/// order it is checked; `separate_specular` is the one value of
+/// `lighting.separate_specular` the set refuses, with its reason.
+fn check_light_model(
+    scene: &Scene,
+    set: ShaderSet,
+    separate_specular: (bool, Refusal),
+) -> Result<()> {
+    let l = &scene.lighting;
+    if l.global_ambient.is_some_and(|a| a != [0.0; 3]) {
+        return Err(Error::refused(
+            "lighting.global_ambient",
+            Refusal::GlobalAmbient { set },
+        ));
+    }
+    if l.local_viewer == Some(false) {
+        return Err(Error::refused(
+            "lighting.local_viewer",
+            Refusal::InfiniteViewer { set },
+        ));
+    }
+    if l.two_sided {
+        return Err(Error::refused(
+            "lighting.two_sided",
+            Refusal::TwoSided { set },
+        ));
+    }
+    let (refused, why) = separate_specular;
+    if l.separate_specular == Some(refused) {
+        return Err(Error::refused("lighting.separate_specular", why));
+    }
+    if let Some(mode) = l.normals
+        && mode != NormalMode::Normalize
+    {
+        return Err(Error::refused(
+            "lighting.normals",
+            Refusal::NormalMode {
+                set,
+                mode: mode.name(),
+            },
+        ));
+    }
+    for (i, p) in scene.lights.iter().enumerate() {
+        if p.is_attenuated() {
+            return Err(Error::refused(
+                format!("light[{i}].attenuation"),
+                Refusal::Attenuation { set },
+            ));
+        }
+        if p.is_spot() {
+            return Err(Error::refused(
+                format!("light[{i}].spot_cutoff_deg"),
+                Refusal::Spot { set },
+            ));
+        }
+    }
+    for (i, object) in scene.objects.iter().enumerate() {
+        if object.material.emission.is_some_and(|e| e != [0.0; 3]) {
+            return Err(Error::refused(
+                format!("object[{i}].material.emission"),
+                Refusal::Emission { set },
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashSet;
+
+    #[test]
+    fn names_are_unique_and_defines_ordered() {
+        let all = Variant::all();
+        let names: HashSet<String> = all.iter().map(Variant::name).collect();
+        assert_eq!(names.len(), all.len());
+        assert_eq!(all.len(), 156);
+        for v in &all {
+            let header = defines::header(&v.defines());
+            assert!(
+                header.starts_with("#version 330 core\n#define SHADING_"),
+                "{header}"
+            );
+        }
+    }
+
+    fn refusal(toml: &str) -> (String, Refusal) {
+        let text = format!("{toml}\n[[object]]\nprimitive = \"cube\"\n");
+        let scene = Scene::from_toml_str(&text, std::path::Path::new("."), "<t>".as_ref())
+            .unwrap_or_else(|e| panic!("{text}: {e}"));
+        match check_scene(&scene, scene.render.shaders) {
+            Err(Error::Refused { key, refusal, .. }) => (key, refusal),
+            other => panic!("{text}: expected a refusal, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn each_set_refuses_by_variant_naming_the_key() {
+        let t = ShaderSet::Tutorial;
+        let c = ShaderSet::Corrected;
+        let cases = [
+            (
+                "[render]\nshaders = \"tutorial\"\n[[light]]\n[[light]]\n",
+                "light",
+                Refusal::TutorialLightCount { lights: 2 },
+            ),
+            (
+                "[render]\nshaders = \"tutorial\"\n[lighting]\nseparate_specular = true\n",
+                "lighting.separate_specular",
+                Refusal::SeparateSpecular { set: t },
+            ),
+            (
+                "[lighting]\nseparate_specular = false\n",
+                "lighting.separate_specular",
+                Refusal::SingleColor { set: c },
+            ),
+            (
+                "[lighting]\ntwo_sided = true\n",
+                "lighting.two_sided",
+                Refusal::TwoSided { set: c },
+            ),
+            (
+                "[lighting]\nnormals = \"rescale\"\n",
+                "lighting.normals",
+                Refusal::NormalMode {
+                    set: c,
+                    mode: "rescale",
+                },
+            ),
+            (
+                "[render]\nshaders = \"fixed-function\"\nreflection = \"phong\"\n",
+                "render.reflection",
+                Refusal::FixedReflection,
+            ),
+        ];
+        for (toml, key, want) in cases {
+            assert_eq!(refusal(toml), (key.to_owned(), want), "{toml}");
+        }
+    }
+
+    #[test]
+    fn refusal_messages_are_the_cli_s() {
+        assert_eq!(
+            Refusal::TutorialLightCount { lights: 2 }.to_string(),
+            "the tutorial shader set takes exactly one light, the scene has 2; use shaders = \
+             \"corrected\" (--shaders corrected)"
+        );
+        assert_eq!(
+            Refusal::Emission {
+                set: ShaderSet::Corrected
+            }
+            .to_string(),
+            "the corrected shader set has no emission term; use shaders = \"fixed-function\" \
+             (--shaders fixed-function) or the legacy backend, or leave the key out"
+        );
+        let e = Error::refused("light", Refusal::LightCount { lights: 9, max: 8 })
+            .by_backend("analytic")
+            .in_file(std::path::Path::new("s.toml"));
+        assert_eq!(
+            e.to_string(),
+            "s.toml: light: analytic backend: 1 to 8 lights are supported, got 9"
+        );
+    }
+
+    #[test]
+    fn an_impossible_light_count_is_refused_not_clamped() {
+        for n in [0, MAX_LIGHTS + 1] {
+            let e = LightCount::new(n).unwrap_err();
+            assert!(
+                matches!(e.refusal(), Some(Refusal::LightCount { lights, .. }) if *lights == n),
+                "{e}"
+            );
+        }
+        assert_eq!(LightCount::new(MAX_LIGHTS).unwrap(), LightCount::MAX);
     }
 }

@@ -328,7 +328,8 @@ pub enum NormalMode {
 }
 
 impl NormalMode {
-    fn name(self) -> &'static str {
+    /// The mode's name in a scene file (`none`, `rescale`, `normalize`).
+    pub(crate) fn name(self) -> &'static str {
         match self {
             NormalMode::None => "none",
             NormalMode::Rescale => "rescale",
@@ -952,7 +953,13 @@ impl Scene {
             ));
         }
 
-        check_light_count(self.render.shaders, self.lights.len())?;
+        let n = self.lights.len();
+        if n == 0 || n > MAX_LIGHTS {
+            return Err(Error::invalid(
+                "light",
+                format!("1 to {MAX_LIGHTS} lights are supported, got {n}"),
+            ));
+        }
         for (i, light) in self.lights.iter().enumerate() {
             match light.source {
                 LightSource::Point { position } => {
@@ -984,124 +991,12 @@ impl Scene {
         for (i, object) in self.objects.iter().enumerate() {
             validate_object(&format!("object[{i}]"), object)?;
         }
-        self.check_shader_set(self.render.shaders)
-    }
-
-    /// Fails, naming the key, when the scene sets fixed-function state that `set` cannot
-    /// honour (see the [module docs](self)), or, for the fixed-function set, a value outside
-    /// the fixed-function pipeline's limits. Values from MTL files are checked where the
-    /// meshes are loaded (`legacy::check_limits`).
-    pub fn check_shader_set(&self, set: ShaderSet) -> Result<()> {
-        if set == ShaderSet::FixedFunction {
-            return self.check_fixed_function();
-        }
-        let name = match set {
-            ShaderSet::Tutorial => "tutorial",
-            _ => "corrected",
-        };
-        let refuse = |key: String, why: &str| {
-            Err(Error::invalid(
-                key,
-                format!(
-                    "the {name} shader set {why}; use shaders = \"fixed-function\" \
-                     (--shaders fixed-function) or the legacy backend, or leave the key out"
-                ),
-            ))
-        };
-        let l = &self.lighting;
-        if l.global_ambient.is_some_and(|a| a != [0.0; 3]) {
-            return refuse(
-                "lighting.global_ambient".into(),
-                "has no global ambient term (GL_LIGHT_MODEL_AMBIENT)",
-            );
-        }
-        if l.local_viewer == Some(false) {
-            return refuse(
-                "lighting.local_viewer".into(),
-                "always has a local viewer (V from the camera position), not an infinite one",
-            );
-        }
-        if l.two_sided {
-            return refuse(
-                "lighting.two_sided".into(),
-                "lights one side only (no back material, no -N for back faces)",
-            );
-        }
-        match (set, l.separate_specular) {
-            (ShaderSet::Tutorial, Some(true)) => {
-                return refuse(
-                    "lighting.separate_specular".into(),
-                    "textures the specular term too (GL_SINGLE_COLOR)",
-                );
-            }
-            (ShaderSet::Corrected, Some(false)) => {
-                return refuse(
-                    "lighting.separate_specular".into(),
-                    "adds the specular term after texturing (GL_SEPARATE_SPECULAR_COLOR)",
-                );
-            }
-            _ => {}
-        }
-        if let Some(mode) = l.normals
-            && mode != NormalMode::Normalize
-        {
-            return refuse(
-                "lighting.normals".into(),
-                &format!(
-                    "always normalizes normals, it cannot use normals = \"{}\"",
-                    mode.name()
-                ),
-            );
-        }
-        for (i, p) in self.lights.iter().enumerate() {
-            if p.is_attenuated() {
-                return refuse(
-                    format!("light[{i}].attenuation"),
-                    "has no distance attenuation (it takes [1.0, 0.0, 0.0])",
-                );
-            }
-            if p.is_spot() {
-                return refuse(
-                    format!("light[{i}].spot_cutoff_deg"),
-                    "has no spot lights (it takes 180)",
-                );
-            }
-        }
-        for (i, object) in self.objects.iter().enumerate() {
-            if object.material.emission.is_some_and(|e| e != [0.0; 3]) {
-                return refuse(
-                    format!("object[{i}].material.emission"),
-                    "has no emission term",
-                );
-            }
-        }
-        Ok(())
-    }
-
-    /// The fixed-function pipeline's own limits on what the scene sets.
-    fn check_fixed_function(&self) -> Result<()> {
-        if self.render.reflection != ReflectionModel::BlinnPhong {
-            return Err(Error::invalid(
-                "render.reflection",
-                "the fixed-function pipeline's specular term is Blinn-Phong's (N . H); \
-                 use reflection = \"blinn-phong\"",
-            ));
-        }
-        for (i, object) in self.objects.iter().enumerate() {
-            let m = &object.material;
-            let back = m.back.as_ref().and_then(|b| b.shininess);
-            for (key, s) in [("shininess", m.shininess), ("back.shininess", back)] {
-                if let Some(s) = s {
-                    check_fixed_exponent(&format!("object[{i}].material.{key}"), s)?;
-                }
-            }
-        }
         Ok(())
     }
 }
 
 /// Refuses an exponent outside the fixed-function pipeline's `0..=128`.
-pub fn check_fixed_exponent(key: &str, v: f32) -> Result<()> {
+fn check_fixed_exponent(key: &str, v: f32) -> Result<()> {
     if (0.0..=MAX_FIXED_FUNCTION_EXPONENT).contains(&v) {
         Ok(())
     } else {
@@ -1140,27 +1035,6 @@ fn validate_light_params(key: &str, p: &Light) -> Result<()> {
             format!(
                 "must be in 0..=90 degrees, or 180 for no cone (OpenGL's range), got {}",
                 p.spot_cutoff_deg
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// The lights a shader set takes: the tutorial's exactly one, the others 1 to
-/// [`MAX_LIGHTS`]. Every backend checks the same rule through this function.
-pub fn check_light_count(shaders: ShaderSet, n: usize) -> Result<()> {
-    if n == 0 || n > MAX_LIGHTS {
-        return Err(Error::invalid(
-            "light",
-            format!("1 to {MAX_LIGHTS} lights are supported, got {n}"),
-        ));
-    }
-    if shaders == ShaderSet::Tutorial && n != 1 {
-        return Err(Error::invalid(
-            "light",
-            format!(
-                "the tutorial shader set takes exactly one light, the scene has {n}; \
-                 use shaders = \"corrected\" (--shaders corrected)"
             ),
         ));
     }
@@ -1989,10 +1863,6 @@ minor_radius = 0.5
             .unwrap_err()
             .to_string();
         assert!(e.contains("1 to 8 lights"), "{e}");
-        // The tutorial set takes exactly one.
-        let two = "[[light]]\n[[light]]\n[render]\nshaders = \"tutorial\"\n";
-        let e = parse(&format!("{two}{CUBE}")).unwrap_err().to_string();
-        assert!(e.contains("exactly one light"), "{e}");
     }
 
     #[test]

@@ -25,60 +25,27 @@ use std::sync::mpsc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Refusal, Result};
 use crate::gl::{
     ColorFormat, Colour, CompatContext, DeviceSelector, Face, FrameState, Framebuffer, GlInfo,
     LegacyMesh, MatrixMode, NormalHandling, ShadeModel, Texture,
 };
-use crate::scene::frame::{
-    FixedFunctionLight, FixedFunctionMatrices, FixedFunctionModel, FrameUniforms,
+use crate::pipeline::fixed_function::{
+    FixedFunctionLight, FixedFunctionMatrices, FixedFunctionModel,
 };
+use crate::scene::frame::FrameUniforms;
 use crate::scene::lighting::{ShaderSet, ShadingModel};
 use crate::scene::load::LoadedScene;
-use crate::scene::{FaceMaterial, MAX_LIGHTS, NormalMode, check_fixed_exponent};
+use crate::scene::{FaceMaterial, NormalMode};
 
-/// Refuses what the fixed-function pipeline cannot take among the loaded values: more than
-/// [`MAX_LIGHTS`] lights, and a shininess outside `0..=128` (MTL files included), naming the
-/// object.
-pub fn check_limits(scene: &LoadedScene) -> Result<()> {
-    let n = scene.scene.lights.len();
-    if n == 0 || n > MAX_LIGHTS {
-        return Err(Error::invalid(
-            "light",
-            format!(
-                "the fixed-function pipeline takes 1 to {MAX_LIGHTS} lights (GL_MAX_LIGHTS is 8 \
-                 at least), the scene has {n}"
-            ),
-        ));
-    }
-    for object in &scene.objects {
-        let m = &object.material;
-        check_fixed_exponent(
-            &format!("{}: material shininess", object.label),
-            m.shininess,
-        )?;
-        check_fixed_exponent(
-            &format!("{}: back material shininess", object.label),
-            m.back.shininess,
-        )?;
-    }
-    Ok(())
-}
-
-/// Refuses, with an error naming the key, what the legacy backend cannot draw: the checks
-/// of the fixed-function shader set ([`crate::scene::Scene::check_shader_set`],
-/// [`check_limits`]) and per-fragment shading, which the pipeline does not have.
+/// Refuses, with an error naming the key, what the legacy backend cannot draw:
+/// per-fragment shading, which the pipeline does not have, and what the fixed-function
+/// shader set refuses ([`crate::pipeline::check`]).
 pub fn check_scene(scene: &LoadedScene) -> Result<()> {
-    let s = &scene.scene;
-    if s.render.shading == ShadingModel::Phong {
-        return Err(Error::invalid(
-            "render.shading",
-            "the fixed-function pipeline lights per vertex: use shading = \"gouraud\" \
-             (GL_SMOOTH) or \"flat\" (GL_FLAT)",
-        ));
+    if scene.scene.render.shading == ShadingModel::Phong {
+        return Err(Error::refused("render.shading", Refusal::PerFragment));
     }
-    s.check_shader_set(ShaderSet::FixedFunction)?;
-    check_limits(scene)
+    crate::pipeline::check(scene, ShaderSet::FixedFunction)
 }
 
 /// The fixed-function pipeline on a worker thread with its own compatibility-profile context.
@@ -270,13 +237,12 @@ impl Pipeline {
         let gl = self.ctx.gl();
         let max = self.ctx.fixed().max_lights() as usize;
         if s.lights.len() > max {
-            return Err(Error::invalid(
+            return Err(Error::refused(
                 "light",
-                format!(
-                    "this driver's fixed-function pipeline has {max} lights (GL_MAX_LIGHTS), \
-                     the scene has {}",
-                    s.lights.len()
-                ),
+                Refusal::DriverLightCount {
+                    lights: s.lights.len(),
+                    max,
+                },
             ));
         }
         let frame = FrameUniforms::new(s);

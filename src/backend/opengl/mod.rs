@@ -16,15 +16,10 @@ use crate::gl::{
     ColorFormat, DeviceSelector, FrameState, Framebuffer, GlInfo, GpuMesh, HeadlessContext,
     Program, Texture,
 };
-use crate::pipeline::{MAX_LIGHTS, Variant};
-use crate::scene::frame::{
-    FixedFunctionLight, FixedFunctionMatrices, FixedFunctionModel, FrameUniforms, mat3_f32,
-    mat4_f32, normal_matrix, vec3_f32,
-};
-use crate::scene::lighting::ShaderSet;
-use crate::scene::load::{LoadedObject, LoadedScene};
+use crate::pipeline::{ObjectUniforms, SceneUniforms, Variant};
+use crate::scene::frame::FrameUniforms;
+use crate::scene::load::LoadedScene;
 use crate::scene::skip::{BoundingSphere, Frustum, Skips, Tracker};
-use crate::scene::{FaceMaterial, RenderOptions};
 
 /// A headless OpenGL renderer: one context, and every program it has built, by variant.
 pub struct Renderer {
@@ -48,11 +43,7 @@ pub struct GpuScene {
     id: u64,
     skips: Skips,
     frustum: Frustum,
-    frame: FrameUniforms,
-    /// The lights and light model in the fixed-function set's form (empty for the others).
-    fixed_lights: Vec<FixedFunctionLight>,
-    fixed_model: FixedFunctionModel,
-    options: RenderOptions,
+    uniforms: SceneUniforms,
     state: FrameState,
     /// `None`: draw into the window's default framebuffer (the viewer).
     framebuffer: Option<Framebuffer>,
@@ -72,24 +63,6 @@ struct GpuObject {
     world: BoundingSphere,
     cull: bool,
     visible: bool,
-}
-
-/// The per-object uniforms, rounded to f32 once at upload.
-struct ObjectUniforms {
-    model: [f32; 16],
-    normal: [f32; 9],
-    ambient: [f32; 3],
-    diffuse: [f32; 3],
-    specular: [f32; 3],
-    shininess: f32,
-    /// The fixed-function set's extras: transforms, emission and the back material.
-    fixed: Option<FixedObjectUniforms>,
-}
-
-struct FixedObjectUniforms {
-    matrices: FixedFunctionMatrices,
-    emission: [f32; 3],
-    back: FaceMaterial,
 }
 
 impl Renderer {
@@ -153,7 +126,7 @@ impl Renderer {
     pub fn program(&mut self, variant: Variant) -> Result<&Program> {
         match self.programs.entry(variant) {
             Entry::Occupied(e) => Ok(e.into_mut()),
-            Entry::Vacant(e) => Ok(e.insert(Program::new(&self.gl, &variant.sources())?)),
+            Entry::Vacant(e) => Ok(e.insert(variant.build(&self.gl)?)),
         }
     }
 
@@ -178,12 +151,7 @@ impl Renderer {
     pub fn upload_for_window(&mut self, scene: &LoadedScene) -> Result<GpuScene> {
         let s = &scene.scene;
         let options = s.render;
-        check_lights(&options, scene)?;
-        s.check_shader_set(options.shaders)?;
-        let fixed = options.shaders == ShaderSet::FixedFunction;
-        if fixed {
-            crate::backend::legacy::check_limits(scene)?;
-        }
+        crate::pipeline::check(scene, options.shaders)?;
         // Uploads bind objects of their own: forget what the last frame set.
         self.tracker.invalidate();
         let skips = self.skips;
@@ -193,7 +161,7 @@ impl Renderer {
         let closed = crate::scene::skip::closed_objects(scene, &skips, |m| self.mesh_closed(m));
         let mut objects = Vec::with_capacity(scene.objects.len());
         for (object, closed) in scene.objects.iter().zip(closed) {
-            let variant = variant_with(&options, scene, object, &skips);
+            let variant = Variant::for_object(&options, scene, object, &skips)?;
             let mesh = if variant.needs_face_normals() {
                 GpuMesh::new(&gl, &object.mesh.flat_shaded())?
             } else {
@@ -205,26 +173,13 @@ impl Renderer {
                 .map(|t| Texture::new(&gl, t))
                 .transpose()?;
             self.program(variant)?;
-            let m = &object.material;
             let model = frame.model(&object.model);
             let bounds = BoundingSphere::of_mesh(&object.mesh);
             objects.push(GpuObject {
                 mesh,
                 texture,
                 variant,
-                uniforms: ObjectUniforms {
-                    model: mat4_f32(&model),
-                    normal: mat3_f32(&normal_matrix(&model)),
-                    ambient: m.ambient,
-                    diffuse: m.diffuse,
-                    specular: m.specular,
-                    shininess: m.shininess,
-                    fixed: fixed.then(|| FixedObjectUniforms {
-                        matrices: FixedFunctionMatrices::new(&frame, &model),
-                        emission: m.emission,
-                        back: m.back,
-                    }),
-                },
+                uniforms: ObjectUniforms::new(&frame, object, &model, options.shaders),
                 generation: 0,
                 closed,
                 bounds,
@@ -237,12 +192,6 @@ impl Renderer {
             clear_color: s.output.background,
             cull_back_faces: false,
         };
-        let fixed_lights = if fixed {
-            FixedFunctionLight::all(&frame)
-        } else {
-            Vec::new()
-        };
-        let fixed_model = FixedFunctionModel::new(&frame.lighting);
         static UPLOADS: AtomicU64 = AtomicU64::new(1);
         let mut gpu = GpuScene {
             order: (0..objects.len()).collect(),
@@ -250,16 +199,13 @@ impl Renderer {
             id: UPLOADS.fetch_add(1, Ordering::Relaxed),
             skips,
             frustum: Frustum::new(&(frame.proj * frame.view)),
-            frame,
-            fixed_lights,
-            fixed_model,
-            options,
+            uniforms: SceneUniforms::new(frame, options.shaders),
             state,
             framebuffer: None,
             size: (s.output.width, s.output.height),
         };
         for (i, object) in scene.objects.iter().enumerate() {
-            let model = gpu.frame.model(&object.model);
+            let model = gpu.uniforms.frame.model(&object.model);
             gpu.place(i, &model);
         }
         gpu.sort();
@@ -283,7 +229,6 @@ impl Renderer {
             }
             crate::gl::clear(&gl);
         }
-        let f = &gpu.frame;
         for &i in &gpu.order {
             let object = &gpu.objects[i];
             if !object.visible {
@@ -298,8 +243,7 @@ impl Renderer {
                 self.tracker
                     .object_uniforms(object.variant, i, object.generation);
             // The tutorial's fragment shader always samples (white where untextured).
-            let samples = object.variant.textured || object.variant.set == ShaderSet::Tutorial;
-            let texture = samples
+            let texture = object.variant.samples_texture()
                 && self
                     .tracker
                     .texture(object.texture.as_ref().map_or(usize::MAX, |_| i));
@@ -308,23 +252,12 @@ impl Renderer {
                 program.bind();
             }
             if frame_uniforms {
-                set_frame_uniforms(program, f, gpu.options.shaders, object.variant.light_count);
-                if gpu.options.shaders == ShaderSet::FixedFunction {
-                    set_fixed_function_frame_uniforms(program, &gpu.fixed_lights, &gpu.fixed_model);
-                }
-                program.set_i32("u_diffuseTexture", 0);
+                object.variant.set_frame_uniforms(program, &gpu.uniforms);
             }
             if object_uniforms {
-                let u = &object.uniforms;
-                program.set_mat4("u_modelMat", &u.model);
-                program.set_mat3("u_normalMat", &u.normal);
-                program.set_vec3("u_matAmbientReflectance", u.ambient);
-                program.set_vec3("u_matDiffuseReflectance", u.diffuse);
-                program.set_vec3("u_matSpecularReflectance", u.specular);
-                program.set_f32("u_matShininess", u.shininess);
-                if let Some(fixed) = &u.fixed {
-                    set_fixed_function_object_uniforms(program, fixed);
-                }
+                object
+                    .variant
+                    .set_object_uniforms(program, &object.uniforms);
             }
             if texture {
                 object.texture.as_ref().unwrap_or(&self.white).bind(0);
@@ -372,13 +305,10 @@ impl GpuScene {
     /// culling and the draw order follow.
     pub fn set_model(&mut self, index: usize, model: &DMat4) {
         if index < self.objects.len() {
-            let model = &self.frame.model(model);
+            let frame = &self.uniforms.frame;
+            let model = &frame.model(model);
             let o = &mut self.objects[index];
-            o.uniforms.model = mat4_f32(model);
-            o.uniforms.normal = mat3_f32(&normal_matrix(model));
-            if let Some(fixed) = &mut o.uniforms.fixed {
-                fixed.matrices = FixedFunctionMatrices::new(&self.frame, model);
-            }
+            o.uniforms.set_model(frame, model);
             o.generation += 1;
             self.place(index, model);
             self.sort();
@@ -401,151 +331,11 @@ impl GpuScene {
     /// nearest first, so that early depth rejection skips what they hide.
     fn sort(&mut self) {
         if self.skips.front_to_back && self.objects.len() > 1 {
-            let view = self.frame.view;
+            let view = self.uniforms.frame.view;
             let objects = &self.objects;
             crate::scene::skip::sort_front_to_back(&mut self.order, |i| {
                 crate::scene::skip::view_depth(&view, &objects[i].world)
             });
         }
     }
-}
-
-/// Sets the camera and light uniforms; the corrected set's light arrays are padded to
-/// `light_count` with lights of zero intensity (the general, unspecialised variant).
-fn set_frame_uniforms(program: &Program, f: &FrameUniforms, set: ShaderSet, light_count: usize) {
-    program.set_mat4("u_viewMat", &mat4_f32(&f.view));
-    program.set_mat4("u_projMat", &mat4_f32(&f.proj));
-    program.set_vec3("u_cameraPosition", vec3_f32(f.camera_position));
-    match set {
-        ShaderSet::Tutorial => {
-            // check_lights guarantees exactly one light.
-            let l = &f.lights[0];
-            program.set_vec3("u_lightPosition", vec3_f32(l.position.truncate()));
-            program.set_vec3("u_lightAmbientIntensity", vec3_f32(l.ambient));
-            program.set_vec3("u_lightDiffuseIntensity", vec3_f32(l.diffuse));
-            program.set_vec3("u_lightSpecularIntensity", vec3_f32(l.specular));
-        }
-        // The fixed-function set's lights are in eye space: see set_fixed_function_frame_uniforms.
-        ShaderSet::FixedFunction => {}
-        ShaderSet::Corrected => {
-            let zero = crate::scene::frame::LightUniforms {
-                position: glam::DVec4::ZERO,
-                ambient: glam::DVec3::ZERO,
-                diffuse: glam::DVec3::ZERO,
-                specular: glam::DVec3::ZERO,
-                ..crate::scene::frame::LightUniforms::from_light(
-                    &crate::scene::Light::default(),
-                    glam::DVec3::ZERO,
-                )
-            };
-            let mut lights = f.lights.clone();
-            lights.resize(light_count.max(lights.len()), zero);
-            let f = &FrameUniforms {
-                lights,
-                ..f.clone()
-            };
-            let pos: Vec<[f32; 4]> = f
-                .lights
-                .iter()
-                .map(|l| l.position.to_array().map(|x| x as f32))
-                .collect();
-            let each =
-                |g: fn(&crate::scene::frame::LightUniforms) -> glam::DVec3| -> Vec<[f32; 3]> {
-                    f.lights.iter().map(|l| vec3_f32(g(l))).collect()
-                };
-            program.set_vec4_array("u_lightPosition", &pos);
-            program.set_vec3_array("u_lightAmbientIntensity", &each(|l| l.ambient));
-            program.set_vec3_array("u_lightDiffuseIntensity", &each(|l| l.diffuse));
-            program.set_vec3_array("u_lightSpecularIntensity", &each(|l| l.specular));
-        }
-    }
-}
-
-fn set_fixed_function_frame_uniforms(
-    program: &Program,
-    lights: &[FixedFunctionLight],
-    model: &FixedFunctionModel,
-) {
-    let each3 = |g: fn(&FixedFunctionLight) -> [f32; 3]| -> Vec<[f32; 3]> {
-        lights.iter().map(g).collect()
-    };
-    let each1 = |g: fn(&FixedFunctionLight) -> f32| -> Vec<f32> { lights.iter().map(g).collect() };
-    let positions: Vec<[f32; 4]> = lights.iter().map(|l| l.position).collect();
-    program.set_vec4_array("u_lightPosition", &positions);
-    program.set_vec3_array("u_lightHalfVector", &each3(|l| l.half_vector));
-    program.set_vec3_array("u_lightAmbientIntensity", &each3(|l| l.ambient));
-    program.set_vec3_array("u_lightDiffuseIntensity", &each3(|l| l.diffuse));
-    program.set_vec3_array("u_lightSpecularIntensity", &each3(|l| l.specular));
-    program.set_vec3_array("u_lightAttenuation", &each3(|l| l.attenuation));
-    program.set_vec3_array("u_lightSpotDirection", &each3(|l| l.spot_direction));
-    program.set_f32_array("u_lightSpotExponent", &each1(|l| l.spot_exponent));
-    program.set_f32_array("u_lightSpotCutoff", &each1(|l| l.spot_cutoff));
-    program.set_f32_array("u_lightSpotCosCutoff", &each1(|l| l.spot_cos_cutoff));
-    program.set_vec3("u_globalAmbient", model.global_ambient);
-    program.set_i32("u_localViewer", i32::from(model.local_viewer));
-    program.set_i32("u_twoSided", i32::from(model.two_sided));
-    program.set_i32("u_separateSpecular", i32::from(model.separate_specular));
-    program.set_i32("u_normalMode", model.normal_mode());
-}
-
-fn set_fixed_function_object_uniforms(program: &Program, fixed: &FixedObjectUniforms) {
-    let m = &fixed.matrices;
-    program.set_mat4("u_modelViewMat", &m.modelview);
-    program.set_mat4("u_mvpMat", &m.mvp);
-    program.set_mat3("u_normalMat", &m.normal);
-    program.set_f32("u_normalScale", m.normal_scale);
-    program.set_vec3("u_matEmission", fixed.emission);
-    let b = &fixed.back;
-    program.set_vec3("u_backMatEmission", b.emission);
-    program.set_vec3("u_backMatAmbientReflectance", b.ambient);
-    program.set_vec3("u_backMatDiffuseReflectance", b.diffuse);
-    program.set_vec3("u_backMatSpecularReflectance", b.specular);
-    program.set_f32("u_backMatShininess", b.shininess);
-}
-
-/// The variant that draws `object` under `options`, with every specialisation.
-pub fn variant_for(options: &RenderOptions, scene: &LoadedScene, object: &LoadedObject) -> Variant {
-    variant_with(options, scene, object, &Skips::ALL)
-}
-
-/// The variant that draws `object` under `options` with the specialisations `skips`
-/// allows (the corrected set; the tutorial set has one light, and always samples and
-/// lights specularly, as the text does).
-pub fn variant_with(
-    options: &RenderOptions,
-    scene: &LoadedScene,
-    object: &LoadedObject,
-    skips: &Skips,
-) -> Variant {
-    let lights = &scene.scene.lights;
-    if options.shaders == ShaderSet::FixedFunction {
-        return Variant::fixed_function(
-            options.shading,
-            lights.len().clamp(1, MAX_LIGHTS),
-            object.texture.is_some(),
-        );
-    }
-    let corrected = options.shaders == ShaderSet::Corrected;
-    let all_directional =
-        !lights.is_empty() && lights.iter().all(crate::scene::Light::is_directional);
-    let no_specular =
-        object.material.specular == [0.0; 3] || lights.iter().all(|l| l.specular == [0.0; 3]);
-    Variant {
-        set: options.shaders,
-        shading: options.shading,
-        reflection: options.reflection,
-        flat_method: options.flat_method,
-        light_count: if skips.specialise_light_count || !corrected {
-            lights.len().clamp(1, MAX_LIGHTS)
-        } else {
-            MAX_LIGHTS
-        },
-        directional: all_directional && (skips.specialise_directional || !corrected),
-        textured: object.texture.is_some() || (corrected && !skips.specialise_texture),
-        specular: !(corrected && skips.specialise_specular && no_specular),
-    }
-}
-
-fn check_lights(options: &RenderOptions, scene: &LoadedScene) -> Result<()> {
-    crate::scene::check_light_count(options.shaders, scene.scene.lights.len())
 }

@@ -19,10 +19,10 @@ use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 use super::raster::{ClipVertex, FlatVaryings, Varyings};
 use super::texture::Texture;
 use super::{Shader, VertexInput, get2, get3, put2, put3};
-use crate::pipeline::Variant;
-use crate::scene::frame::{
-    FixedFunctionLight, FixedFunctionMatrices, FixedFunctionModel, FrameUniforms,
+use crate::pipeline::fixed_function::{
+    FixedFunctionLight, FixedFunctionMatrices, FixedFunctionModel, Key,
 };
+use crate::scene::frame::FrameUniforms;
 use crate::scene::lighting::ShadingModel;
 use crate::scene::load::LoadedObject;
 
@@ -128,9 +128,9 @@ mod slot {
     pub const V_TEXCOORD: usize = 6;
 }
 
-/// The program of the fixed-function `variant` with the uniforms the GL renderer sets for
+/// The program of the fixed-function variant `key` with the uniforms the GL renderer sets for
 /// `object` in `frame`, rounded to f32 as it sends them.
-pub(crate) fn program(variant: &Variant, frame: &FrameUniforms, object: &LoadedObject) -> Program {
+pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -> Program {
     let f = |v: [f32; 3]| DVec3::from(v.map(f64::from));
     let m = FixedFunctionMatrices::new(frame, &frame.model(&object.model));
     let model = FixedFunctionModel::new(&frame.lighting);
@@ -144,8 +144,8 @@ pub(crate) fn program(variant: &Variant, frame: &FrameUniforms, object: &LoadedO
     };
     Program {
         defines: Defines {
-            shading: variant.shading,
-            use_texture: variant.textured,
+            shading: key.shading,
+            use_texture: key.textured,
         },
         model_view: DMat4::from_cols_array(&m.modelview.map(f64::from)),
         mvp: DMat4::from_cols_array(&m.mvp.map(f64::from)),
@@ -154,7 +154,7 @@ pub(crate) fn program(variant: &Variant, frame: &FrameUniforms, object: &LoadedO
         normal_scale: f64::from(m.normal_scale),
         lights: FixedFunctionLight::all(frame)
             .iter()
-            .take(variant.light_count)
+            .take(key.lights.get())
             .map(|l| Light {
                 position: DVec4::from(l.position.map(f64::from)),
                 half_vector: f(l.half_vector),

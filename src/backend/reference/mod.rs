@@ -30,12 +30,12 @@ use std::borrow::Cow;
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 use rayon::prelude::*;
 
-use crate::backend::opengl::variant_for;
 use crate::error::Result;
-use crate::pipeline::Variant;
-use crate::scene::RenderOptions;
+use crate::pipeline::corrected::Key as CorrectedKey;
+use crate::pipeline::tutorial::Key as TutorialKey;
+use crate::pipeline::{LightCount, Shading, Variant};
 use crate::scene::frame::{FrameUniforms, mat3_f32, mat4_f32, normal_matrix, vec3_f32};
-use crate::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+use crate::scene::lighting::{FlatMethod, ReflectionModel};
 use crate::scene::load::{LoadedObject, LoadedScene};
 use crate::scene::mesh::Mesh;
 use crate::scene::skip::Skips;
@@ -126,7 +126,7 @@ pub fn to_unorm8(c: impl Into<f64>) -> u8 {
 /// back faces of closed meshes culled).
 ///
 /// Refuses the scenes the GL renderer refuses: the tutorial shader set takes exactly one
-/// light, the corrected set 1 to [`crate::pipeline::MAX_LIGHTS`].
+/// light, the corrected set 1 to [`crate::scene::MAX_LIGHTS`] ([`crate::pipeline::check`]).
 pub fn render(scene: &LoadedScene) -> Result<image::RgbaImage> {
     render_with(scene, &Skips::default())
 }
@@ -154,7 +154,7 @@ pub fn render_linear(scene: &LoadedScene) -> Result<LinearImage> {
 /// the general one does (the reference takes the specialised variant either way).
 pub fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearImage> {
     let s = &scene.scene;
-    check_lights(&s.render, scene)?;
+    crate::pipeline::check(scene, s.render.shaders)?;
     let (width, height) = (s.output.width, s.output.height);
     let frame = FrameUniforms::new(s);
     let culled = crate::scene::skip::cull_decisions(scene, skips, &frame);
@@ -162,7 +162,7 @@ pub fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearIm
     let mut programs: Vec<Box<dyn Shader>> = Vec::with_capacity(scene.objects.len());
     let mut by_object = Vec::with_capacity(scene.objects.len());
     for (index, object) in scene.objects.iter().enumerate() {
-        let variant = variant_for(&s.render, scene, object);
+        let variant = Variant::for_object(&s.render, scene, object, &Skips::ALL)?;
         let program = program(&variant, &frame, object);
         // The mesh the GL renderer uploads for this variant.
         let mesh: Cow<'_, Mesh> = if variant.needs_face_normals() {
@@ -246,18 +246,6 @@ pub fn culled_objects(scene: &LoadedScene, skips: &Skips) -> Vec<bool> {
 fn triangle(vertices: &[ClipVertex], t: &[u32]) -> Option<[ClipVertex; 3]> {
     let v = |k: usize| vertices.get(t[k] as usize).copied();
     Some([v(0)?, v(1)?, v(2)?])
-}
-
-/// The light count every backend checks ([`crate::scene::check_light_count`]), and the
-/// fixed-function state the shader set cannot honour or the fixed-function set's limits,
-/// as the GL renderer checks them.
-fn check_lights(options: &RenderOptions, scene: &LoadedScene) -> Result<()> {
-    crate::scene::check_light_count(options.shaders, scene.scene.lights.len())?;
-    scene.scene.check_shader_set(options.shaders)?;
-    if options.shaders == ShaderSet::FixedFunction {
-        crate::backend::legacy::check_limits(scene)?;
-    }
-    Ok(())
 }
 
 /// One program's stages, as the rasterizer calls them.
@@ -366,10 +354,10 @@ impl Precision {
 /// whose window position then rounds to another point of the 1/256 pixel grid); with the
 /// rounded ones, none.
 fn program(variant: &Variant, frame: &FrameUniforms, object: &LoadedObject) -> Box<dyn Shader> {
-    match variant.set {
-        ShaderSet::Tutorial => Box::new(tutorial_program(variant, frame, object)),
-        ShaderSet::Corrected => Box::new(corrected_program(variant, frame, object, Precision::Gl)),
-        ShaderSet::FixedFunction => Box::new(fixed_function::program(variant, frame, object)),
+    match variant {
+        Variant::Tutorial(key) => Box::new(tutorial_program(key, frame, object)),
+        Variant::Corrected(key) => Box::new(corrected_program(key, frame, object, Precision::Gl)),
+        Variant::FixedFunction(key) => Box::new(fixed_function::program(key, frame, object)),
     }
 }
 
@@ -399,20 +387,20 @@ fn diffuse_texture(object: &LoadedObject) -> Texture {
 }
 
 fn tutorial_program(
-    variant: &Variant,
+    key: &TutorialKey,
     frame: &FrameUniforms,
     object: &LoadedObject,
 ) -> tutorial::Program {
     let p = Precision::Gl;
     let m = &object.material;
-    // check_lights guarantees exactly one light.
+    // `pipeline::check` guarantees exactly one light.
     let l = &frame.lights[0];
     tutorial::Program {
         defines: tutorial::Defines {
-            shading: variant.shading,
-            reflection: variant.reflection,
-            flat_geometry: variant.uses_geometry_shader(),
-            light_directional: variant.directional,
+            shading: key.shading.model(),
+            reflection: key.reflection,
+            flat_geometry: key.shading == Shading::Flat(FlatMethod::Geometry),
+            light_directional: key.directional,
         },
         matrices: matrices(frame, object, p),
         // The GL renderer sends the xyz of the position (or of the direction, w = 0).
@@ -430,7 +418,7 @@ fn tutorial_program(
 }
 
 fn corrected_program(
-    variant: &Variant,
+    key: &CorrectedKey,
     frame: &FrameUniforms,
     object: &LoadedObject,
     p: Precision,
@@ -438,16 +426,16 @@ fn corrected_program(
     let m = &object.material;
     corrected::Program {
         defines: corrected::Defines {
-            shading: variant.shading,
-            reflection: variant.reflection,
-            flat_geometry: variant.uses_geometry_shader(),
-            use_texture: variant.textured,
+            shading: key.shading.model(),
+            reflection: key.reflection,
+            flat_geometry: key.shading == Shading::Flat(FlatMethod::Geometry),
+            use_texture: key.textured,
         },
         matrices: matrices(frame, object, p),
         lights: frame
             .lights
             .iter()
-            .take(variant.light_count)
+            .take(key.lights.get())
             .map(|l| corrected::Light {
                 position: p.vec4(l.position),
                 ambient_intensity: p.vec3(l.ambient),
@@ -475,18 +463,17 @@ impl ExactShader {
     /// The shader of `object` under the frame's camera and lights (all of them) with the
     /// given reflection model.
     pub fn new(frame: &FrameUniforms, object: &LoadedObject, reflection: ReflectionModel) -> Self {
-        let variant = Variant {
-            set: ShaderSet::Corrected,
-            shading: ShadingModel::Phong,
+        // Every light: the backends take at most MAX lights (`pipeline::check`).
+        let key = CorrectedKey {
+            shading: Shading::Phong,
             reflection,
-            flat_method: FlatMethod::Duplicate,
-            light_count: frame.lights.len(),
-            directional: false,
+            lights: LightCount::MAX,
             textured: object.texture.is_some(),
+            directional: false,
             specular: true,
         };
         ExactShader {
-            program: corrected_program(&variant, frame, object, Precision::Exact),
+            program: corrected_program(&key, frame, object, Precision::Exact),
         }
     }
 
@@ -543,10 +530,10 @@ mod tests {
         // validation, as a caller could.
         let mut loaded = scene(two);
         render(&loaded).unwrap();
-        loaded.scene.render.shaders = ShaderSet::Tutorial;
+        loaded.scene.render.shaders = crate::scene::lighting::ShaderSet::Tutorial;
         let err = render(&loaded).unwrap_err().to_string();
         assert!(err.contains("exactly one light"), "{err}");
-        loaded.scene.render.shaders = ShaderSet::Corrected;
+        loaded.scene.render.shaders = crate::scene::lighting::ShaderSet::Corrected;
         loaded.scene.lights.clear();
         assert!(render(&loaded).is_err());
     }
@@ -571,8 +558,11 @@ mod tests {
         let frame = FrameUniforms::new(&loaded.scene);
         let object = &loaded.objects[0];
         let exact = ExactShader::new(&frame, object, ReflectionModel::BlinnPhong);
-        let variant = variant_for(&loaded.scene.render, &loaded, object);
-        let gl = corrected_program(&variant, &frame, object, Precision::Gl);
+        let variant = Variant::for_object(&loaded.scene.render, &loaded, object, &Skips::ALL);
+        let Ok(Variant::Corrected(key)) = variant else {
+            panic!("a corrected variant: {variant:?}");
+        };
+        let gl = corrected_program(&key, &frame, object, Precision::Gl);
         for (p, n) in [
             (DVec3::new(0.0, 0.0, 1.0), DVec3::Z),
             (DVec3::new(0.6, 0.0, 0.8), DVec3::new(0.6, 0.0, 0.8) * 3.0),

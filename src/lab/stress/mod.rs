@@ -455,7 +455,7 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
             Ok(r) => r,
             // The fixed-function set refuses what the pipeline cannot take: recorded, both
             // backends must refuse alike.
-            Err(e) if set == ShaderSet::FixedFunction => {
+            Err(e @ Error::Refused { .. }) if set == ShaderSet::FixedFunction => {
                 let mut scene = (case.scene)()?;
                 set_options(&mut scene, set, combo);
                 let reference = reference::render_linear_with(&scene, &renderer.skips());
@@ -594,7 +594,7 @@ pub fn run_legacy_case(legacy: &LegacyRenderer, case: &Case) -> Result<Vec<Sampl
         let reference = reference::render_linear(&scene);
         let pipeline = match legacy.render(&scene) {
             Ok(image) => image,
-            Err(e) => {
+            Err(e @ Error::Refused { .. }) => {
                 let rendered = reference.is_ok();
                 samples.push(Sample::refused(
                     case.name,
@@ -607,6 +607,7 @@ pub fn run_legacy_case(legacy: &LegacyRenderer, case: &Case) -> Result<Vec<Sampl
                 ));
                 continue;
             }
+            Err(e) => return Err(e),
         };
         let reference = reference?;
         let opts = CompareOptions {

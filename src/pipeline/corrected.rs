@@ -1,0 +1,216 @@
+//! The corrected set: per-fragment L and V, guarded normalization, clamped terms, 1 to
+//! [`MAX_LIGHTS`] lights; variants specialised to the object (texture, specular term, light
+//! count, directional lights) as the skips allow.
+
+use super::defines::Define;
+use super::{Family, LightCount, ObjectUniforms, Shading};
+use crate::error::{Refusal, Result};
+use crate::gl::Program;
+use crate::scene::frame::{FrameUniforms, mat4_f32, vec3_f32};
+use crate::scene::lighting::{ReflectionModel, ShaderSet};
+use crate::scene::load::LoadedObject;
+use crate::scene::skip::Skips;
+use crate::scene::{Light, MAX_LIGHTS, RenderOptions, Scene};
+
+pub(super) const FAMILY: Family = Family {
+    dir: "glsl/corrected",
+    lighting: include_str!("../../glsl/corrected/lighting.glsl"),
+    vert: include_str!("../../glsl/corrected/shader.vert"),
+    geom: include_str!("../../glsl/corrected/shader.geom"),
+    frag: include_str!("../../glsl/corrected/shader.frag"),
+};
+
+/// What selects a corrected-set program.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Key {
+    /// Where lighting is evaluated (flat by its method).
+    pub shading: Shading,
+    /// Which specular term.
+    pub reflection: ReflectionModel,
+    /// LIGHT_COUNT: the light arrays' length (lights past the scene's have zero intensity).
+    pub lights: LightCount,
+    /// USE_TEXTURE: sample `u_diffuseTexture`.
+    pub textured: bool,
+    /// LIGHTS_DIRECTIONAL: every light is directional, no light vector from the position
+    /// (an optimisation: the general variant computes the same).
+    pub directional: bool,
+    /// With specular code; false gives NO_SPECULAR, for objects whose specular term is zero.
+    pub specular: bool,
+}
+
+impl Key {
+    /// The key that draws `object` under `options` with `lights` and the specialisations
+    /// `skips` allows.
+    pub fn for_object(
+        options: &RenderOptions,
+        lights: &[Light],
+        object: &LoadedObject,
+        skips: &Skips,
+    ) -> Result<Key> {
+        let all_directional = !lights.is_empty() && lights.iter().all(Light::is_directional);
+        let no_specular =
+            object.material.specular == [0.0; 3] || lights.iter().all(|l| l.specular == [0.0; 3]);
+        Ok(Key {
+            shading: Shading::new(options.shading, options.flat_method),
+            reflection: options.reflection,
+            lights: if skips.specialise_light_count {
+                LightCount::new(lights.len())?
+            } else {
+                LightCount::MAX
+            },
+            textured: object.texture.is_some() || !skips.specialise_texture,
+            directional: all_directional && skips.specialise_directional,
+            specular: !(skips.specialise_specular && no_specular),
+        })
+    }
+
+    /// The key's defines, in order.
+    pub fn defines(&self) -> Vec<Define> {
+        let mut d = self.shading.defines(self.reflection);
+        d.extend([
+            Define::Int("LIGHT_COUNT", self.lights.get() as u32),
+            Define::Bool("USE_TEXTURE", self.textured),
+            Define::Bool("LIGHTS_DIRECTIONAL", self.directional),
+            Define::Bool("NO_SPECULAR", !self.specular),
+        ]);
+        d
+    }
+
+    /// E.g. `corrected-phong-blinn-phong-l1-tex`.
+    pub fn name(&self) -> String {
+        let mut n = self.shading.name(ShaderSet::Corrected, self.reflection);
+        n += &format!("-l{}", self.lights.get());
+        if self.textured {
+            n += "-tex";
+        }
+        if self.directional {
+            n += "-dir";
+        }
+        if !self.specular {
+            n += "-nospec";
+        }
+        n
+    }
+
+    /// The keys of `shading` and `reflection`: 1 and [`MAX_LIGHTS`] lights x untextured and
+    /// textured x point and directional x with and without specular.
+    pub fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
+        [LightCount::ONE, LightCount::MAX]
+            .into_iter()
+            .flat_map(move |lights| {
+                [false, true].into_iter().flat_map(move |textured| {
+                    [false, true].into_iter().flat_map(move |directional| {
+                        [true, false].into_iter().map(move |specular| Key {
+                            shading,
+                            reflection,
+                            lights,
+                            textured,
+                            directional,
+                            specular,
+                        })
+                    })
+                })
+            })
+    }
+
+    /// Every uniform with whether this key's program uses it: the texture only with
+    /// USE_TEXTURE; under NO_SPECULAR neither the specular inputs nor the camera position
+    /// (the view vector serves only the specular term).
+    pub fn uniform_table(&self) -> Vec<(Uniform, bool)> {
+        use Uniform as U;
+        Uniform::ALL
+            .iter()
+            .map(|&u| {
+                let used = match u {
+                    U::DiffuseTexture => self.textured,
+                    U::CameraPosition | U::LightSpecular | U::MatSpecular | U::MatShininess => {
+                        self.specular
+                    }
+                    _ => true,
+                };
+                (u, used)
+            })
+            .collect()
+    }
+}
+
+/// What the corrected set refuses: the fixed-function state it cannot honour (1 to
+/// [`MAX_LIGHTS`] lights are checked for every set).
+pub fn check(scene: &Scene) -> Result<()> {
+    let set = ShaderSet::Corrected;
+    super::check_light_model(scene, set, (false, Refusal::SingleColor { set }))
+}
+
+uniform_table! {
+    /// The corrected set's uniforms.
+    Uniform {
+        /// `u_modelMat`.
+        ModelMat => "u_modelMat",
+        /// `u_viewMat`.
+        ViewMat => "u_viewMat",
+        /// `u_projMat`.
+        ProjMat => "u_projMat",
+        /// `u_normalMat`.
+        NormalMat => "u_normalMat",
+        /// `u_cameraPosition`.
+        CameraPosition => "u_cameraPosition",
+        /// `u_lightPosition[]` (w = 0: a direction).
+        LightPosition => "u_lightPosition",
+        /// `u_lightAmbientIntensity[]`.
+        LightAmbient => "u_lightAmbientIntensity",
+        /// `u_lightDiffuseIntensity[]`.
+        LightDiffuse => "u_lightDiffuseIntensity",
+        /// `u_lightSpecularIntensity[]`.
+        LightSpecular => "u_lightSpecularIntensity",
+        /// `u_matAmbientReflectance`.
+        MatAmbient => "u_matAmbientReflectance",
+        /// `u_matDiffuseReflectance`.
+        MatDiffuse => "u_matDiffuseReflectance",
+        /// `u_matSpecularReflectance`.
+        MatSpecular => "u_matSpecularReflectance",
+        /// `u_matShininess`.
+        MatShininess => "u_matShininess",
+        /// `u_diffuseTexture` (USE_TEXTURE only).
+        DiffuseTexture => "u_diffuseTexture",
+    }
+}
+
+/// Camera, lights and texture unit; the light arrays are padded to the key's light count
+/// with lights of zero intensity (the general, unspecialised variant).
+pub(super) fn set_frame_uniforms(program: &Program, f: &FrameUniforms, key: &Key) {
+    use Uniform as U;
+    program.set_mat4(U::ViewMat, &mat4_f32(&f.view));
+    program.set_mat4(U::ProjMat, &mat4_f32(&f.proj));
+    program.set_vec3(U::CameraPosition, vec3_f32(f.camera_position));
+    let n = key.lights.get().max(f.lights.len());
+    let pos: Vec<[f32; 4]> = (0..n)
+        .map(|i| {
+            f.lights
+                .get(i)
+                .map_or([0.0; 4], |l| l.position.to_array().map(|x| x as f32))
+        })
+        .collect();
+    let each = |g: fn(&crate::scene::frame::LightUniforms) -> glam::DVec3| -> Vec<[f32; 3]> {
+        (0..n)
+            .map(|i| f.lights.get(i).map_or([0.0; 3], |l| vec3_f32(g(l))))
+            .collect()
+    };
+    program.set_vec4_array(U::LightPosition, &pos);
+    program.set_vec3_array(U::LightAmbient, &each(|l| l.ambient));
+    program.set_vec3_array(U::LightDiffuse, &each(|l| l.diffuse));
+    program.set_vec3_array(U::LightSpecular, &each(|l| l.specular));
+    program.set_i32(U::DiffuseTexture, 0);
+}
+
+/// The model and normal matrices and the material.
+pub(super) fn set_object_uniforms(program: &Program, u: &ObjectUniforms) {
+    use Uniform as U;
+    program.set_mat4(U::ModelMat, &u.model);
+    program.set_mat3(U::NormalMat, &u.normal);
+    program.set_vec3(U::MatAmbient, u.ambient);
+    program.set_vec3(U::MatDiffuse, u.diffuse);
+    program.set_vec3(U::MatSpecular, u.specular);
+    program.set_f32(U::MatShininess, u.shininess);
+}
+
+const _: () = assert!(MAX_LIGHTS <= u8::MAX as usize);

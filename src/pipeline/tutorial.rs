@@ -1,0 +1,147 @@
+//! The tutorial set: the tutorial's shaders, corrected only so that they compile and mean
+//! what the text says. One light, always sampled, always specular.
+
+use super::defines::Define;
+use super::{Family, ObjectUniforms, Shading};
+use crate::error::{Error, Refusal, Result};
+use crate::gl::Program;
+use crate::scene::frame::{FrameUniforms, mat4_f32, vec3_f32};
+use crate::scene::lighting::{ReflectionModel, ShaderSet};
+use crate::scene::{Light, RenderOptions, Scene};
+
+pub(super) const FAMILY: Family = Family {
+    dir: "glsl/tutorial",
+    lighting: include_str!("../../glsl/tutorial/lighting.glsl"),
+    vert: include_str!("../../glsl/tutorial/shader.vert"),
+    geom: include_str!("../../glsl/tutorial/shader.geom"),
+    frag: include_str!("../../glsl/tutorial/shader.frag"),
+};
+
+/// What selects a tutorial-set program.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Key {
+    /// Where lighting is evaluated (flat by its method).
+    pub shading: Shading,
+    /// Which specular term.
+    pub reflection: ReflectionModel,
+    /// `LIGHT_DIRECTIONAL`: the light is directional (a correctness define: the position
+    /// is a direction).
+    pub directional: bool,
+}
+
+impl Key {
+    /// The key that draws under `options` with `lights` (the tutorial has no
+    /// specialisations to skip).
+    pub fn for_object(options: &RenderOptions, lights: &[Light]) -> Key {
+        Key {
+            shading: Shading::new(options.shading, options.flat_method),
+            reflection: options.reflection,
+            directional: !lights.is_empty() && lights.iter().all(Light::is_directional),
+        }
+    }
+
+    /// The key's defines, in order.
+    pub fn defines(&self) -> Vec<Define> {
+        let mut d = self.shading.defines(self.reflection);
+        d.push(Define::Bool("LIGHT_DIRECTIONAL", self.directional));
+        d
+    }
+
+    /// E.g. `tutorial-flat-phong-geometry-directional`.
+    pub fn name(&self) -> String {
+        let mut n = self.shading.name(ShaderSet::Tutorial, self.reflection);
+        if self.directional {
+            n += "-directional";
+        }
+        n
+    }
+
+    /// The keys of `shading` and `reflection`: point and directional.
+    pub fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
+        [false, true].into_iter().map(move |directional| Key {
+            shading,
+            reflection,
+            directional,
+        })
+    }
+
+    /// Every uniform with whether this key's program uses it: all of them.
+    pub fn uniform_table(&self) -> Vec<(Uniform, bool)> {
+        Uniform::ALL.iter().map(|&u| (u, true)).collect()
+    }
+}
+
+/// What the tutorial set refuses: more or fewer lights than one, and the fixed-function
+/// state it cannot honour.
+pub fn check(scene: &Scene) -> Result<()> {
+    let n = scene.lights.len();
+    if n != 1 {
+        return Err(Error::refused(
+            "light",
+            Refusal::TutorialLightCount { lights: n },
+        ));
+    }
+    let set = ShaderSet::Tutorial;
+    super::check_light_model(scene, set, (true, Refusal::SeparateSpecular { set }))
+}
+
+uniform_table! {
+    /// The tutorial set's uniforms.
+    Uniform {
+        /// `u_modelMat`.
+        ModelMat => "u_modelMat",
+        /// `u_viewMat`.
+        ViewMat => "u_viewMat",
+        /// `u_projMat`.
+        ProjMat => "u_projMat",
+        /// `u_normalMat`.
+        NormalMat => "u_normalMat",
+        /// `u_cameraPosition`.
+        CameraPosition => "u_cameraPosition",
+        /// `u_lightPosition` (xyz of the position, or of the direction).
+        LightPosition => "u_lightPosition",
+        /// `u_lightAmbientIntensity`.
+        LightAmbient => "u_lightAmbientIntensity",
+        /// `u_lightDiffuseIntensity`.
+        LightDiffuse => "u_lightDiffuseIntensity",
+        /// `u_lightSpecularIntensity`.
+        LightSpecular => "u_lightSpecularIntensity",
+        /// `u_matAmbientReflectance`.
+        MatAmbient => "u_matAmbientReflectance",
+        /// `u_matDiffuseReflectance`.
+        MatDiffuse => "u_matDiffuseReflectance",
+        /// `u_matSpecularReflectance`.
+        MatSpecular => "u_matSpecularReflectance",
+        /// `u_matShininess`.
+        MatShininess => "u_matShininess",
+        /// `u_diffuseTexture` (unit 0; white where untextured).
+        DiffuseTexture => "u_diffuseTexture",
+    }
+}
+
+/// Camera, the one light and the texture unit.
+pub(super) fn set_frame_uniforms(program: &Program, f: &FrameUniforms) {
+    use Uniform as U;
+    program.set_mat4(U::ViewMat, &mat4_f32(&f.view));
+    program.set_mat4(U::ProjMat, &mat4_f32(&f.proj));
+    program.set_vec3(U::CameraPosition, vec3_f32(f.camera_position));
+    // `check` guarantees exactly one light.
+    if let Some(l) = f.lights.first() {
+        program.set_vec3(U::LightPosition, vec3_f32(l.position.truncate()));
+        program.set_vec3(U::LightAmbient, vec3_f32(l.ambient));
+        program.set_vec3(U::LightDiffuse, vec3_f32(l.diffuse));
+        program.set_vec3(U::LightSpecular, vec3_f32(l.specular));
+    }
+    program.set_i32(U::DiffuseTexture, 0);
+}
+
+/// The model and normal matrices and the material.
+pub(super) fn set_object_uniforms(program: &Program, u: &ObjectUniforms) {
+    use Uniform as U;
+    program.set_mat4(U::ModelMat, &u.model);
+    program.set_mat3(U::NormalMat, &u.normal);
+    program.set_vec3(U::MatAmbient, u.ambient);
+    program.set_vec3(U::MatDiffuse, u.diffuse);
+    program.set_vec3(U::MatSpecular, u.specular);
+    program.set_f32(U::MatShininess, u.shininess);
+}
