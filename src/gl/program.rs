@@ -243,7 +243,7 @@ impl Program {
         for &(u, used) in table {
             match (used, self.uniforms.get(u.name())) {
                 (true, Some(l)) => match slots.get_mut(u.slot()) {
-                    Some(slot) => *slot = Some(l.clone()),
+                    Some(slot) => *slot = Some(*l),
                     // A table whose slots are not its indices: the uniform cannot be set.
                     None => missing.push(u.name().to_owned()),
                 },
