@@ -368,7 +368,7 @@ pub fn shade(scene: &LoadedScene, hits: &[Option<Hit>]) -> Result<image::RgbaIma
     let shaders: Vec<_> = scene
         .objects
         .iter()
-        .map(|o| crate::backend::reference::ExactShader::new(&frame, o, s.render.reflection))
+        .map(|o| crate::pipeline::cpu::ExactShader::new(&frame, o, s.render.reflection))
         .collect();
     let background = s.output.background.map(f64::from);
     let (w, h) = (s.output.width, s.output.height);
@@ -381,7 +381,7 @@ pub fn shade(scene: &LoadedScene, hits: &[Option<Hit>]) -> Result<image::RgbaIma
                     .to_array(),
                 None => background,
             };
-            let [r, g, b] = c.map(crate::backend::reference::to_unorm8);
+            let [r, g, b] = c.map(crate::pipeline::cpu::to_unorm8);
             [r, g, b, 255]
         })
         .collect();

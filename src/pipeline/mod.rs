@@ -52,6 +52,7 @@ macro_rules! uniform_table {
 }
 
 pub mod corrected;
+pub mod cpu;
 pub mod defines;
 pub mod fixed_function;
 pub mod tutorial;

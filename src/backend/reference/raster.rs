@@ -12,15 +12,7 @@ use std::ops::Range;
 use glam::{DVec3, DVec4};
 use rayon::prelude::*;
 
-/// Smooth (interpolated) varyings of one vertex: each shader set packs its `out` variables
-/// into these slots (see the `slot` constants of tutorial.rs and corrected.rs).
-pub(crate) const VARYINGS: usize = 12;
-/// The smooth varyings of a vertex.
-pub(crate) type Varyings = [f64; VARYINGS];
-/// `flat` varyings: taken from the provoking vertex, never interpolated.
-pub(crate) const FLAT_VARYINGS: usize = 6;
-/// The flat varyings of a vertex (or of a whole triangle, from its provoking vertex).
-pub(crate) type FlatVaryings = [f64; FLAT_VARYINGS];
+use crate::pipeline::cpu::{ClipVertex, FlatVaryings, Varyings};
 
 /// Sub-pixel precision of the rasterizer: window positions are snapped to 1/256 pixel.
 ///
@@ -47,43 +39,6 @@ pub(crate) const DEPTH_MAX: u32 = (1 << 24) - 1;
 /// Rows the image is cut into for the parallel loop: each band runs every triangle that
 /// touches it, in drawing order, so the result does not depend on the thread count.
 const BAND_ROWS: u32 = 8;
-
-/// A vertex after the vertex (or geometry) stage: `gl_Position` and the varyings.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct ClipVertex {
-    /// `gl_Position`, clip coordinates.
-    pub position: DVec4,
-    /// The smooth varyings.
-    pub smooth: Varyings,
-    /// The `flat` varyings (only the provoking vertex's are used).
-    pub flat: FlatVaryings,
-}
-
-impl ClipVertex {
-    /// A vertex at `position` with every varying zero.
-    pub(crate) fn at(position: DVec4) -> Self {
-        ClipVertex {
-            position,
-            smooth: [0.0; VARYINGS],
-            flat: [0.0; FLAT_VARYINGS],
-        }
-    }
-
-    /// `self + t (other - self)` for the position and the smooth varyings: clipping
-    /// interpolates linearly in clip space (GL 3.3 section 2.20, "Primitive Clipping").
-    /// The flat varyings are the triangle's and stay as they are.
-    fn lerp(&self, other: &ClipVertex, t: f64) -> ClipVertex {
-        let mut smooth = self.smooth;
-        for (s, o) in smooth.iter_mut().zip(&other.smooth) {
-            *s += t * (o - *s);
-        }
-        ClipVertex {
-            position: self.position + t * (other.position - self.position),
-            smooth,
-            flat: self.flat,
-        }
-    }
-}
 
 /// The six clip planes of the view volume, `-w <= x, y, z <= w`, as signed distances (a
 /// vertex is inside a plane where its distance is `>= 0`).

@@ -8,8 +8,8 @@
 
 use glam::DVec3;
 
-use super::raster::{ClipVertex, FlatVaryings, Varyings};
 use super::texture::Texture;
+use super::{ClipVertex, FlatVaryings, Varyings};
 use super::{Matrices, Shader, VertexInput, get2, get3, put2, put3};
 use crate::scene::lighting::{ReflectionModel, ShadingModel};
 

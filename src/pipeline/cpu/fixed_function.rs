@@ -16,8 +16,8 @@
 
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 
-use super::raster::{ClipVertex, FlatVaryings, Varyings};
 use super::texture::Texture;
+use super::{ClipVertex, FlatVaryings, Varyings};
 use super::{Shader, VertexInput, get2, get3, put2, put3};
 use crate::pipeline::fixed_function::{
     FixedFunctionLight, FixedFunctionMatrices, FixedFunctionModel, Key,
