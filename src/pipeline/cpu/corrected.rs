@@ -10,8 +10,16 @@ use glam::{DVec2, DVec3, DVec4};
 
 use super::texture::Texture;
 use super::{ClipVertex, FlatVaryings, Varyings};
-use super::{Matrices, Shader, VertexInput, get2, get3, put2, put3};
+use super::{
+    Matrices, Precision, Shader, VertexInput, diffuse_texture, get2, get3, matrices, put2, put3,
+    reflectance,
+};
+use crate::pipeline::Shading;
+use crate::pipeline::corrected::Key;
+use crate::scene::frame::FrameUniforms;
+use crate::scene::lighting::FlatMethod;
 use crate::scene::lighting::{ReflectionModel, ShadingModel};
+use crate::scene::load::LoadedObject;
 
 /// The variant's `#define`s (but LIGHT_COUNT).
 #[derive(Clone, Copy, Debug)]
@@ -294,6 +302,43 @@ impl Program {
             DVec3::ONE
         };
         diffuse_color * ambient_diffuse + specular
+    }
+}
+
+/// The program of the corrected-set variant `key` with the uniforms the GL renderer sets for
+/// `object` in `frame`, at precision `p`.
+pub(super) fn program(
+    key: &Key,
+    frame: &FrameUniforms,
+    object: &LoadedObject,
+    p: Precision,
+) -> Program {
+    let m = &object.material;
+    Program {
+        defines: Defines {
+            shading: key.shading.model(),
+            reflection: key.reflection,
+            flat_geometry: key.shading == Shading::Flat(FlatMethod::Geometry),
+            use_texture: key.textured,
+        },
+        matrices: matrices(frame, object, p),
+        lights: frame
+            .lights
+            .iter()
+            .take(key.lights.get())
+            .map(|l| Light {
+                position: p.vec4(l.position),
+                ambient_intensity: p.vec3(l.ambient),
+                diffuse_intensity: p.vec3(l.diffuse),
+                specular_intensity: p.vec3(l.specular),
+            })
+            .collect(),
+        camera_position: p.vec3(frame.camera_position),
+        mat_ambient_reflectance: reflectance(m.ambient),
+        mat_diffuse_reflectance: reflectance(m.diffuse),
+        mat_specular_reflectance: reflectance(m.specular),
+        mat_shininess: f64::from(m.shininess),
+        diffuse_texture: diffuse_texture(object),
     }
 }
 

@@ -7,10 +7,9 @@
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 
 use crate::pipeline::corrected::Key as CorrectedKey;
-use crate::pipeline::tutorial::Key as TutorialKey;
 use crate::pipeline::{LightCount, Shading, Variant};
 use crate::scene::frame::{FrameUniforms, mat3_f32, mat4_f32, normal_matrix, vec3_f32};
-use crate::scene::lighting::{FlatMethod, ReflectionModel};
+use crate::scene::lighting::ReflectionModel;
 use crate::scene::load::LoadedObject;
 use crate::scene::mesh::Mesh;
 
@@ -136,7 +135,7 @@ pub(crate) struct Matrices {
 
 /// Whether a program's uniforms are rounded to f32 as GL receives them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Precision {
+pub(super) enum Precision {
     /// Rounded to f32 as src/render.rs rounds them: what the GL renderer's programs see.
     Gl,
     /// The f64 values of [`FrameUniforms`] and the model matrix as they are.
@@ -192,15 +191,15 @@ pub(crate) fn program(
     object: &LoadedObject,
 ) -> Box<dyn Shader> {
     match variant {
-        Variant::Tutorial(key) => Box::new(tutorial_program(key, frame, object)),
-        Variant::Corrected(key) => Box::new(corrected_program(key, frame, object, Precision::Gl)),
+        Variant::Tutorial(key) => Box::new(tutorial::program(key, frame, object)),
+        Variant::Corrected(key) => Box::new(corrected::program(key, frame, object, Precision::Gl)),
         Variant::FixedFunction(key) => Box::new(fixed_function::program(key, frame, object)),
     }
 }
 
 /// `u_modelMat`, `u_viewMat`, `u_projMat`, `u_normalMat` for `object` (relative to the
 /// frame's origin, as the GL renderer sends them).
-fn matrices(frame: &FrameUniforms, object: &LoadedObject, p: Precision) -> Matrices {
+pub(super) fn matrices(frame: &FrameUniforms, object: &LoadedObject, p: Precision) -> Matrices {
     let model = frame.model(&object.model);
     Matrices {
         model: p.mat4(&model),
@@ -211,82 +210,16 @@ fn matrices(frame: &FrameUniforms, object: &LoadedObject, p: Precision) -> Matri
 }
 
 /// A material reflectance (already f32 in the scene).
-fn reflectance(c: [f32; 3]) -> DVec3 {
+pub(super) fn reflectance(c: [f32; 3]) -> DVec3 {
     DVec3::from(c.map(f64::from))
 }
 
 /// `u_diffuseTexture`: the object's texture, or the GL renderer's 1x1 white one.
-fn diffuse_texture(object: &LoadedObject) -> Texture {
+pub(super) fn diffuse_texture(object: &LoadedObject) -> Texture {
     object
         .texture
         .as_deref()
         .map_or_else(Texture::white, Texture::new)
-}
-
-fn tutorial_program(
-    key: &TutorialKey,
-    frame: &FrameUniforms,
-    object: &LoadedObject,
-) -> tutorial::Program {
-    let p = Precision::Gl;
-    let m = &object.material;
-    // `pipeline::check` guarantees exactly one light.
-    let l = &frame.lights[0];
-    tutorial::Program {
-        defines: tutorial::Defines {
-            shading: key.shading.model(),
-            reflection: key.reflection,
-            flat_geometry: key.shading == Shading::Flat(FlatMethod::Geometry),
-            light_directional: key.directional,
-        },
-        matrices: matrices(frame, object, p),
-        // The GL renderer sends the xyz of the position (or of the direction, w = 0).
-        light_position: p.vec3(l.position.truncate()),
-        camera_position: p.vec3(frame.camera_position),
-        light_ambient_intensity: p.vec3(l.ambient),
-        light_diffuse_intensity: p.vec3(l.diffuse),
-        light_specular_intensity: p.vec3(l.specular),
-        mat_ambient_reflectance: reflectance(m.ambient),
-        mat_diffuse_reflectance: reflectance(m.diffuse),
-        mat_specular_reflectance: reflectance(m.specular),
-        mat_shininess: f64::from(m.shininess),
-        diffuse_texture: diffuse_texture(object),
-    }
-}
-
-fn corrected_program(
-    key: &CorrectedKey,
-    frame: &FrameUniforms,
-    object: &LoadedObject,
-    p: Precision,
-) -> corrected::Program {
-    let m = &object.material;
-    corrected::Program {
-        defines: corrected::Defines {
-            shading: key.shading.model(),
-            reflection: key.reflection,
-            flat_geometry: key.shading == Shading::Flat(FlatMethod::Geometry),
-            use_texture: key.textured,
-        },
-        matrices: matrices(frame, object, p),
-        lights: frame
-            .lights
-            .iter()
-            .take(key.lights.get())
-            .map(|l| corrected::Light {
-                position: p.vec4(l.position),
-                ambient_intensity: p.vec3(l.ambient),
-                diffuse_intensity: p.vec3(l.diffuse),
-                specular_intensity: p.vec3(l.specular),
-            })
-            .collect(),
-        camera_position: p.vec3(frame.camera_position),
-        mat_ambient_reflectance: reflectance(m.ambient),
-        mat_diffuse_reflectance: reflectance(m.diffuse),
-        mat_specular_reflectance: reflectance(m.specular),
-        mat_shininess: f64::from(m.shininess),
-        diffuse_texture: diffuse_texture(object),
-    }
 }
 
 /// The corrected set's per-fragment lighting — shader.frag's `main` under SHADING_PHONG,
@@ -310,7 +243,7 @@ impl ExactShader {
             specular: true,
         };
         ExactShader {
-            program: corrected_program(&key, frame, object, Precision::Exact),
+            program: corrected::program(&key, frame, object, Precision::Exact),
         }
     }
 
@@ -372,7 +305,7 @@ mod tests {
         let Ok(Variant::Corrected(key)) = variant else {
             panic!("a corrected variant: {variant:?}");
         };
-        let gl = corrected_program(&key, &frame, object, Precision::Gl);
+        let gl = corrected::program(&key, &frame, object, Precision::Gl);
         for (p, n) in [
             (DVec3::new(0.0, 0.0, 1.0), DVec3::Z),
             (DVec3::new(0.6, 0.0, 0.8), DVec3::new(0.6, 0.0, 0.8) * 3.0),

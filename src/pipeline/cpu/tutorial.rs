@@ -10,8 +10,16 @@ use glam::DVec3;
 
 use super::texture::Texture;
 use super::{ClipVertex, FlatVaryings, Varyings};
-use super::{Matrices, Shader, VertexInput, get2, get3, put2, put3};
+use super::{
+    Matrices, Precision, Shader, VertexInput, diffuse_texture, get2, get3, matrices, put2, put3,
+    reflectance,
+};
+use crate::pipeline::Shading;
+use crate::pipeline::tutorial::Key;
+use crate::scene::frame::FrameUniforms;
+use crate::scene::lighting::FlatMethod;
 use crate::scene::lighting::{ReflectionModel, ShadingModel};
+use crate::scene::load::LoadedObject;
 
 /// The variant's `#define`s.
 #[derive(Clone, Copy, Debug)]
@@ -237,6 +245,35 @@ impl Shader for Program {
         let diffuse_color = self.diffuse_texture.sample(texcoords);
         // combination of all components and diffuse color of the object
         diffuse_color * lighting
+    }
+}
+
+/// The program of the tutorial-set variant `key` with the uniforms the GL renderer sets for
+/// `object` in `frame`, rounded to f32 as it sends them.
+pub(super) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -> Program {
+    let p = Precision::Gl;
+    let m = &object.material;
+    // `pipeline::check` guarantees exactly one light.
+    let l = &frame.lights[0];
+    Program {
+        defines: Defines {
+            shading: key.shading.model(),
+            reflection: key.reflection,
+            flat_geometry: key.shading == Shading::Flat(FlatMethod::Geometry),
+            light_directional: key.directional,
+        },
+        matrices: matrices(frame, object, p),
+        // The GL renderer sends the xyz of the position (or of the direction, w = 0).
+        light_position: p.vec3(l.position.truncate()),
+        camera_position: p.vec3(frame.camera_position),
+        light_ambient_intensity: p.vec3(l.ambient),
+        light_diffuse_intensity: p.vec3(l.diffuse),
+        light_specular_intensity: p.vec3(l.specular),
+        mat_ambient_reflectance: reflectance(m.ambient),
+        mat_diffuse_reflectance: reflectance(m.diffuse),
+        mat_specular_reflectance: reflectance(m.specular),
+        mat_shininess: f64::from(m.shininess),
+        diffuse_texture: diffuse_texture(object),
     }
 }
 
