@@ -70,7 +70,7 @@ impl ClipVertex {
 /// A colour channel as an 8-bit unsigned normalized framebuffer stores it (GL 3.3 section
 /// 2.1.6 with the clamp of section 4.1.7 for fixed-point buffers):
 /// `round(clamp(c, 0, 1) * 255)`. NaN, which GL leaves undefined, gives 0. Takes f32 (a
-/// clear colour) or f64 (a [`LinearImage`] channel).
+/// clear colour) or f64 (a linear image channel of the reference backend).
 pub fn to_unorm8(c: impl Into<f64>) -> u8 {
     let c: f64 = c.into();
     if c.is_nan() {
