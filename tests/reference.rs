@@ -35,7 +35,7 @@ use blinn_phong::scene::load::LoadedScene;
 use blinn_phong::scene::skip::Skips;
 use image::RgbaImage;
 
-use common::{ROOT, renderer};
+use common::{ROOT, load, renderer};
 
 const SIZE: u32 = 256;
 /// Magenta: the clear colour, which no lit pixel of the test scenes has.
@@ -48,10 +48,6 @@ const WRITE_ALL: &str = "REFERENCE_TEST_IMAGES";
 const MAX_LSB: u8 = 2;
 const MAX_OVER_1_LSB: f64 = 0.01 / 100.0;
 const MAX_COVERAGE_MISMATCH: f64 = 0.05 / 100.0;
-
-fn load(toml: &str) -> LoadedScene {
-    LoadedScene::load(common::scene(toml)).unwrap_or_else(|e| panic!("loading the test scene: {e}"))
-}
 
 /// The objects and cameras of the comparison, as TOML.
 const MODELS: [(&str, &str); 4] = [
