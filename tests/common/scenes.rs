@@ -7,7 +7,7 @@ use blinn_phong::scene::Scene;
 use blinn_phong::scene::load::LoadedScene;
 use image::RgbaImage;
 
-use super::{ROOT, renderer};
+use super::{Camera, ROOT, renderer};
 
 /// Parses a scene from TOML text, with paths relative to the repository root.
 pub fn scene(toml: &str) -> Scene {
@@ -31,6 +31,13 @@ pub fn render_scene(renderer: &mut Renderer, scene: Scene) -> RgbaImage {
 /// Renders TOML text with `renderer`.
 pub fn render_with(renderer: &mut Renderer, toml: &str) -> RgbaImage {
     render_scene(renderer, scene(toml))
+}
+
+/// Renders TOML text with `renderer`; with the scene's camera, to say where things land.
+pub fn render_with_camera(renderer: &mut Renderer, toml: &str) -> (Camera, RgbaImage) {
+    let scene = scene(toml);
+    let camera = Camera::of(&scene);
+    (camera, render_scene(renderer, scene))
 }
 
 /// Renders TOML text with a fresh renderer.

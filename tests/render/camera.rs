@@ -3,7 +3,7 @@
 
 use glam::{DVec2, DVec3, DVec4};
 
-use crate::common::{Camera, check, ray_sphere, render_scene, renderer, rgb, scene};
+use crate::common::{Camera, check, ray_sphere, render_with_camera, renderer, rgb, scene};
 use crate::support::{AMBIENT_ONLY, centre, v3};
 
 /// The tests' own camera model (look-at, GL perspective, viewport, top row first) agrees
@@ -61,9 +61,7 @@ fn test_readback_orientation() {
         object(red, "[1.0, 0.0, 0.0]"),
         object(green, "[0.0, 1.0, 0.0]"),
     );
-    let sc = scene(&toml);
-    let cam = Camera::of(&sc);
-    let img = render_scene(&mut renderer(), sc);
+    let (cam, img) = render_with_camera(&mut renderer(), &toml);
     let (w, h) = img.dimensions();
     for ((c, radius), channel, label) in [(red, 0, "red"), (green, 1, "green")] {
         let (mut got, mut n_got) = (DVec2::ZERO, 0.0);

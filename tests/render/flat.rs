@@ -8,11 +8,11 @@ use glam::DVec3;
 use image::RgbaImage;
 
 use crate::common::{
-    self, Camera, check, count_over, coverage, render_scene, renderer, rgb_u8, scene,
+    self, check, count_over, coverage, render_with, render_with_camera, renderer, rgb_u8,
 };
 use crate::support::{
     BACKGROUND, BACKGROUND_U8, CUBE_LIGHT_TRAVELS, cube_lighting, cube_toml, cube_world_faces,
-    interior_pixels, render_table, v3,
+    interior_pixels, render_table, v3, worst_error,
 };
 
 /// Flat-shaded cube under a directional light, specular 0: every visible face is one
@@ -26,14 +26,11 @@ fn test_flat_cube_faces_match_the_lighting_equation() {
     for set in [ShaderSet::Corrected, ShaderSet::Tutorial] {
         for method in [FlatMethod::Duplicate, FlatMethod::Geometry] {
             let name = format!("flat-cube-{set}-{method}");
-            let sc = scene(&cube_toml(&lighting, set, method));
-            let cam = Camera::of(&sc);
-            let img = render_scene(&mut r, sc);
+            let (cam, img) = render_with_camera(&mut r, &cube_toml(&lighting, set, method));
             let mut visible = 0;
             let mut unlit = 0;
             for face in cube_world_faces() {
-                let centre_w = face.corners.iter().sum::<DVec3>() / 4.0;
-                if (cam.eye - centre_w).dot(face.normal) <= 0.0 {
+                if !face.faces(cam.eye) {
                     continue;
                 }
                 visible += 1;
@@ -46,11 +43,7 @@ fn test_flat_cube_faces_match_the_lighting_equation() {
                 let poly = face.corners.map(|p| cam.project(p));
                 let px = interior_pixels(&img, &poly, 2.0);
                 let distinct: HashSet<[u8; 3]> = px.iter().map(|p| p.2).collect();
-                let worst = px
-                    .iter()
-                    .map(|p| common::channel_diff(p.2, want))
-                    .max()
-                    .unwrap_or(255);
+                let worst = worst_error(&px, want);
                 println!(
                     "{name}: face {} N.L = {:.4}: {} interior px, {} distinct colour(s) {:?}, \
                      hand value {want:?} ({:.2}, {:.2}, {:.2} x 255), error {worst} LSB",
@@ -101,13 +94,10 @@ fn test_flat_cube_lights_each_triangle_at_its_last_vertex() {
     for set in [ShaderSet::Corrected, ShaderSet::Tutorial] {
         for method in [FlatMethod::Duplicate, FlatMethod::Geometry] {
             let name = format!("flat-cube-provoking-{set}-{method}");
-            let sc = scene(&cube_toml(&lighting, set, method));
-            let cam = Camera::of(&sc);
-            let img = render_scene(&mut r, sc);
+            let (cam, img) = render_with_camera(&mut r, &cube_toml(&lighting, set, method));
             let mut differing_faces = 0;
             for face in cube_world_faces() {
-                let centre_w = face.corners.iter().sum::<DVec3>() / 4.0;
-                if (cam.eye - centre_w).dot(face.normal) <= 0.0 || face.normal.dot(l) <= 0.0 {
+                if !face.faces(cam.eye) || face.normal.dot(l) <= 0.0 {
                     continue;
                 }
                 let mut values = Vec::new();
@@ -119,11 +109,7 @@ fn test_flat_cube_lights_each_triangle_at_its_last_vertex() {
                     let poly = tri.map(|k| cam.project(face.corners[k]));
                     let px = interior_pixels(&img, &poly, 2.0);
                     let distinct: HashSet<[u8; 3]> = px.iter().map(|p| p.2).collect();
-                    let worst = px
-                        .iter()
-                        .map(|p| common::channel_diff(p.2, want))
-                        .max()
-                        .unwrap_or(255);
+                    let worst = worst_error(&px, want);
                     println!(
                         "{name}: face {} triangle {tri:?}: {} px, colours {distinct:?}, hand \
                          value at the last vertex {want:?}, error {worst} LSB",
@@ -199,7 +185,7 @@ fn test_flat_methods_give_the_same_image() {
                             method
                         ),
                     );
-                    render_scene(&mut r, scene(&toml))
+                    render_with(&mut r, &toml)
                 })
                 .collect();
             let name = format!("flat-methods-{shape}-{set}");

@@ -6,8 +6,8 @@ use glam::{DMat3, DVec2, DVec3};
 use image::{Rgba, RgbaImage};
 
 use crate::common::{
-    self, Camera, check, coverage, mask_image, ray_sphere, render_scene, renderer, rgb, rgb_u8,
-    scene,
+    self, Camera, check, coverage, mask_image, ray_sphere, render_with_camera, renderer, rgb,
+    rgb_u8,
 };
 use crate::support::{
     BACKGROUND, BACKGROUND_U8, Lighting, centre, reflect, render_table, rotation, v3,
@@ -178,9 +178,7 @@ fn test_sphere_highlight_position_coverage_and_background() {
         let mut highlights = Vec::new();
         for reflection in [ReflectionModel::BlinnPhong, ReflectionModel::Phong] {
             let name = format!("sphere-highlight-{set}-{reflection}");
-            let sc = scene(&sphere_toml(set, reflection));
-            let cam = Camera::of(&sc);
-            let img = render_scene(&mut r, sc);
+            let (cam, img) = render_with_camera(&mut r, &sphere_toml(set, reflection));
             let (w, h) = img.dimensions();
 
             // The exact sphere, lit per pixel in f64: the image to compare with, and the
@@ -377,9 +375,7 @@ fn test_scaled_sphere_highlight_uses_the_inverse_transpose_normal_matrix() {
         scale = v3(scale),
         material = lighting.material_toml(),
     );
-    let sc = scene(&toml);
-    let cam = Camera::of(&sc);
-    let img = render_scene(&mut renderer(), sc);
+    let (cam, img) = render_with_camera(&mut renderer(), &toml);
     let (w, h) = img.dimensions();
     let point = |n: DVec3| middle + rot * (scale * n);
     let highlight = |normal: &dyn Fn(DVec3) -> DVec3| {

@@ -3,10 +3,10 @@
 use blinn_phong::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
 use glam::DVec3;
 
-use crate::common::{self, Camera, check, render_scene, renderer, rgb_u8, scene};
+use crate::common::{check, render_with_camera, renderer, rgb_u8};
 use crate::support::{
     BACKGROUND, CUBE_LIGHT_TRAVELS, CUBE_ROTATE, cube_world_faces, interior_pixels, render_table,
-    v3,
+    v3, worst_error,
 };
 
 /// Several lights add up (C5): a directional and a point light on the flat cube; each
@@ -50,13 +50,10 @@ fn test_corrected_set_sums_several_lights() {
             ma = v3(mat.0),
             md = v3(mat.1),
         );
-        let sc = scene(&toml);
-        let cam = Camera::of(&sc);
-        let img = render_scene(&mut r, sc);
+        let (cam, img) = render_with_camera(&mut r, &toml);
         let mut checked = 0;
         for face in cube_world_faces() {
-            let centre_w = face.corners.iter().sum::<DVec3>() / 4.0;
-            if (cam.eye - centre_w).dot(face.normal) <= 0.0 {
+            if !face.faces(cam.eye) {
                 continue;
             }
             for tri in [[0, 1, 2], [0, 2, 3]] {
@@ -71,11 +68,7 @@ fn test_corrected_set_sums_several_lights() {
                 let want = rgb_u8(c);
                 let poly = tri.map(|k| cam.project(face.corners[k]));
                 let px = interior_pixels(&img, &poly, 2.0);
-                let worst = px
-                    .iter()
-                    .map(|p| common::channel_diff(p.2, want))
-                    .max()
-                    .unwrap_or(255);
+                let worst = worst_error(&px, want);
                 println!(
                     "{name}: face {} triangle {tri:?}: {} px, N.L = {:.3} / {:.3}, hand value \
                      {want:?}, error {worst} LSB",

@@ -6,7 +6,8 @@ use glam::DVec3;
 use image::{Rgba, RgbaImage};
 
 use crate::common::{
-    self, Camera, check, count_over, coverage, render_scene, renderer, rgb, rgb_u8, scene, to_u8,
+    self, Camera, check, count_over, coverage, render_with, render_with_camera, renderer, rgb,
+    rgb_u8, to_u8,
 };
 use crate::support::{BACKGROUND, BACKGROUND_U8, Lighting, render_table, v3};
 
@@ -39,7 +40,7 @@ fn test_sets_agree_without_specular_under_a_directional_light() {
                         FlatMethod::Duplicate
                     ),
                 );
-                render_scene(&mut r, scene(&toml))
+                render_with(&mut r, &toml)
             })
             .collect();
         let name = format!("sets-agree-{shading}");
@@ -220,9 +221,7 @@ fn test_sets_differ_for_a_near_point_light_on_a_coarse_mesh() {
             intensities = lighting.light_intensities_toml(),
             material = lighting.material_toml(),
         );
-        let sc = scene(&toml);
-        let cam = Camera::of(&sc);
-        let img = render_scene(&mut r, sc);
+        let (cam, img) = render_with_camera(&mut r, &toml);
         let reference = reference_phong(
             &cam,
             &tris,

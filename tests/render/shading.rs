@@ -3,9 +3,7 @@
 use blinn_phong::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
 use glam::DVec3;
 
-use crate::common::{
-    self, Camera, check, ray_plane, render_scene, renderer, rgb, rgb_u8, scene, to_u8,
-};
+use crate::common::{self, check, ray_plane, render_with_camera, renderer, rgb, rgb_u8, to_u8};
 use crate::support::{BACKGROUND, Lighting, render_table, v3};
 
 /// The tutorial's claim: a highlight in the middle of a large triangle, far from its
@@ -54,9 +52,7 @@ fn test_phong_shading_keeps_a_mid_triangle_highlight_that_gouraud_misses() {
                     intensities = lighting.light_intensities_toml(),
                     material = lighting.material_toml(),
                 );
-                let sc = scene(&toml);
-                let cam = Camera::of(&sc);
-                let img = render_scene(&mut r, sc);
+                let (cam, img) = render_with_camera(&mut r, &toml);
                 let (x, y) = cam.pixel_of(highlight);
                 // The surface point seen through that pixel's centre, and its barycentric
                 // coordinates in the triangle (perspective-correct interpolation is linear

@@ -6,7 +6,7 @@ use blinn_phong::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, Shadi
 use glam::{DMat3, DVec2, DVec3};
 use image::RgbaImage;
 
-use crate::common::scene;
+use crate::common::{channel_diff, scene};
 
 /// A non-black background of exact 8-bit values (k / 255), so that coverage can be read
 /// from the image: 0.2, 0.4, 0.6 are 51, 102, 153.
@@ -206,6 +206,14 @@ pub(crate) struct WorldFace {
     pub(crate) corners: [DVec3; 4],
 }
 
+impl WorldFace {
+    /// Whether the face's front is towards `eye` (seen from its centre).
+    pub(crate) fn faces(&self, eye: DVec3) -> bool {
+        let centre = self.corners.iter().sum::<DVec3>() / 4.0;
+        (eye - centre).dot(self.normal) > 0.0
+    }
+}
+
 pub(crate) fn cube_world_faces() -> Vec<WorldFace> {
     let rot = rotation(CUBE_ROTATE);
     CUBE_FACES
@@ -232,6 +240,16 @@ pub(crate) fn interior_pixels(
         }
     }
     out
+}
+
+/// The largest channel difference of `pixels` (from [`interior_pixels`]) from `want`; 255
+/// when there are none.
+pub(crate) fn worst_error(pixels: &[(u32, u32, [u8; 3])], want: [u8; 3]) -> u8 {
+    pixels
+        .iter()
+        .map(|p| channel_diff(p.2, want))
+        .max()
+        .unwrap_or(255)
 }
 
 /// Ambient light only (ambient 1, material ambient 1, no diffuse, no specular), so that

@@ -5,7 +5,7 @@ use blinn_phong::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, Shadi
 use glam::{DVec2, DVec3};
 use image::{Rgba, RgbaImage};
 
-use crate::common::{self, Camera, check, ray_plane, render_scene, renderer, rgb, rgb_u8, scene};
+use crate::common::{self, Camera, check, ray_plane, render_with_camera, renderer, rgb, rgb_u8};
 use crate::support::{AMBIENT_ONLY, BACKGROUND, Lighting, centre, inside_margin, render_table, v3};
 
 /// Samples an 8-bit image as GL does with GL_LINEAR and GL_REPEAT, with the image uploaded
@@ -124,9 +124,7 @@ fn test_texture_orientation_on_the_checker_plane() {
                 FlatMethod::Duplicate
             ),
         );
-        let sc = scene(&toml);
-        let cam = Camera::of(&sc);
-        let img = render_scene(&mut r, sc);
+        let (cam, img) = render_with_camera(&mut r, &toml);
         // Cell centres: top-left cell at uv (1/16, 15/16) -> world (-7/8, 7/8).
         let probe = |x: f64, y: f64| {
             let (i, j) = cam.pixel_of(DVec3::new(x, y, 0.0));
@@ -187,9 +185,7 @@ fn test_texture_orientation_on_the_crate() {
                 FlatMethod::Duplicate
             ),
         );
-        let sc = scene(&toml);
-        let cam = Camera::of(&sc);
-        let img = render_scene(&mut r, sc);
+        let (cam, img) = render_with_camera(&mut r, &toml);
         // Texel (47, 70) is at uv ((47.5) / 256, 1 - 70.5 / 256), i.e. x = 2u - 1,
         // y = 2v - 1 on the face z = 1: upper-left on screen.
         let (u, v) = (47.5 / 256.0, 1.0 - 70.5 / 256.0);
@@ -223,9 +219,7 @@ fn test_texture_orientation_on_the_crate() {
             "eye = [0.0, 0.0, 3.6]",
             "eye = [-0.45, 0.45, 1.6]\ntarget = [-0.45, 0.45, 1.0]",
         );
-        let sc = scene(&close);
-        let cam = Camera::of(&sc);
-        let img = render_scene(&mut r, sc);
+        let (cam, img) = render_with_camera(&mut r, &close);
         check_textured_face(&format!("{name}-magnified"), &img, &cam, &texture, 1.0);
     }
 }
@@ -267,9 +261,7 @@ fn test_texture_modulates_as_each_set_says() {
             intensities = lighting.light_intensities_toml(),
             material = lighting.material_toml(),
         );
-        let sc = scene(&toml);
-        let cam = Camera::of(&sc);
-        let img = render_scene(&mut r, sc);
+        let (cam, img) = render_with_camera(&mut r, &toml);
         let (w, h) = img.dimensions();
         let ambient_diffuse =
             lighting.mat_ambient * lighting.light_ambient + lighting.mat_diffuse * n.dot(l);
