@@ -25,7 +25,7 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::backend::reference::{self, LinearImage};
@@ -35,7 +35,7 @@ use blinn_phong::scene::load::LoadedScene;
 use blinn_phong::scene::skip::Skips;
 use image::RgbaImage;
 
-use common::{ROOT, load, renderer};
+use common::{load, renderer};
 
 const SIZE: u32 = 256;
 /// Magenta: the clear colour, which no lit pixel of the test scenes has.
@@ -244,7 +244,7 @@ fn check_pair(
 }
 
 fn output_dir() -> PathBuf {
-    Path::new(ROOT).join("target/test-output/reference")
+    common::output_dir().join("reference")
 }
 
 fn write_images(name: &str, gl: &RgbaImage, reference: &RgbaImage, diff: &RgbaImage) {

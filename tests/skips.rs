@@ -2,24 +2,18 @@
 //! them and with none; and each applies where it should (closed meshes culled, objects out
 //! of view skipped).
 
-use std::path::Path;
+mod common;
 
 use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::gl::ColorFormat;
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::scene::Scene;
 use blinn_phong::scene::load::LoadedScene;
 use blinn_phong::scene::skip::Skips;
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
-fn scene(text: &str) -> LoadedScene {
-    LoadedScene::load(Scene::from_toml_str(text, Path::new(ROOT), Path::new("skips test")).unwrap())
-        .unwrap()
-}
+use common::load;
 
 fn file(name: &str, size: u32) -> LoadedScene {
-    let mut s = Scene::load(&Path::new(ROOT).join("assets/scenes").join(name)).unwrap();
+    let mut s = common::example(name);
     s.output.width = size;
     s.output.height = size * 3 / 4;
     LoadedScene::load(s).unwrap()
@@ -94,7 +88,7 @@ fn every_scene_renders_the_same_with_and_without_skips() {
     .iter()
     .map(|n| (n.to_string(), file(n, 160)))
     .collect();
-    scenes.push(("crowd".into(), scene(CROWD)));
+    scenes.push(("crowd".into(), load(CROWD)));
     for (name, s) in &scenes {
         let all = render(&mut r, s, Skips::ALL);
         let none = render(&mut r, s, Skips::NONE);
@@ -114,7 +108,7 @@ fn every_scene_renders_the_same_with_and_without_skips() {
 #[test]
 fn closed_meshes_culled_and_objects_out_of_view_skipped() {
     let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
-    let crowd = scene(CROWD);
+    let crowd = load(CROWD);
     let gpu = r.upload(&crowd, ColorFormat::Rgba8).unwrap();
     assert_eq!(gpu.object_count(), 5);
     assert_eq!(
@@ -138,7 +132,7 @@ fn closed_meshes_culled_and_objects_out_of_view_skipped() {
 #[test]
 fn reference_takes_the_renderers_culling_decisions() {
     let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
-    let crowd = scene(CROWD);
+    let crowd = load(CROWD);
     for skips in [Skips::ALL, Skips::NONE] {
         r.set_skips(skips);
         let gpu = r.upload(&crowd, ColorFormat::Rgba8).unwrap();

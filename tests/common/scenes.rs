@@ -15,6 +15,12 @@ pub fn scene(toml: &str) -> Scene {
         .unwrap_or_else(|e| panic!("test scene does not parse: {e}\n{toml}"))
 }
 
+/// An example scene of `assets/scenes/`, parsed.
+pub fn example(name: &str) -> Scene {
+    let path = Path::new(ROOT).join("assets/scenes").join(name);
+    Scene::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
 /// Parses and loads (meshes, textures) a scene from TOML text.
 pub fn load(toml: &str) -> LoadedScene {
     LoadedScene::load(scene(toml)).unwrap_or_else(|e| panic!("loading the test scene: {e}\n{toml}"))

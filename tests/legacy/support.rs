@@ -1,7 +1,7 @@
 //! What the legacy tests share: the scenes of the parity matrix and their pieces, the
 //! parity bounds, scene changes after loading, the comparison and its failure images.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use blinn_phong::lab::compare::{CompareOptions, Metrics, compare, difference_map};
 use blinn_phong::scene::lighting::ShaderSet;
@@ -47,9 +47,7 @@ pub(crate) fn changed(scene: &LoadedScene, change: impl FnOnce(&mut Scene)) -> L
 
 /// An example scene of `assets/scenes/`.
 pub(crate) fn asset(name: &str) -> LoadedScene {
-    let path = Path::new(common::ROOT).join("assets/scenes").join(name);
-    let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
-    LoadedScene::load(scene).unwrap_or_else(|e| panic!("{name}: {e}"))
+    LoadedScene::load(common::example(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
 /// The asset scenes' background, as stored.
