@@ -25,7 +25,7 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::backend::reference::{self, LinearImage};
@@ -35,7 +35,7 @@ use blinn_phong::scene::load::LoadedScene;
 use blinn_phong::scene::skip::Skips;
 use image::RgbaImage;
 
-use common::{ROOT, renderer};
+use common::{load, renderer};
 
 const SIZE: u32 = 256;
 /// Magenta: the clear colour, which no lit pixel of the test scenes has.
@@ -48,10 +48,6 @@ const WRITE_ALL: &str = "REFERENCE_TEST_IMAGES";
 const MAX_LSB: u8 = 2;
 const MAX_OVER_1_LSB: f64 = 0.01 / 100.0;
 const MAX_COVERAGE_MISMATCH: f64 = 0.05 / 100.0;
-
-fn load(toml: &str) -> LoadedScene {
-    LoadedScene::load(common::scene(toml)).unwrap_or_else(|e| panic!("loading the test scene: {e}"))
-}
 
 /// The objects and cameras of the comparison, as TOML.
 const MODELS: [(&str, &str); 4] = [
@@ -248,7 +244,7 @@ fn check_pair(
 }
 
 fn output_dir() -> PathBuf {
-    Path::new(ROOT).join("target/test-output/reference")
+    common::output_dir().join("reference")
 }
 
 fn write_images(name: &str, gl: &RgbaImage, reference: &RgbaImage, diff: &RgbaImage) {
