@@ -16,9 +16,9 @@ use blinn_phong::backend::{Backend, Backends};
 use blinn_phong::gl::DeviceSelector;
 use blinn_phong::lab::compare::{CompareOptions, Metrics, compare, difference_map};
 use blinn_phong::pipeline::Variant;
+use blinn_phong::scene::Scene;
 use blinn_phong::scene::lighting::{ShaderSet, ShadingModel};
 use blinn_phong::scene::load::LoadedScene;
-use blinn_phong::scene::{Overrides, Scene};
 use common::legacy;
 use image::RgbaImage;
 
@@ -43,11 +43,9 @@ fn load(toml: &str) -> LoadedScene {
 /// `scene` with `render.shaders` replaced (validated as the CLI's `--shaders` does).
 fn with_set(scene: &LoadedScene, set: ShaderSet) -> LoadedScene {
     let mut s = scene.scene.clone();
-    s.apply(&Overrides {
-        shaders: Some(set),
-        ..Overrides::default()
-    })
-    .unwrap_or_else(|e| panic!("switching to the {set} set: {e}"));
+    s.render.shaders = set;
+    s.validate()
+        .unwrap_or_else(|e| panic!("switching to the {set} set: {e}"));
     LoadedScene {
         scene: s,
         objects: scene.objects.clone(),

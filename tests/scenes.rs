@@ -8,7 +8,7 @@ use blinn_phong::backend::opengl::Renderer;
 use blinn_phong::gl::DeviceSelector;
 use blinn_phong::scene::lighting::{ShaderSet, ShadingModel};
 use blinn_phong::scene::load::LoadedScene;
-use blinn_phong::scene::{DEFAULT_SCENE_TOML, Light, Overrides, Scene, Shape};
+use blinn_phong::scene::{DEFAULT_SCENE_TOML, Light, Scene, Shape};
 
 /// The scenes the project promises, one per feature.
 const EXPECTED: [&str; 12] = [
@@ -56,19 +56,18 @@ fn load(path: &Path) -> Scene {
     Scene::load(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// Loads `scene` at `size` with `overrides` and renders it.
+/// Loads `scene` at `size` (with `shading` when given) and renders it.
 fn render(
     renderer: &mut Renderer,
     mut scene: Scene,
     size: (u32, u32),
-    overrides: Overrides,
+    shading: Option<ShadingModel>,
 ) -> Result<image::RgbaImage, String> {
-    scene
-        .apply(&Overrides {
-            size: Some(size),
-            ..overrides
-        })
-        .map_err(|e| format!("apply: {e}"))?;
+    (scene.output.width, scene.output.height) = size;
+    if let Some(shading) = shading {
+        scene.render.shading = shading;
+    }
+    scene.validate().map_err(|e| format!("apply: {e}"))?;
     let loaded = LoadedScene::load(scene).map_err(|e| format!("load: {e}"))?;
     renderer.render(&loaded).map_err(|e| format!("render: {e}"))
 }
@@ -144,7 +143,7 @@ fn every_scene_parses_loads_and_renders_something() {
             }
         };
         let bg = background_u8(&scene);
-        match render(&mut renderer, scene, (64, 48), Overrides::default()) {
+        match render(&mut renderer, scene, (64, 48), None) {
             Ok(image) => {
                 assert_eq!(image.dimensions(), (64, 48), "{}", path.display());
                 let fg = foreground_fraction(&image, bg);
@@ -288,19 +287,15 @@ fn gouraud_misses_the_highlight_phong_finds() {
     let mut renderer = renderer();
     for name in ["coarse-sphere-gouraud.toml", "large-triangle.toml"] {
         let scene = load(&scene_path(name));
-        let with = |shading| Overrides {
-            shading: Some(shading),
-            ..Default::default()
-        };
         let size = (160, 120);
         let phong = render(
             &mut renderer,
             scene.clone(),
             size,
-            with(ShadingModel::Phong),
+            Some(ShadingModel::Phong),
         )
         .unwrap_or_else(|e| panic!("{name}: {e}"));
-        let gouraud = render(&mut renderer, scene, size, with(ShadingModel::Gouraud))
+        let gouraud = render(&mut renderer, scene, size, Some(ShadingModel::Gouraud))
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         let (p, g) = (peak(&phong), peak(&gouraud));
         assert!(

@@ -17,8 +17,8 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use blinn_phong::gl::{DEVICE_ENV, DeviceSelector};
+use blinn_phong::scene::Scene;
 use blinn_phong::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
-use blinn_phong::scene::{Overrides, Scene};
 use image::RgbaImage;
 
 /// Bless mode: write the references instead of comparing.
@@ -118,15 +118,12 @@ fn check_snapshot(name: &str, scene: Scene) {
 /// The bundled default scene at 256x192 with the given options.
 fn default_scene(shaders: ShaderSet, shading: ShadingModel, reflection: ReflectionModel) -> Scene {
     let mut s = Scene::bundled_default();
-    s.apply(&Overrides {
-        shading: Some(shading),
-        reflection: Some(reflection),
-        shaders: Some(shaders),
-        flat_method: Some(FlatMethod::Duplicate),
-        size: Some(SIZE),
-        ..Overrides::default()
-    })
-    .expect("overrides apply");
+    s.render.shading = shading;
+    s.render.reflection = reflection;
+    s.render.shaders = shaders;
+    s.render.flat_method = FlatMethod::Duplicate;
+    (s.output.width, s.output.height) = SIZE;
+    s.validate().expect("the options are valid");
     s
 }
 

@@ -11,9 +11,9 @@ use crate::backend::{Backend, Backends};
 use crate::error::Result;
 use crate::lab::bench::{FrameStats, ms, time_frames};
 use crate::lab::compare::{CompareOptions, Metrics, compare, difference_map};
+use crate::scene::Scene;
 use crate::scene::lighting::{ShaderSet, ShadingModel};
 use crate::scene::load::LoadedScene;
-use crate::scene::{Overrides, Scene};
 
 /// A change to a scene, with its label for the tables.
 pub type Variant = (&'static str, fn(&mut Scene));
@@ -123,10 +123,8 @@ fn metrics(a: &image::RgbaImage, b: &image::RgbaImage, bg: [u8; 3]) -> Result<Me
 /// `scene` with `render.shaders` (and, for the others, `render.shading`) replaced.
 fn with_set(scene: &LoadedScene, set: ShaderSet) -> Result<LoadedScene> {
     let mut s = scene.scene.clone();
-    s.apply(&Overrides {
-        shaders: Some(set),
-        ..Overrides::default()
-    })?;
+    s.render.shaders = set;
+    s.validate()?;
     Ok(LoadedScene {
         scene: s,
         objects: scene.objects.clone(),
@@ -322,11 +320,9 @@ fn frame_time_section(backends: &mut Backends, frames: usize) -> Result<String> 
     for shading in [ShadingModel::Flat, ShadingModel::Gouraud] {
         for lights in [1, 8] {
             let mut s = Scene::bundled_default();
-            s.apply(&Overrides {
-                shaders: Some(ShaderSet::FixedFunction),
-                shading: Some(shading),
-                ..Overrides::default()
-            })?;
+            s.render.shaders = ShaderSet::FixedFunction;
+            s.render.shading = shading;
+            s.validate()?;
             let first = s.lights[0];
             s.lights = vec![first; lights];
             let scene = LoadedScene::load(s)?;

@@ -294,27 +294,6 @@ impl Default for RenderOptions {
     }
 }
 
-impl RenderOptions {
-    /// Replaces the options that `o` sets; the others stay.
-    pub fn apply(&mut self, o: &Overrides) {
-        if let Some(v) = o.shading {
-            self.shading = v;
-        }
-        if let Some(v) = o.reflection {
-            self.reflection = v;
-        }
-        if let Some(v) = o.shaders {
-            self.shaders = v;
-        }
-        if let Some(v) = o.flat_method {
-            self.flat_method = v;
-        }
-        if let Some(v) = o.origin {
-            self.origin = v;
-        }
-    }
-}
-
 /// How normals are treated after the modelview transform (`lighting.normals`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -765,25 +744,6 @@ impl Material {
     }
 }
 
-/// What the command line can override in a scene (see [`Scene::apply`]).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Overrides {
-    /// Replaces `render.shading`.
-    pub shading: Option<ShadingModel>,
-    /// Replaces `render.reflection`.
-    pub reflection: Option<ReflectionModel>,
-    /// Replaces `render.shaders`.
-    pub shaders: Option<ShaderSet>,
-    /// Replaces `render.flat_method`.
-    pub flat_method: Option<FlatMethod>,
-    /// Replaces `render.origin`.
-    pub origin: Option<Origin>,
-    /// Replaces `output.width` and `output.height` (see [`parse_size`]).
-    pub size: Option<(u32, u32)>,
-    /// Replaces all objects with one object drawing this mesh (see [`Scene::apply`]).
-    pub mesh: Option<PathBuf>,
-}
-
 impl Scene {
     /// Reads, parses, resolves and validates the scene file at `path`.
     ///
@@ -835,37 +795,6 @@ impl Scene {
             Path::new("<bundled default scene>"),
         )
         .expect("the bundled default scene is valid")
-    }
-
-    /// Applies command-line overrides, then validates the result; on error the scene is
-    /// left unchanged.
-    ///
-    /// `mesh` replaces all objects with a single object drawing that mesh, with the identity
-    /// transform and the first object's material (its texture included). The path is used as
-    /// given (relative to the working directory, not to the scene file).
-    pub fn apply(&mut self, o: &Overrides) -> Result<()> {
-        let mut next = self.clone();
-        next.render.apply(o);
-        if let Some((width, height)) = o.size {
-            next.output.width = width;
-            next.output.height = height;
-        }
-        if let Some(mesh) = &o.mesh {
-            if mesh.as_os_str().is_empty() {
-                return Err(Error::invalid("mesh", "the path is empty"));
-            }
-            let material = next
-                .objects
-                .first()
-                .map(|o| o.material.clone())
-                .unwrap_or_default();
-            let mut object = Object::with_shape(Shape::Mesh(mesh.clone()));
-            object.material = material;
-            next.objects = vec![object];
-        }
-        next.validate()?;
-        *self = next;
-        Ok(())
     }
 
     /// The same scene moved by `offset` (world space): the camera's eye and target, point
@@ -1165,37 +1094,6 @@ pub fn check_light_count(shaders: ShaderSet, n: usize) -> Result<()> {
         ));
     }
     Ok(())
-}
-
-/// Parses a `WIDTHxHEIGHT` size such as `1024x768` (each in `1..=16384`).
-pub fn parse_size(s: &str) -> Result<(u32, u32)> {
-    let bad = |why: &str| {
-        Error::invalid(
-            "size",
-            format!("{why}: expected WIDTHxHEIGHT such as 1024x768, got {s:?}"),
-        )
-    };
-    let (w, h) = s
-        .trim()
-        .split_once(['x', 'X'])
-        .ok_or_else(|| bad("no `x` separator"))?;
-    let parse = |part: &str, name: &str| -> Result<u32> {
-        let part = part.trim();
-        if part.is_empty() || !part.bytes().all(|b| b.is_ascii_digit()) {
-            return Err(bad(&format!("the {name} is not a whole number")));
-        }
-        let v: u32 = part
-            .parse()
-            .map_err(|_| bad(&format!("the {name} is too large")))?;
-        if v == 0 {
-            return Err(bad(&format!("the {name} is 0")));
-        }
-        if v > MAX_SIZE {
-            return Err(bad(&format!("the {name} exceeds {MAX_SIZE}")));
-        }
-        Ok(v)
-    };
-    Ok((parse(w, "width")?, parse(h, "height")?))
 }
 
 fn validate_object(key: &str, object: &Object) -> Result<()> {
@@ -2623,79 +2521,6 @@ minor_radius = 0.5
         assert_eq!(what, "object[0].material.emission");
         let (what, _) = invalid_what(&format!("{CUBE}[object.material.back]\nshininess = -2.0\n"));
         assert_eq!(what, "object[0].material.back.shininess");
-    }
-
-    #[test]
-    fn parse_size_cases() {
-        assert_eq!(parse_size("1024x768").unwrap(), (1024, 768));
-        assert_eq!(parse_size("1X1").unwrap(), (1, 1));
-        assert_eq!(parse_size(" 16384x16384 ").unwrap(), (16384, 16384));
-        for bad in [
-            "",
-            "1024",
-            "x768",
-            "1024x",
-            "0x768",
-            "1024x0",
-            "axb",
-            "-1x5",
-            "+1x5",
-            "1.5x2",
-            "16385x10",
-            "99999999999x1",
-            "1024x768x2",
-            "10 x 10x",
-        ] {
-            let e = parse_size(bad).expect_err(bad);
-            let s = e.to_string();
-            assert!(
-                s.starts_with("size: ") && s.contains("WIDTHxHEIGHT") && !s.contains('\n'),
-                "{bad}: {s}"
-            );
-        }
-        assert!(
-            parse_size("0x768")
-                .unwrap_err()
-                .to_string()
-                .contains("width is 0")
-        );
-    }
-
-    #[test]
-    fn overrides_apply_and_revalidate() {
-        let mut s = parse(FULL_EXAMPLE).unwrap();
-        let o = Overrides {
-            shading: Some(ShadingModel::Flat),
-            flat_method: Some(FlatMethod::Duplicate),
-            size: Some((32, 16)),
-            mesh: Some(PathBuf::from("other.obj")),
-            ..Overrides::default()
-        };
-        let material = s.objects[0].material.clone();
-        s.apply(&o).unwrap();
-        assert_eq!(s.render.shading, ShadingModel::Flat);
-        assert_eq!(s.render.reflection, ReflectionModel::Phong); // untouched
-        assert_eq!(s.render.shaders, ShaderSet::Corrected); // untouched
-        assert_eq!(s.render.flat_method, FlatMethod::Duplicate);
-        assert_eq!((s.output.width, s.output.height), (32, 16));
-        assert_eq!(s.objects.len(), 1);
-        assert_eq!(s.objects[0].shape, Shape::Mesh(PathBuf::from("other.obj")));
-        assert_eq!(s.objects[0].material, material);
-        assert_eq!(s.objects[0].translate, [0.0; 3]);
-        assert_eq!(s.objects[0].scale, [1.0; 3]);
-
-        let before = s.clone();
-        let e = s
-            .apply(&Overrides {
-                size: Some((0, 10)),
-                ..Overrides::default()
-            })
-            .unwrap_err();
-        assert!(
-            matches!(e, Error::Invalid { ref what, .. } if what == "output.width"),
-            "{e}"
-        );
-        assert_eq!(s, before, "a failed apply leaves the scene unchanged");
     }
 
     #[test]

@@ -1,0 +1,130 @@
+//! `blinn-phong bench`: the sweep, the six combinations on a scene, and the other suites in
+//! BENCHMARKS.md.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use blinn_phong::backend::opengl::Renderer;
+use blinn_phong::gl::DeviceSelector;
+use blinn_phong::lab::bench::{self as lab, six_combinations, time_frames};
+use blinn_phong::scene::load::LoadedScene;
+use blinn_phong::{Error, Result};
+
+use super::{OverrideArgs, load_scene};
+
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Scene file for `--suite six`; the bundled default (the bunny) when omitted.
+    scene: Option<PathBuf>,
+    #[command(flatten)]
+    overrides: OverrideArgs,
+    /// What to measure: the time-against-error sweep (CSV, Markdown, plot, frontier), the
+    /// six combinations on a scene, or the others in BENCHMARKS.md. Default: `six` when a
+    /// scene file or an override is given, else `sweep`.
+    #[arg(long, value_enum)]
+    suite: Option<Suite>,
+    /// A small sweep (a few seconds) for CI.
+    #[arg(long)]
+    quick: bool,
+    /// Directory for the CSV, Markdown and PNG files.
+    #[arg(long, value_name = "DIR", default_value = "benchmarks")]
+    out: PathBuf,
+    /// Where the sweep writes its frontier for `render --max-rmse` (default OUT/frontier.toml).
+    #[arg(long, value_name = "FILE")]
+    frontier: Option<PathBuf>,
+    /// Timed frames per combination (`--suite six`).
+    #[arg(long, default_value_t = 60)]
+    frames: usize,
+    /// Untimed frames first (`--suite six`).
+    #[arg(long, default_value_t = 10)]
+    warmup: usize,
+}
+
+/// The measurements `bench` can run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Suite {
+    /// Shading x reflection x tessellation x size: time and error, Pareto frontier.
+    Sweep,
+    /// The six combinations on one scene (a Markdown table on stdout).
+    Six,
+    /// Each skip of what a scene does not need, before and after.
+    Skips,
+    /// Frame time against triangles and pixels, memory against triangles.
+    Scaling,
+    /// Turntable frames/s: the plain loop against the pipelined one.
+    Turntable,
+    /// The targets, each measured.
+    Targets,
+}
+
+pub fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
+    let touched = args.scene.is_some() || args.overrides.any();
+    let suite = args
+        .suite
+        .unwrap_or(if touched { Suite::Six } else { Suite::Sweep });
+    if touched && suite != Suite::Six {
+        return Err(Error::invalid(
+            "bench",
+            "a scene file and scene overrides apply to --suite six only",
+        ));
+    }
+    let mut renderer = Renderer::new(device)?;
+    let r = &mut renderer;
+    let (quick, out) = (args.quick, &args.out);
+    match suite {
+        Suite::Six => return six(args, r),
+        Suite::Sweep => return sweep(args, r),
+        Suite::Skips => print!("{}", lab::skips_suite(r, quick, out)?),
+        Suite::Targets => print!("{}", lab::targets_suite(r, quick, out)?),
+        Suite::Turntable => print!("{}", lab::turntable_suite(r, quick, out)?),
+        Suite::Scaling => print!("{}", lab::scaling_suite(r, quick, out)?),
+    }
+    Ok(())
+}
+
+/// `--suite sweep`: the files in OUT, the frontier, the cheapest configurations on stdout.
+fn sweep(args: &BenchArgs, renderer: &mut Renderer) -> Result<()> {
+    let frontier = args
+        .frontier
+        .clone()
+        .unwrap_or_else(|| args.out.join("frontier.toml"));
+    let table = lab::sweep_suite(renderer, args.quick, &args.out, &frontier)?;
+    println!("cheapest configuration within each RMSE budget (LSB):");
+    print!("{table}");
+    println!(
+        "wrote {} (sweep.csv, sweep.md, pareto-*.png, sweep-summary.md) and {}",
+        args.out.display(),
+        frontier.display()
+    );
+    Ok(())
+}
+
+/// `--suite six`: a Markdown table of the six combinations' frame times on stdout.
+fn six(args: &BenchArgs, renderer: &mut Renderer) -> Result<()> {
+    let base = load_scene(args.scene.as_deref(), &args.overrides)?;
+    let gl = renderer.info();
+    let (w, h) = (base.output.width, base.output.height);
+    println!(
+        "renderer: {} ({}), {w}x{h}, {} frames after {} warm-up",
+        gl.renderer, gl.version, args.frames, args.warmup
+    );
+    println!("| shading | reflection | shaders | median ms | p10 ms | p90 ms |");
+    println!("|---|---|---|---:|---:|---:|");
+    for (shading, reflection) in six_combinations() {
+        let mut scene = base.clone();
+        scene.render.shading = shading;
+        scene.render.reflection = reflection;
+        let loaded = LoadedScene::load(scene)?;
+        let s = time_frames(renderer, &loaded, args.warmup, args.frames)?;
+        let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+        println!(
+            "| {shading} | {reflection} | {} | {:.2} | {:.2} | {:.2} |",
+            loaded.scene.render.shaders,
+            ms(s.median),
+            ms(s.p10),
+            ms(s.p90)
+        );
+    }
+    Ok(())
+}

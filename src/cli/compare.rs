@@ -1,0 +1,139 @@
+//! `blinn-phong compare`: two backends on a scene, or two PNGs; metrics and a difference map.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use blinn_phong::backend::{Backend, Backends};
+use blinn_phong::gl::DeviceSelector;
+use blinn_phong::lab::compare::{CompareOptions, difference_map};
+use blinn_phong::scene::load::LoadedScene;
+use blinn_phong::{Error, Result, output};
+
+use super::{OverrideArgs, load_scene, values};
+
+#[derive(Args)]
+pub struct CompareArgs {
+    /// A scene file (or none: the bundled default), or two PNG files A.png B.png.
+    inputs: Vec<PathBuf>,
+    /// The backend under test.
+    #[arg(long, value_enum, default_value_t = Backend::Gl)]
+    backend: Backend,
+    /// The backend it is measured against.
+    #[arg(long, value_enum, default_value_t = Backend::Reference)]
+    against: Backend,
+    #[command(flatten)]
+    overrides: OverrideArgs,
+    /// Print the metrics as one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Write a difference heat map (magma, scaled to the maximum, scale bar below).
+    #[arg(long, value_name = "OUT.png")]
+    diff: Option<PathBuf>,
+    /// Fail (exit 1) when the RMSE in LSB exceeds this.
+    #[arg(long)]
+    max_rmse: Option<f64>,
+    /// Fail (exit 1) when any channel differs by more than this many LSB.
+    #[arg(long)]
+    max_lsb: Option<u8>,
+    /// Leave out the pixels on and next to the exact silhouettes and creases (the analytic
+    /// backend's, so the scene must hold primitives only): where tessellation moves an edge,
+    /// a pixel compares two different surfaces. Masked pixels are counted apart.
+    #[arg(long)]
+    mask_silhouette: bool,
+    /// For two PNGs: the background colour R,G,B (0-255) that marks uncovered pixels.
+    #[arg(long, value_name = "R,G,B", value_parser = values::rgb)]
+    background: Option<[u8; 3]>,
+}
+
+/// The two images, the background colour that marks uncovered pixels, the silhouette mask.
+struct Pair {
+    a: image::RgbaImage,
+    b: image::RgbaImage,
+    background: Option<[u8; 3]>,
+    mask: Option<Vec<bool>>,
+}
+
+/// Returns whether the images are within the bounds.
+pub fn run(args: &CompareArgs, device: &DeviceSelector) -> Result<bool> {
+    let pair = match args.inputs.as_slice() {
+        [a, b] if is_png(a) && is_png(b) => two_pngs(args, a, b)?,
+        [] | [_] => two_backends(args, args.inputs.first().map(PathBuf::as_path), device)?,
+        _ => {
+            return Err(Error::invalid(
+                "compare",
+                "give one scene file (or none for the default scene), or two .png files",
+            ));
+        }
+    };
+    let opts = CompareOptions {
+        background: pair.background,
+        mask: pair.mask.as_deref(),
+    };
+    let metrics = blinn_phong::lab::compare::compare(&pair.a, &pair.b, &opts)?;
+    if let Some(path) = &args.diff {
+        output::write_png(path, &difference_map(&pair.a, &pair.b, &opts))?;
+    }
+    if args.json {
+        println!("{}", metrics.to_json());
+    } else {
+        print!("{}", metrics.to_table());
+    }
+    Ok(metrics.within(args.max_rmse, args.max_lsb))
+}
+
+fn two_pngs(args: &CompareArgs, a: &Path, b: &Path) -> Result<Pair> {
+    if args.mask_silhouette {
+        return Err(Error::invalid(
+            "--mask-silhouette",
+            "needs a scene (the exact silhouettes come from it), not two images",
+        ));
+    }
+    Ok(Pair {
+        a: read_png(a)?,
+        b: read_png(b)?,
+        background: args.background,
+        mask: None,
+    })
+}
+
+fn two_backends(args: &CompareArgs, scene: Option<&Path>, device: &DeviceSelector) -> Result<Pair> {
+    let scene = load_scene(scene, &args.overrides)?;
+    let background = scene
+        .output
+        .background
+        .map(blinn_phong::backend::reference::to_unorm8);
+    let loaded = LoadedScene::load(scene)?;
+    let mask = if args.mask_silhouette {
+        Some(silhouette_mask(&loaded)?)
+    } else {
+        None
+    };
+    let mut backends = Backends::new(device.clone());
+    Ok(Pair {
+        a: backends.render(args.backend, &loaded)?,
+        b: backends.render(args.against, &loaded)?,
+        background: Some(background),
+        mask,
+    })
+}
+
+/// `--mask-silhouette`: the pixels on and next to the analytic backend's edges.
+fn silhouette_mask(loaded: &LoadedScene) -> Result<Vec<bool>> {
+    let (w, h) = (loaded.scene.output.width, loaded.scene.output.height);
+    let hits = blinn_phong::backend::analytic::trace(loaded)
+        .map_err(|e| Error::invalid("--mask-silhouette", format!("no exact silhouette: {e}")))?;
+    Ok(blinn_phong::backend::analytic::silhouette_mask(
+        &hits, w as usize, h as usize,
+    ))
+}
+
+fn is_png(p: &Path) -> bool {
+    p.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+}
+
+fn read_png(path: &Path) -> Result<image::RgbaImage> {
+    blinn_phong::scene::mesh::load_texture(path)
+}

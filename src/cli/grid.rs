@@ -1,0 +1,40 @@
+//! `blinn-phong grid`: the six combinations of a scene tiled in one PNG.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use blinn_phong::backend::opengl::Renderer;
+use blinn_phong::gl::DeviceSelector;
+use blinn_phong::lab::bench::six_combinations;
+use blinn_phong::scene::load::LoadedScene;
+use blinn_phong::{Result, output};
+
+use super::{OverrideArgs, load_scene};
+
+#[derive(Args)]
+pub struct GridArgs {
+    /// Scene file; the bundled default (the bunny) when omitted.
+    scene: Option<PathBuf>,
+    /// Output PNG.
+    #[arg(short, long, default_value = "grid.png")]
+    output: PathBuf,
+    #[command(flatten)]
+    overrides: OverrideArgs,
+}
+
+pub fn run(args: &GridArgs, device: &DeviceSelector) -> Result<()> {
+    let base = load_scene(args.scene.as_deref(), &args.overrides)?;
+    let mut renderer = Renderer::new(device)?;
+    let (w, h) = (base.output.width, base.output.height);
+    let mut tiled = image::RgbaImage::new(w * 3, h * 2);
+    for (i, (shading, reflection)) in six_combinations().into_iter().enumerate() {
+        let mut scene = base.clone();
+        scene.render.shading = shading;
+        scene.render.reflection = reflection;
+        let image = renderer.render(&LoadedScene::load(scene)?)?;
+        let (x, y) = ((i as u32 % 3) * w, (i as u32 / 3) * h);
+        image::imageops::replace(&mut tiled, &image, i64::from(x), i64::from(y));
+    }
+    output::write_png(&args.output, &tiled)
+}

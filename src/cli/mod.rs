@@ -1,0 +1,343 @@
+//! The command line: the parser, the flags every rendering command shares, and how an error
+//! becomes one line on stderr and an exit status. Each command is one file.
+
+mod accuracy;
+mod bench;
+mod compare;
+mod grid;
+mod info;
+mod render;
+mod shaders;
+mod stress;
+mod values;
+mod view;
+
+use std::error::Error as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Args, CommandFactory, Parser, Subcommand};
+
+use blinn_phong::gl::{DEVICE_ENV, DeviceSelector};
+use blinn_phong::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+use blinn_phong::scene::{Object, Scene, Shape};
+use blinn_phong::{Error, Result};
+
+#[derive(Parser)]
+#[command(
+    name = "blinn-phong",
+    version,
+    about = "Headless OpenGL 3.3 port of the Blinn-Phong tutorial"
+)]
+struct Cli {
+    /// Device: auto, software, hardware, an index, or part of a name (`view` and `shaders`
+    /// use none).
+    #[arg(
+        long,
+        global = true,
+        env = DEVICE_ENV,
+        default_value = "auto",
+        value_parser = values::device,
+    )]
+    device: DeviceSelector,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene file (or the bundled bunny) to a PNG.
+    Render(render::RenderArgs),
+    /// Print the EGL devices and the OpenGL context this machine gives.
+    Info,
+    /// Compare two backends on a scene, or two PNGs: metrics, difference map, exit code.
+    ///
+    /// Exit code 0 when within --max-rmse / --max-lsb (or when no bound is given), 1 when
+    /// not, 2 on an error (as diff(1) does).
+    Compare(compare::CompareArgs),
+    /// Regenerate the accuracy report: GL against the reference for every combination, and
+    /// the shading models on spheres of 8 to 1024 segments against the exact sphere.
+    Accuracy(accuracy::AccuracyArgs),
+    /// Run the numerical stress suite (src/lab/stress) and write STABILITY.md.
+    ///
+    /// Exit code 0 when every check holds, 1 when one fails (the report lists them).
+    Stress(stress::StressArgs),
+    /// Show a scene in a window: drag to orbit, wheel to zoom, keys 1/2/3 B T arrows R S Esc.
+    View(view::ViewArgs),
+    /// Time the six combinations on a scene (median frame time, wall clock around glFinish).
+    Bench(bench::BenchArgs),
+    /// Render the six combinations of a scene and tile them: columns flat, Gouraud, Phong;
+    /// rows Phong, Blinn-Phong.
+    Grid(grid::GridArgs),
+    /// Write every shader variant's complete source (for glslangValidator).
+    Shaders(shaders::ShadersArgs),
+}
+
+/// The flags that override a scene's settings (shared by every command that renders).
+#[derive(Args, Debug, Default, PartialEq)]
+struct OverrideArgs {
+    /// Where lighting is evaluated.
+    #[arg(long, value_enum)]
+    shading: Option<ShadingModel>,
+    /// Which specular term.
+    #[arg(long, value_enum)]
+    reflection: Option<ReflectionModel>,
+    /// Shader family.
+    #[arg(long, value_enum)]
+    shaders: Option<ShaderSet>,
+    /// How flat shading gets its face normal.
+    #[arg(long, value_enum)]
+    flat_method: Option<FlatMethod>,
+    /// What the coordinates sent to the shaders are relative to: the camera (precise far
+    /// from the world origin) or the world origin (the tutorial's way).
+    #[arg(long, value_enum)]
+    origin: Option<Origin>,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, value_name = "WxH", value_parser = values::size)]
+    size: Option<(u32, u32)>,
+    /// Render this OBJ instead of the scene's objects (keeping the first object's material).
+    #[arg(long, value_name = "PATH")]
+    mesh: Option<PathBuf>,
+}
+
+impl OverrideArgs {
+    /// Whether any override is given.
+    fn any(&self) -> bool {
+        *self != OverrideArgs::default()
+    }
+
+    /// Sets what the flags give, then validates the scene.
+    ///
+    /// `--mesh` replaces all objects with a single object drawing that mesh, with the
+    /// identity transform and the first object's material (its texture included). The path
+    /// is used as given (relative to the working directory, not to the scene file).
+    fn apply(&self, scene: &mut Scene) -> Result<()> {
+        let render = &mut scene.render;
+        set(&mut render.shading, self.shading);
+        set(&mut render.reflection, self.reflection);
+        set(&mut render.shaders, self.shaders);
+        set(&mut render.flat_method, self.flat_method);
+        set(&mut render.origin, self.origin);
+        if let Some((width, height)) = self.size {
+            scene.output.width = width;
+            scene.output.height = height;
+        }
+        if let Some(mesh) = &self.mesh {
+            if mesh.as_os_str().is_empty() {
+                return Err(Error::invalid("mesh", "the path is empty"));
+            }
+            let material = scene
+                .objects
+                .first()
+                .map(|o| o.material.clone())
+                .unwrap_or_default();
+            let mut object = Object::with_shape(Shape::Mesh(mesh.clone()));
+            object.material = material;
+            scene.objects = vec![object];
+        }
+        scene.validate()
+    }
+}
+
+fn set<T>(field: &mut T, value: Option<T>) {
+    if let Some(v) = value {
+        *field = v;
+    }
+}
+
+/// The scene file at `path` (the bundled default when `None`) with the overrides applied;
+/// an override the scene refuses names the file.
+fn load_scene(path: Option<&Path>, overrides: &OverrideArgs) -> Result<Scene> {
+    let mut scene = match path {
+        Some(p) => Scene::load(p)?,
+        None => Scene::bundled_default(),
+    };
+    overrides.apply(&mut scene).map_err(|e| match path {
+        Some(p) => e.in_file(p),
+        None => e,
+    })?;
+    Ok(scene)
+}
+
+/// 0 when `ok`, else 1: a check that ran and did not hold.
+fn status(ok: bool) -> ExitCode {
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+fn run(cli: &Cli) -> Result<ExitCode> {
+    let device = &cli.device;
+    let done = |r: Result<()>| r.map(|()| ExitCode::SUCCESS);
+    match &cli.command {
+        Command::Render(args) => done(render::run(args, device)),
+        Command::Compare(args) => compare::run(args, device).map(status),
+        Command::Bench(args) => done(bench::run(args, device)),
+        Command::View(args) => done(view::run(args)),
+        Command::Stress(args) => stress::run(args, device).map(status),
+        Command::Accuracy(args) => done(accuracy::run(args, device)),
+        Command::Grid(args) => done(grid::run(args, device)),
+        Command::Info => done(info::run(device)),
+        Command::Shaders(args) => done(shaders::run(args)),
+    }
+}
+
+/// Parses the command line, runs the command, and turns an error into one line on stderr.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return refused_value(e),
+    };
+    let compare = matches!(cli.command, Command::Compare(_));
+    run(&cli).unwrap_or_else(|e| fail(&e, compare))
+}
+
+/// Prints `error` as the one line every failure gives; the exit status is 1, or 2 for
+/// `compare` (which keeps 1 for "outside the bounds", as diff(1) does).
+fn fail(error: &Error, compare: bool) -> ExitCode {
+    eprintln!("blinn-phong: error: {error}");
+    ExitCode::from(if compare { 2 } else { 1 })
+}
+
+/// A command line clap refuses. A value that one of [`values`]' parsers refuses (`--size
+/// 0x0`, `--background 1,2`) is this crate's [`Error`] and ends as any other error does
+/// ([`fail`]: one line, the command's status); clap's own usage errors keep clap's message
+/// and its exit status 2.
+fn refused_value(e: clap::Error) -> ExitCode {
+    match e.source().and_then(|s| s.downcast_ref::<Error>()) {
+        Some(error) => {
+            // The parse stopped at the value; again, leniently, for the command's name.
+            let compare = Cli::command()
+                .ignore_errors(true)
+                .try_get_matches()
+                .is_ok_and(|m| m.subcommand_name() == Some("compare"));
+            fail(error, compare)
+        }
+        None => e.exit(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(args: &[&str]) -> std::result::Result<Cli, clap::Error> {
+        Cli::try_parse_from(std::iter::once("blinn-phong").chain(args.iter().copied()))
+    }
+
+    fn overrides(args: &[&str]) -> OverrideArgs {
+        let mut full = vec!["render"];
+        full.extend_from_slice(args);
+        match parse(&full).unwrap().command {
+            Command::Render(r) => r.overrides,
+            _ => unreachable!(),
+        }
+    }
+
+    #[test]
+    fn the_parser_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn device_is_global_before_or_after_the_command() {
+        for args in [
+            &["--device", "software", "render"][..],
+            &["render", "--device", "software"],
+            &["compare", "a.png", "b.png", "--device=sw"],
+            &["info", "--device", "software"],
+        ] {
+            assert_eq!(
+                parse(args).unwrap().device,
+                DeviceSelector::Software,
+                "{args:?}"
+            );
+        }
+        assert_eq!(
+            parse(&["bench", "--device", "2"]).unwrap().device,
+            DeviceSelector::Index(2)
+        );
+        assert_eq!(
+            parse(&["grid", "--device", "llvm"]).unwrap().device,
+            DeviceSelector::Name("llvm".into())
+        );
+    }
+
+    #[test]
+    fn a_refused_size_is_this_crates_error() {
+        let e = parse(&["render", "--size", "0x0"]).err().unwrap();
+        assert_eq!(e.kind(), clap::error::ErrorKind::ValueValidation);
+        let ours = e.source().and_then(|s| s.downcast_ref::<Error>()).unwrap();
+        assert!(ours.to_string().contains("width is 0"), "{ours}");
+        // clap's own refusals are not.
+        let e = parse(&["render", "--origin", "eye"]).err().unwrap();
+        assert!(e.source().and_then(|s| s.downcast_ref::<Error>()).is_none());
+    }
+
+    const TWO_OBJECTS: &str = r#"
+        [render]
+        reflection = "phong"
+        [[object]]
+        primitive = "cube"
+        translate = [1.0, 2.0, 3.0]
+        [object.material]
+        shininess = 7.0
+        [[object]]
+        primitive = "sphere"
+    "#;
+
+    fn two_objects() -> Scene {
+        Scene::from_toml_str(TWO_OBJECTS, Path::new("/"), Path::new("two.toml")).unwrap()
+    }
+
+    #[test]
+    fn overrides_apply_and_revalidate() {
+        let mut s = two_objects();
+        let material = s.objects[0].material.clone();
+        let o = overrides(&[
+            "--shading",
+            "flat",
+            "--flat-method",
+            "duplicate",
+            "--size",
+            "32x16",
+            "--mesh",
+            "other.obj",
+        ]);
+        assert!(o.any());
+        o.apply(&mut s).unwrap();
+        assert_eq!(s.render.shading, ShadingModel::Flat);
+        assert_eq!(s.render.reflection, ReflectionModel::Phong); // untouched
+        assert_eq!(s.render.shaders, ShaderSet::Corrected); // untouched
+        assert_eq!(s.render.flat_method, FlatMethod::Duplicate);
+        assert_eq!((s.output.width, s.output.height), (32, 16));
+        assert_eq!(s.objects.len(), 1);
+        assert_eq!(s.objects[0].shape, Shape::Mesh(PathBuf::from("other.obj")));
+        assert_eq!(s.objects[0].material, material);
+        assert_eq!(s.objects[0].translate, [0.0; 3]);
+        assert_eq!(s.objects[0].scale, [1.0; 3]);
+        assert!(!overrides(&[]).any());
+    }
+
+    #[test]
+    fn an_override_the_scene_refuses_names_the_key() {
+        let mut s = two_objects();
+        s.lights = vec![s.lights[0]; 2];
+        let e = overrides(&["--shaders", "tutorial"])
+            .apply(&mut s)
+            .unwrap_err();
+        assert!(e.to_string().contains("one light"), "{e}");
+        // (clap refuses `--mesh ""` itself.)
+        let empty = OverrideArgs {
+            mesh: Some(PathBuf::new()),
+            ..OverrideArgs::default()
+        };
+        let e = empty.apply(&mut two_objects()).unwrap_err();
+        assert!(
+            matches!(e, Error::Invalid { ref what, .. } if what == "mesh"),
+            "{e}"
+        );
+    }
+}

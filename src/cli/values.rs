@@ -1,0 +1,127 @@
+//! clap value parsers for the flags whose values have a structure of their own. Their errors
+//! are this crate's [`Error`]: [`super::main`] prints them as it prints every other error.
+
+use std::convert::Infallible;
+
+use blinn_phong::gl::DeviceSelector;
+use blinn_phong::scene::MAX_SIZE;
+use blinn_phong::{Error, Result};
+
+/// `--device`: every text names a device (`auto`, `software`, `hardware`, an index, else
+/// a fragment of a name), so only running can tell whether one matches.
+pub fn device(text: &str) -> Result<DeviceSelector, Infallible> {
+    Ok(DeviceSelector::parse(text))
+}
+
+/// `--size`: `WIDTHxHEIGHT` such as `1024x768`, each in `1..=16384`.
+pub fn size(s: &str) -> Result<(u32, u32)> {
+    let bad = |why: &str| {
+        Error::invalid(
+            "size",
+            format!("{why}: expected WIDTHxHEIGHT such as 1024x768, got {s:?}"),
+        )
+    };
+    let (w, h) = s
+        .trim()
+        .split_once(['x', 'X'])
+        .ok_or_else(|| bad("no `x` separator"))?;
+    let parse = |part: &str, name: &str| -> Result<u32> {
+        let part = part.trim();
+        if part.is_empty() || !part.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(bad(&format!("the {name} is not a whole number")));
+        }
+        let v: u32 = part
+            .parse()
+            .map_err(|_| bad(&format!("the {name} is too large")))?;
+        if v == 0 {
+            return Err(bad(&format!("the {name} is 0")));
+        }
+        if v > MAX_SIZE {
+            return Err(bad(&format!("the {name} exceeds {MAX_SIZE}")));
+        }
+        Ok(v)
+    };
+    Ok((parse(w, "width")?, parse(h, "height")?))
+}
+
+/// `--background`: `R,G,B`, each 0-255.
+pub fn rgb(text: &str) -> Result<[u8; 3]> {
+    let bad = || {
+        Error::invalid(
+            "--background",
+            format!("expected R,G,B with 0-255 each, got {text:?}"),
+        )
+    };
+    let parts: Vec<u8> = text
+        .split(',')
+        .map(|p| p.trim().parse().map_err(|_| bad()))
+        .collect::<Result<_>>()?;
+    parts.try_into().map_err(|_| bad())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn size_cases() {
+        assert_eq!(size("1024x768").unwrap(), (1024, 768));
+        assert_eq!(size("1X1").unwrap(), (1, 1));
+        assert_eq!(size(" 16384x16384 ").unwrap(), (16384, 16384));
+        for bad in [
+            "",
+            "1024",
+            "x768",
+            "1024x",
+            "0x768",
+            "1024x0",
+            "axb",
+            "-1x5",
+            "+1x5",
+            "1.5x2",
+            "16385x10",
+            "99999999999x1",
+            "1024x768x2",
+            "10 x 10x",
+        ] {
+            let e = size(bad).expect_err(bad);
+            let s = e.to_string();
+            assert!(
+                s.starts_with("size: ") && s.contains("WIDTHxHEIGHT") && !s.contains('\n'),
+                "{bad}: {s}"
+            );
+        }
+        assert!(
+            size("0x768")
+                .unwrap_err()
+                .to_string()
+                .contains("width is 0")
+        );
+    }
+
+    #[test]
+    fn rgb_cases() {
+        assert_eq!(rgb("0,128,255").unwrap(), [0, 128, 255]);
+        assert_eq!(rgb(" 1, 2 ,3 ").unwrap(), [1, 2, 3]);
+        for bad in [
+            "", "1,2", "1,2,3,4", "256,0,0", "-1,0,0", "a,b,c", "1.5,2,3",
+        ] {
+            let e = rgb(bad).expect_err(bad).to_string();
+            assert!(
+                e.starts_with("--background: ") && e.contains("R,G,B") && !e.contains('\n'),
+                "{bad}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn device_takes_any_text() {
+        assert_eq!(device("").unwrap(), DeviceSelector::Auto);
+        assert_eq!(device("hw").unwrap(), DeviceSelector::Hardware);
+        assert_eq!(device(" 3 ").unwrap(), DeviceSelector::Index(3));
+        assert_eq!(
+            device("nvidia").unwrap(),
+            DeviceSelector::Name("nvidia".into())
+        );
+    }
+}
