@@ -4,9 +4,9 @@
 use std::path::PathBuf;
 
 use blinn_phong::lab::compare::{CompareOptions, Metrics, compare, difference_map};
+use blinn_phong::scene::Scene;
 use blinn_phong::scene::lighting::ShaderSet;
 use blinn_phong::scene::load::LoadedScene;
-use blinn_phong::scene::{Overrides, Scene};
 use image::RgbaImage;
 
 use crate::common;
@@ -24,11 +24,9 @@ pub(crate) const MAX_LSB: u8 = 2;
 /// `scene` with `render.shaders` replaced (validated as the CLI's `--shaders` does).
 pub(crate) fn with_set(scene: &LoadedScene, set: ShaderSet) -> LoadedScene {
     let mut s = scene.scene.clone();
-    s.apply(&Overrides {
-        shaders: Some(set),
-        ..Overrides::default()
-    })
-    .unwrap_or_else(|e| panic!("switching to the {set} set: {e}"));
+    s.render.shaders = set;
+    s.validate()
+        .unwrap_or_else(|e| panic!("switching to the {set} set: {e}"));
     LoadedScene {
         scene: s,
         objects: scene.objects.clone(),
