@@ -1,4 +1,6 @@
-//! Writes STABILITY.md: every hazard of `src/stress.rs` on every backend.
+//! Writes STABILITY.md: every hazard of `src/stress.rs` on every backend, with the same
+//! library function as `blinn-phong stress` (`lab::stress::write_stability`); the flags
+//! below add the studies the report's notes quote.
 //!
 //! `cargo run --release --example stability [-- --output PATH] [--case NAME...]`
 //!
@@ -171,8 +173,7 @@ fn run(
         }
         return Ok(ok);
     }
-    let report = stress::stability_report(&mut backends)?;
-    blinn_phong::output::write_atomically(output, report.markdown.as_bytes())?;
+    let report = stress::write_stability(&mut backends, output)?;
     for f in &report.failures {
         eprintln!("FAIL {f}");
     }

@@ -469,8 +469,7 @@ fn accuracy(output: &Path, size: u32, sweep_size: u32, device: Option<&str>) -> 
 
 fn stress(output: &Path, device: Option<&str>) -> Result<bool> {
     let mut backends = Backends::new(DeviceSelector::from_flag_or_env(device));
-    let report = blinn_phong::lab::stress::stability_report(&mut backends)?;
-    output::write_atomically(output, report.markdown.as_bytes())?;
+    let report = blinn_phong::lab::stress::write_stability(&mut backends, output)?;
     for f in &report.failures {
         eprintln!("blinn-phong stress: FAIL {f}");
     }

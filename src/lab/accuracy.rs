@@ -1,13 +1,13 @@
 //! ACCURACY.md: how close the OpenGL output is to the f64 reference for every combination,
 //! and how far each shading model on a tessellated sphere is from the exact surface.
 
-use std::fmt::Write;
 use std::path::Path;
 
 use crate::backend::analytic;
 use crate::backend::{Backend, Backends};
 use crate::error::Result;
 use crate::lab::compare::{CompareOptions, Metrics, compare};
+use crate::lab::markdown::{Align, Doc, Table};
 use crate::scene::Scene;
 use crate::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
 use crate::scene::load::LoadedScene;
@@ -204,53 +204,82 @@ pub fn report(
     sweep_size: u32,
     renderer: &str,
 ) -> String {
-    let mut md = String::new();
-    let _ = writeln!(md, "# Accuracy\n");
-    let _ = writeln!(
-        md,
-        "Produced by `cargo run --release -- accuracy -o ACCURACY.md` on {renderer}. Errors are in \
-         8-bit steps (LSB). \"> 1 LSB\" is the share of pixels covered in both images with any \
-         channel off by more than one step; \"coverage\" counts pixels covered in one image and \
-         background in the other, reported apart from shading error.\n"
-    );
-    let _ = writeln!(md, "## OpenGL against the f64 reference ({size}x{size})\n");
-    let _ = writeln!(
-        md,
-        "The reference (`--backend reference`) runs the same pipeline on the CPU in f64 with \
-         OpenGL's rules (clipping, top-left fill rule on positions snapped to 1/256 pixel, \
-         perspective-correct interpolation, provoking-vertex flat shading, GL_LINEAR/REPEAT \
-         sampling).\n"
-    );
-    let _ = writeln!(
-        md,
-        "| model | light | shaders | shading | reflection | max LSB | RMSE | > 1 LSB | > 2 LSB | coverage |"
-    );
-    let _ = writeln!(md, "|---|---|---|---|---|---:|---:|---:|---:|---:|");
+    let mut doc = Doc::new();
+    doc.heading(1, "Accuracy")
+        .paragraph(format!(
+            "Produced by `cargo run --release -- accuracy -o ACCURACY.md` on {renderer}. Errors are in \
+             8-bit steps (LSB). \"> 1 LSB\" is the share of pixels covered in both images with any \
+             channel off by more than one step; \"coverage\" counts pixels covered in one image and \
+             background in the other, reported apart from shading error."
+        ))
+        .heading(2, format!("OpenGL against the f64 reference ({size}x{size})"))
+        .paragraph(
+            "The reference (`--backend reference`) runs the same pipeline on the CPU in f64 with \
+             OpenGL's rules (clipping, top-left fill rule on positions snapped to 1/256 pixel, \
+             perspective-correct interpolation, provoking-vertex flat shading, GL_LINEAR/REPEAT \
+             sampling).",
+        )
+        .table(&matrix_table(matrix))
+        .paragraph(matrix_summary(matrix))
+        .heading(
+            2,
+            format!("Shading models against the exact sphere ({sweep_size}x{sweep_size})"),
+        )
+        .paragraph(
+            "A sphere of N segments and N/2 rings (corrected set, Blinn-Phong, shininess 128, one \
+             point light) drawn by OpenGL, against `--backend analytic`: the exact sphere ray-cast \
+             per pixel with exact normals. Pixels on or next to the exact silhouette are masked \
+             (tessellation moves the silhouette; they are counted in \"masked\"), and pixels the \
+             polygon covers but the sphere does not (or the reverse) are \"coverage\".",
+        )
+        .table(&sweep_table(sweep));
+    doc.render()
+}
+
+/// The GL-vs-reference table, one row per combination.
+fn matrix_table(matrix: &[MatrixRow]) -> Table {
+    use Align::{Left, Right};
+    let mut t = Table::new([
+        ("model", Left),
+        ("light", Left),
+        ("shaders", Left),
+        ("shading", Left),
+        ("reflection", Left),
+        ("max LSB", Right),
+        ("RMSE", Right),
+        ("> 1 LSB", Right),
+        ("> 2 LSB", Right),
+        ("coverage", Right),
+    ]);
     for r in matrix {
         let shading = match r.shading {
             (ShadingModel::Flat, m) => format!("flat ({m})"),
             (s, _) => s.to_string(),
         };
         let m = &r.metrics;
-        let _ = writeln!(
-            md,
-            "| {}{} | {} | {} | {shading} | {} | {} | {:.3} | {:.4}% | {:.4}% | {} |",
-            r.model,
-            if r.textured { " (textured)" } else { "" },
+        t.row([
+            format!("{}{}", r.model, if r.textured { " (textured)" } else { "" }),
             if r.directional {
                 "directional"
             } else {
                 "point"
-            },
-            r.shaders,
-            r.reflection,
-            m.max_abs_lsb,
-            m.rmse_lsb,
-            100.0 * m.share_over_1_lsb,
-            100.0 * m.share_over_2_lsb,
-            m.coverage_mismatches
-        );
+            }
+            .to_owned(),
+            r.shaders.to_string(),
+            shading,
+            r.reflection.to_string(),
+            m.max_abs_lsb.to_string(),
+            format!("{:.3}", m.rmse_lsb),
+            format!("{:.4}%", 100.0 * m.share_over_1_lsb),
+            format!("{:.4}%", 100.0 * m.share_over_2_lsb),
+            m.coverage_mismatches.to_string(),
+        ]);
     }
+    t
+}
+
+/// The worst figures over the GL-vs-reference table.
+fn matrix_summary(matrix: &[MatrixRow]) -> String {
     let worst = matrix
         .iter()
         .map(|r| r.metrics.max_abs_lsb)
@@ -265,44 +294,40 @@ pub fn report(
         .map(|r| r.metrics.coverage_mismatches)
         .max()
         .unwrap_or(0);
-    let _ = writeln!(
-        md,
-        "\nOver all {} rows: max {worst} LSB, at most {:.4}% of pixels over 1 LSB, at most {cov} coverage mismatches.\n",
+    format!(
+        "Over all {} rows: max {worst} LSB, at most {:.4}% of pixels over 1 LSB, at most {cov} coverage mismatches.",
         matrix.len(),
         100.0 * over1
-    );
-    let _ = writeln!(
-        md,
-        "## Shading models against the exact sphere ({sweep_size}x{sweep_size})\n"
-    );
-    let _ = writeln!(
-        md,
-        "A sphere of N segments and N/2 rings (corrected set, Blinn-Phong, shininess 128, one \
-         point light) drawn by OpenGL, against `--backend analytic`: the exact sphere ray-cast \
-         per pixel with exact normals. Pixels on or next to the exact silhouette are masked \
-         (tessellation moves the silhouette; they are counted in \"masked\"), and pixels the \
-         polygon covers but the sphere does not (or the reverse) are \"coverage\".\n"
-    );
-    let _ = writeln!(
-        md,
-        "| segments | shading | RMSE | max LSB | PSNR dB | FLIP mean | > 1 LSB | masked | coverage |"
-    );
-    let _ = writeln!(md, "|---:|---|---:|---:|---:|---:|---:|---:|---:|");
+    )
+}
+
+/// The tessellation sweep's table, one row per segment count and shading model.
+fn sweep_table(sweep: &[SweepRow]) -> Table {
+    use Align::{Left, Right};
+    let mut t = Table::new([
+        ("segments", Right),
+        ("shading", Left),
+        ("RMSE", Right),
+        ("max LSB", Right),
+        ("PSNR dB", Right),
+        ("FLIP mean", Right),
+        ("> 1 LSB", Right),
+        ("masked", Right),
+        ("coverage", Right),
+    ]);
     for r in sweep {
         let m = &r.metrics;
-        let _ = writeln!(
-            md,
-            "| {} | {} | {:.3} | {} | {:.1} | {:.4} | {:.2}% | {} | {} |",
-            r.segments,
-            r.shading,
-            m.rmse_lsb,
-            m.max_abs_lsb,
-            m.psnr_db,
-            m.flip_mean,
-            100.0 * m.share_over_1_lsb,
-            m.masked_pixels,
-            m.coverage_mismatches
-        );
+        t.row([
+            r.segments.to_string(),
+            r.shading.to_string(),
+            format!("{:.3}", m.rmse_lsb),
+            m.max_abs_lsb.to_string(),
+            format!("{:.1}", m.psnr_db),
+            format!("{:.4}", m.flip_mean),
+            format!("{:.2}%", 100.0 * m.share_over_1_lsb),
+            m.masked_pixels.to_string(),
+            m.coverage_mismatches.to_string(),
+        ]);
     }
-    md
+    t
 }

@@ -5,4 +5,5 @@ pub mod accuracy;
 pub mod bench;
 pub mod compare;
 pub mod legacy_report;
+pub(crate) mod markdown;
 pub mod stress;

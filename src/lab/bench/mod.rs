@@ -326,41 +326,7 @@ pub fn turntable_suite(
     let dir = std::env::temp_dir().join(format!("blinn-phong-turntable-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
     let result = (|| -> Result<String> {
-        // Render alone: turn, draw, glFinish.
-        let mut gpu = renderer.upload(&loaded, ColorFormat::Rgba8)?;
-        let mut render_times = Vec::new();
-        for _ in 0..3 {
-            renderer.draw(&gpu)?;
-            renderer.finish();
-        }
-        for i in 0..frames {
-            let start = Instant::now();
-            for (k, o) in loaded.objects.iter().enumerate() {
-                gpu.set_model(
-                    k,
-                    &crate::backend::opengl::turntable::turned(&o.model, i, frames),
-                );
-            }
-            renderer.draw(&gpu)?;
-            renderer.finish();
-            render_times.push(start.elapsed());
-        }
-        // Read alone, and encode + write alone (one frame, several times).
-        let mut read_times = Vec::new();
-        let mut encode_times = Vec::new();
-        let image = gpu.framebuffer()?.read_rgba8()?;
-        for i in 0..5 {
-            let start = Instant::now();
-            std::hint::black_box(gpu.framebuffer()?.read_rgba8()?);
-            read_times.push(start.elapsed());
-            let start = Instant::now();
-            crate::output::write_png(&dir.join(format!("encode-{i}.png")), &image)?;
-            encode_times.push(start.elapsed());
-        }
-        drop(gpu);
-        let render_ms = ms(FrameStats::from_times(render_times).median);
-        let read_ms = ms(FrameStats::from_times(read_times).median);
-        let encode_ms = ms(FrameStats::from_times(encode_times).median);
+        let (render_ms, read_ms, encode_ms) = stage_times(renderer, &loaded, frames, &dir)?;
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let mut rows = Vec::new();
         let bar = progress_bar(4, "turntable");
@@ -432,6 +398,53 @@ pub fn turntable_suite(
     Ok(table)
 }
 
+/// The median per-frame times, in ms, of the turntable's stages measured alone: render
+/// (turn, draw, glFinish) over `frames` frames, then read back, and encode + write into
+/// `dir` (one frame, several times).
+fn stage_times(
+    renderer: &mut Renderer,
+    loaded: &LoadedScene,
+    frames: usize,
+    dir: &std::path::Path,
+) -> Result<(f64, f64, f64)> {
+    // Render alone: turn, draw, glFinish.
+    let mut gpu = renderer.upload(loaded, ColorFormat::Rgba8)?;
+    let mut render_times = Vec::new();
+    for _ in 0..3 {
+        renderer.draw(&gpu)?;
+        renderer.finish();
+    }
+    for i in 0..frames {
+        let start = Instant::now();
+        for (k, o) in loaded.objects.iter().enumerate() {
+            gpu.set_model(
+                k,
+                &crate::backend::opengl::turntable::turned(&o.model, i, frames),
+            );
+        }
+        renderer.draw(&gpu)?;
+        renderer.finish();
+        render_times.push(start.elapsed());
+    }
+    // Read alone, and encode + write alone (one frame, several times).
+    let mut read_times = Vec::new();
+    let mut encode_times = Vec::new();
+    let image = gpu.framebuffer()?.read_rgba8()?;
+    for i in 0..5 {
+        let start = Instant::now();
+        std::hint::black_box(gpu.framebuffer()?.read_rgba8()?);
+        read_times.push(start.elapsed());
+        let start = Instant::now();
+        crate::output::write_png(&dir.join(format!("encode-{i}.png")), &image)?;
+        encode_times.push(start.elapsed());
+    }
+    drop(gpu);
+    let render_ms = ms(FrameStats::from_times(render_times).median);
+    let read_ms = ms(FrameStats::from_times(read_times).median);
+    let encode_ms = ms(FrameStats::from_times(encode_times).median);
+    Ok((render_ms, read_ms, encode_ms))
+}
+
 /// Frames per second of the plain and the pipelined turntable, each the median of `rounds`
 /// runs alternating with the other's (after one untimed run of each).
 fn turntable_fps(
@@ -454,6 +467,9 @@ fn turntable_fps(
     Ok((fps(a), fps(b)))
 }
 
+/// One row of the targets table: the target, what was measured, the verdict.
+type TargetRow = (String, String, String);
+
 /// The issue's targets on this machine, each measured in this run (the end-to-end
 /// `render` time is measured by `scripts/benchmarks.sh`, from outside the process).
 /// Writes `targets.md` into `out` and returns its table.
@@ -462,11 +478,40 @@ pub fn targets_suite(
     quick: bool,
     out: &std::path::Path,
 ) -> Result<String> {
-    use clap::ValueEnum;
     let size = if quick { (256, 192) } else { (1024, 768) };
-    let mut rows: Vec<(String, String, String)> = Vec::new();
     let bar = progress_bar(4, "targets");
-    // Phong shading with both reflection models on the bunny.
+    let mut rows = phong_targets(renderer, size, quick, &bar)?;
+    rows.push(specialisation_target(renderer, quick)?);
+    bar.inc(1);
+    rows.push(turntable_target(renderer, size, quick)?);
+    bar.inc(1);
+    bar.finish_and_clear();
+    rows.push(fixed_function_target(size, quick)?);
+    let mut t = String::from("| target | measured | |\n|---|---|---|\n");
+    for (target, measured, verdict) in &rows {
+        t.push_str(&format!("| {target} | {measured} | {verdict} |\n"));
+    }
+    let note = "The turntable's speed-up is bounded on 2 cores: llvmpipe renders on both, so \
+         when it keeps both busy the pipelined loop can only add the encoders' work to the \
+         same cores, at best cores x (render + read + encode) / (cores x (render + read) + \
+         encode), about 1.4x with this scene's times (see Batch throughput); the measured \
+         speed-up is higher where llvmpipe leaves a core idle (vertex processing, setup) and \
+         where the fsync of each PNG waits on the disk. More cores raise the ratio; a \
+         cheaper encoder speeds up both loops and lowers it. The pipeline already overlaps \
+         every stage (readback, encoding, writing).\n";
+    write_file(out, "targets-note.md", note)?;
+    write_file(out, "targets.md", &t)?;
+    Ok(t)
+}
+
+/// Phong shading with both reflection models on the bunny at `size`: 60 frames/s.
+fn phong_targets(
+    renderer: &mut Renderer,
+    size: (u32, u32),
+    quick: bool,
+    bar: &indicatif::ProgressBar,
+) -> Result<Vec<TargetRow>> {
+    let mut rows = Vec::new();
     for reflection in [ReflectionModel::Phong, ReflectionModel::BlinnPhong] {
         let mut scene = crate::scene::Scene::bundled_default();
         scene.render.shading = ShadingModel::Phong;
@@ -486,9 +531,13 @@ pub fn targets_suite(
         ));
         bar.inc(1);
     }
-    // The specialised variant against the general shader.
+    Ok(rows)
+}
+
+/// The specialised variant against the general shader: 15% faster.
+fn specialisation_target(renderer: &mut Renderer, quick: bool) -> Result<TargetRow> {
     let m = skips::specialised_vs_general(renderer, quick)?;
-    rows.push((
+    Ok((
         "untextured, specular-free scene: specialised variant >= 15% faster than the general shader".into(),
         format!(
             "{:.2} ms against {:.2} ms: {:.0}% faster ({})",
@@ -498,36 +547,38 @@ pub fn targets_suite(
             m.scene
         ),
         if m.gain() >= 0.15 { "met" } else { "missed" }.to_owned(),
-    ));
-    bar.inc(1);
-    // The turntable.
-    {
-        use crate::backend::opengl::turntable::Sink;
-        let frames = if quick { 6 } else { 36 };
-        let mut scene = crate::scene::Scene::bundled_default();
-        scene.output.width = size.0;
-        scene.output.height = size.1;
-        let loaded = LoadedScene::load(scene)?;
-        let dir = std::env::temp_dir().join(format!("blinn-phong-targets-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
-        let sink = Sink::Pngs(dir.join("out.png"));
-        let r = turntable_fps(renderer, &loaded, &sink, frames, if quick { 1 } else { 5 });
-        let _ = std::fs::remove_dir_all(&dir);
-        let (plain, piped) = r?;
-        let ratio = piped / plain;
-        rows.push((
-            format!(
-                "turntable of {frames} frames at {}x{}: >= 1.5x the plain loop's frames/s",
-                size.0, size.1
-            ),
-            format!("{piped:.1} against {plain:.1} frames/s: {ratio:.2}x"),
-            if ratio >= 1.5 { "met" } else { "missed" }.to_owned(),
-        ));
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-    // Gouraud with the fixed-function shader set against Mesa's fixed-function pipeline,
-    // where both exist in this build.
+    ))
+}
+
+/// The pipelined turntable against the plain loop: 1.5 times the frames per second.
+fn turntable_target(renderer: &mut Renderer, size: (u32, u32), quick: bool) -> Result<TargetRow> {
+    use crate::backend::opengl::turntable::Sink;
+    let frames = if quick { 6 } else { 36 };
+    let mut scene = crate::scene::Scene::bundled_default();
+    scene.output.width = size.0;
+    scene.output.height = size.1;
+    let loaded = LoadedScene::load(scene)?;
+    let dir = std::env::temp_dir().join(format!("blinn-phong-targets-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
+    let sink = Sink::Pngs(dir.join("out.png"));
+    let r = turntable_fps(renderer, &loaded, &sink, frames, if quick { 1 } else { 5 });
+    let _ = std::fs::remove_dir_all(&dir);
+    let (plain, piped) = r?;
+    let ratio = piped / plain;
+    Ok((
+        format!(
+            "turntable of {frames} frames at {}x{}: >= 1.5x the plain loop's frames/s",
+            size.0, size.1
+        ),
+        format!("{piped:.1} against {plain:.1} frames/s: {ratio:.2}x"),
+        if ratio >= 1.5 { "met" } else { "missed" }.to_owned(),
+    ))
+}
+
+/// Gouraud with the fixed-function shader set against Mesa's fixed-function pipeline,
+/// where both exist in this build: no slower.
+fn fixed_function_target(size: (u32, u32), quick: bool) -> Result<TargetRow> {
+    use clap::ValueEnum;
     let legacy = crate::backend::Backend::value_variants()
         .iter()
         .copied()
@@ -556,7 +607,7 @@ pub fn targets_suite(
             }
             let (a, b) = (FrameStats::from_times(ours).median, FrameStats::from_times(mesa).median);
             let ratio = a.as_secs_f64() / b.as_secs_f64();
-            rows.push((
+            Ok((
                 "Gouraud with the fixed-function shader set: no slower than Mesa's fixed-function pipeline (ratio <= 1)".into(),
                 format!(
                     "{:.2} ms against {:.2} ms (upload + draw + readback each, bunny {}x{}): ratio {ratio:.2}",
@@ -566,29 +617,14 @@ pub fn targets_suite(
                     size.1
                 ),
                 if ratio <= 1.0 { "met" } else { "missed" }.to_owned(),
-            ));
+            ))
         }
-        _ => rows.push((
+        _ => Ok((
             "Gouraud with the fixed-function shader set: no slower than Mesa's fixed-function pipeline (ratio <= 1)".into(),
             "not measured: this build has no legacy (fixed-function) backend and shader set yet".into(),
             "not measured".into(),
         )),
     }
-    let mut t = String::from("| target | measured | |\n|---|---|---|\n");
-    for (target, measured, verdict) in &rows {
-        t.push_str(&format!("| {target} | {measured} | {verdict} |\n"));
-    }
-    let note = "The turntable's speed-up is bounded on 2 cores: llvmpipe renders on both, so \
-         when it keeps both busy the pipelined loop can only add the encoders' work to the \
-         same cores, at best cores x (render + read + encode) / (cores x (render + read) + \
-         encode), about 1.4x with this scene's times (see Batch throughput); the measured \
-         speed-up is higher where llvmpipe leaves a core idle (vertex processing, setup) and \
-         where the fsync of each PNG waits on the disk. More cores raise the ratio; a \
-         cheaper encoder speeds up both loops and lowers it. The pipeline already overlaps \
-         every stage (readback, encoding, writing).\n";
-    write_file(out, "targets-note.md", note)?;
-    write_file(out, "targets.md", &t)?;
-    Ok(t)
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ use crate::error::Result;
 use crate::lab::bench::frontier::{cheapest_within, pareto};
 use crate::lab::bench::plot::{self, Panel, SHADING_COLOURS, Series};
 use crate::lab::bench::sweep::{Model, SweepPoint};
+use crate::lab::markdown::{Align, Table};
 use crate::scene::lighting::{ReflectionModel, ShadingModel};
 
 /// The error budgets the recommendations are given for, RMSE in LSB.
@@ -100,67 +101,71 @@ fn config(p: &SweepPoint) -> String {
 
 /// The full table in Markdown.
 pub fn table(points: &[SweepPoint]) -> String {
-    let mut s = String::from(
-        "| model | segments | triangles | size | shading | reflection | median ms | RMSE | PSNR dB | FLIP mean | max LSB | peak LSB | Pareto |\n\
-         |---|---:|---:|---|---|---|---:|---:|---:|---:|---:|---:|:-:|\n",
-    );
+    use Align::{Center, Left, Right};
+    let mut t = Table::new([
+        ("model", Left),
+        ("segments", Right),
+        ("triangles", Right),
+        ("size", Left),
+        ("shading", Left),
+        ("reflection", Left),
+        ("median ms", Right),
+        ("RMSE", Right),
+        ("PSNR dB", Right),
+        ("FLIP mean", Right),
+        ("max LSB", Right),
+        ("peak LSB", Right),
+        ("Pareto", Center),
+    ]);
     for (p, on) in points.iter().zip(on_frontier(points)) {
         let m = &p.metrics;
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {}x{} | {} | {} | {:.3} | {:.3} | {:.1} | {:.4} | {} | {} | {} |",
-            p.model,
+        t.row([
+            p.model.to_string(),
             if p.model.tessellated() {
                 p.segments.to_string()
             } else {
                 "-".into()
             },
-            p.triangles,
-            p.width,
-            p.height,
-            p.shading,
-            p.reflection,
-            p.median_ms(),
-            m.rmse_lsb,
-            m.psnr_db,
-            m.flip_mean,
-            m.max_abs_lsb,
-            p.peak_lsb,
-            if on { "*" } else { "" }
-        );
+            p.triangles.to_string(),
+            format!("{}x{}", p.width, p.height),
+            p.shading.to_string(),
+            p.reflection.to_string(),
+            format!("{:.3}", p.median_ms()),
+            format!("{:.3}", m.rmse_lsb),
+            format!("{:.1}", m.psnr_db),
+            format!("{:.4}", m.flip_mean),
+            m.max_abs_lsb.to_string(),
+            p.peak_lsb.to_string(),
+            if on { "*" } else { "" }.to_owned(),
+        ]);
     }
-    s
+    t.render()
 }
 
 /// For each group and budget, the cheapest configuration within it (Markdown).
 pub fn recommendations(points: &[SweepPoint]) -> String {
-    let mut s = String::from("| model | size | reflection |");
+    let mut t = Table::new([
+        ("model", Align::Left),
+        ("size", Align::Left),
+        ("reflection", Align::Left),
+    ]);
     for b in BUDGETS {
-        let _ = write!(s, " RMSE <= {b} |");
+        t.column(format!("RMSE <= {b}"), Align::Left);
     }
-    s.push_str("\n|---|---|---|");
-    for _ in BUDGETS {
-        s.push_str("---|");
-    }
-    s.push('\n');
     for g in groups(points) {
         let te = time_error(&g);
-        let _ = write!(
-            s,
-            "| {} | {}x{} | {} |",
-            g[0].model, g[0].width, g[0].height, g[0].reflection
-        );
-        for b in BUDGETS {
-            match cheapest_within(&te, b) {
-                Some(i) => {
-                    let _ = write!(s, " {} ({:.2} ms) |", config(g[i]), te[i].0);
-                }
-                None => s.push_str(" none measured |"),
-            }
-        }
-        s.push('\n');
+        let mut cells = vec![
+            g[0].model.to_string(),
+            format!("{}x{}", g[0].width, g[0].height),
+            g[0].reflection.to_string(),
+        ];
+        cells.extend(BUDGETS.iter().map(|&b| match cheapest_within(&te, b) {
+            Some(i) => format!("{} ({:.2} ms)", config(g[i]), te[i].0),
+            None => "none measured".to_owned(),
+        }));
+        t.row(cells);
     }
-    s
+    t.render()
 }
 
 fn shading_index(s: ShadingModel) -> usize {

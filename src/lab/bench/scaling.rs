@@ -11,6 +11,7 @@ use crate::error::Result;
 use crate::gl::ColorFormat;
 use crate::lab::bench::plot::{self, Panel, SHADING_COLOURS, Series};
 use crate::lab::bench::{FrameStats, Timing, ms, time_uploaded};
+use crate::lab::markdown::{Align, Table};
 use crate::scene::lighting::ShadingModel;
 use crate::scene::load::LoadedScene;
 
@@ -217,9 +218,46 @@ pub fn report(
     out: &Path,
     chart_link: &Path,
 ) -> Result<String> {
-    let mut md = String::new();
-    let mut panels = Vec::new();
     let mut slopes = String::new();
+    let mut panels = frame_time_panels(tris, pix, &mut slopes);
+    panels.push(memory_panel(tris, &mut slopes));
+    let chart = out.join("scaling.png");
+    plot::draw(&chart, &panels, 3, (520, 400))?;
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "## Scaling\n\n\
+         `blinn-phong bench --suite scaling`: median frame time (clear + draw + glFinish) of \
+         a UV sphere from 1e2 to 1e7 triangles at 1024x768 (Gouraud and Phong, back faces \
+         culled), and of the bunny from 128x96 to 4096x3072 pixels. Memory: peak resident \
+         set (VmHWM of /proc/self/status, which only grows: the sizes run smallest first, \
+         so each reading is the peak up to that size) and the vertex and index bytes \
+         uploaded (`GpuScene::gpu_bytes`; llvmpipe keeps them in system memory, so they \
+         are part of the RSS). Slopes are least-squares fits of log time on log count.\n\n\
+         ![scaling]({})\n\n\
+         Left: frame time against triangles; middle: against pixels; right: memory against \
+         triangles (all log-log; darker lines are the fits).\n\n{slopes}",
+        chart_link.join("scaling.png").display()
+    );
+    md.push('\n');
+    md += &triangle_table(tris).render();
+    md.push('\n');
+    md += &pixel_table(pix).render();
+    Ok(md)
+}
+
+/// Mebibytes.
+fn mib(b: u64) -> f64 {
+    b as f64 / (1024.0 * 1024.0)
+}
+
+/// Frame time against triangles, then against pixels; their slopes written to `slopes`.
+fn frame_time_panels(
+    tris: &[TrianglePoint],
+    pix: &[PixelPoint],
+    slopes: &mut String,
+) -> Vec<Panel> {
+    let mut panels = Vec::new();
     // Frame time against triangles, then against pixels.
     let by_triangles: Vec<(ShadingModel, (f64, f64))> = tris
         .iter()
@@ -229,7 +267,7 @@ pub fn report(
         &by_triangles,
         (1e5, "1e5", "triangles"),
         "frame time against triangles (sphere, 1024x768)",
-        &mut slopes,
+        slopes,
     ));
     let by_pixels: Vec<(ShadingModel, (f64, f64))> = pix
         .iter()
@@ -242,14 +280,18 @@ pub fn report(
         &by_pixels,
         (2e5, "2e5", "pixels"),
         "frame time against pixels (bunny)",
-        &mut slopes,
+        slopes,
     ));
-    // Memory against triangles (one shading: the mesh is the same).
+    panels
+}
+
+/// Memory against triangles (one shading: the mesh is the same); the GPU bytes' slope
+/// written to `slopes`.
+fn memory_panel(tris: &[TrianglePoint], slopes: &mut String) -> Panel {
     let mem: Vec<&TrianglePoint> = tris
         .iter()
         .filter(|p| p.shading == ShadingModel::Phong)
         .collect();
-    let mib = |b: u64| b as f64 / (1024.0 * 1024.0);
     let mut series = vec![Series {
         label: "GPU buffers".into(),
         colour: (148, 103, 189),
@@ -287,67 +329,63 @@ pub fn report(
              {per_tri:.1} bytes per triangle at the largest"
         );
     }
-    panels.push(Panel {
+    Panel {
         title: "memory against triangles".into(),
         x_label: "triangles".into(),
         y_label: "MiB".into(),
         log_x: true,
         log_y: true,
         series,
-    });
-    let chart = out.join("scaling.png");
-    plot::draw(&chart, &panels, 3, (520, 400))?;
+    }
+}
 
-    let _ = writeln!(
-        md,
-        "## Scaling\n\n\
-         `blinn-phong bench --suite scaling`: median frame time (clear + draw + glFinish) of \
-         a UV sphere from 1e2 to 1e7 triangles at 1024x768 (Gouraud and Phong, back faces \
-         culled), and of the bunny from 128x96 to 4096x3072 pixels. Memory: peak resident \
-         set (VmHWM of /proc/self/status, which only grows: the sizes run smallest first, \
-         so each reading is the peak up to that size) and the vertex and index bytes \
-         uploaded (`GpuScene::gpu_bytes`; llvmpipe keeps them in system memory, so they \
-         are part of the RSS). Slopes are least-squares fits of log time on log count.\n\n\
-         ![scaling]({})\n\n\
-         Left: frame time against triangles; middle: against pixels; right: memory against \
-         triangles (all log-log; darker lines are the fits).\n\n{slopes}",
-        chart_link.join("scaling.png").display()
-    );
-    let _ = writeln!(
-        md,
-        "\n| segments | triangles | shading | median ms | GPU MiB | peak RSS MiB | RSS MiB |\n|---:|---:|---|---:|---:|---:|---:|"
-    );
+/// Every triangle-count point: frame time and memory.
+fn triangle_table(tris: &[TrianglePoint]) -> Table {
+    use Align::{Left, Right};
+    let mut t = Table::new([
+        ("segments", Right),
+        ("triangles", Right),
+        ("shading", Left),
+        ("median ms", Right),
+        ("GPU MiB", Right),
+        ("peak RSS MiB", Right),
+        ("RSS MiB", Right),
+    ]);
     for p in tris {
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {:.3} | {:.1} | {} | {} |",
-            p.segments,
-            p.triangles,
-            p.shading,
-            ms(p.frame.median),
-            mib(p.gpu_bytes as u64),
+        t.row([
+            p.segments.to_string(),
+            p.triangles.to_string(),
+            p.shading.to_string(),
+            format!("{:.3}", ms(p.frame.median)),
+            format!("{:.1}", mib(p.gpu_bytes as u64)),
             p.peak_rss.map_or("-".into(), |b| format!("{:.0}", mib(b))),
             p.rss.map_or("-".into(), |b| format!("{:.0}", mib(b))),
-        );
+        ]);
     }
-    let _ = writeln!(
-        md,
-        "\n| size | pixels | shading | median ms | ns per pixel |\n|---|---:|---|---:|---:|"
-    );
+    t
+}
+
+/// Every pixel-count point: frame time, and time per pixel.
+fn pixel_table(pix: &[PixelPoint]) -> Table {
+    use Align::{Left, Right};
+    let mut t = Table::new([
+        ("size", Left),
+        ("pixels", Right),
+        ("shading", Left),
+        ("median ms", Right),
+        ("ns per pixel", Right),
+    ]);
     for p in pix {
         let n = f64::from(p.size.0) * f64::from(p.size.1);
-        let _ = writeln!(
-            md,
-            "| {}x{} | {} | {} | {:.3} | {:.2} |",
-            p.size.0,
-            p.size.1,
-            n,
-            p.shading,
-            ms(p.frame.median),
-            p.frame.median.as_secs_f64() * 1e9 / n
-        );
+        t.row([
+            format!("{}x{}", p.size.0, p.size.1),
+            n.to_string(),
+            p.shading.to_string(),
+            format!("{:.3}", ms(p.frame.median)),
+            format!("{:.2}", p.frame.median.as_secs_f64() * 1e9 / n),
+        ]);
     }
-    Ok(md)
+    t
 }
 
 #[cfg(test)]

@@ -138,19 +138,35 @@ fn depth_stack(count: usize, size: (u32, u32)) -> String {
     t
 }
 
+/// Every experiment of the suite, in the order of the table (`quick`: smaller scenes).
 fn experiments(quick: bool) -> Result<Vec<Experiment>> {
     let big = if quick { (256, 192) } else { (1024, 768) };
-    let load = |s: Scene| LoadedScene::load(s);
-    let size_label = format!("{}x{}", big.0, big.1);
     let mut out = Vec::new();
-    let mut push = |skip: &'static str, scene: String, loaded: LoadedScene, mode: Mode| {
-        out.push(Experiment {
-            skip,
-            scene,
-            loaded,
-            mode,
-        })
-    };
+    specialisation_experiments(&mut out, big)?;
+    culling_experiments(&mut out, big, quick)?;
+    state_experiments(&mut out, big, quick)?;
+    Ok(out)
+}
+
+/// Adds one experiment to `out`.
+fn push(
+    out: &mut Vec<Experiment>,
+    skip: &'static str,
+    scene: String,
+    loaded: LoadedScene,
+    mode: Mode,
+) {
+    out.push(Experiment {
+        skip,
+        scene,
+        loaded,
+        mode,
+    });
+}
+
+/// The control (nothing skipped either way), then each shader specialisation, at `big`.
+fn specialisation_experiments(out: &mut Vec<Experiment>, big: (u32, u32)) -> Result<()> {
+    let size_label = format!("{}x{}", big.0, big.1);
     let all_specialisations = |s: &mut Skips| {
         s.specialise_texture = false;
         s.specialise_specular = false;
@@ -158,47 +174,60 @@ fn experiments(quick: bool) -> Result<Vec<Experiment>> {
         s.specialise_directional = false;
     };
     push(
+        out,
         "none (control: the same before and after, the noise floor)",
         format!("bunny, phong, {size_label}"),
-        load(bunny(ShadingModel::Phong, big))?,
+        LoadedScene::load(bunny(ShadingModel::Phong, big))?,
         Mode::Skips(Skips::ALL, Skips::ALL),
     );
     for shading in [ShadingModel::Phong, ShadingModel::Gouraud] {
         push(
+            out,
             "specialised variant vs the general shader (no texture, no specular, 1 light)",
             format!("bunny, specular 0, {shading}, {size_label}"),
-            load(unspecular(bunny(shading, big)))?,
+            LoadedScene::load(unspecular(bunny(shading, big)))?,
             with(all_specialisations),
         );
         push(
+            out,
             "no texture: no sampler, no texcoord",
             format!("bunny, {shading}, {size_label}"),
-            load(bunny(shading, big))?,
+            LoadedScene::load(bunny(shading, big))?,
             with(|s| s.specialise_texture = false),
         );
         push(
+            out,
             "zero specular: NO_SPECULAR",
             format!("bunny, specular 0, {shading}, {size_label}"),
-            load(unspecular(bunny(shading, big)))?,
+            LoadedScene::load(unspecular(bunny(shading, big)))?,
             with(|s| s.specialise_specular = false),
         );
         push(
+            out,
             "one light: LIGHT_COUNT 1, not 8",
             format!("bunny, {shading}, {size_label}"),
-            load(bunny(shading, big))?,
+            LoadedScene::load(bunny(shading, big))?,
             with(|s| s.specialise_light_count = false),
         );
         push(
+            out,
             "directional only: LIGHTS_DIRECTIONAL",
             format!("bunny, directional light, {shading}, {size_label}"),
-            load(directional(bunny(shading, big)))?,
+            LoadedScene::load(directional(bunny(shading, big)))?,
             with(|s| s.specialise_directional = false),
         );
     }
+    Ok(())
+}
+
+/// Back-face and frustum culling, and the front-to-back draw order.
+fn culling_experiments(out: &mut Vec<Experiment>, big: (u32, u32), quick: bool) -> Result<()> {
+    let size_label = format!("{}x{}", big.0, big.1);
     push(
+        out,
         "back-face culling (closed mesh)",
         format!("bunny, phong, {size_label}"),
-        load(bunny(ShadingModel::Phong, big))?,
+        LoadedScene::load(bunny(ShadingModel::Phong, big))?,
         with(|s| s.cull_back_faces = false),
     );
     let sphere_segments = if quick { 64 } else { 512 };
@@ -207,20 +236,22 @@ fn experiments(quick: bool) -> Result<Vec<Experiment>> {
     sphere.output.width = big.0;
     sphere.output.height = big.1;
     push(
+        out,
         "back-face culling (closed mesh)",
         format!("sphere {sphere_segments} segments, gouraud, {size_label}"),
-        load(sphere)?,
+        LoadedScene::load(sphere)?,
         with(|s| s.cull_back_faces = false),
     );
     let (cols, rows) = if quick { (6, 3) } else { (21, 9) };
     push(
+        out,
         "frustum culling",
         format!(
             "{} spheres of 64 segments, {} in view, gouraud, {size_label}",
             cols * rows,
             "about half"
         ),
-        load(parse(
+        LoadedScene::load(parse(
             &grid_scene(
                 "primitive = \"sphere\"\nsegments = 64\nrings = 32",
                 (cols, rows),
@@ -236,16 +267,24 @@ fn experiments(quick: bool) -> Result<Vec<Experiment>> {
     );
     let stack = if quick { 3 } else { 6 };
     push(
+        out,
         "front-to-back order",
         format!("{stack} overlapping spheres listed far to near, phong, {size_label}"),
-        load(parse(&depth_stack(stack, big), "depth stack")?)?,
+        LoadedScene::load(parse(&depth_stack(stack, big), "depth stack")?)?,
         with(|s| s.front_to_back = false),
     );
+    Ok(())
+}
+
+/// State changes made only when needed, and no readback.
+fn state_experiments(out: &mut Vec<Experiment>, big: (u32, u32), quick: bool) -> Result<()> {
+    let size_label = format!("{}x{}", big.0, big.1);
     let (n, m) = if quick { (5, 5) } else { (25, 20) };
     push(
+        out,
         "uniforms and state set only when they change",
         format!("{} small cubes, gouraud, 256x192", n * m),
-        load(parse(
+        LoadedScene::load(parse(
             &grid_scene(
                 "primitive = \"cube\"",
                 (n, m),
@@ -260,18 +299,20 @@ fn experiments(quick: bool) -> Result<Vec<Experiment>> {
         with(|s| s.redundant_state = false),
     );
     push(
+        out,
         "uniforms and state set only when they change",
         format!("bunny, phong, {size_label}"),
-        load(bunny(ShadingModel::Phong, big))?,
+        LoadedScene::load(bunny(ShadingModel::Phong, big))?,
         with(|s| s.redundant_state = false),
     );
     push(
+        out,
         "no readback when no image is asked for",
         format!("bunny, phong, {size_label}"),
-        load(bunny(ShadingModel::Phong, big))?,
+        LoadedScene::load(bunny(ShadingModel::Phong, big))?,
         Mode::Readback,
     );
-    Ok(out)
+    Ok(())
 }
 
 /// Times `frames` frames of `scene` under `skips` (`readback`: each frame read back too),

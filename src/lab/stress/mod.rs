@@ -25,7 +25,8 @@
 //! [`far`] measures precision far from the origin (the same scene translated by up to 1e7).
 //!
 //! [`stability_report`] renders every case and the far-from-origin study and writes
-//! STABILITY.md.
+//! STABILITY.md; [`write_stability`] writes it to a file, for `blinn-phong stress` and
+//! `examples/stability.rs` alike.
 
 mod cases;
 pub mod far;
@@ -37,7 +38,9 @@ pub use random::{
     MAX_ANISOTROPY, RANDOM_RANGES, RANDOM_SILHOUETTE_TIES, RandomParams, check_random,
     random_params, random_scene, silhouette_mask,
 };
-pub use report::{NOTES, REPORT_RANDOM_SCENES, REPORT_SEED, Report, stability_report};
+pub use report::{
+    NOTES, REPORT_RANDOM_SCENES, REPORT_SEED, Report, stability_report, write_stability,
+};
 
 use crate::backend::legacy::LegacyRenderer;
 use crate::backend::opengl::Renderer;

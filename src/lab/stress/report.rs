@@ -1,6 +1,9 @@
 //! STABILITY.md: every case on every backend, the random scenes, and the notes.
-
-use std::fmt::Write as _;
+//!
+//! [`stability_report`] measures ([`measure`]: the cases on every set and the legacy
+//! pipeline, the random scenes, the far-from-origin study) and then writes the text
+//! ([`markdown`]) from the measurements alone: tables built from the samples and handed to
+//! [`crate::lab::markdown`].
 
 use super::cases::EXACT_COINCIDENCE_WHY;
 use super::far;
@@ -10,14 +13,12 @@ use super::{
 };
 use crate::backend::Backends;
 use crate::error::Result;
+use crate::lab::markdown::{Align, Doc, Table};
 use crate::scene::lighting::{Origin, ShaderSet};
 use crate::scene::skip::Skips;
 
 /// How many randomised scenes the report renders.
 pub const REPORT_RANDOM_SCENES: usize = 64;
-
-/// One shader set's samples of a case.
-type SetSamples = (ShaderSet, Vec<Sample>);
 
 /// Every sample of the report, and whether all passed.
 pub struct Report {
@@ -30,10 +31,71 @@ pub struct Report {
 /// Renders every case with every set and [`REPORT_RANDOM_SCENES`] random scenes, and
 /// writes the tables of STABILITY.md.
 pub fn stability_report(backends: &mut Backends) -> Result<Report> {
-    let renderer = backends.gl()?;
-    let info = renderer.info();
+    let measured = measure(backends)?;
+    Ok(Report {
+        markdown: markdown(&measured),
+        failures: measured.failures,
+    })
+}
+
+/// Runs [`stability_report`] and writes its Markdown to `output` (atomically): STABILITY.md's
+/// one generator, behind both `blinn-phong stress` and `cargo run --example stability`.
+pub fn write_stability(backends: &mut Backends, output: &std::path::Path) -> Result<Report> {
+    let report = stability_report(backends)?;
+    crate::output::write_atomically(output, report.markdown.as_bytes())?;
+    Ok(report)
+}
+
+/// One case's samples: under each shader set, and on the legacy pipeline.
+pub(crate) struct CaseSamples {
+    /// The case.
+    pub(crate) case: Case,
+    /// Its samples under each set of [`SETS`], in order.
+    pub(crate) by_set: Vec<(ShaderSet, Vec<Sample>)>,
+    /// The legacy pipeline against the reference's fixed-function set.
+    pub(crate) legacy: Vec<Sample>,
+}
+
+/// Everything STABILITY.md shows.
+pub(crate) struct Measurements {
+    /// The GL renderer and its version, `renderer (version)`.
+    pub(crate) renderer: String,
+    /// Every case.
+    pub(crate) cases: Vec<CaseSamples>,
+    /// The random scenes with no skips.
+    pub(crate) random: Vec<Sample>,
+    /// The random scenes with the renderer's default skips.
+    pub(crate) random_skipped: Vec<Sample>,
+    /// The far-from-origin study.
+    pub(crate) far: Vec<far::Row>,
+    /// Every failed check, in the order measured.
+    pub(crate) failures: Vec<String>,
+}
+
+/// Renders everything the report shows.
+pub(crate) fn measure(backends: &mut Backends) -> Result<Measurements> {
+    let info = backends.gl()?.info();
+    let renderer = format!("{} ({})", info.renderer, info.version);
     let mut failures = Vec::new();
-    let mut all: Vec<(Case, Vec<SetSamples>, Vec<Sample>)> = Vec::new();
+    let cases = measure_cases(backends, &mut failures)?;
+    let (random, random_skipped) = measure_random(backends, &mut failures)?;
+    let far = far::measure_all(backends)?;
+    failures.extend(far::failures(&far));
+    Ok(Measurements {
+        renderer,
+        cases,
+        random,
+        random_skipped,
+        far,
+        failures,
+    })
+}
+
+/// Every case with every set, then on the legacy pipeline; failures appended in that
+/// order.
+fn measure_cases(backends: &mut Backends, failures: &mut Vec<String>) -> Result<Vec<CaseSamples>> {
+    let renderer = backends.gl()?;
+    let mut all = Vec::new();
     for case in cases() {
         let mut by_set = Vec::new();
         for set in SETS {
@@ -45,21 +107,32 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
             }
             by_set.push((set, samples));
         }
-        all.push((case, by_set, Vec::new()));
+        all.push(CaseSamples {
+            case,
+            by_set,
+            legacy: Vec::new(),
+        });
     }
     // The legacy pipeline against the reference's fixed-function set.
     let legacy = backends.legacy()?;
-    for (case, _, samples) in &mut all {
-        *samples = run_legacy_case(legacy, case)?;
-        for s in samples.iter() {
+    for c in &mut all {
+        c.legacy = run_legacy_case(legacy, &c.case)?;
+        for s in &c.legacy {
             for f in &s.failures {
                 failures.push(format!("{} legacy {}: {f}", s.case, s.combo));
             }
         }
     }
+    Ok(all)
+}
+
+/// The random scenes, checked with no skips (the reference has none), and measured with
+/// the renderer's skips too.
+fn measure_random(
+    backends: &mut Backends,
+    failures: &mut Vec<String>,
+) -> Result<(Vec<Sample>, Vec<Sample>)> {
     let renderer = backends.gl()?;
-    // The random scenes are checked with no skips (the reference has none), and measured
-    // with the renderer's skips too.
     let randoms = random_params(REPORT_SEED, REPORT_RANDOM_SCENES);
     let skips = renderer.skips();
     renderer.set_skips(Skips::NONE);
@@ -83,20 +156,44 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
     for p in &randoms {
         skipped_samples.push(check_random(renderer, p)?);
     }
-    let far_rows = far::measure_all(backends)?;
-    failures.extend(far::failures(&far_rows));
+    Ok((random_samples, skipped_samples))
+}
 
-    let mut md = String::new();
-    let _ = writeln!(
-        md,
-        "# Numerical stability
-"
-    );
-    let _ = writeln!(
-        md,
+/// STABILITY.md's text from the measurements.
+pub(crate) fn markdown(m: &Measurements) -> String {
+    let mut doc = Doc::new();
+    doc.heading(1, "Numerical stability");
+    introduction(&mut doc, &m.renderer);
+    doc.heading(2, "Hazards x backends")
+        .table(&hazard_table(&m.cases));
+    doc.heading(2, "The hazards")
+        .list(m.cases.iter().map(|c| hazard_item(&c.case)));
+    random_section(&mut doc, &m.random, &m.random_skipped);
+    far_section(&mut doc, &m.far);
+    doc.heading(2, "Notes")
+        .paragraph(
+            "The counts of random scenes in these notes were measured once, with \
+             `cargo run --release --example stability -- --random 6000` (seed 0xC0FFEE), and \
+             with that example's `--case NAME --dump DIR`; the tables are regenerated on every \
+             run.",
+        )
+        .loose_list(NOTES);
+    doc.heading(2, "Every combination")
+        .table(&combination_table(&m.cases));
+    if !m.failures.is_empty() {
+        doc.heading(2, "Failures").list(&m.failures);
+    }
+    doc.render()
+}
+
+/// How the report was made and what its columns mean.
+fn introduction(doc: &mut Doc, renderer: &str) {
+    doc.paragraph(format!(
         "Generated by `cargo run --release --example stability` (or `blinn-phong stress`) from \
-         `src/stress.rs`; do not edit by hand. Renderer: {} ({}).\n\n\
-         Each hazard is a {SIZE}x{SIZE} scene rendered with each shader set: the corrected and \
+         `src/stress.rs`; do not edit by hand. Renderer: {renderer}."
+    ))
+    .paragraph(format!(
+        "Each hazard is a {SIZE}x{SIZE} scene rendered with each shader set: the corrected and \
          tutorial sets under the 8 shading / reflection combinations (flat by both methods, \
          Gouraud, Phong; each with the Phong and the Blinn-Phong reflection model), the \
          fixed-function set under the 2 the pipeline has (flat and Gouraud, Blinn-Phong): by \
@@ -104,17 +201,14 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
          values are seen before the 8-bit clamp, and by the f64 reference. Both float images \
          are then quantized the same way, `round(clamp(c, 0, 1) * 255)` with NaN as 0, and \
          compared with `compare::compare`. `tests/stress.rs` runs the same checks, one test per \
-         hazard.\n",
-        info.renderer, info.version
-    );
-    let _ = writeln!(
-        md,
+         hazard."
+    ))
+    .paragraph(
         "The **legacy** rows are OpenGL's own fixed-function pipeline (`--backend legacy`, a \
          compatibility context) under the same 2 combinations against the reference's \
-         fixed-function set: its framebuffer is RGBA8, so it cannot show NaN (`n/a`).\n"
-    );
-    let _ = writeln!(
-        md,
+         fixed-function set: its framebuffer is RGBA8, so it cannot show NaN (`n/a`).",
+    )
+    .paragraph(
         "Columns: **max LSB**: the largest 8-bit difference of GL from the reference over the \
          combinations (reference rows: `-`, they are the reference); **>1 LSB**: the largest \
          share of compared pixels more than 1 LSB off; **NaN/Inf**: non-finite channels summed \
@@ -127,169 +221,85 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
          recorded, not required), `FAIL` otherwise (a GL-vs-reference difference fails the GL row; the reference row \
          fails on its own checks only). The bound is the accuracy bound (at most \
          0.01% of covered pixels more than 1 LSB off, none more than 2, the same coverage) \
-         unless the notes below give a wider one.\n"
+         unless the notes below give a wider one.",
     );
+}
 
-    let _ = writeln!(md, "## Hazards x backends\n");
-    let _ = writeln!(
-        md,
-        "| hazard | backend | max LSB | >1 LSB | NaN/Inf | result | behaviour |"
-    );
-    let _ = writeln!(md, "|---|---|---:|---:|---:|---|---|");
-    for (case, by_set, legacy) in &all {
-        for (set, samples) in by_set {
-            let set_refusal = samples.iter().find_map(|s| s.refused.as_deref());
-            let note = match (set, set_refusal) {
-                (ShaderSet::Corrected, _) => case.defined.to_owned(),
-                (ShaderSet::Tutorial, _) => case.tutorial_note.to_owned(),
-                (ShaderSet::FixedFunction, Some(why)) => format!("refused: {why}"),
-                (ShaderSet::FixedFunction, None) if matches!(case.kind, Kind::Refused(_)) => {
-                    case.tutorial_note.to_owned()
-                }
-                (ShaderSet::FixedFunction, None) => FIXED_FUNCTION_NOTE.to_owned(),
-            };
-            let undefined = samples.iter().filter(|s| !s.defined).count();
-            let refused_all = samples.iter().all(|s| s.refused.is_some());
-            let result = |failed: bool| match (case.kind, failed) {
-                (_, true) => "FAIL".to_owned(),
-                (Kind::Refused(_), false) => "refused".to_owned(),
-                _ if refused_all => "refused".to_owned(),
-                _ if undefined > 0 => format!("undefined ({undefined}/{})", samples.len()),
-                _ => "pass".to_owned(),
-            };
-            let gl_result = result(samples.iter().any(|s| !s.passed()));
-            let ref_result = result(samples.iter().any(|s| s.reference_failed));
-            let refused = matches!(case.kind, Kind::Refused(_)) || refused_all;
-            let (lsb, over) = worst_cells(samples, refused);
-            let nan = |f: fn(&Sample) -> usize| match refused {
-                true => "-".to_owned(),
-                false => samples.iter().map(f).sum::<usize>().to_string(),
-            };
-            let (gl_nan, ref_nan) = (nan(|s| s.gl_nonfinite), nan(|s| s.reference_nonfinite));
-            let _ = writeln!(
-                md,
-                "| {} | gl-{set} | {lsb} | {over} | {gl_nan} | {gl_result} | {note} |",
-                case.name
-            );
-            let _ = writeln!(
-                md,
-                "| {} | reference-{set} | - | - | {ref_nan} | {ref_result} | {note} |",
-                case.name
-            );
+/// The hazards x backends table: per case, a GL and a reference row per set, then the
+/// legacy row.
+fn hazard_table(cases: &[CaseSamples]) -> Table {
+    use Align::{Left, Right};
+    let mut t = Table::new([
+        ("hazard", Left),
+        ("backend", Left),
+        ("max LSB", Right),
+        (">1 LSB", Right),
+        ("NaN/Inf", Right),
+        ("result", Left),
+        ("behaviour", Left),
+    ]);
+    for c in cases {
+        for (set, samples) in &c.by_set {
+            for row in set_rows(&c.case, *set, samples) {
+                t.row(row);
+            }
         }
-        let _ = writeln!(md, "{}", legacy_row(case, legacy));
+        t.row(legacy_row(&c.case, &c.legacy));
     }
+    t
+}
 
-    let _ = writeln!(md, "\n## The hazards\n");
-    for (case, _, _) in &all {
-        let wide = match case.kind {
-            Kind::Render {
-                wide: Some(why),
-                bound,
-                ..
-            } => format!(
-                " Bound: at most {} LSB, {:.0}% of pixels over 1 LSB, {} coverage differences: {why}.",
-                bound.max_lsb,
-                bound.share_over_1 * 100.0,
-                bound.coverage_mismatches
-            ),
-            _ => String::new(),
-        };
-        let _ = writeln!(md, "- **{}**: {}.{wide}", case.name, case.hazard);
-    }
-
-    let _ = writeln!(md, "\n## Randomised scenes\n");
-    let _ = writeln!(
-        md,
-        "{REPORT_RANDOM_SCENES} scenes from a fixed seed, corrected set (tests/stress.rs draws \
-         others with proptest; `cargo run --release --example stability -- --random N` draws \
-         N more). Ranges: {RANDOM_RANGES}. Both backends render them with no skips (`Skips::NONE`: \
-         every object drawn, both sides); the second line uses the renderer's default skips \
-         on both (the reference culls the back faces GL culls, `skip::culls_back_faces`).\n"
-    );
-    let _ = writeln!(
-        md,
-        "| GL skips | NaN/Inf | max LSB off the silhouette | scenes with a silhouette tie > 2 LSB | scenes outside the bound |"
-    );
-    let _ = writeln!(md, "|---|---:|---:|---:|---:|");
-    for (name, samples) in [("none", &random_samples), ("default", &skipped_samples)] {
-        let worst = samples
-            .iter()
-            .map(|s| s.metrics.max_abs_lsb)
-            .max()
-            .unwrap_or(0);
-        let nan: usize = samples
-            .iter()
-            .map(|s| s.gl_nonfinite + s.reference_nonfinite)
-            .sum();
-        let outside = samples.iter().filter(|s| !s.passed()).count();
-        let ties = samples.iter().filter(|s| s.silhouette_ties > 0).count();
-        let _ = writeln!(md, "| {name} | {nan} | {worst} | {ties} | {outside} |");
-    }
-    let _ = writeln!(
-        md,
-        "\nA scene passes with no NaN/Inf, the accuracy bound off the silhouette, and at most \
-         {RANDOM_SILHOUETTE_TIES} silhouette pixels more than 2 LSB off (see the notes).\n"
-    );
-
-    far_section(&mut md, &far_rows);
-
-    let _ = writeln!(md, "## Notes\n");
-    let _ = writeln!(
-        md,
-        "The counts of random scenes in these notes were measured once, with \
-         `cargo run --release --example stability -- --random 6000` (seed 0xC0FFEE), and with \
-         that example's `--case NAME --dump DIR`; the tables are regenerated on every run.\n"
-    );
-    for note in NOTES {
-        let _ = writeln!(md, "- {note}\n");
-    }
-
-    let _ = writeln!(md, "## Every combination\n");
-    let _ = writeln!(
-        md,
-        "| hazard | set | combination | max LSB | >1 LSB | coverage diff. | covered | NaN/Inf GL | NaN/Inf ref | result |"
-    );
-    let _ = writeln!(md, "|---|---|---|---:|---:|---:|---:|---:|---:|---|");
-    for (case, by_set, legacy) in &all {
-        if matches!(case.kind, Kind::Refused(_)) {
-            continue;
+/// The hazard table's two rows of one set: GL's, then the reference's.
+fn set_rows(case: &Case, set: ShaderSet, samples: &[Sample]) -> [Vec<String>; 2] {
+    let set_refusal = samples.iter().find_map(|s| s.refused.as_deref());
+    let note = match (set, set_refusal) {
+        (ShaderSet::Corrected, _) => case.defined.to_owned(),
+        (ShaderSet::Tutorial, _) => case.tutorial_note.to_owned(),
+        (ShaderSet::FixedFunction, Some(why)) => format!("refused: {why}"),
+        (ShaderSet::FixedFunction, None) if matches!(case.kind, Kind::Refused(_)) => {
+            case.tutorial_note.to_owned()
         }
-        let rows = by_set
-            .iter()
-            .flat_map(|(set, samples)| samples.iter().map(move |s| (set.to_string(), s)))
-            .chain(legacy.iter().map(|s| ("legacy".to_owned(), s)));
-        for (set, s) in rows {
-            let result = match (s.passed(), s.defined, set.as_str()) {
-                (false, _, _) => "FAIL",
-                (true, false, "legacy") => "differs (Mesa)",
-                (true, false, _) => "undefined",
-                (true, true, _) => "pass",
-            };
-            let _ = writeln!(
-                md,
-                "| {} | {set} | {} | {} | {:.2}% | {} | {} | {} | {} | {result} |",
-                s.case,
-                s.combo,
-                s.metrics.max_abs_lsb,
-                s.metrics.share_over_1_lsb * 100.0,
-                s.metrics.coverage_mismatches,
-                s.covered,
-                s.gl_nonfinite,
-                s.reference_nonfinite
-            );
-        }
-    }
-    if !failures.is_empty() {
-        let _ = writeln!(md, "\n## Failures\n");
-        for f in &failures {
-            let _ = writeln!(md, "- {f}");
-        }
-    }
-    Ok(Report {
-        markdown: md,
-        failures,
-    })
+        (ShaderSet::FixedFunction, None) => FIXED_FUNCTION_NOTE.to_owned(),
+    };
+    let undefined = samples.iter().filter(|s| !s.defined).count();
+    let refused_all = samples.iter().all(|s| s.refused.is_some());
+    let result = |failed: bool| match (case.kind, failed) {
+        (_, true) => "FAIL".to_owned(),
+        (Kind::Refused(_), false) => "refused".to_owned(),
+        _ if refused_all => "refused".to_owned(),
+        _ if undefined > 0 => format!("undefined ({undefined}/{})", samples.len()),
+        _ => "pass".to_owned(),
+    };
+    let gl_result = result(samples.iter().any(|s| !s.passed()));
+    let ref_result = result(samples.iter().any(|s| s.reference_failed));
+    let refused = matches!(case.kind, Kind::Refused(_)) || refused_all;
+    let (lsb, over) = worst_cells(samples, refused);
+    let nan = |f: fn(&Sample) -> usize| match refused {
+        true => "-".to_owned(),
+        false => samples.iter().map(f).sum::<usize>().to_string(),
+    };
+    let (gl_nan, ref_nan) = (nan(|s| s.gl_nonfinite), nan(|s| s.reference_nonfinite));
+    let name = case.name.to_owned();
+    [
+        vec![
+            name.clone(),
+            format!("gl-{set}"),
+            lsb,
+            over,
+            gl_nan,
+            gl_result,
+            note.clone(),
+        ],
+        vec![
+            name,
+            format!("reference-{set}"),
+            "-".to_owned(),
+            "-".to_owned(),
+            ref_nan,
+            ref_result,
+            note,
+        ],
+    ]
 }
 
 /// The hazard table's "max LSB" and ">1 LSB" cells: the largest difference and the largest
@@ -311,7 +321,7 @@ fn worst_cells(samples: &[Sample], refused: bool) -> (String, String) {
 }
 
 /// The hazard table's row of the legacy pipeline (8-bit: no NaN column of its own).
-fn legacy_row(case: &Case, samples: &[Sample]) -> String {
+fn legacy_row(case: &Case, samples: &[Sample]) -> Vec<String> {
     let refusal = samples.iter().find_map(|s| s.refused.as_deref());
     let refused =
         matches!(case.kind, Kind::Refused(_)) || samples.iter().all(|s| s.refused.is_some());
@@ -331,43 +341,130 @@ fn legacy_row(case: &Case, samples: &[Sample]) -> String {
             .to_owned(),
     };
     let (lsb, over) = worst_cells(samples, refused);
-    format!(
-        "| {} | legacy | {lsb} | {over} | n/a | {result} | {note} |",
-        case.name
-    )
+    vec![
+        case.name.to_owned(),
+        "legacy".to_owned(),
+        lsb,
+        over,
+        "n/a".to_owned(),
+        result.to_owned(),
+        note,
+    ]
+}
+
+/// The hazards list's item of `case`: what it is, and its wider bound where it has one.
+fn hazard_item(case: &Case) -> String {
+    let wide = match case.kind {
+        Kind::Render {
+            wide: Some(why),
+            bound,
+            ..
+        } => format!(
+            " Bound: at most {} LSB, {:.0}% of pixels over 1 LSB, {} coverage differences: {why}.",
+            bound.max_lsb,
+            bound.share_over_1 * 100.0,
+            bound.coverage_mismatches
+        ),
+        _ => String::new(),
+    };
+    format!("**{}**: {}.{wide}", case.name, case.hazard)
+}
+
+/// The randomised scenes: how they are drawn, one line per skip setting, what passes.
+fn random_section(doc: &mut Doc, none: &[Sample], default: &[Sample]) {
+    use Align::{Left, Right};
+    let mut t = Table::new([
+        ("GL skips", Left),
+        ("NaN/Inf", Right),
+        ("max LSB off the silhouette", Right),
+        ("scenes with a silhouette tie > 2 LSB", Right),
+        ("scenes outside the bound", Right),
+    ]);
+    for (name, samples) in [("none", none), ("default", default)] {
+        let worst = samples
+            .iter()
+            .map(|s| s.metrics.max_abs_lsb)
+            .max()
+            .unwrap_or(0);
+        let nan: usize = samples
+            .iter()
+            .map(|s| s.gl_nonfinite + s.reference_nonfinite)
+            .sum();
+        let outside = samples.iter().filter(|s| !s.passed()).count();
+        let ties = samples.iter().filter(|s| s.silhouette_ties > 0).count();
+        t.row([
+            name.to_owned(),
+            nan.to_string(),
+            worst.to_string(),
+            ties.to_string(),
+            outside.to_string(),
+        ]);
+    }
+    doc.heading(2, "Randomised scenes")
+        .paragraph(format!(
+            "{REPORT_RANDOM_SCENES} scenes from a fixed seed, corrected set (tests/stress.rs draws \
+             others with proptest; `cargo run --release --example stability -- --random N` draws \
+             N more). Ranges: {RANDOM_RANGES}. Both backends render them with no skips (`Skips::NONE`: \
+             every object drawn, both sides); the second line uses the renderer's default skips \
+             on both (the reference culls the back faces GL culls, `skip::culls_back_faces`)."
+        ))
+        .table(&t)
+        .paragraph(format!(
+            "A scene passes with no NaN/Inf, the accuracy bound off the silhouette, and at most \
+             {RANDOM_SILHOUETTE_TIES} silhouette pixels more than 2 LSB off (see the notes)."
+        ));
 }
 
 /// The far-from-origin tables: the largest offset each set holds, then every sample.
-fn far_section(md: &mut String, rows: &[far::Row]) {
+fn far_section(doc: &mut Doc, rows: &[far::Row]) {
     let d = far::direction();
     let (w, h) = far::FAR_SIZE;
-    let _ = writeln!(md, "## Precision far from the origin\n");
-    let _ = writeln!(
-        md,
-        "The bundled default scene (the bunny under one point light) at {w}x{h}, rendered at \
-         the origin and translated by 1e3 .. 1e7 along ({:.4}, {:.4}, {:.4}) (camera, light \
-         and object together; a direction with no round component, so no coordinate is exact \
-         by luck), each translated image compared with the untranslated one by the same \
-         backend. A configuration **holds** an offset when at least {:.1}% of all pixels are \
-         within 1 LSB in every channel; it is required to hold every offset up to {:e} with \
-         `origin = \"camera\"` (the default: matrices composed in f64 and sent relative to the \
-         eye, `src/frame.rs`). `origin = \"world\"` sends world coordinates, as the tutorial \
-         does. `src/stress/far.rs`; `tests/stress.rs` checks the same.\n",
-        d.x,
-        d.y,
-        d.z,
-        far::REQUIRED_SHARE * 100.0,
-        far::REQUIRED_UP_TO
-    );
-    let _ = writeln!(
-        md,
-        "Largest offset held (every smaller one held too; `-`: not 1e3):\n"
-    );
-    let _ = writeln!(
-        md,
-        "| backend, shader set | origin = camera | origin = world |"
-    );
-    let _ = writeln!(md, "|---|---:|---:|");
+    doc.heading(2, "Precision far from the origin")
+        .paragraph(format!(
+            "The bundled default scene (the bunny under one point light) at {w}x{h}, rendered at \
+             the origin and translated by 1e3 .. 1e7 along ({:.4}, {:.4}, {:.4}) (camera, light \
+             and object together; a direction with no round component, so no coordinate is exact \
+             by luck), each translated image compared with the untranslated one by the same \
+             backend. A configuration **holds** an offset when at least {:.1}% of all pixels are \
+             within 1 LSB in every channel; it is required to hold every offset up to {:e} with \
+             `origin = \"camera\"` (the default: matrices composed in f64 and sent relative to the \
+             eye, `src/frame.rs`). `origin = \"world\"` sends world coordinates, as the tutorial \
+             does. `src/stress/far.rs`; `tests/stress.rs` checks the same.",
+            d.x,
+            d.y,
+            d.z,
+            far::REQUIRED_SHARE * 100.0,
+            far::REQUIRED_UP_TO
+        ))
+        .paragraph("Largest offset held (every smaller one held too; `-`: not 1e3):")
+        .table(&far_held_table(rows))
+        .paragraph(
+            "With world coordinates the tutorial and corrected sets receive `u_modelMat` with \
+             the translation in it and `u_viewMat` with `-eye` in it, each rounded to f32, and \
+             multiply them on the GPU in f32: the vertices move by up to half the f32 spacing at \
+             the offset (0.03 at 1e6). The fixed-function set and the legacy pipeline receive \
+             the modelview, `view * model` composed in f64 and rounded once (what \
+             `glLoadMatrixf` takes), so their geometry holds; only the world-space light \
+             position, rounded to f32 and carried into eye space by the f32 view matrix, moves, \
+             which shows from 1e6. The reference rounds the uniforms as GL receives them and \
+             computes in f64, so it loses what the rounding loses. Camera-relative, every \
+             backend renders the same image at 1e7 as at the origin.",
+        )
+        .blank()
+        .paragraph(
+            "Every sample: the share of pixels within 1 LSB of the untranslated image (the \
+             largest difference in LSB):",
+        )
+        .table(&far_sample_table(rows));
+}
+
+/// The largest offset each backend and set holds, by origin.
+fn far_held_table(rows: &[far::Row]) -> Table {
+    let mut t = Table::new([
+        ("backend, shader set", Align::Left),
+        ("origin = camera", Align::Right),
+        ("origin = world", Align::Right),
+    ]);
     let mut groups: Vec<(crate::backend::Backend, ShaderSet)> = Vec::new();
     for r in rows {
         let key = (r.config.backend, r.config.set);
@@ -391,46 +488,81 @@ fn far_section(md: &mut String, rows: &[far::Row]) {
             crate::backend::Backend::Legacy => "legacy (fixed-function pipeline)".to_owned(),
             b => format!("{b}, {set}"),
         };
-        let _ = writeln!(
-            md,
-            "| {name} | {} | {} |",
+        t.row([
+            name,
             far::offset_label(held(Origin::Camera)),
-            far::offset_label(held(Origin::World))
-        );
+            far::offset_label(held(Origin::World)),
+        ]);
     }
-    let _ = writeln!(
-        md,
-        "\nWith world coordinates the tutorial and corrected sets receive `u_modelMat` with \
-         the translation in it and `u_viewMat` with `-eye` in it, each rounded to f32, and \
-         multiply them on the GPU in f32: the vertices move by up to half the f32 spacing at \
-         the offset (0.03 at 1e6). The fixed-function set and the legacy pipeline receive \
-         the modelview, `view * model` composed in f64 and rounded once (what \
-         `glLoadMatrixf` takes), so their geometry holds; only the world-space light \
-         position, rounded to f32 and carried into eye space by the f32 view matrix, moves, \
-         which shows from 1e6. The reference rounds the uniforms as GL receives them and \
-         computes in f64, so it loses what the rounding loses. Camera-relative, every \
-         backend renders the same image at 1e7 as at the origin.\n"
-    );
-    let _ = writeln!(
-        md,
-        "\nEvery sample: the share of pixels within 1 LSB of the untranslated image (the \
-         largest difference in LSB):\n"
-    );
-    let mut header = "| configuration | origin |".to_owned();
-    let mut rule = "|---|---|".to_owned();
+    t
+}
+
+/// Every far-from-origin sample, one row per configuration.
+fn far_sample_table(rows: &[far::Row]) -> Table {
+    let mut t = Table::new([("configuration", Align::Left), ("origin", Align::Left)]);
     for o in far::OFFSETS {
-        let _ = write!(header, " {o:e} |");
-        rule.push_str("---:|");
+        t.column(format!("{o:e}"), Align::Right);
     }
-    let _ = writeln!(md, "{header} holds up to |\n{rule}---:|");
+    t.column("holds up to", Align::Right);
     for r in rows {
-        let mut line = format!("| {} | {} |", r.config, r.config.origin);
-        for s in &r.samples {
-            let _ = write!(line, " {:.3}% ({}) |", s.within_1_lsb * 100.0, s.max_lsb);
-        }
-        let _ = writeln!(md, "{line} {} |", far::offset_label(r.holds_up_to()));
+        let mut cells = vec![r.config.to_string(), r.config.origin.to_string()];
+        cells.extend(
+            r.samples
+                .iter()
+                .map(|s| format!("{:.3}% ({})", s.within_1_lsb * 100.0, s.max_lsb)),
+        );
+        cells.push(far::offset_label(r.holds_up_to()));
+        t.row(cells);
     }
-    let _ = writeln!(md);
+    t
+}
+
+/// Every combination of every rendered case (refused cases have none), legacy included.
+fn combination_table(cases: &[CaseSamples]) -> Table {
+    use Align::{Left, Right};
+    let mut t = Table::new([
+        ("hazard", Left),
+        ("set", Left),
+        ("combination", Left),
+        ("max LSB", Right),
+        (">1 LSB", Right),
+        ("coverage diff.", Right),
+        ("covered", Right),
+        ("NaN/Inf GL", Right),
+        ("NaN/Inf ref", Right),
+        ("result", Left),
+    ]);
+    for c in cases {
+        if matches!(c.case.kind, Kind::Refused(_)) {
+            continue;
+        }
+        let rows = c
+            .by_set
+            .iter()
+            .flat_map(|(set, samples)| samples.iter().map(move |s| (set.to_string(), s)))
+            .chain(c.legacy.iter().map(|s| ("legacy".to_owned(), s)));
+        for (set, s) in rows {
+            let result = match (s.passed(), s.defined, set.as_str()) {
+                (false, _, _) => "FAIL",
+                (true, false, "legacy") => "differs (Mesa)",
+                (true, false, _) => "undefined",
+                (true, true, _) => "pass",
+            };
+            t.row([
+                s.case.to_owned(),
+                set,
+                s.combo.to_string(),
+                s.metrics.max_abs_lsb.to_string(),
+                format!("{:.2}%", s.metrics.share_over_1_lsb * 100.0),
+                s.metrics.coverage_mismatches.to_string(),
+                s.covered.to_string(),
+                s.gl_nonfinite.to_string(),
+                s.reference_nonfinite.to_string(),
+                result.to_owned(),
+            ]);
+        }
+    }
+    t
 }
 
 /// The seed of the report's random scenes.
@@ -482,3 +614,145 @@ pub const NOTES: &[&str] = &[
      singular-scale) show one side only.",
     EXACT_COINCIDENCE_WHY,
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lab::stress::{combos, empty_metrics};
+
+    /// A sample with made-up figures, varied by `i`.
+    fn sample(case: &'static str, set: ShaderSet, combo: super::super::Combo, i: usize) -> Sample {
+        let mut metrics = empty_metrics();
+        metrics.max_abs_lsb = (i * 7 % 5) as u8;
+        metrics.share_over_1_lsb = (i % 4) as f64 * 0.00137;
+        metrics.coverage_mismatches = i % 3;
+        Sample {
+            case,
+            set,
+            combo,
+            gl_nonfinite: i % 5 / 4,
+            reference_nonfinite: i % 7 / 6,
+            metrics,
+            covered: 1000 + i,
+            silhouette_ties: i % 9 / 8,
+            defined: i % 6 != 1,
+            bound: super::super::ACCURACY,
+            failures: match i % 13 {
+                0 => vec![format!("made-up failure {i}")],
+                _ => Vec::new(),
+            },
+            reference_failed: i % 17 == 0,
+            refused: (i % 19 == 3).then(|| format!("too much {i}")),
+        }
+    }
+
+    /// Measurements of every case with made-up samples (`cases` of them, from the
+    /// start).
+    fn made_up(cases: usize, with_failures: bool) -> Measurements {
+        let mut i = 0;
+        let mut next = || {
+            i += 1;
+            i
+        };
+        let cases = super::super::cases()
+            .into_iter()
+            .take(cases)
+            .map(|case| CaseSamples {
+                case,
+                by_set: SETS
+                    .into_iter()
+                    .map(|set| {
+                        let samples = combos(set)
+                            .iter()
+                            .map(|&c| sample(case.name, set, c, next()))
+                            .collect();
+                        (set, samples)
+                    })
+                    .collect(),
+                legacy: combos(ShaderSet::FixedFunction)
+                    .iter()
+                    .map(|&c| sample(case.name, ShaderSet::FixedFunction, c, next()))
+                    .collect(),
+            })
+            .collect();
+        let combo = super::super::COMBOS[0];
+        let random = (0..5)
+            .map(|_| sample("random", ShaderSet::Corrected, combo, next()))
+            .collect();
+        let random_skipped = (0..5)
+            .map(|_| sample("random", ShaderSet::Corrected, combo, next()))
+            .collect();
+        let far = far::configurations()
+            .into_iter()
+            .enumerate()
+            .map(|(k, config)| far::Row {
+                config,
+                samples: far::OFFSETS
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &offset)| far::Sample {
+                        offset,
+                        within_1_lsb: 1.0 - (k * j) as f64 * 0.0011,
+                        max_lsb: (k + j) as u8,
+                    })
+                    .collect(),
+            })
+            .collect();
+        Measurements {
+            renderer: "TestGL (4.5 (Core Profile) Made Up 1.0)".to_owned(),
+            cases,
+            random,
+            random_skipped,
+            far,
+            failures: match with_failures {
+                true => vec!["one failure".to_owned(), "another".to_owned()],
+                false => Vec::new(),
+            },
+        }
+    }
+
+    /// The text of [`markdown`] on [`made_up`] measurements of the first 3 cases, with
+    /// failures. Regenerate with `BLESS=1 cargo test --lib lab::stress::report` after a
+    /// change to the report's text, and read the diff.
+    const MADE_UP: &str = include_str!("testdata/stability-made-up.md");
+
+    #[test]
+    fn markdown_of_made_up_measurements() {
+        let text = markdown(&made_up(3, true));
+        if std::env::var_os("BLESS").is_some() {
+            let path = concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/src/lab/stress/testdata/stability-made-up.md"
+            );
+            std::fs::write(path, &text).unwrap();
+        }
+        assert!(
+            text == MADE_UP,
+            "STABILITY.md's writer changed its text (BLESS=1 to accept)"
+        );
+    }
+
+    #[test]
+    fn every_case_has_its_rows() {
+        let m = made_up(usize::MAX, false);
+        let text = markdown(&m);
+        // Per case: two rows per set and the legacy row in the hazard table.
+        let rows = text.lines().filter(|l| l.starts_with("| ")).count();
+        let rendered: usize = m
+            .cases
+            .iter()
+            .filter(|c| !matches!(c.case.kind, Kind::Refused(_)))
+            .map(|c| c.by_set.iter().map(|(_, s)| s.len()).sum::<usize>() + c.legacy.len())
+            .sum();
+        let mut groups: Vec<_> = m
+            .far
+            .iter()
+            .map(|r| (r.config.backend, r.config.set))
+            .collect();
+        groups.dedup();
+        let far = m.far.len() + groups.len() / 2; // every sample; the held table, by origin
+        let headers = 5;
+        assert_eq!(rows, m.cases.len() * 7 + rendered + 2 + far + headers);
+        assert!(!text.contains("## Failures"));
+    }
+}
