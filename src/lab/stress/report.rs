@@ -1,9 +1,9 @@
 //! STABILITY.md: every case on every backend, the random scenes, and the notes.
 //!
-//! [`stability_report`] measures ([`measure`]: the cases on every set and the legacy
+//! [`stability_report`] measures (`measure`: the cases on every set and the legacy
 //! pipeline, the random scenes, the far-from-origin study) and then writes the text
-//! ([`markdown`]) from the measurements alone: tables built from the samples and handed to
-//! [`crate::lab::markdown`].
+//! (`markdown`) from the measurements alone: tables built from the samples and handed to
+//! the lab's one Markdown renderer, `lab::markdown`.
 
 use super::cases::EXACT_COINCIDENCE_WHY;
 use super::far;
