@@ -303,7 +303,6 @@ const fn render_with(tutorial: Tutorial, property: Property) -> Kind {
 }
 
 /// Every hazard, in the order of STABILITY.md.
-/// Every hazard, in the order of STABILITY.md.
 pub fn cases() -> Vec<Case> {
     [
         lighting::exponents(),
