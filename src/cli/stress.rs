@@ -6,7 +6,7 @@ use clap::Args;
 
 use blinn_phong::backend::Backends;
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::{Result, output};
+use blinn_phong::Result;
 
 #[derive(Args)]
 pub struct StressArgs {
@@ -18,8 +18,7 @@ pub struct StressArgs {
 /// Returns whether every check holds.
 pub fn run(args: &StressArgs, device: &DeviceSelector) -> Result<bool> {
     let mut backends = Backends::new(device.clone());
-    let report = blinn_phong::lab::stress::stability_report(&mut backends)?;
-    output::write_atomically(&args.output, report.markdown.as_bytes())?;
+    let report = blinn_phong::lab::stress::write_stability(&mut backends, &args.output)?;
     for f in &report.failures {
         eprintln!("blinn-phong stress: FAIL {f}");
     }
