@@ -253,7 +253,6 @@ pub fn trace(scene: &LoadedScene) -> Result<Vec<Option<Hit>>> {
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    // One loaded object per scene object for primitives: pair them by order.
     // Positions relative to the frame's origin, as every backend takes them.
     let frame = FrameUniforms::new(s);
     let models: Vec<DMat4> = s
@@ -342,7 +341,13 @@ pub fn silhouette_mask(hits: &[Option<Hit>], width: usize, height: usize) -> Vec
 /// and writes the image as the framebuffer would: `round(clamp(c, 0, 1) * 255)`.
 pub fn shade(scene: &LoadedScene, hits: &[Option<Hit>]) -> Result<image::RgbaImage> {
     let s = &scene.scene;
-    if scene.objects.len() != s.objects.len() {
+    // One loaded object per scene object, in order: a hit's object indexes both.
+    if !scene
+        .objects
+        .iter()
+        .map(|o| o.source)
+        .eq(0..s.objects.len())
+    {
         return Err(Error::invalid(
             "backend",
             "the analytic backend renders primitives only",

@@ -23,8 +23,10 @@ use crate::scene::frame::{
 };
 use crate::scene::lighting::ShaderSet;
 use crate::scene::load::{LoadedObject, LoadedScene};
-use crate::scene::skip::{BoundingSphere, Frustum, Skips, Tracker};
+mod tracker;
+use crate::scene::skip::{BoundingSphere, Frustum, Skips};
 use crate::scene::{FaceMaterial, RenderOptions};
+use tracker::Tracker;
 
 /// A headless OpenGL renderer: one context, and every program it has built, by variant.
 pub struct Renderer {

@@ -944,6 +944,8 @@ fn depth_scene(near: f32, far: f32) -> Result<LoadedScene> {
     )?;
     let wall = crate::scene::load::LoadedObject {
         label: "wall".into(),
+        // No scene object of its own: judged by its mesh.
+        source: scene.scene.objects.len(),
         mesh: Arc::new(crate::scene::mesh::cube()),
         material: scene.objects[0].material.clone(),
         texture: None,

@@ -226,159 +226,218 @@ fn prepare_obj(
     max_triangles: usize,
     mtl_dir: Option<&Path>,
 ) -> Result<Prepared> {
-    let mut origin: Option<DVec3> = None;
-    let mut out = String::with_capacity(text.len());
-    let mut counts = Counts::default();
-    let mut triangles: usize = 0;
-    let mut libraries = HashMap::new();
-    let mut materials = Vec::new();
-    let mut known = HashSet::new();
-
+    let mut p = Prepass {
+        out: String::with_capacity(text.len()),
+        ..Prepass::default()
+    };
     for (n, raw) in text.lines().enumerate() {
         let line = n + 1;
         let err = |m: String| line_error(label, line, m);
         let (kw, rest) = statement(raw);
         match kw {
-            "v" => {
-                let vals = numbers_f64(rest, "vertex coordinate").map_err(err)?;
-                let p = match vals.len() {
-                    3 | 6 => DVec3::new(vals[0], vals[1], vals[2]),
-                    4 if vals[3] != 0.0 => DVec3::new(vals[0], vals[1], vals[2]) / vals[3],
-                    4 => return Err(err("vertex w is zero".into())),
-                    k => {
-                        return Err(err(format!(
-                            "a vertex needs x y z, optionally followed by w or by r g b \
-                             ({k} numbers given)"
-                        )));
-                    }
-                };
-                if !p.as_vec3().is_finite() {
-                    return Err(err("vertex x/w, y/w, z/w is not finite".into()));
-                }
-                let o = *origin.get_or_insert_with(|| local_origin(p));
-                counts.v += 1;
-                let p = (p - o).as_vec3();
-                let _ = writeln!(out, "v {:e} {:e} {:e}", p.x, p.y, p.z);
-            }
-            "vt" => {
-                let vals = numbers(rest, "texcoord").map_err(err)?;
-                if !(1..=3).contains(&vals.len()) {
-                    return Err(err(format!(
-                        "a texcoord needs u [v [w]] ({} numbers given)",
-                        vals.len()
-                    )));
-                }
-                counts.vt += 1;
-                let v = vals.get(1).copied().unwrap_or(0.0);
-                let _ = writeln!(out, "vt {:e} {v:e}", vals[0]);
-            }
-            "vn" => {
-                let vals = numbers(rest, "normal component").map_err(err)?;
-                if vals.len() != 3 {
-                    return Err(err(format!(
-                        "a normal needs x y z ({} numbers given)",
-                        vals.len()
-                    )));
-                }
-                counts.vn += 1;
-                let _ = writeln!(out, "vn {:e} {:e} {:e}", vals[0], vals[1], vals[2]);
-            }
-            "f" => {
-                let refs: Vec<&str> = rest.split_whitespace().collect();
-                if refs.len() < 3 {
-                    return Err(err(format!(
-                        "a face needs at least 3 vertices ({} given)",
-                        refs.len()
-                    )));
-                }
-                let corners = refs.len();
-                out.push('f');
-                for r in refs {
-                    let parts: Vec<&str> = r.split('/').collect();
-                    let (v, vt, vn) = match parts[..] {
-                        [v] => (v, None, None),
-                        [v, vt] if !vt.is_empty() => (v, Some(vt), None),
-                        [v, vt, vn] if !vn.is_empty() => {
-                            (v, (!vt.is_empty()).then_some(vt), Some(vn))
-                        }
-                        _ => {
-                            return Err(err(format!(
-                                "face vertex {r:?} is not v, v/vt, v//vn or v/vt/vn"
-                            )));
-                        }
-                    };
-                    let v = resolve(v, counts.v, "vertex").map_err(err)?;
-                    let _ = write!(out, " {v}");
-                    match (vt, vn) {
-                        (None, None) => {}
-                        (Some(vt), None) => {
-                            let vt = resolve(vt, counts.vt, "texcoord").map_err(err)?;
-                            let _ = write!(out, "/{vt}");
-                        }
-                        (None, Some(vn)) => {
-                            let vn = resolve(vn, counts.vn, "normal").map_err(err)?;
-                            let _ = write!(out, "//{vn}");
-                        }
-                        (Some(vt), Some(vn)) => {
-                            let vt = resolve(vt, counts.vt, "texcoord").map_err(err)?;
-                            let vn = resolve(vn, counts.vn, "normal").map_err(err)?;
-                            let _ = write!(out, "/{vt}/{vn}");
-                        }
-                    }
-                }
-                out.push('\n');
-                triangles = triangles.saturating_add(corners - 2);
-            }
+            "v" => p.vertex(rest).map_err(err)?,
+            "vt" => p.texcoord(rest).map_err(err)?,
+            "vn" => p.normal(rest).map_err(err)?,
+            "f" => p.face(rest).map_err(err)?,
             "o" | "g" => {
-                let _ = writeln!(out, "{kw} {rest}");
+                let _ = writeln!(p.out, "{kw} {rest}");
             }
-            "mtllib" => {
-                let Some(dir) = mtl_dir else {
-                    return Err(err(format!(
-                        "mtllib {rest:?}: material libraries are not supported for an \
-                         in-memory OBJ (no directory to resolve them against)"
-                    )));
-                };
-                if rest.is_empty() {
-                    return Err(err("mtllib without a file name".into()));
-                }
-                let mtl_path = dir.join(rest);
-                let (result, mats) = load_mtl(&mtl_path, label, line)?;
-                known.extend(mats.iter().map(|m| m.name.clone()));
-                materials.extend(mats);
-                libraries.insert(rest.to_owned(), result);
-                let _ = writeln!(out, "mtllib {rest}");
-            }
-            "usemtl" => {
-                if rest.is_empty() {
-                    return Err(err("usemtl without a material name".into()));
-                }
-                if !known.contains(rest) {
-                    return Err(err(format!(
-                        "usemtl {rest:?}: no mtllib before this line defines that material"
-                    )));
-                }
-                let _ = writeln!(out, "usemtl {rest}");
-            }
+            "mtllib" => p.mtllib(rest, mtl_dir, label, line)?,
+            "usemtl" => p.usemtl(rest).map_err(err)?,
             // Comments, blank lines, `l`, `p`, `s`, `vp`, curves...: ignored.
             _ => {}
         }
     }
-    if triangles == 0 {
-        return Err(mesh_error(label, "no triangles (the file has no faces)"));
+    p.finish(label, max_triangles)
+}
+
+/// What one line's check found wrong (the caller adds the file and line).
+type LineResult = std::result::Result<(), String>;
+
+/// [`prepare_obj`]'s state as it reads the file: the normalized copy so far and what it
+/// has learned.
+#[derive(Default)]
+struct Prepass {
+    out: String,
+    /// The local origin, set by the first vertex.
+    origin: Option<DVec3>,
+    counts: Counts,
+    triangles: usize,
+    libraries: HashMap<String, tobj::MTLLoadResult>,
+    materials: Vec<ObjMaterial>,
+    /// The names of the materials defined so far.
+    known: HashSet<String>,
+}
+
+impl Prepass {
+    /// `v x y z [w | r g b]`: divided by `w`, colours dropped, written relative to the local
+    /// origin.
+    fn vertex(&mut self, rest: &str) -> LineResult {
+        let vals = numbers_f64(rest, "vertex coordinate")?;
+        let p = match vals.len() {
+            3 | 6 => DVec3::new(vals[0], vals[1], vals[2]),
+            4 if vals[3] != 0.0 => DVec3::new(vals[0], vals[1], vals[2]) / vals[3],
+            4 => return Err("vertex w is zero".into()),
+            k => {
+                return Err(format!(
+                    "a vertex needs x y z, optionally followed by w or by r g b \
+                     ({k} numbers given)"
+                ));
+            }
+        };
+        if !p.as_vec3().is_finite() {
+            return Err("vertex x/w, y/w, z/w is not finite".into());
+        }
+        let o = *self.origin.get_or_insert_with(|| local_origin(p));
+        self.counts.v += 1;
+        let p = (p - o).as_vec3();
+        let _ = writeln!(self.out, "v {:e} {:e} {:e}", p.x, p.y, p.z);
+        Ok(())
     }
-    if triangles > max_triangles {
-        return Err(mesh_error(
-            label,
-            format!("{triangles} triangles exceed the limit of {max_triangles}"),
-        ));
+
+    /// `vt u [v [w]]`, written as `vt u v`.
+    fn texcoord(&mut self, rest: &str) -> LineResult {
+        let vals = numbers(rest, "texcoord")?;
+        if !(1..=3).contains(&vals.len()) {
+            return Err(format!(
+                "a texcoord needs u [v [w]] ({} numbers given)",
+                vals.len()
+            ));
+        }
+        self.counts.vt += 1;
+        let v = vals.get(1).copied().unwrap_or(0.0);
+        let _ = writeln!(self.out, "vt {:e} {v:e}", vals[0]);
+        Ok(())
     }
-    Ok(Prepared {
-        text: out,
-        origin: origin.unwrap_or(DVec3::ZERO),
-        libraries,
-        materials,
-    })
+
+    /// `vn x y z`.
+    fn normal(&mut self, rest: &str) -> LineResult {
+        let vals = numbers(rest, "normal component")?;
+        if vals.len() != 3 {
+            return Err(format!(
+                "a normal needs x y z ({} numbers given)",
+                vals.len()
+            ));
+        }
+        self.counts.vn += 1;
+        let _ = writeln!(self.out, "vn {:e} {:e} {:e}", vals[0], vals[1], vals[2]);
+        Ok(())
+    }
+
+    /// `f` with 3 or more vertex references, each written with absolute indices.
+    fn face(&mut self, rest: &str) -> LineResult {
+        let refs: Vec<&str> = rest.split_whitespace().collect();
+        if refs.len() < 3 {
+            return Err(format!(
+                "a face needs at least 3 vertices ({} given)",
+                refs.len()
+            ));
+        }
+        let corners = refs.len();
+        self.out.push('f');
+        for r in refs {
+            self.face_vertex(r)?;
+        }
+        self.out.push('\n');
+        self.triangles = self.triangles.saturating_add(corners - 2);
+        Ok(())
+    }
+
+    /// One `v`, `v/vt`, `v//vn` or `v/vt/vn` reference of a face, resolved.
+    fn face_vertex(&mut self, r: &str) -> LineResult {
+        let parts: Vec<&str> = r.split('/').collect();
+        let (v, vt, vn) = match parts[..] {
+            [v] => (v, None, None),
+            [v, vt] if !vt.is_empty() => (v, Some(vt), None),
+            [v, vt, vn] if !vn.is_empty() => (v, (!vt.is_empty()).then_some(vt), Some(vn)),
+            _ => {
+                return Err(format!(
+                    "face vertex {r:?} is not v, v/vt, v//vn or v/vt/vn"
+                ));
+            }
+        };
+        let counts = &self.counts;
+        let v = resolve(v, counts.v, "vertex")?;
+        let _ = write!(self.out, " {v}");
+        match (vt, vn) {
+            (None, None) => {}
+            (Some(vt), None) => {
+                let vt = resolve(vt, counts.vt, "texcoord")?;
+                let _ = write!(self.out, "/{vt}");
+            }
+            (None, Some(vn)) => {
+                let vn = resolve(vn, counts.vn, "normal")?;
+                let _ = write!(self.out, "//{vn}");
+            }
+            (Some(vt), Some(vn)) => {
+                let vt = resolve(vt, counts.vt, "texcoord")?;
+                let vn = resolve(vn, counts.vn, "normal")?;
+                let _ = write!(self.out, "/{vt}/{vn}");
+            }
+        }
+        Ok(())
+    }
+
+    /// `mtllib file`, on `line` of `label`: loads the library from `mtl_dir`.
+    fn mtllib(
+        &mut self,
+        rest: &str,
+        mtl_dir: Option<&Path>,
+        label: &Path,
+        line: usize,
+    ) -> Result<()> {
+        let err = |m: String| line_error(label, line, m);
+        let Some(dir) = mtl_dir else {
+            return Err(err(format!(
+                "mtllib {rest:?}: material libraries are not supported for an \
+                 in-memory OBJ (no directory to resolve them against)"
+            )));
+        };
+        if rest.is_empty() {
+            return Err(err("mtllib without a file name".into()));
+        }
+        let mtl_path = dir.join(rest);
+        let (result, mats) = load_mtl(&mtl_path, label, line)?;
+        self.known.extend(mats.iter().map(|m| m.name.clone()));
+        self.materials.extend(mats);
+        self.libraries.insert(rest.to_owned(), result);
+        let _ = writeln!(self.out, "mtllib {rest}");
+        Ok(())
+    }
+
+    /// `usemtl name`, of a material an earlier `mtllib` defined.
+    fn usemtl(&mut self, rest: &str) -> LineResult {
+        if rest.is_empty() {
+            return Err("usemtl without a material name".into());
+        }
+        if !self.known.contains(rest) {
+            return Err(format!(
+                "usemtl {rest:?}: no mtllib before this line defines that material"
+            ));
+        }
+        let _ = writeln!(self.out, "usemtl {rest}");
+        Ok(())
+    }
+
+    /// The file-wide checks (some triangles, not too many), and the result.
+    fn finish(self, label: &Path, max_triangles: usize) -> Result<Prepared> {
+        let triangles = self.triangles;
+        if triangles == 0 {
+            return Err(mesh_error(label, "no triangles (the file has no faces)"));
+        }
+        if triangles > max_triangles {
+            return Err(mesh_error(
+                label,
+                format!("{triangles} triangles exceed the limit of {max_triangles}"),
+            ));
+        }
+        Ok(Prepared {
+            text: self.out,
+            origin: self.origin.unwrap_or(DVec3::ZERO),
+            libraries: self.libraries,
+            materials: self.materials,
+        })
+    }
 }
 
 /// Reads, checks and parses one MTL file named on `line` of `obj`.

@@ -5,12 +5,16 @@ use std::sync::Arc;
 
 use glam::DMat4;
 
+mod material;
+
+pub use material::{FaceMaterial, ResolvedMaterial};
+
 use crate::error::{Error, Result};
 use crate::scene::mesh::{self, Mesh, MeshPart, primitives};
-use crate::scene::{MtlValues, ResolvedMaterial, Scene, Shape};
+use crate::scene::{Scene, Shape};
 
 /// The bundled Stanford bunny (see `assets/README.md` for its source and terms).
-const BUNNY_OBJ: &str = include_str!("../../assets/models/bunny.obj");
+const BUNNY_OBJ: &str = include_str!("../../../assets/models/bunny.obj");
 
 /// The largest mesh a scene may load, in triangles (guards memory on malformed input).
 pub const DEFAULT_MAX_TRIANGLES: usize = 20_000_000;
@@ -20,6 +24,9 @@ pub const DEFAULT_MAX_TRIANGLES: usize = 20_000_000;
 pub struct LoadedObject {
     /// The object's label in messages (file and part name, or primitive).
     pub label: String,
+    /// The index of the scene object (`scene.objects`) it came from; the parts of one OBJ
+    /// share it.
+    pub source: usize,
     /// The mesh in object space.
     pub mesh: Arc<Mesh>,
     /// Material after applying scene > MTL > default precedence.
@@ -47,26 +54,20 @@ impl LoadedScene {
     pub fn load(scene: Scene) -> Result<Self> {
         let mut budget = DEFAULT_MAX_TRIANGLES;
         let mut objects = Vec::new();
-        for object in &scene.objects {
+        for (source, object) in scene.objects.iter().enumerate() {
             let parts = load_shape(&object.shape, budget)?;
             budget -= parts.iter().map(|p| p.mesh.triangle_count()).sum::<usize>();
             let model = object.model_matrix_f64();
             for part in parts {
-                let mtl = part.material.as_ref().map(|m| MtlValues {
-                    ambient: m.ambient,
-                    diffuse: m.diffuse,
-                    specular: m.specular,
-                    shininess: m.shininess,
-                    texture: m.diffuse_texture.clone(),
-                });
-                let material = object.material.resolve(mtl.as_ref());
-                check_material(&part.name, &material)?;
+                let material = object.material.resolve(part.material.as_ref());
+                material::check_material(&part.name, &material)?;
                 let texture = match &material.texture {
                     Some(path) => Some(Arc::new(mesh::load_texture(path)?)),
                     None => None,
                 };
                 objects.push(LoadedObject {
                     label: part.name,
+                    source,
                     mesh: Arc::new(part.mesh),
                     material,
                     texture,
@@ -98,29 +99,6 @@ impl LoadedScene {
     pub fn triangle_count(&self) -> usize {
         self.objects.iter().map(|o| o.mesh.triangle_count()).sum()
     }
-}
-
-/// MTL values skip the scene's validation: hold them to the same ranges.
-fn check_material(label: &str, m: &ResolvedMaterial) -> Result<()> {
-    let colours = [("Ka", m.ambient), ("Kd", m.diffuse), ("Ks", m.specular)];
-    for (key, c) in colours {
-        if c.iter().any(|v| !v.is_finite() || *v < 0.0) {
-            return Err(Error::Mesh {
-                path: label.into(),
-                message: format!("material {key} must be finite and >= 0, got {c:?}"),
-            });
-        }
-    }
-    if !m.shininess.is_finite() || m.shininess < 0.0 {
-        return Err(Error::Mesh {
-            path: label.into(),
-            message: format!(
-                "material Ns (shininess) must be finite and >= 0, got {}",
-                m.shininess
-            ),
-        });
-    }
-    Ok(())
 }
 
 /// The triangles a primitive will have (None for meshes: counted while loading).
