@@ -192,7 +192,7 @@ impl NormalMode {
 }
 
 /// The `[lighting]` table: the fixed-function light model (`glLightModel`, and
-/// `GL_NORMALIZE` / `GL_RESCALE_NORMAL`). See the [module docs](self) for why some keys are
+/// `GL_NORMALIZE` / `GL_RESCALE_NORMAL`). See the [module docs](crate::scene) for why some keys are
 /// optional: `None` means "not set", which each shader set reads its own way.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -500,7 +500,7 @@ impl Scene {
     /// The same scene moved by `offset` (world space): the camera's eye and target, point
     /// lights and objects move; directions (`up`, directional lights, spot directions) stay.
     /// Sums are taken in f64; the result is validated (each coordinate within
-    /// +-[`MAX_COORDINATE`]).
+    /// +-[`MAX_COORDINATE`](crate::scene::MAX_COORDINATE)).
     pub fn translated(&self, offset: DVec3) -> Result<Scene> {
         let shift = |p: &mut [f64; 3]| *p = (DVec3::from(*p) + offset).to_array();
         let mut next = self.clone();
