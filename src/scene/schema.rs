@@ -192,8 +192,8 @@ impl NormalMode {
 }
 
 /// The `[lighting]` table: the fixed-function light model (`glLightModel`, and
-/// `GL_NORMALIZE` / `GL_RESCALE_NORMAL`). See the [module docs](crate::scene) for why some keys are
-/// optional: `None` means "not set", which each shader set reads its own way.
+/// `GL_NORMALIZE` / `GL_RESCALE_NORMAL`). See the [module docs](crate::scene) for why
+/// some keys are optional: `None` means "not set", which each shader set reads its own way.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Lighting {
