@@ -4,9 +4,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use blinn_phong::Result;
 use blinn_phong::backend::Backends;
 use blinn_phong::gl::DeviceSelector;
-use blinn_phong::Result;
 
 #[derive(Args)]
 pub struct StressArgs {
