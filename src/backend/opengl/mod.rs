@@ -19,7 +19,10 @@ use crate::gl::{
 use crate::pipeline::{ObjectUniforms, SceneUniforms, Variant};
 use crate::scene::frame::FrameUniforms;
 use crate::scene::load::LoadedScene;
-use crate::scene::skip::{BoundingSphere, Frustum, Skips, Tracker};
+use crate::scene::skip::{BoundingSphere, Frustum, Skips};
+use tracker::Tracker;
+
+mod tracker;
 
 /// A headless OpenGL renderer: one context, and every program it has built, by variant.
 pub struct Renderer {
