@@ -129,7 +129,6 @@ pub use schema::{
 };
 
 use crate::error::{Error, Result};
-use crate::scene::lighting::{ReflectionModel, ShaderSet};
 
 /// The largest accepted magnitude of a position's coordinate. Beyond it even f64 spaces
 /// points more than 1.2e-7 apart (f32's spacing at 1), so camera-relative rendering could no
@@ -205,6 +204,7 @@ impl Scene {
 pub(crate) mod tests {
     use super::*;
     use crate::scene::lighting::{FlatMethod, Origin, ShadingModel};
+    use crate::scene::lighting::{ReflectionModel, ShaderSet};
     use std::path::PathBuf;
 
     pub(crate) fn parse(text: &str) -> Result<Scene> {

@@ -459,10 +459,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("1 to 8 lights"), "{e}");
-        // The tutorial set takes exactly one.
-        let two = "[[light]]\n[[light]]\n[render]\nshaders = \"tutorial\"\n";
-        let e = parse(&format!("{two}{CUBE}")).unwrap_err().to_string();
-        assert!(e.contains("exactly one light"), "{e}");
+        // The tutorial set's exactly one light is the set's refusal (pipeline::tutorial).
     }
 
     #[test]

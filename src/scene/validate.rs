@@ -6,8 +6,8 @@ use glam::{DVec3, Vec3};
 
 use crate::error::{Error, Result};
 use crate::scene::{
-    Camera, Light, LightSource, MAX_COORDINATE, MAX_FIXED_FUNCTION_EXPONENT, MAX_LIGHTS, MAX_SEGMENTS, MAX_SIZE, Object, Output, Scene,
-    Shape,
+    Camera, Light, LightSource, MAX_COORDINATE, MAX_FIXED_FUNCTION_EXPONENT, MAX_LIGHTS,
+    MAX_SEGMENTS, MAX_SIZE, Object, Output, Scene, Shape,
 };
 
 impl Scene {
@@ -302,7 +302,6 @@ fn check_fixed_exponent(key: &str, v: f32) -> Result<()> {
         ))
     }
 }
-
 
 #[cfg(test)]
 mod tests {
