@@ -135,7 +135,9 @@ impl OverrideArgs {
             object.material = material;
             scene.objects = vec![object];
         }
-        scene.validate()
+        scene.validate()?;
+        // What the scene's shader set refuses, as any backend's check would.
+        blinn_phong::pipeline::check_scene(scene, scene.render.shaders)
     }
 }
 
@@ -152,14 +154,10 @@ fn load_scene(path: Option<&Path>, overrides: &OverrideArgs) -> Result<Scene> {
         Some(p) => Scene::load(p)?,
         None => Scene::bundled_default(),
     };
-    overrides
-        .apply(&mut scene)
-        // The shader set's refusals, as the file would be refused by any backend's check.
-        .and_then(|()| blinn_phong::pipeline::check_scene(&scene, scene.render.shaders))
-        .map_err(|e| match path {
-            Some(p) => e.in_file(p),
-            None => e,
-        })?;
+    overrides.apply(&mut scene).map_err(|e| match path {
+        Some(p) => e.in_file(p),
+        None => e,
+    })?;
     Ok(scene)
 }
 
