@@ -1,4 +1,4 @@
-//! Writes STABILITY.md: every hazard of `src/stress.rs` on every backend, with the same
+//! Writes STABILITY.md: every hazard of `src/lab/stress/` on every backend, with the same
 //! library function as `blinn-phong stress` (`lab::stress::write_stability`); the flags
 //! below add the studies the report's notes quote.
 //!

@@ -7,10 +7,10 @@
 #
 # OLD and NEW are each a `blinn-phong` binary, a git revision (built in a worktree under
 # target/pictures-unchanged/) or a folder the --render form filled; NEW defaults to the
-# working tree's release build.
+# working tree's release build. The comparison runs with NEW's binary (or the release build).
 # The set: every scene in assets/scenes/ on every backend (gl, reference, analytic,
-# legacy, and legacy Gouraud-shaded), and the bundled default scene in every shader set x shading x reflection (and
-# both flat methods) on gl and reference, at 320x240. A backend that refuses a scene must
+# legacy, and legacy Gouraud-shaded), and the bundled default scene in every shader set x
+# shading x reflection (and both flat methods) on gl and reference, at 320x240. A backend that refuses a scene must
 # refuse it in both builds; a picture that renders in one and not the other fails.
 # Exit code 0 when every picture is within 1 LSB, 1 otherwise.
 set -euo pipefail
@@ -77,8 +77,12 @@ if [[ ${1:-} == --render ]]; then
     render_all "$(realpath "$2")" "$3"
     exit
 fi
-cargo build --release --quiet
-compare_bin=$root/target/release/blinn-phong
+if [[ $# -ge 2 && -x $2 && -f $2 ]]; then
+    compare_bin=$(realpath "$2")
+else
+    cargo build --release --quiet
+    compare_bin=$root/target/release/blinn-phong
+fi
 set_for() { # spec name -> folder of rendered pictures
     if [[ -d $1 ]]; then
         realpath "$1"

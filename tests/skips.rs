@@ -1,4 +1,4 @@
-//! The skips of `src/skip.rs` change no image: every scene renders the same with all of
+//! The skips of `src/scene/skip/` change no image: every scene renders the same with all of
 //! them and with none; and each applies where it should (closed meshes culled, objects out
 //! of view skipped).
 

@@ -1,4 +1,4 @@
-//! The numerical stress suite (src/stress.rs): one test per hazard, the tutorial set's
+//! The numerical stress suite (src/lab/stress/): one test per hazard, the tutorial set's
 //! documented behaviour, and randomised scenes (proptest).
 //!
 //! Each hazard test renders its case with every shader set under the shading /

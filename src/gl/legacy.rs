@@ -3,7 +3,7 @@
 //!
 //! The entry points are loaded through the EGL display's `get_proc_address` and kept as
 //! plain function pointers; [`FixedFunction`] wraps each call in a safe method taking typed
-//! arguments, so the legacy backend (`src/legacy.rs`) has no `unsafe`. Parameters are
+//! arguments, so the legacy backend (`src/backend/legacy/`) has no `unsafe`. Parameters are
 //! range-checked by the caller (the backend refuses what the pipeline would refuse, with a
 //! message naming the limit); any GL error left behind is reported by [`check_error`].
 //!

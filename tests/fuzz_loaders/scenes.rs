@@ -77,7 +77,7 @@ fn scene_bad_inputs_are_clear_errors() {
 /// limit OBJ files are held to ([`DEFAULT_MAX_TRIANGLES`]): three spheres of 2048 x 2046
 /// are 25 million triangles (about 700 MB).
 ///
-/// (src/world.rs counts every object against one budget, and checks a primitive's count
+/// (src/scene/load/ counts every object against one budget, and checks a primitive's count
 /// from its parameters before building it.)
 #[test]
 fn scene_primitives_are_held_to_the_triangle_limit() {

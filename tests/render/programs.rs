@@ -22,7 +22,7 @@ fn test_every_shader_variant_compiles_and_links() {
     let mut failures = Vec::new();
     for v in &all {
         match r.program(*v) {
-            // The fixed-function set's uniforms are checked in tests/legacy.rs.
+            // The fixed-function set's uniforms are checked in tests/legacy/.
             Ok(_) if v.set() == ShaderSet::FixedFunction => {}
             Ok(p) => {
                 let mut missing = Vec::new();

@@ -3,7 +3,7 @@
 //!
 //! It takes the inputs the GL renderer takes — the same meshes (with the duplicated-vertex
 //! copy [`Mesh::flat_shaded`] for flat shading by that method), the uniforms of
-//! [`FrameUniforms`] and of each object rounded to f32 exactly as src/render.rs rounds them
+//! [`FrameUniforms`] and of each object rounded to f32 exactly as the GL renderer (src/backend/opengl/) rounds them
 //! before `glUniform*`, the same texture texels — and follows OpenGL 3.3's rules for
 //! everything the driver does between the shaders:
 //!

@@ -181,7 +181,7 @@ pub(crate) struct Setup {
 /// `generate_viewport`), in f32: `r = 1 / w`, then `(x r) s + s` with `s = width / 2` as a
 /// fused multiply-add (`lp_build_fmuladd`). They decide, after snapping, which triangle
 /// covers a pixel centre next to an edge, and a pixel centre within the f32 rounding of an
-/// edge is decided by that rounding. Measured on tests/legacy.rs's 256x256 bunny (flat
+/// edge is decided by that rounding. Measured on tests/legacy/'s 256x256 bunny (flat
 /// shading, one point light, default camera), for the corrected set (both flat methods)
 /// and the fixed-function set: in f64, one pixel goes to the neighbouring facet (65-67 LSB
 /// off), and one of the fixed-function set's torus; in f32, none. Depth stays in f64.

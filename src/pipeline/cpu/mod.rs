@@ -136,7 +136,7 @@ pub(crate) struct Matrices {
 /// Whether a program's uniforms are rounded to f32 as GL receives them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Precision {
-    /// Rounded to f32 as src/render.rs rounds them: what the GL renderer's programs see.
+    /// Rounded to f32 as the GL renderer rounds them: what the GL renderer's programs see.
     Gl,
     /// The f64 values of [`FrameUniforms`] and the model matrix as they are.
     Exact,
@@ -159,7 +159,7 @@ impl Precision {
         }
     }
 
-    /// A mat4 uniform (through `mat4_f32`, as src/render.rs sends it).
+    /// A mat4 uniform (through `mat4_f32`, as the GL renderer sends it).
     fn mat4(self, m: &DMat4) -> DMat4 {
         match self {
             Precision::Gl => DMat4::from_cols_array(&mat4_f32(m).map(f64::from)),
@@ -178,7 +178,7 @@ impl Precision {
 
 /// The program of `variant` with the uniforms the GL renderer sets for `object`.
 ///
-/// Every uniform is rounded to f32 as src/render.rs rounds it (the matrices through
+/// Every uniform is rounded to f32 as the GL renderer rounds it (the matrices through
 /// `mat4_f32` / `mat3_f32`), so both backends compute from identical inputs; only the
 /// arithmetic after that differs (f64 here, the driver's f32 there). Measured: with the
 /// unrounded f64 uniforms instead, each flat-shaded bunny combination of

@@ -66,7 +66,7 @@ fn with_mesh(mut scene: LoadedScene, mesh: Mesh) -> Result<LoadedScene> {
 /// A scene drawing `mesh` (object space, identity model) with a camera and a light.
 ///
 /// The scene file names a plane, whose mesh is then replaced: the GL renderer takes a
-/// primitive's closedness from the scene's shape (for back-face culling, src/skip.rs), and
+/// primitive's closedness from the scene's shape (for back-face culling, src/scene/skip/), and
 /// a plane is never culled, whatever mesh stands in for it.
 fn mesh_scene(camera: &str, light: &str, shininess: f32, mesh: Mesh) -> Result<LoadedScene> {
     let scene = toml_scene(
