@@ -1,19 +1,17 @@
-//! Criterion benchmarks of the hot paths: a frame of each of the six combinations (clear,
-//! draw, glFinish), the f64 reference renderer, OBJ loading, upload, and the CPU-side
-//! normal matrix. `BLINN_PHONG_BENCH_QUICK=1` shrinks images and sample counts (CI).
+//! Criterion benchmarks of the hot paths, through the public API: a frame of each of the
+//! six combinations (clear, draw, glFinish), the f64 reference renderer, loading the bundled
+//! scene (the bunny's OBJ), and upload. `BLINN_PHONG_BENCH_QUICK=1` shrinks images and
+//! sample counts (CI).
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
-use blinn_phong::backend::opengl::Renderer;
-use blinn_phong::gl::{ColorFormat, DeviceSelector};
-use blinn_phong::lab::bench::six_combinations;
-use blinn_phong::scene::Scene;
-use blinn_phong::scene::load::LoadedScene;
-
-const BUNNY_OBJ: &str = include_str!("../assets/models/bunny.obj");
+use blinn_phong::{
+    Backend, Backends, ColorFormat, DeviceSelector, LoadedScene, ReflectionModel, Renderer, Scene,
+    ShadingModel,
+};
 
 fn quick() -> bool {
     std::env::var_os("BLINN_PHONG_BENCH_QUICK").is_some_and(|v| v != "0")
@@ -41,6 +39,20 @@ fn frame_size() -> (u32, u32) {
     if quick() { (128, 96) } else { (1024, 768) }
 }
 
+/// The six combinations, in the order of `blinn-phong bench`.
+fn six_combinations() -> impl Iterator<Item = (ShadingModel, ReflectionModel)> {
+    [ReflectionModel::Phong, ReflectionModel::BlinnPhong]
+        .into_iter()
+        .flat_map(|r| {
+            [
+                ShadingModel::Flat,
+                ShadingModel::Gouraud,
+                ShadingModel::Phong,
+            ]
+            .map(|s| (s, r))
+        })
+}
+
 fn frames(c: &mut Criterion) {
     let mut r = Renderer::new(&DeviceSelector::Auto).expect("an OpenGL context");
     let (w, h) = frame_size();
@@ -64,20 +76,16 @@ fn frames(c: &mut Criterion) {
 fn reference(c: &mut Criterion) {
     let size = if quick() { (64, 48) } else { (256, 192) };
     let loaded = LoadedScene::load(bunny(size)).unwrap();
+    let mut backends = Backends::new(DeviceSelector::Auto);
     c.bench_function(
         &format!("reference renderer bunny {}x{}", size.0, size.1),
-        |b| b.iter(|| black_box(blinn_phong::backend::reference::render(&loaded).unwrap())),
+        |b| b.iter(|| black_box(backends.render(Backend::Reference, &loaded).unwrap())),
     );
 }
 
 fn load_and_upload(c: &mut Criterion) {
-    c.bench_function("OBJ load (bundled bunny)", |b| {
-        b.iter(|| {
-            black_box(
-                blinn_phong::scene::mesh::load_obj_str("bunny", black_box(BUNNY_OBJ), 20_000_000)
-                    .unwrap(),
-            )
-        })
+    c.bench_function("scene load (bundled bunny: OBJ, materials)", |b| {
+        b.iter(|| black_box(LoadedScene::load(black_box(Scene::bundled_default())).unwrap()))
     });
     let mut r = Renderer::new(&DeviceSelector::Auto).expect("an OpenGL context");
     let loaded = LoadedScene::load(bunny(frame_size())).unwrap();
@@ -86,26 +94,9 @@ fn load_and_upload(c: &mut Criterion) {
     });
 }
 
-fn normal_matrix(c: &mut Criterion) {
-    let m = glam::DMat4::from_scale_rotation_translation(
-        glam::DVec3::splat(1.5),
-        glam::DQuat::from_euler(glam::EulerRot::XYZ, 0.3, 0.5, 0.7),
-        glam::DVec3::ONE,
-    );
-    c.bench_function("normal_matrix (rotation x uniform scale)", |b| {
-        b.iter(|| black_box(blinn_phong::scene::frame::normal_matrix(black_box(&m))))
-    });
-    c.bench_function("uniform-scale test + M / s^2 (the skip not taken)", |b| {
-        b.iter(|| {
-            let m3 = glam::DMat3::from_mat4(*black_box(&m));
-            black_box(blinn_phong::scene::skip::uniform_scale(&m3).map(|s| m3 * (1.0 / (s * s))))
-        })
-    });
-}
-
 criterion_group! {
     name = hot_paths;
     config = config();
-    targets = frames, reference, load_and_upload, normal_matrix
+    targets = frames, reference, load_and_upload
 }
 criterion_main!(hot_paths);

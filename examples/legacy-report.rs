@@ -1,27 +1,24 @@
 //! Writes LEGACY.md and its images (docs/legacy/): how the tutorial and corrected shader
 //! sets differ from the fixed-function pipeline, the fixed-function set's parity with it,
-//! and their frame times. Run from the repository root:
+//! and their frame times. From anywhere in the repository:
 //!
 //!     cargo run --release --example legacy-report
 //!
-//! `BLINN_PHONG_DEVICE` selects the device, as for the binary.
+//! It is `blinn-phong legacy-report` with the repository's paths; `BLINN_PHONG_DEVICE`
+//! selects the device, as for the binary.
 
-use std::path::Path;
+use std::ffi::OsString;
+use std::process::ExitCode;
 
-use blinn_phong::backend::Backends;
-use blinn_phong::gl::DeviceSelector;
-
-fn main() -> blinn_phong::Result<()> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut backends = Backends::new(DeviceSelector::from_flag_or_env(None));
-    let md = blinn_phong::lab::legacy_report::report(
-        &mut backends,
-        &root.join("assets/scenes"),
-        &root.join("docs/legacy"),
-        "docs/legacy",
-        60,
-    )?;
-    blinn_phong::output::write_atomically(&root.join("LEGACY.md"), md.as_bytes())?;
-    eprintln!("wrote LEGACY.md and docs/legacy/*.png");
-    Ok(())
+fn main() -> ExitCode {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let args = [
+        OsString::from("blinn-phong"),
+        "legacy-report".into(),
+        "--output".into(),
+        root.join("LEGACY.md").into(),
+        "--scenes".into(),
+        root.join("assets/scenes").into(),
+    ];
+    blinn_phong::run_cli(args.into_iter().chain(std::env::args_os().skip(1)))
 }

@@ -21,9 +21,13 @@ FN = re.compile(r"^\s*(?:pub(?:\([^)]*\))?\s+)?(?:const\s+|async\s+|unsafe\s+)*f
 
 
 def before_tests(lines):
+    """The lines before the file's test module (`#[cfg(test)]` then `mod ...`); a
+    `#[cfg(test)]` on a single item (a test-only helper) does not end the file's code."""
     for i, line in enumerate(lines):
         if line.strip() == "#[cfg(test)]":
-            return lines[:i]
+            rest = [l.strip() for l in lines[i + 1 :] if not l.strip().startswith("#[")]
+            if rest and re.match(r"(pub(\([^)]*\))?\s+)?mod\s", rest[0]):
+                return lines[:i]
     return lines
 
 
@@ -56,13 +60,18 @@ def main():
     args = ap.parse_args()
     total = code = pub = 0
     over_files, over_fns = [], []
+    tests = sum(len(p.read_text().splitlines()) for p in (ROOT / "tests").rglob("*.rs"))
+    unit_tests = 0
     for path in sorted((ROOT / "src").rglob("*.rs")):
         lines = path.read_text().splitlines()
+        if (ROOT / "src" / "tests") in path.parents:
+            unit_tests += len(lines)
+            continue
         head = before_tests(lines)
         rel = path.relative_to(ROOT)
         total += len(lines)
         code += len(head)
-        if rel.name != "main.rs" and not str(rel).startswith("src/cli/"):
+        if str(rel) != "src/main.rs":
             pub += sum(1 for l in head if PUB_ITEM.match(l))
         if len(head) > args.limit_file:
             over_files.append((str(rel), len(head)))
@@ -71,8 +80,10 @@ def main():
                 over_fns.append((f"{rel}:{at} {name}", n))
         if args.list:
             print(f"{len(head):6} {rel}")
-    tests = sum(len(p.read_text().splitlines()) for p in (ROOT / "tests").rglob("*.rs"))
-    print(f"src: {total} lines, {code} before tests; tests/: {tests} lines")
+    print(
+        f"src: {total} lines, {code} before tests; src/tests/: {unit_tests} lines; "
+        f"tests/: {tests} lines"
+    )
     print(f"public items (library): {pub}")
     print(f"files over {args.limit_file} lines before tests: {len(over_files)}")
     for f, n in sorted(over_files, key=lambda x: -x[1]):

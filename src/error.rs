@@ -232,7 +232,7 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
     /// An I/O error on `path`.
-    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
             source,
@@ -240,7 +240,7 @@ impl Error {
     }
 
     /// Names `path` in an out-of-range error found in that file (a scene's value).
-    pub fn in_file(self, path: &std::path::Path) -> Self {
+    pub(crate) fn in_file(self, path: &std::path::Path) -> Self {
         match self {
             Error::Invalid { what, message } => Error::Scene {
                 path: path.into(),
@@ -259,7 +259,7 @@ impl Error {
     }
 
     /// A refusal of `key` for `refusal`'s reason.
-    pub fn refused(key: impl Into<String>, refusal: Refusal) -> Self {
+    pub(crate) fn refused(key: impl Into<String>, refusal: Refusal) -> Self {
         Error::Refused {
             key: key.into(),
             refusal,
@@ -270,7 +270,7 @@ impl Error {
 
     /// Names the backend `name` in a refusal (a set's refusal met on a backend that draws
     /// with that set whatever the scene says).
-    pub fn by_backend(self, name: &'static str) -> Self {
+    pub(crate) fn by_backend(self, name: &'static str) -> Self {
         match self {
             Error::Refused {
                 key, refusal, path, ..
@@ -293,7 +293,7 @@ impl Error {
     }
 
     /// A value out of its meaningful range.
-    pub fn invalid(what: impl Into<String>, message: impl Into<String>) -> Self {
+    pub(crate) fn invalid(what: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Invalid {
             what: what.into(),
             message: message.into(),

@@ -7,13 +7,13 @@ use std::path::Path;
 use crate::error::{Error, Result};
 
 /// The largest scene or MTL file read (scene files are a few kilobytes).
-pub const MAX_TEXT_FILE_BYTES: u64 = 16 << 20;
+pub(crate) const MAX_TEXT_FILE_BYTES: u64 = 16 << 20;
 
 /// The largest OBJ file read (about 20 million triangles).
-pub const MAX_MESH_FILE_BYTES: u64 = 2 << 30;
+pub(crate) const MAX_MESH_FILE_BYTES: u64 = 2 << 30;
 
 /// Reads the regular file at `path` if it holds at most `max_bytes`.
-pub fn read_bounded(path: &Path, max_bytes: u64) -> Result<Vec<u8>> {
+pub(crate) fn read_bounded(path: &Path, max_bytes: u64) -> Result<Vec<u8>> {
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
     let meta = file.metadata().map_err(|e| Error::io(path, e))?;
     if !meta.is_file() {

@@ -48,7 +48,7 @@ pub fn write_png(path: &Path, image: &image::RgbaImage) -> Result<()> {
 
 /// Writes `bytes` to `path` atomically: through an anonymous file where the system has
 /// them, else through a named temporary file in the same directory, then a rename.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     write_with(path, bytes, true).map(|_| ())
 }
 

@@ -1,14 +1,8 @@
-//! `bench`, `render --frames` (turntables) and `render --max-rmse` end to end, kept small.
+//! `bench`, `render --frames` (turntables) and `render --max-rmse` end to end, kept small
+//! (the turntable's own test is in `src/tests/bench.rs`).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-use blinn_phong::backend::opengl::Renderer;
-use blinn_phong::backend::opengl::turntable::{Sink, Turntable, frame_path};
-use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lab::bench::frontier::Frontier;
-use blinn_phong::scene::Scene;
-use blinn_phong::scene::load::LoadedScene;
 
 const BIN: &str = env!("CARGO_BIN_EXE_blinn-phong");
 
@@ -17,6 +11,12 @@ fn temp_dir(tag: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// Frame `index` of a turntable written to `output` (`out.png` -> `out-0003.png`).
+fn frame_path(output: &Path, index: usize) -> PathBuf {
+    let stem = output.file_stem().unwrap().to_string_lossy();
+    output.with_file_name(format!("{stem}-{index:04}.png"))
 }
 
 fn run(args: &[&str]) -> Output {
@@ -59,9 +59,14 @@ fn quick_sweep_writes_its_files_and_a_frontier_that_render_uses() {
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 9, "{csv}");
     assert!(csv.lines().skip(1).all(|l| l.split(',').count() == 22));
-    let f = Frontier::load(&frontier).unwrap();
-    assert_eq!(f.groups.len(), 2, "sphere and torus at one size");
-    assert!(f.groups.iter().all(|g| g.points.iter().any(|p| p.frontier)));
+    // The frontier's TOML (`render --frontier` below reads it with the crate's parser).
+    let f: toml::Table = std::fs::read_to_string(&frontier).unwrap().parse().unwrap();
+    let groups = f["group"].as_array().unwrap();
+    assert_eq!(groups.len(), 2, "sphere and torus at one size");
+    assert!(groups.iter().all(|g| {
+        let points = g["points"].as_array().unwrap();
+        points.iter().any(|p| p["frontier"].as_bool() == Some(true))
+    }));
 
     // render --max-rmse picks from it: a loose budget takes a cheap configuration.
     let png = dir.join("sphere.png");
@@ -168,33 +173,6 @@ fn turntable_cli_writes_numbered_pngs_and_a_gif() {
         dir.join("x.jpg").to_str().unwrap(),
     ]);
     one_line_error(&out, "x.jpg");
-    let _ = std::fs::remove_dir_all(&dir);
-}
-
-#[test]
-fn pipelined_and_plain_turntables_write_the_same_frames() {
-    let dir = temp_dir("same");
-    let mut scene = Scene::bundled_default();
-    scene.output.width = 96;
-    scene.output.height = 72;
-    let loaded = LoadedScene::load(scene).unwrap();
-    let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
-    let frames = 5;
-    let a = Sink::Pngs(dir.join("a.png"));
-    let b = Sink::Pngs(dir.join("b.png"));
-    let mut piped = Turntable::pipelined(frames);
-    piped.in_flight = 2;
-    blinn_phong::backend::opengl::turntable::run(&mut r, &loaded, &a, &piped).unwrap();
-    blinn_phong::backend::opengl::turntable::run(&mut r, &loaded, &b, &Turntable::plain(frames))
-        .unwrap();
-    let mut distinct = std::collections::HashSet::new();
-    for i in 0..frames {
-        let x = std::fs::read(frame_path(&dir.join("a.png"), i)).unwrap();
-        let y = std::fs::read(frame_path(&dir.join("b.png"), i)).unwrap();
-        assert_eq!(x, y, "frame {i}");
-        distinct.insert(x);
-    }
-    assert_eq!(distinct.len(), frames, "every frame turned");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

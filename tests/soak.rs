@@ -5,13 +5,17 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use blinn_phong::backend::opengl::Renderer;
-use blinn_phong::gl::{ColorFormat, DeviceSelector, live_objects};
-use blinn_phong::scene::Scene;
-use blinn_phong::scene::load::LoadedScene;
+use blinn_phong::live_gl_objects as live_objects;
+use blinn_phong::{ColorFormat, DeviceSelector, LoadedScene, Renderer, Scene, ShadingModel};
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 const BIN: &str = env!("CARGO_BIN_EXE_blinn-phong");
+
+/// The shading model of each of the stress suite's 8 combinations, in its order.
+const SHADINGS: [ShadingModel; 8] = {
+    use ShadingModel::{Flat, Gouraud, Phong};
+    [Flat, Flat, Flat, Flat, Gouraud, Gouraud, Phong, Phong]
+};
 
 /// Scene reloads of the soak test.
 const RELOADS: usize = 100;
@@ -77,7 +81,7 @@ fn soak_1000_frames_and_100_reloads_free_everything() {
             .expect("soak scene parses");
         let mut loaded = LoadedScene::load(scene).expect("soak scene loads");
         // Alternate the shading model so every variant is drawn (programs are cached).
-        loaded.scene.render.shading = blinn_phong::lab::stress::COMBOS[reload % 8].shading;
+        loaded.scene.render.shading = SHADINGS[reload % 8];
         let format = if reload % 2 == 0 {
             ColorFormat::Rgba8
         } else {
@@ -93,10 +97,9 @@ fn soak_1000_frames_and_100_reloads_free_everything() {
         );
         for _ in 0..FRAMES_PER_RELOAD {
             renderer.draw(&gpu).expect("draw");
-            let fb = gpu.framebuffer().unwrap();
             match format {
                 ColorFormat::Rgba8 => {
-                    let img = fb.read_rgba8().expect("read back");
+                    let img = gpu.read_rgba8().expect("read back");
                     if reload % 8 == 6 {
                         // Phong, 8-bit: every such frame is the same image.
                         let first = first_frame.get_or_insert_with(|| img.clone());
@@ -104,7 +107,7 @@ fn soak_1000_frames_and_100_reloads_free_everything() {
                     }
                 }
                 ColorFormat::Rgba32F => {
-                    let px = fb.read_rgba32f().expect("read back");
+                    let px = gpu.read_rgba32f().expect("read back");
                     assert!(px.iter().flatten().all(|v| v.is_finite()));
                 }
             }

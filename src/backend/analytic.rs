@@ -18,7 +18,7 @@ use crate::scene::load::LoadedScene;
 
 /// What a pixel's ray hit.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Hit {
+pub(crate) struct Hit {
     /// Index into the scene's objects.
     pub object: usize,
     /// Distance along the (unit) ray.
@@ -240,7 +240,7 @@ fn torus_hit(
 }
 
 /// Every pixel's nearest hit, row-major with the top row first.
-pub fn trace(scene: &LoadedScene) -> Result<Vec<Option<Hit>>> {
+pub(crate) fn trace(scene: &LoadedScene) -> Result<Vec<Option<Hit>>> {
     let s = &scene.scene;
     let surfaces = s
         .objects
@@ -320,7 +320,7 @@ pub fn trace(scene: &LoadedScene) -> Result<Vec<Option<Hit>>> {
 /// # Panics
 ///
 /// When `hits.len()` is not `width * height`.
-pub fn silhouette_mask(hits: &[Option<Hit>], width: usize, height: usize) -> Vec<bool> {
+pub(crate) fn silhouette_mask(hits: &[Option<Hit>], width: usize, height: usize) -> Vec<bool> {
     assert_eq!(
         hits.len(),
         width * height,
@@ -341,7 +341,7 @@ pub fn silhouette_mask(hits: &[Option<Hit>], width: usize, height: usize) -> Vec
 /// What the analytic backend refuses: it lights with the corrected set's equations whatever
 /// `shaders` says, so the fixed-function set, and what the corrected set refuses
 /// ([`crate::pipeline::check`]).
-pub fn check(scene: &LoadedScene) -> Result<()> {
+pub(crate) fn check(scene: &LoadedScene) -> Result<()> {
     if scene.scene.render.shaders == ShaderSet::FixedFunction {
         return Err(Error::refused(
             "render.shaders",
@@ -355,7 +355,7 @@ pub fn check(scene: &LoadedScene) -> Result<()> {
 
 /// Lights every hit with the corrected set's equations (Phong shading: exact per pixel)
 /// and writes the image as the framebuffer would: `round(clamp(c, 0, 1) * 255)`.
-pub fn shade(scene: &LoadedScene, hits: &[Option<Hit>]) -> Result<image::RgbaImage> {
+pub(crate) fn shade(scene: &LoadedScene, hits: &[Option<Hit>]) -> Result<image::RgbaImage> {
     let s = &scene.scene;
     // One loaded object per scene object, in order: a hit's object indexes both.
     if !scene
@@ -395,7 +395,7 @@ pub fn shade(scene: &LoadedScene, hits: &[Option<Hit>]) -> Result<image::RgbaIma
 }
 
 /// Ray-casts and shades `scene`.
-pub fn render(scene: &LoadedScene) -> Result<image::RgbaImage> {
+pub(crate) fn render(scene: &LoadedScene) -> Result<image::RgbaImage> {
     check(scene)?;
     let hits = trace(scene)?;
     shade(scene, &hits)

@@ -1,9 +1,9 @@
 //! The backends that turn one loaded scene into an image, behind one switch.
 
-pub mod analytic;
-pub mod legacy;
-pub mod opengl;
-pub mod reference;
+pub(crate) mod analytic;
+pub(crate) mod legacy;
+pub(crate) mod opengl;
+pub(crate) mod reference;
 
 use crate::backend::legacy::LegacyRenderer;
 use crate::backend::opengl::Renderer;
@@ -54,7 +54,7 @@ impl Backends {
     }
 
     /// The legacy (fixed-function) renderer, created on first use.
-    pub fn legacy(&mut self) -> Result<&LegacyRenderer> {
+    pub(crate) fn legacy(&mut self) -> Result<&LegacyRenderer> {
         if self.legacy.is_none() {
             self.legacy = Some(LegacyRenderer::new(&self.device)?);
         }

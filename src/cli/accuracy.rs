@@ -4,13 +4,13 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use blinn_phong::backend::Backends;
-use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lab::accuracy;
-use blinn_phong::{Result, output};
+use crate::backend::Backends;
+use crate::gl::DeviceSelector;
+use crate::lab::accuracy;
+use crate::{Result, output};
 
 #[derive(Args)]
-pub struct AccuracyArgs {
+pub(crate) struct AccuracyArgs {
     /// The Markdown file to write.
     #[arg(short, long, default_value = "ACCURACY.md")]
     output: PathBuf,
@@ -22,7 +22,7 @@ pub struct AccuracyArgs {
     sweep_size: u32,
 }
 
-pub fn run(args: &AccuracyArgs, device: &DeviceSelector) -> Result<()> {
+pub(crate) fn run(args: &AccuracyArgs, device: &DeviceSelector) -> Result<()> {
     let (size, sweep_size) = (args.size, args.sweep_size);
     let mut backends = Backends::new(device.clone());
     let gl = backends.gl()?.info();

@@ -5,16 +5,16 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use blinn_phong::backend::opengl::Renderer;
-use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lab::bench::{self as lab, six_combinations, time_frames};
-use blinn_phong::scene::load::LoadedScene;
-use blinn_phong::{Error, Result};
+use crate::backend::opengl::Renderer;
+use crate::gl::DeviceSelector;
+use crate::lab::bench::{self as lab, six_combinations, time_frames};
+use crate::scene::load::LoadedScene;
+use crate::{Error, Result};
 
 use super::{OverrideArgs, load_scene};
 
 #[derive(Args)]
-pub struct BenchArgs {
+pub(crate) struct BenchArgs {
     /// Scene file for `--suite six`; the bundled default (the bunny) when omitted.
     scene: Option<PathBuf>,
     #[command(flatten)]
@@ -58,7 +58,7 @@ enum Suite {
     Targets,
 }
 
-pub fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
+pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
     let touched = args.scene.is_some() || args.overrides.any();
     let suite = args
         .suite

@@ -4,16 +4,16 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use blinn_phong::backend::{Backend, Backends};
-use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lab::compare::{CompareOptions, difference_map};
-use blinn_phong::scene::load::LoadedScene;
-use blinn_phong::{Error, Result, output};
+use crate::backend::{Backend, Backends};
+use crate::gl::DeviceSelector;
+use crate::lab::compare::{CompareOptions, difference_map};
+use crate::scene::load::LoadedScene;
+use crate::{Error, Result, output};
 
 use super::{OverrideArgs, load_scene, values};
 
 #[derive(Args)]
-pub struct CompareArgs {
+pub(crate) struct CompareArgs {
     /// A scene file (or none: the bundled default), or two PNG files A.png B.png.
     inputs: Vec<PathBuf>,
     /// The backend under test.
@@ -55,7 +55,7 @@ struct Pair {
 }
 
 /// Returns whether the images are within the bounds.
-pub fn run(args: &CompareArgs, device: &DeviceSelector) -> Result<bool> {
+pub(crate) fn run(args: &CompareArgs, device: &DeviceSelector) -> Result<bool> {
     let pair = match args.inputs.as_slice() {
         [a, b] if is_png(a) && is_png(b) => two_pngs(args, a, b)?,
         [] | [_] => two_backends(args, args.inputs.first().map(PathBuf::as_path), device)?,
@@ -70,7 +70,7 @@ pub fn run(args: &CompareArgs, device: &DeviceSelector) -> Result<bool> {
         background: pair.background,
         mask: pair.mask.as_deref(),
     };
-    let metrics = blinn_phong::lab::compare::compare(&pair.a, &pair.b, &opts)?;
+    let metrics = crate::lab::compare::compare(&pair.a, &pair.b, &opts)?;
     if let Some(path) = &args.diff {
         output::write_png(path, &difference_map(&pair.a, &pair.b, &opts))?;
     }
@@ -102,7 +102,7 @@ fn two_backends(args: &CompareArgs, scene: Option<&Path>, device: &DeviceSelecto
     let background = scene
         .output
         .background
-        .map(blinn_phong::backend::reference::to_unorm8);
+        .map(crate::backend::reference::to_unorm8);
     let loaded = LoadedScene::load(scene)?;
     let mask = if args.mask_silhouette {
         Some(silhouette_mask(&loaded)?)
@@ -121,9 +121,9 @@ fn two_backends(args: &CompareArgs, scene: Option<&Path>, device: &DeviceSelecto
 /// `--mask-silhouette`: the pixels on and next to the analytic backend's edges.
 fn silhouette_mask(loaded: &LoadedScene) -> Result<Vec<bool>> {
     let (w, h) = (loaded.scene.output.width, loaded.scene.output.height);
-    let hits = blinn_phong::backend::analytic::trace(loaded)
+    let hits = crate::backend::analytic::trace(loaded)
         .map_err(|e| Error::invalid("--mask-silhouette", format!("no exact silhouette: {e}")))?;
-    Ok(blinn_phong::backend::analytic::silhouette_mask(
+    Ok(crate::backend::analytic::silhouette_mask(
         &hits, w as usize, h as usize,
     ))
 }
@@ -135,5 +135,5 @@ fn is_png(p: &Path) -> bool {
 }
 
 fn read_png(path: &Path) -> Result<image::RgbaImage> {
-    blinn_phong::scene::mesh::load_texture(path)
+    crate::scene::mesh::load_texture(path)
 }

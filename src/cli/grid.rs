@@ -4,16 +4,16 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use blinn_phong::backend::opengl::Renderer;
-use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lab::bench::six_combinations;
-use blinn_phong::scene::load::LoadedScene;
-use blinn_phong::{Result, output};
+use crate::backend::opengl::Renderer;
+use crate::gl::DeviceSelector;
+use crate::lab::bench::six_combinations;
+use crate::scene::load::LoadedScene;
+use crate::{Result, output};
 
 use super::{OverrideArgs, load_scene};
 
 #[derive(Args)]
-pub struct GridArgs {
+pub(crate) struct GridArgs {
     /// Scene file; the bundled default (the bunny) when omitted.
     scene: Option<PathBuf>,
     /// Output PNG.
@@ -23,7 +23,7 @@ pub struct GridArgs {
     overrides: OverrideArgs,
 }
 
-pub fn run(args: &GridArgs, device: &DeviceSelector) -> Result<()> {
+pub(crate) fn run(args: &GridArgs, device: &DeviceSelector) -> Result<()> {
     let base = load_scene(args.scene.as_deref(), &args.overrides)?;
     let mut renderer = Renderer::new(device)?;
     let (w, h) = (base.output.width, base.output.height);

@@ -1,9 +1,9 @@
 //! `blinn-phong info`: the EGL devices and the context this machine gives.
 
-use blinn_phong::Result;
-use blinn_phong::gl::{DeviceSelector, HeadlessContext, list_devices};
+use crate::Result;
+use crate::gl::{DeviceSelector, HeadlessContext, list_devices};
 
-pub fn run(device: &DeviceSelector) -> Result<()> {
+pub(crate) fn run(device: &DeviceSelector) -> Result<()> {
     for d in &list_devices()? {
         println!("{}", d.describe());
         if let Some(v) = &d.vendor {

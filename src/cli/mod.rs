@@ -6,6 +6,7 @@ mod bench;
 mod compare;
 mod grid;
 mod info;
+mod legacy_report;
 mod render;
 mod shaders;
 mod stress;
@@ -18,10 +19,10 @@ use std::process::ExitCode;
 
 use clap::{Args, CommandFactory, Parser, Subcommand};
 
-use blinn_phong::gl::{DEVICE_ENV, DeviceSelector};
-use blinn_phong::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
-use blinn_phong::scene::{Object, Scene, Shape};
-use blinn_phong::{Error, Result};
+use crate::gl::{DEVICE_ENV, DeviceSelector};
+use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+use crate::scene::{Object, Scene, Shape};
+use crate::{Error, Result};
 
 #[derive(Parser)]
 #[command(
@@ -60,8 +61,12 @@ enum Command {
     Accuracy(accuracy::AccuracyArgs),
     /// Run the numerical stress suite (src/lab/stress) and write STABILITY.md.
     ///
-    /// Exit code 0 when every check holds, 1 when one fails (the report lists them).
+    /// With --case, --random or --far, run that study alone (the report's notes quote
+    /// them). Exit code 0 when every check holds, 1 when one fails (the report lists them).
     Stress(stress::StressArgs),
+    /// Regenerate LEGACY.md and its images (docs/legacy/): the shader sets against OpenGL's
+    /// fixed-function pipeline.
+    LegacyReport(legacy_report::LegacyReportArgs),
     /// Show a scene in a window: drag to orbit, wheel to zoom, keys 1/2/3 B T arrows R S Esc.
     View(view::ViewArgs),
     /// Time the six combinations on a scene (median frame time, wall clock around glFinish).
@@ -155,7 +160,7 @@ fn load_scene(path: Option<&Path>, overrides: &OverrideArgs) -> Result<Scene> {
     overrides
         .apply(&mut scene)
         // The shader set's refusals, as the file would be refused by any backend's check.
-        .and_then(|()| blinn_phong::pipeline::check_scene(&scene, scene.render.shaders))
+        .and_then(|()| crate::pipeline::check_scene(&scene, scene.render.shaders))
         .map_err(|e| match path {
             Some(p) => e.in_file(p),
             None => e,
@@ -182,17 +187,29 @@ fn run(cli: &Cli) -> Result<ExitCode> {
         Command::View(args) => done(view::run(args)),
         Command::Stress(args) => stress::run(args, device).map(status),
         Command::Accuracy(args) => done(accuracy::run(args, device)),
+        Command::LegacyReport(args) => done(legacy_report::run(args, device)),
         Command::Grid(args) => done(grid::run(args, device)),
         Command::Info => done(info::run(device)),
         Command::Shaders(args) => done(shaders::run(args)),
     }
 }
 
-/// Parses the command line, runs the command, and turns an error into one line on stderr.
-pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+/// The `blinn-phong` command: parses `args` (the program's name first, as
+/// [`std::env::args_os`] gives them), runs the command and turns an error into one line on
+/// stderr. The exit status is 0 on success, 1 on a failure or bad input (2 for `compare`
+/// errors, as diff(1) does), and clap's 2 for a command line it refuses.
+///
+/// `blinn-phong --help` lists the commands: `render`, `info`, `compare`, `accuracy`,
+/// `stress`, `legacy-report`, `view`, `bench`, `grid` and `shaders`.
+pub fn main<I, T>(args: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
+    let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,
-        Err(e) => return refused_value(e),
+        Err(e) => return refused_value(e, &args),
     };
     let compare = matches!(cli.command, Command::Compare(_));
     run(&cli).unwrap_or_else(|e| fail(&e, compare))
@@ -209,13 +226,13 @@ fn fail(error: &Error, compare: bool) -> ExitCode {
 /// 0x0`, `--background 1,2`) is this crate's [`Error`] and ends as any other error does
 /// ([`fail`]: one line, the command's status); clap's own usage errors keep clap's message
 /// and its exit status 2.
-fn refused_value(e: clap::Error) -> ExitCode {
+fn refused_value(e: clap::Error, args: &[std::ffi::OsString]) -> ExitCode {
     match e.source().and_then(|s| s.downcast_ref::<Error>()) {
         Some(error) => {
             // The parse stopped at the value; again, leniently, for the command's name.
             let compare = Cli::command()
                 .ignore_errors(true)
-                .try_get_matches()
+                .try_get_matches_from(args)
                 .is_ok_and(|m| m.subcommand_name() == Some("compare"));
             fail(error, compare)
         }
@@ -329,8 +346,10 @@ mod tests {
     fn an_override_the_scene_refuses_names_the_key() {
         let mut s = two_objects();
         s.lights = vec![s.lights[0]; 2];
+        // As `load_scene` does: the overrides, then the shader set's check.
         let e = overrides(&["--shaders", "tutorial"])
             .apply(&mut s)
+            .and_then(|()| crate::pipeline::check_scene(&s, s.render.shaders))
             .unwrap_err();
         assert!(e.to_string().contains("one light"), "{e}");
         // (clap refuses `--mesh ""` itself.)

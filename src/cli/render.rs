@@ -4,19 +4,19 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use blinn_phong::backend::opengl::Renderer;
-use blinn_phong::backend::opengl::turntable::{self, Sink, Turntable};
-use blinn_phong::backend::{Backend, Backends};
-use blinn_phong::gl::DeviceSelector;
-use blinn_phong::lab::bench::frontier::Frontier;
-use blinn_phong::scene::Scene;
-use blinn_phong::scene::load::LoadedScene;
-use blinn_phong::{Error, Result, output};
+use crate::backend::opengl::Renderer;
+use crate::backend::opengl::turntable::{self, Sink, Turntable};
+use crate::backend::{Backend, Backends};
+use crate::gl::DeviceSelector;
+use crate::lab::bench::frontier::Frontier;
+use crate::scene::Scene;
+use crate::scene::load::LoadedScene;
+use crate::{Error, Result, output};
 
 use super::{OverrideArgs, load_scene};
 
 #[derive(Args)]
-pub struct RenderArgs {
+pub(crate) struct RenderArgs {
     /// Scene file (TOML); the bundled default scene (the bunny) when omitted.
     scene: Option<PathBuf>,
     /// Output PNG.
@@ -44,7 +44,7 @@ pub struct RenderArgs {
     frontier: Option<PathBuf>,
 }
 
-pub fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
+pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
     let mut scene = load_scene(args.scene.as_deref(), &args.overrides)?;
     if let Some(max) = args.max_rmse {
         choose_quality(&mut scene, max, args)?;

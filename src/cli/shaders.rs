@@ -4,17 +4,17 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use blinn_phong::pipeline::Variant;
-use blinn_phong::{Error, Result};
+use crate::pipeline::Variant;
+use crate::{Error, Result};
 
 #[derive(Args)]
-pub struct ShadersArgs {
+pub(crate) struct ShadersArgs {
     /// Directory to write `<variant>.<stage>` files into.
     #[arg(long, value_name = "DIR")]
     dump: PathBuf,
 }
 
-pub fn run(args: &ShadersArgs) -> Result<()> {
+pub(crate) fn run(args: &ShadersArgs) -> Result<()> {
     let dir = &args.dump;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     for variant in Variant::all() {

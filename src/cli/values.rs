@@ -3,18 +3,18 @@
 
 use std::convert::Infallible;
 
-use blinn_phong::gl::DeviceSelector;
-use blinn_phong::scene::MAX_SIZE;
-use blinn_phong::{Error, Result};
+use crate::gl::DeviceSelector;
+use crate::scene::MAX_SIZE;
+use crate::{Error, Result};
 
 /// `--device`: every text names a device (`auto`, `software`, `hardware`, an index, else
 /// a fragment of a name), so only running can tell whether one matches.
-pub fn device(text: &str) -> Result<DeviceSelector, Infallible> {
+pub(crate) fn device(text: &str) -> Result<DeviceSelector, Infallible> {
     Ok(DeviceSelector::parse(text))
 }
 
 /// `--size`: `WIDTHxHEIGHT` such as `1024x768`, each in `1..=16384`.
-pub fn size(s: &str) -> Result<(u32, u32)> {
+pub(crate) fn size(s: &str) -> Result<(u32, u32)> {
     let bad = |why: &str| {
         Error::invalid(
             "size",
@@ -45,7 +45,7 @@ pub fn size(s: &str) -> Result<(u32, u32)> {
 }
 
 /// `--background`: `R,G,B`, each 0-255.
-pub fn rgb(text: &str) -> Result<[u8; 3]> {
+pub(crate) fn rgb(text: &str) -> Result<[u8; 3]> {
     let bad = || {
         Error::invalid(
             "--background",

@@ -77,7 +77,7 @@ impl std::fmt::Display for DeviceSelector {
 
 /// What EGL says about one device.
 #[derive(Clone, Debug)]
-pub struct DeviceInfo {
+pub(crate) struct DeviceInfo {
     /// Position in EGL's device list.
     pub index: usize,
     /// The device's name, when EGL reports one.
@@ -107,14 +107,14 @@ impl DeviceInfo {
     }
 
     /// Whether this is Mesa's software rasterizer.
-    pub fn is_software(&self) -> bool {
+    pub(crate) fn is_software(&self) -> bool {
         self.extensions
             .iter()
             .any(|e| e == "EGL_MESA_device_software")
     }
 
     /// A short human description: index, kind, name or node.
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         let kind = if self.is_software() {
             "software"
         } else {
@@ -158,7 +158,7 @@ fn query_devices() -> Result<Vec<Device>> {
 }
 
 /// Lists the EGL devices with their extensions.
-pub fn list_devices() -> Result<Vec<DeviceInfo>> {
+pub(crate) fn list_devices() -> Result<Vec<DeviceInfo>> {
     Ok(query_devices()?
         .iter()
         .enumerate()
@@ -170,7 +170,7 @@ pub fn list_devices() -> Result<Vec<DeviceInfo>> {
 ///
 /// Rendering goes into framebuffer objects (see [`super::Framebuffer`]). The context is
 /// current on the thread that created it; the type is neither `Send` nor `Sync`.
-pub struct HeadlessContext {
+pub(crate) struct HeadlessContext {
     gl: Arc<glow::Context>,
     device: DeviceInfo,
     // Dropped after `gl`; the display outlives the context by field order.
@@ -180,7 +180,7 @@ pub struct HeadlessContext {
 
 impl HeadlessContext {
     /// Creates a context on the device `selector` names, requesting OpenGL 3.3 core.
-    pub fn new(selector: &DeviceSelector) -> Result<Self> {
+    pub(crate) fn new(selector: &DeviceSelector) -> Result<Self> {
         first_device(
             selector,
             "an OpenGL 3.3 core context",
@@ -212,18 +212,18 @@ impl HeadlessContext {
     }
 
     /// The glow function table of this context.
-    pub fn gl(&self) -> &Arc<glow::Context> {
+    pub(crate) fn gl(&self) -> &Arc<glow::Context> {
         &self.gl
     }
 
     /// The device the context runs on.
-    pub fn device(&self) -> &DeviceInfo {
+    pub(crate) fn device(&self) -> &DeviceInfo {
         &self.device
     }
 
     /// The OpenGL version the driver gave, as (major, minor).
     #[allow(unsafe_code)]
-    pub fn version(&self) -> (i32, i32) {
+    pub(crate) fn version(&self) -> (i32, i32) {
         // SAFETY: plain state queries on the current context.
         unsafe {
             (
@@ -234,14 +234,14 @@ impl HeadlessContext {
     }
 
     /// Vendor, renderer, version and GLSL version strings.
-    pub fn info(&self) -> GlInfo {
+    pub(crate) fn info(&self) -> GlInfo {
         gl_info(&self.gl)
     }
 }
 
 /// Vendor, renderer, version and GLSL version strings of the current context.
 #[allow(unsafe_code)]
-pub fn gl_info(gl: &glow::Context) -> GlInfo {
+pub(crate) fn gl_info(gl: &glow::Context) -> GlInfo {
     // SAFETY: plain string queries on the current context.
     unsafe {
         GlInfo {

@@ -16,7 +16,7 @@ pub enum ColorFormat {
 }
 
 /// A framebuffer object with colour and depth renderbuffers, `width x height`.
-pub struct Framebuffer {
+pub(crate) struct Framebuffer {
     gl: Arc<glow::Context>,
     // The objects are `Some` once `new` returns; `new` fills them in one at a time, so a
     // step that fails drops a value holding exactly what was created before it, and
@@ -65,7 +65,7 @@ impl Framebuffer {
     /// Creates the framebuffer; fails if the size exceeds the driver's limit, the storage
     /// cannot be allocated or the attachments are not complete. A failure deletes every
     /// object created before it and leaves no GL error pending.
-    pub fn new(
+    pub(crate) fn new(
         gl: &Arc<glow::Context>,
         width: u32,
         height: u32,
@@ -141,17 +141,17 @@ impl Framebuffer {
     }
 
     /// Width in pixels.
-    pub fn width(&self) -> u32 {
+    pub(crate) fn width(&self) -> u32 {
         self.width
     }
 
     /// Height in pixels.
-    pub fn height(&self) -> u32 {
+    pub(crate) fn height(&self) -> u32 {
         self.height
     }
 
     /// Binds the framebuffer for drawing and sets the viewport to all of it.
-    pub fn bind(&self) {
+    pub(crate) fn bind(&self) {
         // SAFETY: the framebuffer is alive and complete.
         unsafe {
             self.gl.bind_framebuffer(glow::FRAMEBUFFER, self.fbo);
@@ -170,7 +170,7 @@ impl Framebuffer {
     }
 
     /// Reads the colour attachment as 8-bit RGBA, top row first (GL's rows are bottom-up).
-    pub fn read_rgba8(&self) -> Result<image::RgbaImage> {
+    pub(crate) fn read_rgba8(&self) -> Result<image::RgbaImage> {
         let row = self.width as usize * 4;
         let mut pixels = vec![0u8; row * self.height as usize];
         self.read(glow::UNSIGNED_BYTE, &mut pixels)?;
@@ -180,7 +180,7 @@ impl Framebuffer {
     }
 
     /// Reads the colour attachment as float RGBA, top row first, `width * height` texels.
-    pub fn read_rgba32f(&self) -> Result<Vec<[f32; 4]>> {
+    pub(crate) fn read_rgba32f(&self) -> Result<Vec<[f32; 4]>> {
         if self.format != ColorFormat::Rgba32F {
             return Err(Error::Gl("float readback of an 8-bit framebuffer".into()));
         }
@@ -244,7 +244,8 @@ impl Drop for Framebuffer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gl::{DeviceSelector, HeadlessContext, live_objects};
+    use crate::gl::live_objects_on_this_thread as live_objects;
+    use crate::gl::{DeviceSelector, HeadlessContext};
 
     /// The context `BLINN_PHONG_DEVICE` names (auto when unset); panics when there is none:
     /// this test never skips.
@@ -265,8 +266,8 @@ mod tests {
         unsafe { gl.get_error() }
     }
 
-    /// The only unit test that creates GL objects: `live_objects` counts over the whole
-    /// process, so its checks are exact only while no other thread creates any.
+    /// `live_objects` is the count of this thread's objects: the crate's other tests create
+    /// and delete theirs on other threads of the same process.
     #[test]
     fn a_framebuffer_that_fails_to_build_frees_what_it_created() {
         let ctx = context();

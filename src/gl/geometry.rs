@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::scene::mesh::Mesh;
 
 /// A mesh uploaded as separate attribute buffers plus a `u32` index buffer.
-pub struct GpuMesh {
+pub(crate) struct GpuMesh {
     gl: Arc<glow::Context>,
     vao: glow::VertexArray,
     buffers: Vec<glow::Buffer>,
@@ -49,7 +49,7 @@ const TEXCOORD: u32 = 2;
 
 impl GpuMesh {
     /// Uploads `mesh`. Without texcoords, attribute 2 stays disabled and reads (0, 0).
-    pub fn new(gl: &Arc<glow::Context>, mesh: &Mesh) -> Result<Self> {
+    pub(crate) fn new(gl: &Arc<glow::Context>, mesh: &Mesh) -> Result<Self> {
         let index_count = i32::try_from(mesh.indices.len())
             .map_err(|_| Error::invalid("mesh", "more indices than OpenGL can draw at once"))?;
         // SAFETY: buffers are filled from slices of plain f32/u32 data whose lengths are
@@ -102,7 +102,7 @@ impl GpuMesh {
     }
 
     /// Draws every triangle with the bound program.
-    pub fn draw(&self) {
+    pub(crate) fn draw(&self) {
         // SAFETY: the vertex array and its index buffer are alive and sized `index_count`.
         unsafe {
             self.gl.bind_vertex_array(Some(self.vao));
@@ -112,7 +112,7 @@ impl GpuMesh {
     }
 
     /// Bytes of vertex and index data held on the GPU.
-    pub fn gpu_bytes(&self) -> usize {
+    pub(crate) fn gpu_bytes(&self) -> usize {
         self.bytes
     }
 }

@@ -162,10 +162,9 @@ impl Entry {
 /// into framebuffer objects. A thread has one current context: the legacy backend keeps
 /// this one on a thread of its own, so that a core-profile renderer on the caller's thread
 /// stays current there.
-pub struct CompatContext {
+pub(crate) struct CompatContext {
     gl: Arc<glow::Context>,
     fixed: FixedFunction,
-    device: DeviceInfo,
     // Dropped after `gl`; the display outlives the context by field order.
     _context: PossiblyCurrentContext,
     _display: Display,
@@ -176,7 +175,7 @@ impl CompatContext {
     ///
     /// Fails with [`Error::Context`] naming each device tried and why, when no device gives
     /// a compatibility profile (a core-only driver, or OpenGL below 3.0).
-    pub fn new(selector: &DeviceSelector) -> Result<Self> {
+    pub(crate) fn new(selector: &DeviceSelector) -> Result<Self> {
         first_device(
             selector,
             "an OpenGL compatibility-profile context, which the legacy backend needs for the \
@@ -187,7 +186,7 @@ impl CompatContext {
         )
     }
 
-    fn on_device(device: &Device, info: DeviceInfo) -> Result<Self> {
+    fn on_device(device: &Device, _info: DeviceInfo) -> Result<Self> {
         let RawContext {
             display,
             context,
@@ -215,7 +214,6 @@ impl CompatContext {
         let ctx = CompatContext {
             gl,
             fixed,
-            device: info,
             _context: context,
             _display: display,
         };
@@ -224,27 +222,22 @@ impl CompatContext {
     }
 
     /// The glow function table of this context (the core entry points).
-    pub fn gl(&self) -> &Arc<glow::Context> {
+    pub(crate) fn gl(&self) -> &Arc<glow::Context> {
         &self.gl
     }
 
     /// The fixed-function entry points of this context.
-    pub fn fixed(&self) -> &FixedFunction {
+    pub(crate) fn fixed(&self) -> &FixedFunction {
         &self.fixed
     }
 
-    /// The device the context runs on.
-    pub fn device(&self) -> &DeviceInfo {
-        &self.device
-    }
-
     /// Vendor, renderer, version and GLSL version strings.
-    pub fn info(&self) -> GlInfo {
+    pub(crate) fn info(&self) -> GlInfo {
         gl_info(&self.gl)
     }
 
     /// Reads and clears the GL error flag, naming `what` in the error.
-    pub fn check_error(&self, what: &str) -> Result<()> {
+    pub(crate) fn check_error(&self, what: &str) -> Result<()> {
         super::check_error(&self.gl, what)
     }
 }
@@ -271,7 +264,7 @@ fn profile_of(gl: &glow::Context) -> (i32, i32, i32) {
 /// framebuffer objects: OpenGL 3.0 or 3.1 (which keep it unless forward-compatible; 3.1
 /// only with GL_ARB_compatibility, which every 3.1 driver with a compatibility context
 /// offers), or 3.2 and later with the compatibility profile bit.
-pub fn check_profile(major: i32, minor: i32, profile_mask: i32) -> Result<()> {
+pub(crate) fn check_profile(major: i32, minor: i32, profile_mask: i32) -> Result<()> {
     let compat = profile_mask & glow::CONTEXT_COMPATIBILITY_PROFILE_BIT as i32 != 0;
     if (major, minor) < (3, 0) {
         Err(Error::Context(format!(
@@ -291,7 +284,7 @@ pub fn check_profile(major: i32, minor: i32, profile_mask: i32) -> Result<()> {
 
 /// The matrix stack [`FixedFunction::load_matrix`] replaces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum MatrixMode {
+pub(crate) enum MatrixMode {
     /// `GL_PROJECTION`.
     Projection,
     /// `GL_MODELVIEW`: also transforms light positions and spot directions when they are set.
@@ -300,7 +293,7 @@ pub enum MatrixMode {
 
 /// Which side's material [`FixedFunction::material`] sets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Face {
+pub(crate) enum Face {
     /// `GL_FRONT`.
     Front,
     /// `GL_BACK`: used for back faces under two-sided lighting.
@@ -318,7 +311,7 @@ impl Face {
 
 /// A colour of a light or a material.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Colour {
+pub(crate) enum Colour {
     /// `GL_AMBIENT`.
     Ambient,
     /// `GL_DIFFUSE`.
@@ -342,7 +335,7 @@ impl Colour {
 
 /// `glShadeModel`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ShadeModel {
+pub(crate) enum ShadeModel {
     /// `GL_FLAT`: the provoking (last) vertex's colour for the whole triangle.
     Flat,
     /// `GL_SMOOTH`: colours interpolated (Gouraud).
@@ -351,7 +344,7 @@ pub enum ShadeModel {
 
 /// What happens to transformed normals before lighting.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum NormalHandling {
+pub(crate) enum NormalHandling {
     /// Neither `GL_NORMALIZE` nor `GL_RESCALE_NORMAL` (OpenGL's default).
     None,
     /// `GL_RESCALE_NORMAL`: scaled by the modelview's uniform scale factor.
@@ -365,7 +358,7 @@ pub enum NormalHandling {
 /// Every method is a thin wrapper of one or two GL calls; the context must be current
 /// (it is, on the thread that created it). Light indices at or above
 /// [`FixedFunction::max_lights`] are refused.
-pub struct FixedFunction {
+pub(crate) struct FixedFunction {
     gl: Arc<glow::Context>,
     entry: Entry,
     max_lights: u32,
@@ -373,7 +366,7 @@ pub struct FixedFunction {
 
 impl FixedFunction {
     /// `GL_MAX_LIGHTS` (at least 8).
-    pub fn max_lights(&self) -> u32 {
+    pub(crate) fn max_lights(&self) -> u32 {
         self.max_lights
     }
 
@@ -397,7 +390,7 @@ impl FixedFunction {
     // for a spot direction.
 
     /// `glMatrixMode(mode); glLoadMatrixf(m)` with `m` column-major.
-    pub fn load_matrix(&self, mode: MatrixMode, m: &[f32; 16]) {
+    pub(crate) fn load_matrix(&self, mode: MatrixMode, m: &[f32; 16]) {
         let mode = match mode {
             MatrixMode::Projection => PROJECTION,
             MatrixMode::ModelView => MODELVIEW,
@@ -410,7 +403,7 @@ impl FixedFunction {
     }
 
     /// `glLightfv(GL_LIGHTi, GL_POSITION, p)`: transformed by the current modelview matrix.
-    pub fn light_position(&self, i: u32, p: [f32; 4]) -> Result<()> {
+    pub(crate) fn light_position(&self, i: u32, p: [f32; 4]) -> Result<()> {
         let light = self.light(i)?;
         // SAFETY: as above.
         unsafe { (self.entry.light_fv)(light, POSITION, p.as_ptr()) };
@@ -418,7 +411,7 @@ impl FixedFunction {
     }
 
     /// `glLightfv(GL_LIGHTi, GL_AMBIENT | GL_DIFFUSE | GL_SPECULAR, c)`.
-    pub fn light_colour(&self, i: u32, which: Colour, c: [f32; 4]) -> Result<()> {
+    pub(crate) fn light_colour(&self, i: u32, which: Colour, c: [f32; 4]) -> Result<()> {
         let light = self.light(i)?;
         // SAFETY: as above.
         unsafe { (self.entry.light_fv)(light, which.gl(), c.as_ptr()) };
@@ -426,7 +419,7 @@ impl FixedFunction {
     }
 
     /// `glLightf` of `GL_CONSTANT_`, `GL_LINEAR_` and `GL_QUADRATIC_ATTENUATION`.
-    pub fn light_attenuation(&self, i: u32, k: [f32; 3]) -> Result<()> {
+    pub(crate) fn light_attenuation(&self, i: u32, k: [f32; 3]) -> Result<()> {
         let light = self.light(i)?;
         // SAFETY: as above.
         unsafe {
@@ -439,7 +432,7 @@ impl FixedFunction {
 
     /// `glLightfv(GL_SPOT_DIRECTION)` (transformed by the modelview's upper 3x3) and
     /// `glLightf` of `GL_SPOT_EXPONENT` and `GL_SPOT_CUTOFF` (degrees).
-    pub fn light_spot(
+    pub(crate) fn light_spot(
         &self,
         i: u32,
         direction: [f32; 3],
@@ -457,45 +450,45 @@ impl FixedFunction {
     }
 
     /// `glEnable` or `glDisable(GL_LIGHTi)`.
-    pub fn enable_light(&self, i: u32, on: bool) -> Result<()> {
+    pub(crate) fn enable_light(&self, i: u32, on: bool) -> Result<()> {
         let light = self.light(i)?;
         self.set(light, on);
         Ok(())
     }
 
     /// `glMaterialfv(face, GL_AMBIENT | GL_DIFFUSE | GL_SPECULAR | GL_EMISSION, c)`.
-    pub fn material(&self, face: Face, which: Colour, c: [f32; 4]) {
+    pub(crate) fn material(&self, face: Face, which: Colour, c: [f32; 4]) {
         // SAFETY: as above.
         unsafe { (self.entry.material_fv)(face.gl(), which.gl(), c.as_ptr()) };
     }
 
     /// `glMaterialf(face, GL_SHININESS, s)`.
-    pub fn material_shininess(&self, face: Face, s: f32) {
+    pub(crate) fn material_shininess(&self, face: Face, s: f32) {
         // SAFETY: as above.
         unsafe { (self.entry.material_f)(face.gl(), SHININESS, s) };
     }
 
     /// `glLightModelfv(GL_LIGHT_MODEL_AMBIENT, c)`.
-    pub fn light_model_ambient(&self, c: [f32; 4]) {
+    pub(crate) fn light_model_ambient(&self, c: [f32; 4]) {
         // SAFETY: as above.
         unsafe { (self.entry.light_model_fv)(LIGHT_MODEL_AMBIENT, c.as_ptr()) };
     }
 
     /// `glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, on)`.
-    pub fn light_model_local_viewer(&self, on: bool) {
+    pub(crate) fn light_model_local_viewer(&self, on: bool) {
         // SAFETY: as above.
         unsafe { (self.entry.light_model_i)(LIGHT_MODEL_LOCAL_VIEWER, i32::from(on)) };
     }
 
     /// `glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, on)`.
-    pub fn light_model_two_side(&self, on: bool) {
+    pub(crate) fn light_model_two_side(&self, on: bool) {
         // SAFETY: as above.
         unsafe { (self.entry.light_model_i)(LIGHT_MODEL_TWO_SIDE, i32::from(on)) };
     }
 
     /// `glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR or
     /// GL_SINGLE_COLOR)`.
-    pub fn light_model_separate_specular(&self, on: bool) {
+    pub(crate) fn light_model_separate_specular(&self, on: bool) {
         let v = if on {
             SEPARATE_SPECULAR_COLOR
         } else {
@@ -506,7 +499,7 @@ impl FixedFunction {
     }
 
     /// `glShadeModel`.
-    pub fn shade_model(&self, model: ShadeModel) {
+    pub(crate) fn shade_model(&self, model: ShadeModel) {
         let mode = match model {
             ShadeModel::Flat => FLAT,
             ShadeModel::Smooth => SMOOTH,
@@ -516,20 +509,20 @@ impl FixedFunction {
     }
 
     /// `glEnable` or `glDisable(GL_LIGHTING)`; `GL_COLOR_MATERIAL` is always disabled.
-    pub fn lighting(&self, on: bool) {
+    pub(crate) fn lighting(&self, on: bool) {
         self.set(LIGHTING, on);
         self.set(COLOR_MATERIAL, false);
     }
 
     /// `GL_NORMALIZE` and `GL_RESCALE_NORMAL` as `mode` says.
-    pub fn normals(&self, mode: NormalHandling) {
+    pub(crate) fn normals(&self, mode: NormalHandling) {
         self.set(NORMALIZE, mode == NormalHandling::Normalize);
         self.set(RESCALE_NORMAL, mode == NormalHandling::Rescale);
     }
 
     /// `glEnable(GL_TEXTURE_2D)` with `GL_TEXTURE_ENV_MODE = GL_MODULATE` on unit 0, or
     /// `glDisable(GL_TEXTURE_2D)`. The texture itself is bound with [`super::Texture::bind`].
-    pub fn texture_modulate(&self, on: bool) {
+    pub(crate) fn texture_modulate(&self, on: bool) {
         // SAFETY: as above.
         unsafe { self.gl.active_texture(glow::TEXTURE0) };
         self.set(TEXTURE_2D, on);
@@ -551,7 +544,7 @@ impl FixedFunction {
 
 /// A mesh in buffer objects, drawn through the fixed-function vertex arrays
 /// (`glVertexPointer`, `glNormalPointer`, `glTexCoordPointer`) with `u32` indices.
-pub struct LegacyMesh {
+pub(crate) struct LegacyMesh {
     gl: Arc<glow::Context>,
     /// Positions, normals, indices, then texcoords when the mesh has them.
     buffers: Vec<glow::Buffer>,
@@ -566,7 +559,7 @@ const TEXCOORDS: usize = 3;
 impl LegacyMesh {
     /// Uploads `mesh`. Without texcoords the texcoord array stays disabled and the current
     /// texture coordinate, (0, 0, 0, 1), applies.
-    pub fn new(gl: &Arc<glow::Context>, mesh: &Mesh) -> Result<Self> {
+    pub(crate) fn new(gl: &Arc<glow::Context>, mesh: &Mesh) -> Result<Self> {
         let index_count = i32::try_from(mesh.indices.len())
             .map_err(|_| Error::invalid("mesh", "more indices than OpenGL can draw at once"))?;
         // The arrays every backend uploads (unit normals included).
@@ -605,7 +598,7 @@ impl LegacyMesh {
     }
 
     /// Draws every triangle through the vertex, normal and texcoord arrays.
-    pub fn draw(&self, fixed: &FixedFunction) {
+    pub(crate) fn draw(&self, fixed: &FixedFunction) {
         let gl = &self.gl;
         let e = &fixed.entry;
         let b = &self.buffers;

@@ -15,20 +15,24 @@ mod texture;
 mod timer;
 mod window;
 
-pub use context::gl_info;
-pub use context::{DEVICE_ENV, DeviceInfo, DeviceSelector, GlInfo, HeadlessContext, list_devices};
-pub use framebuffer::{ColorFormat, Framebuffer};
-pub use geometry::GpuMesh;
-pub use legacy::{
-    Colour, CompatContext, Face, FixedFunction, LegacyMesh, MatrixMode, NormalHandling, ShadeModel,
-    check_profile,
+pub(crate) use context::gl_info;
+pub use context::{DEVICE_ENV, DeviceSelector, GlInfo};
+pub(crate) use context::{HeadlessContext, list_devices};
+pub use framebuffer::ColorFormat;
+pub(crate) use framebuffer::Framebuffer;
+pub(crate) use geometry::GpuMesh;
+pub(crate) use legacy::{
+    Colour, CompatContext, Face, LegacyMesh, MatrixMode, NormalHandling, ShadeModel,
 };
-pub use program::{Program, ShaderError, ShaderSource, Stage, Uniform, UniformMismatch};
-pub use readback::PixelBuffers;
-pub use state::{FrameState, bind_default_framebuffer, clear, finish, set_back_face_culling};
-pub use texture::Texture;
-pub use timer::{TimerQuery, timer_queries_valid};
-pub use window::WindowContext;
+pub(crate) use program::{Program, ShaderSource, Stage, Uniform};
+pub use program::{ShaderError, UniformMismatch};
+pub(crate) use readback::PixelBuffers;
+pub(crate) use state::{
+    FrameState, bind_default_framebuffer, clear, finish, set_back_face_culling,
+};
+pub(crate) use texture::Texture;
+pub(crate) use timer::{TimerQuery, timer_queries_valid};
+pub(crate) use window::WindowContext;
 
 static LIVE_OBJECTS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
@@ -39,6 +43,18 @@ pub fn live_objects() -> usize {
     LIVE_OBJECTS.load(std::sync::atomic::Ordering::Relaxed)
 }
 
+#[cfg(test)]
+thread_local! {
+    static LIVE_ON_THREAD: std::cell::Cell<isize> = const { std::cell::Cell::new(0) };
+}
+
+/// [`live_objects`] counted on the calling thread only (created minus deleted there): what
+/// a unit test checks while the other tests of its process create and delete their own.
+#[cfg(test)]
+pub(crate) fn live_objects_on_this_thread() -> isize {
+    LIVE_ON_THREAD.with(std::cell::Cell::get)
+}
+
 /// Counts `n` objects created (`live`) or deleted (`!live`) for [`live_objects`].
 pub(crate) fn count_objects(n: usize, live: bool) {
     use std::sync::atomic::Ordering::Relaxed;
@@ -47,6 +63,8 @@ pub(crate) fn count_objects(n: usize, live: bool) {
     } else {
         LIVE_OBJECTS.fetch_sub(n, Relaxed);
     }
+    #[cfg(test)]
+    LIVE_ON_THREAD.with(|c| c.set(c.get() + if live { n as isize } else { -(n as isize) }));
 }
 
 /// Reads and clears the GL error flag, naming `what` in the error.

@@ -9,7 +9,7 @@ use glow::HasContext;
 
 /// A programmable stage.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Stage {
+pub(crate) enum Stage {
     /// Vertex shader.
     Vertex,
     /// Geometry shader.
@@ -28,7 +28,7 @@ impl Stage {
     }
 
     /// The stage's name in messages and the file extension `glslangValidator` expects.
-    pub fn extension(self) -> &'static str {
+    pub(crate) fn extension(self) -> &'static str {
         match self {
             Stage::Vertex => "vert",
             Stage::Geometry => "geom",
@@ -49,7 +49,7 @@ impl fmt::Display for Stage {
 
 /// One stage's complete source, as handed to the driver.
 #[derive(Clone, Debug)]
-pub struct ShaderSource {
+pub(crate) struct ShaderSource {
     /// The stage.
     pub stage: Stage,
     /// The file(s) the source was assembled from, for messages.
@@ -62,7 +62,7 @@ pub struct ShaderSource {
 #[derive(Debug)]
 pub struct ShaderError {
     /// The failing stage; `None` for a link failure.
-    pub stage: Option<Stage>,
+    pub(crate) stage: Option<Stage>,
     /// The source file(s).
     pub file: String,
     /// The source with line numbers.
@@ -99,7 +99,7 @@ fn numbered(source: &str) -> String {
 
 /// One entry of a shader set's uniform table: its GLSL name and its slot, the index of its
 /// location in the program (resolved once, at link time).
-pub trait Uniform: Copy {
+pub(crate) trait Uniform: Copy {
     /// The uniform's name in the GLSL (arrays by their bare name).
     fn name(self) -> &'static str;
     /// The uniform's index in its table.
@@ -132,7 +132,7 @@ impl fmt::Display for UniformMismatch {
 impl std::error::Error for UniformMismatch {}
 
 /// A linked program and the locations of its active uniforms.
-pub struct Program {
+pub(crate) struct Program {
     gl: Arc<glow::Context>,
     raw: glow::Program,
     files: String,
@@ -144,7 +144,10 @@ pub struct Program {
 
 impl Program {
     /// Compiles every stage and links them.
-    pub fn new(gl: &Arc<glow::Context>, sources: &[ShaderSource]) -> Result<Self, ShaderError> {
+    pub(crate) fn new(
+        gl: &Arc<glow::Context>,
+        sources: &[ShaderSource],
+    ) -> Result<Self, ShaderError> {
         let files = sources
             .iter()
             .map(|s| s.file.as_str())
@@ -237,7 +240,10 @@ impl Program {
     /// Resolves the locations of a shader set's uniform table once: `table` lists every
     /// uniform of the set in slot order, with whether this variant uses it. Fails unless the
     /// program's active uniforms are exactly the used ones.
-    pub fn resolve<U: Uniform>(&mut self, table: &[(U, bool)]) -> Result<(), UniformMismatch> {
+    pub(crate) fn resolve<U: Uniform>(
+        &mut self,
+        table: &[(U, bool)],
+    ) -> Result<(), UniformMismatch> {
         let mut missing = Vec::new();
         let mut slots = vec![None; table.len()];
         for &(u, used) in table {
@@ -274,19 +280,21 @@ impl Program {
     }
 
     /// Whether the program has an active uniform of this name (arrays by their bare name).
-    pub fn has_uniform(&self, name: &str) -> bool {
+    #[cfg(test)]
+    pub(crate) fn has_uniform(&self, name: &str) -> bool {
         self.uniforms.contains_key(name)
     }
 
     /// Names of the active uniforms, sorted.
-    pub fn uniform_names(&self) -> Vec<&str> {
+    #[cfg(test)]
+    pub(crate) fn uniform_names(&self) -> Vec<&str> {
         let mut v: Vec<&str> = self.uniforms.keys().map(String::as_str).collect();
         v.sort_unstable();
         v
     }
 
     /// Makes this the current program.
-    pub fn bind(&self) {
+    pub(crate) fn bind(&self) {
         // SAFETY: the program is alive and belongs to this context.
         unsafe { self.gl.use_program(Some(self.raw)) }
     }
@@ -300,7 +308,7 @@ impl Program {
     }
 
     /// Sets an `int`, `bool` or `sampler2D`.
-    pub fn set_i32(&self, u: impl Uniform, v: i32) {
+    pub(crate) fn set_i32(&self, u: impl Uniform, v: i32) {
         if let Some(l) = self.location(u) {
             // SAFETY: the location belongs to this (bound) program.
             unsafe { self.gl.uniform_1_i32(Some(l), v) }
@@ -308,12 +316,12 @@ impl Program {
     }
 
     /// Sets a `float`.
-    pub fn set_f32(&self, u: impl Uniform, v: f32) {
+    pub(crate) fn set_f32(&self, u: impl Uniform, v: f32) {
         self.set_f32_array(u, &[v]);
     }
 
     /// Sets a `float[]`.
-    pub fn set_f32_array(&self, u: impl Uniform, v: &[f32]) {
+    pub(crate) fn set_f32_array(&self, u: impl Uniform, v: &[f32]) {
         if let Some(l) = self.location(u) {
             // SAFETY: as above.
             unsafe { self.gl.uniform_1_f32_slice(Some(l), v) }
@@ -321,7 +329,7 @@ impl Program {
     }
 
     /// Sets a `vec3[]` (one or more vectors, flattened).
-    pub fn set_vec3_array(&self, u: impl Uniform, v: &[[f32; 3]]) {
+    pub(crate) fn set_vec3_array(&self, u: impl Uniform, v: &[[f32; 3]]) {
         if let Some(l) = self.location(u) {
             // SAFETY: as above.
             unsafe { self.gl.uniform_3_f32_slice(Some(l), v.as_flattened()) }
@@ -329,12 +337,12 @@ impl Program {
     }
 
     /// Sets a `vec3`.
-    pub fn set_vec3(&self, u: impl Uniform, v: [f32; 3]) {
+    pub(crate) fn set_vec3(&self, u: impl Uniform, v: [f32; 3]) {
         self.set_vec3_array(u, &[v]);
     }
 
     /// Sets a `vec4[]`.
-    pub fn set_vec4_array(&self, u: impl Uniform, v: &[[f32; 4]]) {
+    pub(crate) fn set_vec4_array(&self, u: impl Uniform, v: &[[f32; 4]]) {
         if let Some(l) = self.location(u) {
             // SAFETY: as above.
             unsafe { self.gl.uniform_4_f32_slice(Some(l), v.as_flattened()) }
@@ -342,7 +350,7 @@ impl Program {
     }
 
     /// Sets a `mat3` from 9 column-major values.
-    pub fn set_mat3(&self, u: impl Uniform, m: &[f32; 9]) {
+    pub(crate) fn set_mat3(&self, u: impl Uniform, m: &[f32; 9]) {
         if let Some(l) = self.location(u) {
             // SAFETY: as above.
             unsafe { self.gl.uniform_matrix_3_f32_slice(Some(l), false, m) }
@@ -350,7 +358,7 @@ impl Program {
     }
 
     /// Sets a `mat4` from 16 column-major values.
-    pub fn set_mat4(&self, u: impl Uniform, m: &[f32; 16]) {
+    pub(crate) fn set_mat4(&self, u: impl Uniform, m: &[f32; 16]) {
         if let Some(l) = self.location(u) {
             // SAFETY: as above.
             unsafe { self.gl.uniform_matrix_4_f32_slice(Some(l), false, m) }

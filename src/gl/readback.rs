@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use super::Framebuffer;
 
 /// A ring of pixel buffer objects, each the size of one RGBA8 frame.
-pub struct PixelBuffers {
+pub(crate) struct PixelBuffers {
     gl: Arc<glow::Context>,
     buffers: Vec<glow::Buffer>,
     fences: Vec<Option<glow::Fence>>,
@@ -23,7 +23,12 @@ pub struct PixelBuffers {
 
 impl PixelBuffers {
     /// `count` buffers (at least 1) for frames of `width x height`.
-    pub fn new(gl: &Arc<glow::Context>, width: u32, height: u32, count: usize) -> Result<Self> {
+    pub(crate) fn new(
+        gl: &Arc<glow::Context>,
+        width: u32,
+        height: u32,
+        count: usize,
+    ) -> Result<Self> {
         let bytes = i32::try_from(u64::from(width) * u64::from(height) * 4)
             .map_err(|_| Error::invalid("readback", "frame too large for a pixel buffer"))?;
         let mut pb = PixelBuffers {
@@ -52,19 +57,14 @@ impl PixelBuffers {
     }
 
     /// How many buffers the ring has.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.buffers.len()
-    }
-
-    /// Whether the ring is empty (never: it has at least one buffer).
-    pub fn is_empty(&self) -> bool {
-        self.buffers.is_empty()
     }
 
     /// Starts copying `fb`'s colour attachment into the next buffer of the ring and returns
     /// its slot. The slot must have been [`finish`](Self::finish)ed since it was last
     /// started (the ring is used in order).
-    pub fn start(&mut self, fb: &Framebuffer) -> Result<usize> {
+    pub(crate) fn start(&mut self, fb: &Framebuffer) -> Result<usize> {
         if (fb.width(), fb.height()) != (self.width, self.height) {
             return Err(Error::invalid(
                 "readback",
@@ -102,7 +102,7 @@ impl PixelBuffers {
     }
 
     /// Waits for `slot`'s copy and returns its pixels, top row first.
-    pub fn finish(&mut self, slot: usize) -> Result<image::RgbaImage> {
+    pub(crate) fn finish(&mut self, slot: usize) -> Result<image::RgbaImage> {
         let fence = self
             .fences
             .get_mut(slot)

@@ -4,7 +4,7 @@ use glow::HasContext;
 
 /// The state a frame is drawn with.
 #[derive(Clone, Copy, Debug)]
-pub struct FrameState {
+pub(crate) struct FrameState {
     /// Linear RGB written where nothing is drawn.
     pub clear_color: [f32; 3],
     /// Cull back faces (counter-clockwise front faces).
@@ -13,7 +13,7 @@ pub struct FrameState {
 
 impl FrameState {
     /// Sets depth test LESS, culling, and clears colour and depth of the bound framebuffer.
-    pub fn begin(&self, gl: &glow::Context) {
+    pub(crate) fn begin(&self, gl: &glow::Context) {
         self.set_fixed(gl);
         set_back_face_culling(gl, self.cull_back_faces);
         clear(gl);
@@ -21,7 +21,7 @@ impl FrameState {
 
     /// The state that stays the same for every frame: depth test LESS, counter-clockwise
     /// front faces, back faces culled when culling is on, and the clear values.
-    pub fn set_fixed(&self, gl: &glow::Context) {
+    pub(crate) fn set_fixed(&self, gl: &glow::Context) {
         let [r, g, b] = self.clear_color;
         // SAFETY: plain state calls on the current context.
         unsafe {
@@ -36,7 +36,7 @@ impl FrameState {
 }
 
 /// Switches back-face culling on or off.
-pub fn set_back_face_culling(gl: &glow::Context, on: bool) {
+pub(crate) fn set_back_face_culling(gl: &glow::Context, on: bool) {
     // SAFETY: plain state calls on the current context.
     unsafe {
         if on {
@@ -48,19 +48,19 @@ pub fn set_back_face_culling(gl: &glow::Context, on: bool) {
 }
 
 /// Clears colour and depth of the bound framebuffer to the clear values.
-pub fn clear(gl: &glow::Context) {
+pub(crate) fn clear(gl: &glow::Context) {
     // SAFETY: a plain clear on the current context.
     unsafe { gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT) }
 }
 
 /// Waits until every command sent so far has completed (`glFinish`).
-pub fn finish(gl: &glow::Context) {
+pub(crate) fn finish(gl: &glow::Context) {
     // SAFETY: glFinish has no preconditions.
     unsafe { gl.finish() }
 }
 
 /// Binds the default framebuffer (a window's) and sets the viewport to `width x height`.
-pub fn bind_default_framebuffer(gl: &glow::Context, width: u32, height: u32) {
+pub(crate) fn bind_default_framebuffer(gl: &glow::Context, width: u32, height: u32) {
     // SAFETY: framebuffer 0 always exists on a context with a window surface.
     unsafe {
         gl.bind_framebuffer(glow::FRAMEBUFFER, None);

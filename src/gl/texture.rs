@@ -11,14 +11,14 @@ use glow::HasContext;
 use crate::error::{Error, Result};
 
 /// A 2D texture owned by the context.
-pub struct Texture {
+pub(crate) struct Texture {
     gl: Arc<glow::Context>,
     raw: glow::Texture,
 }
 
 impl Texture {
     /// Uploads `image` (top row first, as decoded) so that (0,0) is its bottom-left.
-    pub fn new(gl: &Arc<glow::Context>, image: &image::RgbaImage) -> Result<Self> {
+    pub(crate) fn new(gl: &Arc<glow::Context>, image: &image::RgbaImage) -> Result<Self> {
         let (w, h) = (image.width(), image.height());
         super::context::check_size(gl, w, h)?;
         let flipped = image::imageops::flip_vertical(image);
@@ -57,7 +57,7 @@ impl Texture {
     }
 
     /// A 1x1 white texture: multiplying by it changes nothing.
-    pub fn white(gl: &Arc<glow::Context>) -> Result<Self> {
+    pub(crate) fn white(gl: &Arc<glow::Context>) -> Result<Self> {
         Self::new(
             gl,
             &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
@@ -65,7 +65,7 @@ impl Texture {
     }
 
     /// Binds the texture to texture unit `unit`.
-    pub fn bind(&self, unit: u32) {
+    pub(crate) fn bind(&self, unit: u32) {
         // SAFETY: the texture is alive; units below 16 always exist in GL 3.3.
         unsafe {
             self.gl.active_texture(glow::TEXTURE0 + unit.min(15));

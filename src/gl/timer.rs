@@ -15,19 +15,19 @@ use super::GlInfo;
 
 /// Whether `GL_TIME_ELAPSED` gives the GPU time of the commands it brackets on this driver:
 /// not on llvmpipe (wrong by orders of magnitude), yes elsewhere (softpipe, GPUs).
-pub fn timer_queries_valid(info: &GlInfo) -> bool {
+pub(crate) fn timer_queries_valid(info: &GlInfo) -> bool {
     !info.renderer.to_ascii_lowercase().contains("llvmpipe")
 }
 
 /// One `GL_TIME_ELAPSED` query object.
-pub struct TimerQuery {
+pub(crate) struct TimerQuery {
     gl: Arc<glow::Context>,
     raw: glow::Query,
 }
 
 impl TimerQuery {
     /// Creates the query object.
-    pub fn new(gl: &Arc<glow::Context>) -> Result<Self> {
+    pub(crate) fn new(gl: &Arc<glow::Context>) -> Result<Self> {
         // SAFETY: a plain object creation on the current context.
         let raw = unsafe { gl.create_query() }.map_err(Error::Gl)?;
         super::count_objects(1, true);
@@ -38,20 +38,20 @@ impl TimerQuery {
     }
 
     /// Starts timing the commands that follow.
-    pub fn begin(&self) {
+    pub(crate) fn begin(&self) {
         // SAFETY: the query is alive; no other TIME_ELAPSED query is active (callers pair
         // begin and end).
         unsafe { self.gl.begin_query(glow::TIME_ELAPSED, self.raw) }
     }
 
     /// Stops timing.
-    pub fn end(&self) {
+    pub(crate) fn end(&self) {
         // SAFETY: ends the query begun by `begin`.
         unsafe { self.gl.end_query(glow::TIME_ELAPSED) }
     }
 
     /// The GPU time between `begin` and `end`, waiting for it if need be.
-    pub fn elapsed(&self) -> Result<Duration> {
+    pub(crate) fn elapsed(&self) -> Result<Duration> {
         // SAFETY: the query has been ended; QUERY_RESULT blocks until it is available.
         let ns = unsafe {
             self.gl

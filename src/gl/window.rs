@@ -28,7 +28,7 @@ use crate::error::{Error, Result};
 ///
 /// Drop every GL object made on [`WindowContext::gl`] (a [`crate::backend::opengl::Renderer`], its
 /// scenes) before this value: the context goes with it.
-pub struct WindowContext {
+pub(crate) struct WindowContext {
     gl: Arc<glow::Context>,
     // Field order is drop order: the surface and the context go before the window.
     surface: Surface<WindowSurface>,
@@ -43,7 +43,7 @@ impl WindowContext {
     /// The framebuffer config is 8-bit RGBA with a 24-bit depth buffer and, where the
     /// platform offers one, no multisampling: the window shows the same pixels an
     /// [`super::Framebuffer`] of the same size holds.
-    pub fn new(event_loop: &ActiveEventLoop, attributes: WindowAttributes) -> Result<Self> {
+    pub(crate) fn new(event_loop: &ActiveEventLoop, attributes: WindowAttributes) -> Result<Self> {
         let err = |what: &str, e: &dyn std::fmt::Display| Error::Context(format!("{what}: {e}"));
         let display_handle = event_loop
             .display_handle()
@@ -125,34 +125,34 @@ impl WindowContext {
     }
 
     /// The glow function table of the window's context.
-    pub fn gl(&self) -> &Arc<glow::Context> {
+    pub(crate) fn gl(&self) -> &Arc<glow::Context> {
         &self.gl
     }
 
     /// The window.
-    pub fn window(&self) -> &Window {
+    pub(crate) fn window(&self) -> &Window {
         &self.window
     }
 
     /// The platform API the context came from, such as `GLX 1.4` or `EGL 1.5`.
-    pub fn api(&self) -> &str {
+    pub(crate) fn api(&self) -> &str {
         &self.api
     }
 
     /// Vendor, renderer, version and GLSL version strings of the window's context.
-    pub fn info(&self) -> GlInfo {
+    pub(crate) fn info(&self) -> GlInfo {
         gl_info(&self.gl)
     }
 
     /// Resizes the surface to `width x height` (ignored when either is zero).
-    pub fn resize(&self, width: u32, height: u32) {
+    pub(crate) fn resize(&self, width: u32, height: u32) {
         if let (Some(w), Some(h)) = (NonZeroU32::new(width), NonZeroU32::new(height)) {
             self.surface.resize(&self.context, w, h);
         }
     }
 
     /// Presents the frame drawn into the default framebuffer.
-    pub fn swap_buffers(&self) -> Result<()> {
+    pub(crate) fn swap_buffers(&self) -> Result<()> {
         self.surface
             .swap_buffers(&self.context)
             .map_err(|e| Error::Context(format!("presenting the frame: {e}")))

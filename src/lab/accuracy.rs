@@ -13,7 +13,7 @@ use crate::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingMode
 use crate::scene::load::LoadedScene;
 
 /// The shading models with the flat methods spelled out, as the tables list them.
-pub const SHADINGS: [(ShadingModel, FlatMethod); 4] = [
+pub(crate) const SHADINGS: [(ShadingModel, FlatMethod); 4] = [
     (ShadingModel::Flat, FlatMethod::Duplicate),
     (ShadingModel::Flat, FlatMethod::Geometry),
     (ShadingModel::Gouraud, FlatMethod::Duplicate),
@@ -50,7 +50,12 @@ fn light_toml(directional: bool) -> &'static str {
 }
 
 /// A scene of the GL-vs-reference matrix, `size` pixels square.
-pub fn matrix_scene(object: &str, directional: bool, textured: bool, size: u32) -> Result<Scene> {
+pub(crate) fn matrix_scene(
+    object: &str,
+    directional: bool,
+    textured: bool,
+    size: u32,
+) -> Result<Scene> {
     let texture = if textured {
         ""
     } else {
@@ -70,7 +75,7 @@ pub fn matrix_scene(object: &str, directional: bool, textured: bool, size: u32) 
 
 /// A lit sphere of `segments` x `segments / 2` for the tessellation sweep, with a sharp
 /// highlight (shininess 128) from a point light.
-pub fn sphere_scene(segments: u32, shading: ShadingModel, size: u32) -> Result<Scene> {
+pub(crate) fn sphere_scene(segments: u32, shading: ShadingModel, size: u32) -> Result<Scene> {
     let text = format!(
         "[output]\nwidth = {size}\nheight = {size}\nbackground = {BACKGROUND}\n\
          [camera]\neye = [0.0, 0.0, 3.0]\nfovy_deg = 50.0\n\
@@ -89,7 +94,7 @@ pub fn sphere_scene(segments: u32, shading: ShadingModel, size: u32) -> Result<S
 
 /// One row of the GL-vs-reference table.
 #[derive(Clone, Debug)]
-pub struct MatrixRow {
+pub(crate) struct MatrixRow {
     /// Model name.
     pub model: &'static str,
     /// Shader set.
@@ -107,7 +112,7 @@ pub struct MatrixRow {
 }
 
 /// GL against the reference for every combination, on the three models.
-pub fn gl_vs_reference(backends: &mut Backends, size: u32) -> Result<Vec<MatrixRow>> {
+pub(crate) fn gl_vs_reference(backends: &mut Backends, size: u32) -> Result<Vec<MatrixRow>> {
     let mut rows = Vec::new();
     for (model, object, textured) in MODELS {
         for directional in [false, true] {
@@ -150,7 +155,7 @@ pub fn gl_vs_reference(backends: &mut Backends, size: u32) -> Result<Vec<MatrixR
 
 /// One row of the tessellation sweep.
 #[derive(Clone, Debug)]
-pub struct SweepRow {
+pub(crate) struct SweepRow {
     /// Segments around the axis (rings = segments / 2).
     pub segments: u32,
     /// Shading model (corrected set, Blinn-Phong).
@@ -160,7 +165,7 @@ pub struct SweepRow {
 }
 
 /// Flat, Gouraud and Phong on spheres of `segments` against the analytic sphere.
-pub fn tessellation_sweep(
+pub(crate) fn tessellation_sweep(
     backends: &mut Backends,
     segments: &[u32],
     size: u32,
@@ -197,7 +202,7 @@ pub fn tessellation_sweep(
 }
 
 /// The report's Markdown.
-pub fn report(
+pub(crate) fn report(
     matrix: &[MatrixRow],
     sweep: &[SweepRow],
     size: u32,

@@ -2,7 +2,8 @@
 //! pipeline, measured on the `assets/scenes/fixed-function-*.toml` scenes, with difference
 //! images; the fixed-function set's parity with the pipeline; the frame time of both.
 //!
-//! `cargo run --release --example legacy-report` writes it (see `examples/legacy-report.rs`).
+//! `blinn-phong legacy-report` writes it; `cargo run --release --example legacy-report`
+//! runs that command with the repository's paths.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -16,11 +17,11 @@ use crate::scene::lighting::{ShaderSet, ShadingModel};
 use crate::scene::load::LoadedScene;
 
 /// A change to a scene, with its label for the tables.
-pub type Variant = (&'static str, fn(&mut Scene));
+pub(crate) type Variant = (&'static str, fn(&mut Scene));
 
 /// One scene of the report: what it shows, and the extra comparisons that isolate the
 /// difference (the scene with one fixed-function key changed, against a shader set).
-pub struct Case {
+pub(crate) struct Case {
     /// The file in `assets/scenes/`.
     pub file: &'static str,
     /// A heading.
@@ -33,7 +34,7 @@ pub struct Case {
 }
 
 /// The report's scenes, in order.
-pub const CASES: &[Case] = &[
+pub(crate) const CASES: &[Case] = &[
     Case {
         file: "fixed-function-eye-space.toml",
         title: "Eye space and world space",
@@ -143,7 +144,7 @@ fn row(label: &str, m: &Metrics) -> String {
 
 /// Renders every case and writes its images into `images_dir` (referred to as
 /// `images_rel` from the Markdown); returns the Markdown of LEGACY.md.
-pub fn report(
+pub(crate) fn report(
     backends: &mut Backends,
     scenes_dir: &Path,
     images_dir: &Path,

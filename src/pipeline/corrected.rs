@@ -22,7 +22,7 @@ pub(super) const FAMILY: Family = Family {
 
 /// What selects a corrected-set program.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Key {
+pub(crate) struct Key {
     /// Where lighting is evaluated (flat by its method).
     pub shading: Shading,
     /// Which specular term.
@@ -41,7 +41,7 @@ pub struct Key {
 impl Key {
     /// The key that draws `object` under `options` with `lights` and the specialisations
     /// `skips` allows.
-    pub fn for_object(
+    pub(crate) fn for_object(
         options: &RenderOptions,
         lights: &[Light],
         object: &LoadedObject,
@@ -65,7 +65,7 @@ impl Key {
     }
 
     /// The key's defines, in order.
-    pub fn defines(&self) -> Vec<Define> {
+    pub(crate) fn defines(&self) -> Vec<Define> {
         let mut d = self.shading.defines(self.reflection);
         d.extend([
             Define::Int("LIGHT_COUNT", self.lights.get() as u32),
@@ -77,7 +77,7 @@ impl Key {
     }
 
     /// E.g. `corrected-phong-blinn-phong-l1-tex`.
-    pub fn name(&self) -> String {
+    pub(crate) fn name(&self) -> String {
         let mut n = self.shading.name(ShaderSet::Corrected, self.reflection);
         n += &format!("-l{}", self.lights.get());
         if self.textured {
@@ -94,7 +94,7 @@ impl Key {
 
     /// The keys of `shading` and `reflection`: 1 and [`MAX_LIGHTS`] lights x untextured and
     /// textured x point and directional x with and without specular.
-    pub fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
+    pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
         [LightCount::ONE, LightCount::MAX]
             .into_iter()
             .flat_map(move |lights| {
@@ -116,7 +116,7 @@ impl Key {
     /// Every uniform with whether this key's program uses it: the texture only with
     /// USE_TEXTURE; under NO_SPECULAR neither the specular inputs nor the camera position
     /// (the view vector serves only the specular term).
-    pub fn uniform_table(&self) -> Vec<(Uniform, bool)> {
+    pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         use Uniform as U;
         Uniform::ALL
             .iter()
@@ -136,7 +136,7 @@ impl Key {
 
 /// What the corrected set refuses: the fixed-function state it cannot honour (1 to
 /// [`MAX_LIGHTS`] lights are checked for every set).
-pub fn check(scene: &Scene) -> Result<()> {
+pub(crate) fn check(scene: &Scene) -> Result<()> {
     let set = ShaderSet::Corrected;
     super::check_light_model(scene, set, (false, Refusal::SingleColor { set }))
 }

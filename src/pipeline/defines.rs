@@ -5,7 +5,7 @@ use std::fmt;
 
 /// One define of a variant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Define {
+pub(crate) enum Define {
     /// `#define NAME` when true; nothing when false.
     Bool(&'static str, bool),
     /// `#define NAME value`.
@@ -14,7 +14,7 @@ pub enum Define {
 
 impl Define {
     /// Whether the define gives a line.
-    pub fn is_defined(&self) -> bool {
+    pub(crate) fn is_defined(&self) -> bool {
         !matches!(self, Define::Bool(_, false))
     }
 }
@@ -31,7 +31,7 @@ impl fmt::Display for Define {
 }
 
 /// The `#version 330 core` line and one `#define` line per defined entry, in order.
-pub fn header(defines: &[Define]) -> String {
+pub(crate) fn header(defines: &[Define]) -> String {
     let mut out = String::from("#version 330 core\n");
     for d in defines.iter().filter(|d| d.is_defined()) {
         out += &format!("#define {d}\n");

@@ -31,7 +31,7 @@ pub(super) const FAMILY: Family = Family {
 /// What selects a fixed-function-set program. Blinn-Phong is the pipeline's only specular
 /// term, and flat shading is the provoking vertex's colour (no flat method).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Key {
+pub(crate) struct Key {
     /// SHADING_*.
     pub shading: ShadingModel,
     /// LIGHT_COUNT.
@@ -42,7 +42,7 @@ pub struct Key {
 
 impl Key {
     /// The key that draws `object` under `options` with `lights`.
-    pub fn for_object(
+    pub(crate) fn for_object(
         options: &RenderOptions,
         lights: &[Light],
         object: &LoadedObject,
@@ -55,7 +55,7 @@ impl Key {
     }
 
     /// The key's defines, in order.
-    pub fn defines(&self) -> Vec<Define> {
+    pub(crate) fn defines(&self) -> Vec<Define> {
         vec![
             super::shading_define(self.shading),
             Define::Int("LIGHT_COUNT", self.lights.get() as u32),
@@ -64,7 +64,7 @@ impl Key {
     }
 
     /// E.g. `fixed-function-gouraud-l8-tex`.
-    pub fn name(&self) -> String {
+    pub(crate) fn name(&self) -> String {
         let mut n = format!(
             "{}-{}-l{}",
             ShaderSet::FixedFunction,
@@ -78,7 +78,7 @@ impl Key {
     }
 
     /// Three shading models x 1 and 8 lights x untextured and textured.
-    pub fn all() -> impl Iterator<Item = Key> {
+    pub(crate) fn all() -> impl Iterator<Item = Key> {
         [
             ShadingModel::Flat,
             ShadingModel::Gouraud,
@@ -100,7 +100,7 @@ impl Key {
 
     /// Every uniform with whether this key's program uses it: all but the texture where
     /// untextured.
-    pub fn uniform_table(&self) -> Vec<(Uniform, bool)> {
+    pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         Uniform::ALL
             .iter()
             .map(|&u| (u, u != Uniform::DiffuseTexture || self.textured))
@@ -110,7 +110,7 @@ impl Key {
 
 /// What the fixed-function set refuses of the scene: the Phong reflection model, and
 /// shininess outside the pipeline's `0..=128`.
-pub fn check(scene: &Scene) -> Result<()> {
+pub(crate) fn check(scene: &Scene) -> Result<()> {
     if scene.render.reflection != ReflectionModel::BlinnPhong {
         return Err(Error::refused(
             "render.reflection",
@@ -131,7 +131,7 @@ pub fn check(scene: &Scene) -> Result<()> {
 
 /// What the fixed-function set refuses among the loaded values: more than [`MAX_LIGHTS`]
 /// lights, and a shininess outside `0..=128` (MTL files included), naming the object.
-pub fn check_loaded(scene: &LoadedScene) -> Result<()> {
+pub(crate) fn check_loaded(scene: &LoadedScene) -> Result<()> {
     let n = scene.scene.lights.len();
     if n == 0 || n > MAX_LIGHTS {
         return Err(Error::refused(
@@ -239,7 +239,7 @@ uniform_table! {
 
 /// The fixed-function set's per-frame values: the lights in eye space and the light model.
 #[derive(Clone, Debug)]
-pub struct FrameLights {
+pub(crate) struct FrameLights {
     /// The lights (empty where the set is not the fixed-function one).
     pub lights: Vec<FixedFunctionLight>,
     /// The light model.
@@ -248,7 +248,7 @@ pub struct FrameLights {
 
 impl FrameLights {
     /// The values of `frame`; its lights only `with_lights`.
-    pub fn new(frame: &FrameUniforms, with_lights: bool) -> Self {
+    pub(crate) fn new(frame: &FrameUniforms, with_lights: bool) -> Self {
         FrameLights {
             lights: if with_lights {
                 FixedFunctionLight::all(frame)
@@ -262,7 +262,7 @@ impl FrameLights {
 
 /// The fixed-function set's per-object extras: transforms, emission and the back material.
 #[derive(Clone, Debug)]
-pub struct ObjectExtras {
+pub(crate) struct ObjectExtras {
     /// The modelview, MVP and normal transforms.
     pub matrices: FixedFunctionMatrices,
     /// `u_matEmission`.
@@ -273,7 +273,7 @@ pub struct ObjectExtras {
 
 impl ObjectExtras {
     /// The extras of an object with material `m` at `model` in `frame`.
-    pub fn new(frame: &FrameUniforms, m: &ResolvedMaterial, model: &DMat4) -> Self {
+    pub(crate) fn new(frame: &FrameUniforms, m: &ResolvedMaterial, model: &DMat4) -> Self {
         ObjectExtras {
             matrices: FixedFunctionMatrices::new(frame, model),
             emission: m.emission,
@@ -342,7 +342,7 @@ pub(super) fn set_object_uniforms(program: &Program, u: &ObjectUniforms) {
 /// here from the same f32 inputs (in f64, rounded once), which agree with OpenGL's to
 /// within the rounding of a float product.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FixedFunctionLight {
+pub(crate) struct FixedFunctionLight {
     /// World-space position (w = 1) or direction to the light (w = 0), as `glLightfv`
     /// takes it with the view matrix loaded.
     pub world_position: [f32; 4],
@@ -374,7 +374,7 @@ pub struct FixedFunctionLight {
 
 impl FixedFunctionLight {
     /// The fixed-function form of `light` under the view matrix `view`.
-    pub fn new(light: &LightUniforms, view: &DMat4) -> Self {
+    pub(crate) fn new(light: &LightUniforms, view: &DMat4) -> Self {
         let view = DMat4::from_cols_array(&mat4_f32(view).map(f64::from));
         let world_position = light.position.to_array().map(|x| x as f32);
         let world_spot_direction = vec3_f32(light.spot_direction);
@@ -406,7 +406,7 @@ impl FixedFunctionLight {
     }
 
     /// Every light of `frame`, in order.
-    pub fn all(frame: &FrameUniforms) -> Vec<Self> {
+    pub(crate) fn all(frame: &FrameUniforms) -> Vec<Self> {
         frame
             .lights
             .iter()
@@ -417,7 +417,7 @@ impl FixedFunctionLight {
 
 /// `cos(cutoff)` as Mesa computes it for the spot test (`light.c`): `cosf` of the f32 of
 /// `cutoff * pi / 180` (computed in double), clamped at 0.
-pub fn mesa_cos_cutoff(cutoff_deg: f32) -> f32 {
+pub(crate) fn mesa_cos_cutoff(cutoff_deg: f32) -> f32 {
     let radians = (f64::from(cutoff_deg) * std::f64::consts::PI / 180.0) as f32;
     radians.cos().max(0.0)
 }
@@ -425,7 +425,7 @@ pub fn mesa_cos_cutoff(cutoff_deg: f32) -> f32 {
 /// The fixed-function pipeline's per-object transforms, as it derives them from the f32
 /// modelview and projection matrices it was given.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FixedFunctionMatrices {
+pub(crate) struct FixedFunctionMatrices {
     /// `u_modelViewMat`: `view * model` in f64, rounded: what the legacy backend loads with
     /// `glLoadMatrixf`.
     pub modelview: [f32; 16],
@@ -445,7 +445,7 @@ pub struct FixedFunctionMatrices {
 
 impl FixedFunctionMatrices {
     /// The transforms of an object with model matrix `model` in `frame`.
-    pub fn new(frame: &FrameUniforms, model: &DMat4) -> Self {
+    pub(crate) fn new(frame: &FrameUniforms, model: &DMat4) -> Self {
         let modelview = mat4_f32(&(frame.view * *model));
         let projection = mat4_f32(&frame.proj);
         let mv = DMat4::from_cols_array(&modelview.map(f64::from));
@@ -470,7 +470,7 @@ impl FixedFunctionMatrices {
 
 /// `a * b` for column-major f32 matrices, each element summed left to right in f32 as Mesa's
 /// `matmul4` does: `P(i,j) = A(i,0) B(0,j) + A(i,1) B(1,j) + A(i,2) B(2,j) + A(i,3) B(3,j)`.
-pub fn mesa_matmul4(a: &[f32; 16], b: &[f32; 16]) -> [f32; 16] {
+pub(crate) fn mesa_matmul4(a: &[f32; 16], b: &[f32; 16]) -> [f32; 16] {
     let at = |row: usize, col: usize| a[col * 4 + row];
     let bt = |row: usize, col: usize| b[col * 4 + row];
     let mut p = [0.0f32; 16];
@@ -488,7 +488,7 @@ pub fn mesa_matmul4(a: &[f32; 16], b: &[f32; 16]) -> [f32; 16] {
 /// The fixed-function light model's values as the pipeline uses them (unset keys at
 /// OpenGL's defaults).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FixedFunctionModel {
+pub(crate) struct FixedFunctionModel {
     /// `u_globalAmbient`.
     pub global_ambient: [f32; 3],
     /// `u_localViewer`.
@@ -503,7 +503,7 @@ pub struct FixedFunctionModel {
 
 impl FixedFunctionModel {
     /// The values of `lighting`, defaults filled in.
-    pub fn new(lighting: &Lighting) -> Self {
+    pub(crate) fn new(lighting: &Lighting) -> Self {
         FixedFunctionModel {
             global_ambient: lighting.fixed_global_ambient(),
             local_viewer: lighting.fixed_local_viewer(),
@@ -514,7 +514,7 @@ impl FixedFunctionModel {
     }
 
     /// `u_normalMode`'s value.
-    pub fn normal_mode(&self) -> i32 {
+    pub(crate) fn normal_mode(&self) -> i32 {
         match self.normals {
             NormalMode::None => 0,
             NormalMode::Rescale => 1,

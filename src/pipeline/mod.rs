@@ -28,13 +28,13 @@ macro_rules! uniform_table {
     ($(#[$doc:meta])* $name:ident { $($(#[$vdoc:meta])* $var:ident => $glsl:literal,)* }) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-        pub enum $name {
+        pub(crate) enum $name {
             $($(#[$vdoc])* $var,)*
         }
 
         impl $name {
             /// Every uniform of the table, in slot order.
-            pub const ALL: &'static [$name] = &[$($name::$var,)*];
+            pub(crate) const ALL: &'static [$name] = &[$($name::$var,)*];
         }
 
         impl crate::gl::Uniform for $name {
@@ -51,16 +51,16 @@ macro_rules! uniform_table {
     };
 }
 
-pub mod corrected;
-pub mod cpu;
-pub mod defines;
-pub mod fixed_function;
-pub mod tutorial;
+pub(crate) mod corrected;
+pub(crate) mod cpu;
+pub(crate) mod defines;
+pub(crate) mod fixed_function;
+pub(crate) mod tutorial;
 
 /// Where lighting is evaluated, with the flat method where shading is flat (the tutorial
 /// and corrected sets' keys).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Shading {
+pub(crate) enum Shading {
     /// Flat shading, its face normal by `FlatMethod`.
     Flat(FlatMethod),
     /// Per-vertex lighting.
@@ -71,7 +71,7 @@ pub enum Shading {
 
 impl Shading {
     /// From the scene's options.
-    pub fn new(shading: ShadingModel, flat_method: FlatMethod) -> Self {
+    pub(crate) fn new(shading: ShadingModel, flat_method: FlatMethod) -> Self {
         match shading {
             ShadingModel::Flat => Shading::Flat(flat_method),
             ShadingModel::Gouraud => Shading::Gouraud,
@@ -80,7 +80,7 @@ impl Shading {
     }
 
     /// The shading model.
-    pub fn model(self) -> ShadingModel {
+    pub(crate) fn model(self) -> ShadingModel {
         match self {
             Shading::Flat(_) => ShadingModel::Flat,
             Shading::Gouraud => ShadingModel::Gouraud,
@@ -89,7 +89,7 @@ impl Shading {
     }
 
     /// The three shading models, flat by both methods.
-    pub const ALL: [Shading; 4] = [
+    pub(crate) const ALL: [Shading; 4] = [
         Shading::Flat(FlatMethod::Duplicate),
         Shading::Flat(FlatMethod::Geometry),
         Shading::Gouraud,
@@ -135,16 +135,16 @@ fn shading_define(shading: ShadingModel) -> Define {
 /// A number of lights a program is built for: 1 to [`MAX_LIGHTS`], no other value is
 /// representable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct LightCount(u8);
+pub(crate) struct LightCount(u8);
 
 impl LightCount {
     /// One light.
-    pub const ONE: LightCount = LightCount(1);
+    pub(crate) const ONE: LightCount = LightCount(1);
     /// [`MAX_LIGHTS`] lights.
-    pub const MAX: LightCount = LightCount(MAX_LIGHTS as u8);
+    pub(crate) const MAX: LightCount = LightCount(MAX_LIGHTS as u8);
 
     /// `n` lights; refused (key `light`) outside 1 to [`MAX_LIGHTS`].
-    pub fn new(n: usize) -> Result<Self> {
+    pub(crate) fn new(n: usize) -> Result<Self> {
         if (1..=MAX_LIGHTS).contains(&n) {
             Ok(LightCount(n as u8))
         } else {
@@ -159,7 +159,7 @@ impl LightCount {
     }
 
     /// The count.
-    pub fn get(self) -> usize {
+    pub(crate) fn get(self) -> usize {
         usize::from(self.0)
     }
 }
@@ -167,7 +167,7 @@ impl LightCount {
 /// Everything that selects a distinct program: the shader set and its typed key. Programs
 /// are built once per variant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Variant {
+pub(crate) enum Variant {
     /// The tutorial set.
     Tutorial(tutorial::Key),
     /// The corrected set.
@@ -189,7 +189,7 @@ impl Variant {
     /// The variant that draws `object` of `scene` under `options` with the specialisations
     /// `skips` allows (each set's `Key::for_object`). Fails for a light count no program of
     /// the set is built for ([`check`] refuses those first).
-    pub fn for_object(
+    pub(crate) fn for_object(
         options: &RenderOptions,
         scene: &LoadedScene,
         object: &LoadedObject,
@@ -208,7 +208,8 @@ impl Variant {
     }
 
     /// The shader set.
-    pub fn set(&self) -> ShaderSet {
+    #[cfg(test)]
+    pub(crate) fn set(&self) -> ShaderSet {
         match self {
             Variant::Tutorial(_) => ShaderSet::Tutorial,
             Variant::Corrected(_) => ShaderSet::Corrected,
@@ -217,7 +218,8 @@ impl Variant {
     }
 
     /// Where lighting is evaluated.
-    pub fn shading(&self) -> ShadingModel {
+    #[cfg(test)]
+    pub(crate) fn shading(&self) -> ShadingModel {
         match self {
             Variant::Tutorial(k) => k.shading.model(),
             Variant::Corrected(k) => k.shading.model(),
@@ -226,7 +228,7 @@ impl Variant {
     }
 
     /// Whether the program samples `u_diffuseTexture` (the tutorial set always does).
-    pub fn samples_texture(&self) -> bool {
+    pub(crate) fn samples_texture(&self) -> bool {
         match self {
             Variant::Tutorial(_) => true,
             Variant::Corrected(k) => k.textured,
@@ -236,42 +238,36 @@ impl Variant {
 
     /// The corrected and fixed-function sets' USE_TEXTURE (false for the tutorial set,
     /// which samples without it).
-    pub fn textured(&self) -> bool {
+    #[cfg(test)]
+    pub(crate) fn textured(&self) -> bool {
         !matches!(self, Variant::Tutorial(_)) && self.samples_texture()
     }
 
     /// Whether the program has a specular term (false only for the corrected set's
     /// NO_SPECULAR).
-    pub fn specular(&self) -> bool {
+    #[cfg(test)]
+    pub(crate) fn specular(&self) -> bool {
         match self {
             Variant::Corrected(k) => k.specular,
             Variant::Tutorial(_) | Variant::FixedFunction(_) => true,
         }
     }
 
-    /// The lights the program takes (the tutorial set: one).
-    pub fn light_count(&self) -> usize {
-        match self {
-            Variant::Tutorial(_) => 1,
-            Variant::Corrected(k) => k.lights.get(),
-            Variant::FixedFunction(k) => k.lights.get(),
-        }
-    }
-
     /// Whether a geometry shader stage is part of the program (never for the
     /// fixed-function set).
-    pub fn uses_geometry_shader(&self) -> bool {
+    pub(crate) fn uses_geometry_shader(&self) -> bool {
         self.flat_method() == Some(FlatMethod::Geometry)
     }
 
     /// Whether the mesh must be uploaded with duplicated vertices carrying face normals
     /// (never for the fixed-function set, whose flat shading lights the vertex normals).
-    pub fn needs_face_normals(&self) -> bool {
+    pub(crate) fn needs_face_normals(&self) -> bool {
         self.flat_method() == Some(FlatMethod::Duplicate)
     }
 
     /// Which specular term (the fixed-function set's is Blinn-Phong's).
-    pub fn reflection(&self) -> ReflectionModel {
+    #[cfg(test)]
+    pub(crate) fn reflection(&self) -> ReflectionModel {
         match self {
             Variant::Tutorial(k) => k.reflection,
             Variant::Corrected(k) => k.reflection,
@@ -281,7 +277,7 @@ impl Variant {
 
     /// How flat shading gets its face normal: `None` unless the shading is flat, and for the
     /// fixed-function set (the provoking vertex's colour).
-    pub fn flat_method(&self) -> Option<FlatMethod> {
+    pub(crate) fn flat_method(&self) -> Option<FlatMethod> {
         let shading = match self {
             Variant::Tutorial(k) => k.shading,
             Variant::Corrected(k) => k.shading,
@@ -294,7 +290,7 @@ impl Variant {
     }
 
     /// The typed defines of this variant, in a fixed order.
-    pub fn defines(&self) -> Vec<Define> {
+    pub(crate) fn defines(&self) -> Vec<Define> {
         match self {
             Variant::Tutorial(k) => k.defines(),
             Variant::Corrected(k) => k.defines(),
@@ -303,7 +299,7 @@ impl Variant {
     }
 
     /// The complete source of every stage, ready for the driver or `glslangValidator`.
-    pub fn sources(&self) -> Vec<ShaderSource> {
+    pub(crate) fn sources(&self) -> Vec<ShaderSource> {
         let family = match self {
             Variant::Tutorial(_) => &tutorial::FAMILY,
             Variant::Corrected(_) => &corrected::FAMILY,
@@ -332,7 +328,7 @@ impl Variant {
 
     /// A short name for files and messages, e.g. `corrected-phong-blinn-phong-l1-tex` or
     /// `fixed-function-gouraud-l8`.
-    pub fn name(&self) -> String {
+    pub(crate) fn name(&self) -> String {
         match self {
             Variant::Tutorial(k) => k.name(),
             Variant::Corrected(k) => k.name(),
@@ -342,7 +338,7 @@ impl Variant {
 
     /// Compiles and links the program, and checks that its active uniforms are exactly those
     /// the set declares for this variant (an [`Error::Uniforms`] otherwise).
-    pub fn build(&self, gl: &Arc<glow::Context>) -> Result<Program> {
+    pub(crate) fn build(&self, gl: &Arc<glow::Context>) -> Result<Program> {
         let mut program = Program::new(gl, &self.sources())?;
         match self {
             Variant::Tutorial(k) => program.resolve(&k.uniform_table())?,
@@ -354,7 +350,7 @@ impl Variant {
 
     /// Sets the per-frame uniforms (camera, lights, light model, texture unit) of this
     /// variant's program, which must be bound.
-    pub fn set_frame_uniforms(&self, program: &Program, frame: &SceneUniforms) {
+    pub(crate) fn set_frame_uniforms(&self, program: &Program, frame: &SceneUniforms) {
         match self {
             Variant::Tutorial(_) => tutorial::set_frame_uniforms(program, &frame.frame),
             Variant::Corrected(k) => corrected::set_frame_uniforms(program, &frame.frame, k),
@@ -363,7 +359,7 @@ impl Variant {
     }
 
     /// Sets the per-object uniforms of this variant's program, which must be bound.
-    pub fn set_object_uniforms(&self, program: &Program, object: &ObjectUniforms) {
+    pub(crate) fn set_object_uniforms(&self, program: &Program, object: &ObjectUniforms) {
         match self {
             Variant::Tutorial(_) => tutorial::set_object_uniforms(program, object),
             Variant::Corrected(_) => corrected::set_object_uniforms(program, object),
@@ -375,7 +371,7 @@ impl Variant {
     /// shading models (flat by both methods), both reflection models and each set's own
     /// options; then the fixed-function set's three shading models with 1 and 8 lights,
     /// untextured and textured.
-    pub fn all() -> Vec<Variant> {
+    pub(crate) fn all() -> Vec<Variant> {
         let mut out = Vec::new();
         for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
             for shading in Shading::ALL {
@@ -398,7 +394,7 @@ impl Variant {
 /// A frame's uniforms for every set: the f64 [`FrameUniforms`] and the fixed-function
 /// set's eye-space lights and light model.
 #[derive(Clone, Debug)]
-pub struct SceneUniforms {
+pub(crate) struct SceneUniforms {
     /// Camera and lights.
     pub frame: FrameUniforms,
     /// The lights and light model in the fixed-function set's form (no lights for the
@@ -408,7 +404,7 @@ pub struct SceneUniforms {
 
 impl SceneUniforms {
     /// The uniforms of `frame` for `set`.
-    pub fn new(frame: FrameUniforms, set: ShaderSet) -> Self {
+    pub(crate) fn new(frame: FrameUniforms, set: ShaderSet) -> Self {
         let fixed = fixed_function::FrameLights::new(&frame, set == ShaderSet::FixedFunction);
         SceneUniforms { frame, fixed }
     }
@@ -416,7 +412,7 @@ impl SceneUniforms {
 
 /// The per-object uniforms, rounded to f32 once at upload.
 #[derive(Clone, Debug)]
-pub struct ObjectUniforms {
+pub(crate) struct ObjectUniforms {
     /// `u_modelMat`.
     pub model: [f32; 16],
     /// `u_normalMat`.
@@ -436,7 +432,7 @@ pub struct ObjectUniforms {
 impl ObjectUniforms {
     /// The uniforms of `object` at the model matrix `model` (relative to the frame's origin,
     /// [`FrameUniforms::model`]) for `set`.
-    pub fn new(
+    pub(crate) fn new(
         frame: &FrameUniforms,
         object: &LoadedObject,
         model: &glam::DMat4,
@@ -456,7 +452,7 @@ impl ObjectUniforms {
     }
 
     /// Moves the object to `model` (a turntable).
-    pub fn set_model(&mut self, frame: &FrameUniforms, model: &glam::DMat4) {
+    pub(crate) fn set_model(&mut self, frame: &FrameUniforms, model: &glam::DMat4) {
         self.model = mat4_f32(model);
         self.normal = mat3_f32(&normal_matrix(model));
         if let Some(fixed) = &mut self.fixed {
@@ -468,7 +464,7 @@ impl ObjectUniforms {
 /// The one check every backend calls before drawing: refuses, naming the key, what `set`
 /// cannot draw of `scene` ([`check_scene`]), and the loaded values it cannot take (the
 /// fixed-function set's limits on MTL shininess).
-pub fn check(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
+pub(crate) fn check(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
     check_scene(&scene.scene, set)?;
     match set {
         ShaderSet::FixedFunction => fixed_function::check_loaded(scene),
@@ -480,7 +476,7 @@ pub fn check(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
 /// count and the fixed-function state it cannot honour, or for the fixed-function set, a
 /// value outside the pipeline's limits. The CLI calls it right after loading a scene file
 /// so that the message names the file; [`check`] calls it again on what is drawn.
-pub fn check_scene(scene: &Scene, set: ShaderSet) -> Result<()> {
+pub(crate) fn check_scene(scene: &Scene, set: ShaderSet) -> Result<()> {
     LightCount::new(scene.lights.len())?;
     match set {
         ShaderSet::Tutorial => tutorial::check(scene),

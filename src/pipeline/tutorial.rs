@@ -19,7 +19,7 @@ pub(super) const FAMILY: Family = Family {
 
 /// What selects a tutorial-set program.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Key {
+pub(crate) struct Key {
     /// Where lighting is evaluated (flat by its method).
     pub shading: Shading,
     /// Which specular term.
@@ -32,7 +32,7 @@ pub struct Key {
 impl Key {
     /// The key that draws under `options` with `lights` (the tutorial has no
     /// specialisations to skip).
-    pub fn for_object(options: &RenderOptions, lights: &[Light]) -> Key {
+    pub(crate) fn for_object(options: &RenderOptions, lights: &[Light]) -> Key {
         Key {
             shading: Shading::new(options.shading, options.flat_method),
             reflection: options.reflection,
@@ -41,14 +41,14 @@ impl Key {
     }
 
     /// The key's defines, in order.
-    pub fn defines(&self) -> Vec<Define> {
+    pub(crate) fn defines(&self) -> Vec<Define> {
         let mut d = self.shading.defines(self.reflection);
         d.push(Define::Bool("LIGHT_DIRECTIONAL", self.directional));
         d
     }
 
     /// E.g. `tutorial-flat-phong-geometry-directional`.
-    pub fn name(&self) -> String {
+    pub(crate) fn name(&self) -> String {
         let mut n = self.shading.name(ShaderSet::Tutorial, self.reflection);
         if self.directional {
             n += "-directional";
@@ -57,7 +57,7 @@ impl Key {
     }
 
     /// The keys of `shading` and `reflection`: point and directional.
-    pub fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
+    pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
         [false, true].into_iter().map(move |directional| Key {
             shading,
             reflection,
@@ -66,14 +66,14 @@ impl Key {
     }
 
     /// Every uniform with whether this key's program uses it: all of them.
-    pub fn uniform_table(&self) -> Vec<(Uniform, bool)> {
+    pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         Uniform::ALL.iter().map(|&u| (u, true)).collect()
     }
 }
 
 /// What the tutorial set refuses: more or fewer lights than one, and the fixed-function
 /// state it cannot honour.
-pub fn check(scene: &Scene) -> Result<()> {
+pub(crate) fn check(scene: &Scene) -> Result<()> {
     let n = scene.lights.len();
     if n != 1 {
         return Err(Error::refused(

@@ -14,7 +14,7 @@ use crate::scene::{Light, LightSource, Lighting, Scene};
 
 /// One light as the shaders see it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LightUniforms {
+pub(crate) struct LightUniforms {
     /// Position with w = 1 (relative to the frame's origin), or the direction *to* the light
     /// with w = 0.
     pub position: DVec4,
@@ -37,7 +37,7 @@ pub struct LightUniforms {
 impl LightUniforms {
     /// The shader-side form of a scene light (directional: normalized, reversed), its
     /// position taken relative to `origin`.
-    pub fn from_light(light: &Light, origin: DVec3) -> Self {
+    pub(crate) fn from_light(light: &Light, origin: DVec3) -> Self {
         let v = |a: [f32; 3]| DVec3::from(a.map(f64::from));
         let position = match light.source {
             LightSource::Point { position } => (DVec3::from(position) - origin).extend(1.0),
@@ -60,7 +60,7 @@ impl LightUniforms {
 
 /// The per-frame uniforms: camera and lights.
 #[derive(Clone, Debug, PartialEq)]
-pub struct FrameUniforms {
+pub(crate) struct FrameUniforms {
     /// The world-space point every position below is relative to: the eye
     /// (`render.origin = "camera"`) or the world origin (`"world"`).
     pub origin: DVec3,
@@ -80,7 +80,7 @@ pub struct FrameUniforms {
 
 impl FrameUniforms {
     /// Computes the camera and light uniforms of `scene`.
-    pub fn new(scene: &Scene) -> Self {
+    pub(crate) fn new(scene: &Scene) -> Self {
         let aspect = f64::from(scene.output.width) / f64::from(scene.output.height);
         let eye = DVec3::from(scene.camera.eye);
         let origin = match scene.render.origin {
@@ -104,7 +104,7 @@ impl FrameUniforms {
     /// `u_modelMat`: the world-space model matrix `world` relative to the origin,
     /// `T(-origin) * world`, in f64 (its translation is `translate - origin`, computed
     /// before any rounding).
-    pub fn model(&self, world: &DMat4) -> DMat4 {
+    pub(crate) fn model(&self, world: &DMat4) -> DMat4 {
         DMat4::from_translation(-self.origin) * *world
     }
 }
@@ -115,7 +115,7 @@ impl FrameUniforms {
 /// the adjugate (cofactor) matrix, which is the inverse-transpose times the determinant,
 /// keeps the same directions without the division, so it is used there. The shaders
 /// normalize the result, so only directions matter.
-pub fn normal_matrix(model: &DMat4) -> DMat3 {
+pub(crate) fn normal_matrix(model: &DMat4) -> DMat3 {
     let m = DMat3::from_mat4(*model);
     let det = m.determinant();
     let scale = m.x_axis.length() * m.y_axis.length() * m.z_axis.length();
@@ -127,24 +127,24 @@ pub fn normal_matrix(model: &DMat4) -> DMat3 {
 }
 
 /// The cofactor matrix: cof(M) = det(M) * M^-T, defined for every M.
-pub fn cofactor(m: &DMat3) -> DMat3 {
+pub(crate) fn cofactor(m: &DMat3) -> DMat3 {
     let (a, b, c) = (m.x_axis, m.y_axis, m.z_axis);
     // Columns of cof(M) are the cross products of the other two columns.
     DMat3::from_cols(b.cross(c), c.cross(a), a.cross(b))
 }
 
 /// Rounds a column-major f64 matrix to the f32 array GL takes.
-pub fn mat4_f32(m: &DMat4) -> [f32; 16] {
+pub(crate) fn mat4_f32(m: &DMat4) -> [f32; 16] {
     m.to_cols_array().map(|x| x as f32)
 }
 
 /// Rounds a column-major f64 3x3 matrix to the f32 array GL takes.
-pub fn mat3_f32(m: &DMat3) -> [f32; 9] {
+pub(crate) fn mat3_f32(m: &DMat3) -> [f32; 9] {
     m.to_cols_array().map(|x| x as f32)
 }
 
 /// Rounds an f64 vector to f32.
-pub fn vec3_f32(v: DVec3) -> [f32; 3] {
+pub(crate) fn vec3_f32(v: DVec3) -> [f32; 3] {
     v.to_array().map(|x| x as f32)
 }
 

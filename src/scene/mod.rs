@@ -111,18 +111,18 @@
 //! resolved materials, textures) is [`load`]'s; the f64 frame uniforms are [`frame`]'s;
 //! what a frame may leave out, [`skip`]'s.
 
-pub mod frame;
-pub mod lighting;
-pub mod load;
-pub mod mesh;
+pub(crate) mod frame;
+pub(crate) mod lighting;
+pub(crate) mod load;
+pub(crate) mod mesh;
 mod raw;
 mod schema;
-pub mod skip;
+pub(crate) mod skip;
 mod validate;
 
 use std::path::Path;
 
-pub use load::{FaceMaterial, ResolvedMaterial};
+pub(crate) use load::{FaceMaterial, ResolvedMaterial};
 pub use schema::{
     BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Light, LightSource, Lighting, Material,
     NormalMode, Object, Output, RenderOptions, Scene, Shape,
@@ -133,14 +133,14 @@ use crate::error::{Error, Result};
 /// The largest accepted magnitude of a position's coordinate. Beyond it even f64 spaces
 /// points more than 1.2e-7 apart (f32's spacing at 1), so camera-relative rendering could no
 /// longer promise a unit-sized object its detail.
-pub const MAX_COORDINATE: f64 = 1e9;
+pub(crate) const MAX_COORDINATE: f64 = 1e9;
 
 /// The largest accepted output width or height, in pixels.
-pub const MAX_SIZE: u32 = 16384;
+pub(crate) const MAX_SIZE: u32 = 16384;
 /// The largest number of lights a scene may have.
 pub const MAX_LIGHTS: usize = 8;
 /// The largest accepted `segments` or `rings` of a primitive.
-pub const MAX_SEGMENTS: u32 = 4096;
+pub(crate) const MAX_SEGMENTS: u32 = 4096;
 
 /// The scene used when none is given: the bundled bunny under one white point light.
 ///
@@ -148,7 +148,7 @@ pub const MAX_SEGMENTS: u32 = 4096;
 pub const DEFAULT_SCENE_TOML: &str = include_str!("../../assets/scenes/default.toml");
 
 /// The fixed-function pipeline's limit on shininess and spot exponents.
-pub const MAX_FIXED_FUNCTION_EXPONENT: f32 = 128.0;
+pub(crate) const MAX_FIXED_FUNCTION_EXPONENT: f32 = 128.0;
 
 impl Scene {
     /// Reads, parses, resolves and validates the scene file at `path`.

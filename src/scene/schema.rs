@@ -182,7 +182,8 @@ pub enum NormalMode {
 }
 
 impl NormalMode {
-    pub(crate) fn name(self) -> &'static str {
+    /// The key's value in the scene file: `none`, `rescale` or `normalize`.
+    pub fn name(self) -> &'static str {
         match self {
             NormalMode::None => "none",
             NormalMode::Rescale => "rescale",

@@ -13,7 +13,7 @@ use crate::scene::{
 impl Scene {
     /// Checks every value's range; the error names the offending key, such as
     /// `object[0].material.shininess`.
-    pub fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         validate_output(&self.output)?;
         validate_camera(&self.camera)?;
         let n = self.lights.len();

@@ -1,21 +1,8 @@
-//! Helpers shared by the integration tests, one file per job: the renderers (fail loudly
-//! without EGL), scenes from TOML text, an independent camera model in f64, pixels and
-//! image comparison, failure images under `target/test-output/`, and temporary folders.
-//!
-//! A test crate that is one file declares `mod common;`; one that is a folder
-//! (`tests/render/main.rs`) declares `#[path = "../common/mod.rs"] mod common;`.
+//! What the integration tests (those that run the `blinn-phong` binary or need a process of
+//! their own) share: temporary folders. The helpers of the tests inside the crate are in
+//! `src/tests/common/`.
 #![allow(dead_code)]
 
-mod camera;
-mod context;
-mod failures;
-mod images;
-mod scenes;
 mod tempdir;
 
-// Each crate uses some of these.
-#[allow(unused_imports)]
-pub use self::{camera::*, context::*, failures::*, images::*, scenes::*, tempdir::*};
-
-/// The repository root: scene paths in the tests' TOML are relative to it.
-pub const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+pub use tempdir::*;

@@ -41,7 +41,7 @@ use crate::scene::{FaceMaterial, NormalMode};
 /// Refuses, with an error naming the key, what the legacy backend cannot draw:
 /// per-fragment shading, which the pipeline does not have, and what the fixed-function
 /// shader set refuses ([`crate::pipeline::check`]).
-pub fn check_scene(scene: &LoadedScene) -> Result<()> {
+pub(crate) fn check_scene(scene: &LoadedScene) -> Result<()> {
     if scene.scene.render.shading == ShadingModel::Phong {
         return Err(Error::refused("render.shading", Refusal::PerFragment));
     }
@@ -49,7 +49,7 @@ pub fn check_scene(scene: &LoadedScene) -> Result<()> {
 }
 
 /// The fixed-function pipeline on a worker thread with its own compatibility-profile context.
-pub struct LegacyRenderer {
+pub(crate) struct LegacyRenderer {
     requests: Option<mpsc::Sender<(Request, mpsc::Sender<Result<Reply>>)>>,
     worker: Option<JoinHandle<()>>,
     info: GlInfo,
@@ -72,7 +72,7 @@ enum Reply {
 impl LegacyRenderer {
     /// Starts the worker and creates its compatibility-profile context on the selected
     /// device; fails with [`Error::Context`] when no device has that profile.
-    pub fn new(device: &DeviceSelector) -> Result<Self> {
+    pub(crate) fn new(device: &DeviceSelector) -> Result<Self> {
         let (init_tx, init_rx) = mpsc::channel();
         let (requests, request_rx) = mpsc::channel::<(Request, mpsc::Sender<Result<Reply>>)>();
         let device = device.clone();
@@ -113,7 +113,7 @@ impl LegacyRenderer {
     }
 
     /// The driver's vendor, renderer and version strings (the version names the profile).
-    pub fn info(&self) -> &GlInfo {
+    pub(crate) fn info(&self) -> &GlInfo {
         &self.info
     }
 
@@ -129,7 +129,7 @@ impl LegacyRenderer {
     }
 
     /// Renders `scene` through the fixed-function pipeline to an 8-bit image, top row first.
-    pub fn render(&self, scene: &LoadedScene) -> Result<image::RgbaImage> {
+    pub(crate) fn render(&self, scene: &LoadedScene) -> Result<image::RgbaImage> {
         check_scene(scene)?;
         match self.ask(Request::Render(Box::new(scene.clone())))? {
             Reply::Image(image) => Ok(image),
@@ -139,7 +139,7 @@ impl LegacyRenderer {
 
     /// Uploads `scene` once, draws `warmup` frames, then times `frames` frames, each drawn
     /// and waited for with `glFinish` (wall clock: llvmpipe's timer queries are wrong).
-    pub fn time_frames(
+    pub(crate) fn time_frames(
         &self,
         scene: &LoadedScene,
         warmup: usize,

@@ -1,8 +1,8 @@
 //! The OpenGL renderer: uploads a loaded scene, draws it with the variant its options
 //! select, and reads the image back.
 
-pub mod turntable;
-pub mod viewer;
+pub(crate) mod turntable;
+pub(crate) mod viewer;
 
 use std::collections::HashMap;
 use std::collections::hash_map::Entry;
@@ -78,7 +78,7 @@ impl Renderer {
     }
 
     /// A renderer on a context someone else made current (a window's, for the viewer).
-    pub fn from_gl(gl: Arc<glow::Context>) -> Result<Self> {
+    pub(crate) fn from_gl(gl: Arc<glow::Context>) -> Result<Self> {
         let white = Texture::white(&gl)?;
         Ok(Renderer {
             programs: HashMap::new(),
@@ -92,17 +92,17 @@ impl Renderer {
     }
 
     /// The headless context, when this renderer made one.
-    pub fn headless(&self) -> Option<&HeadlessContext> {
+    pub(crate) fn headless(&self) -> Option<&HeadlessContext> {
         self.headless.as_ref()
     }
 
     /// The skips later uploads apply (all by default; see [`crate::scene::skip`]).
-    pub fn skips(&self) -> Skips {
+    pub(crate) fn skips(&self) -> Skips {
         self.skips
     }
 
     /// Sets the skips later uploads apply.
-    pub fn set_skips(&mut self, skips: Skips) {
+    pub(crate) fn set_skips(&mut self, skips: Skips) {
         self.skips = skips;
     }
 
@@ -126,7 +126,7 @@ impl Renderer {
     }
 
     /// Builds (once) and returns the program of `variant`.
-    pub fn program(&mut self, variant: Variant) -> Result<&Program> {
+    pub(crate) fn program(&mut self, variant: Variant) -> Result<&Program> {
         match self.programs.entry(variant) {
             Entry::Occupied(e) => Ok(e.into_mut()),
             Entry::Vacant(e) => Ok(e.insert(variant.build(&self.gl)?)),
@@ -151,7 +151,7 @@ impl Renderer {
 
     /// Uploads meshes, textures and uniforms to draw into the current default framebuffer
     /// (a window) of the scene's output size.
-    pub fn upload_for_window(&mut self, scene: &LoadedScene) -> Result<GpuScene> {
+    pub(crate) fn upload_for_window(&mut self, scene: &LoadedScene) -> Result<GpuScene> {
         let s = &scene.scene;
         let options = s.render;
         crate::pipeline::check(scene, options.shaders)?;
@@ -277,36 +277,51 @@ impl Renderer {
 }
 
 impl GpuScene {
+    /// Reads the last frame [`Renderer::draw`] drew back as an 8-bit image, top row first
+    /// (a scene uploaded with [`ColorFormat::Rgba8`]).
+    pub fn read_rgba8(&self) -> Result<image::RgbaImage> {
+        self.framebuffer()?.read_rgba8()
+    }
+
+    /// Reads the last frame back as linear floats, row-major, top row first (a scene
+    /// uploaded with [`ColorFormat::Rgba32F`]).
+    pub fn read_rgba32f(&self) -> Result<Vec<[f32; 4]>> {
+        self.framebuffer()?.read_rgba32f()
+    }
+
     /// The framebuffer the scene is drawn into.
-    pub fn framebuffer(&self) -> Result<&Framebuffer> {
+    pub(crate) fn framebuffer(&self) -> Result<&Framebuffer> {
         self.framebuffer
             .as_ref()
             .ok_or_else(|| Error::Gl("this scene draws into a window, not a framebuffer".into()))
     }
 
     /// Bytes of vertex and index data on the GPU.
-    pub fn gpu_bytes(&self) -> usize {
+    pub(crate) fn gpu_bytes(&self) -> usize {
         self.objects.iter().map(|o| o.mesh.gpu_bytes()).sum()
     }
 
     /// Number of objects.
-    pub fn object_count(&self) -> usize {
+    #[cfg(test)]
+    pub(crate) fn object_count(&self) -> usize {
         self.objects.len()
     }
 
     /// Objects the last placement left in view (all of them without frustum culling).
-    pub fn visible_count(&self) -> usize {
+    #[cfg(test)]
+    pub(crate) fn visible_count(&self) -> usize {
         self.objects.iter().filter(|o| o.visible).count()
     }
 
     /// Objects drawn with back faces culled.
-    pub fn culled_count(&self) -> usize {
+    #[cfg(test)]
+    pub(crate) fn culled_count(&self) -> usize {
         self.objects.iter().filter(|o| o.visible && o.cull).count()
     }
 
     /// Moves object `index` to the world-space `model` (a turntable): its uniforms, bounds,
     /// culling and the draw order follow.
-    pub fn set_model(&mut self, index: usize, model: &DMat4) {
+    pub(crate) fn set_model(&mut self, index: usize, model: &DMat4) {
         if index < self.objects.len() {
             let frame = &self.uniforms.frame;
             let model = &frame.model(model);

@@ -10,7 +10,7 @@ use crate::pipeline::Variant;
 /// only when it differs. Keys are plain data; a new scene (or an upload, which binds
 /// objects of its own) forgets everything.
 #[derive(Debug, Default)]
-pub struct Tracker {
+pub(crate) struct Tracker {
     scene: u64,
     fixed_state: bool,
     cull: Option<bool>,
@@ -22,13 +22,13 @@ pub struct Tracker {
 
 impl Tracker {
     /// Forgets everything.
-    pub fn invalidate(&mut self) {
+    pub(crate) fn invalidate(&mut self) {
         *self = Tracker::default();
     }
 
     /// Starts a frame of scene `id`; with `enabled` false, every question below answers
     /// "set it" (every uniform and state on every draw).
-    pub fn begin(&mut self, id: u64, enabled: bool) {
+    pub(crate) fn begin(&mut self, id: u64, enabled: bool) {
         if !enabled || id != self.scene {
             self.invalidate();
             self.scene = id;
@@ -36,34 +36,34 @@ impl Tracker {
     }
 
     /// Whether the fixed state (depth test, front face, clear values) must be set.
-    pub fn fixed_state(&mut self) -> bool {
+    pub(crate) fn fixed_state(&mut self) -> bool {
         !std::mem::replace(&mut self.fixed_state, true)
     }
 
     /// Whether culling must be switched to `on`.
-    pub fn cull(&mut self, on: bool) -> bool {
+    pub(crate) fn cull(&mut self, on: bool) -> bool {
         self.cull.replace(on) != Some(on)
     }
 
     /// Whether the program of `v` must be bound.
-    pub fn program(&mut self, v: Variant) -> bool {
+    pub(crate) fn program(&mut self, v: Variant) -> bool {
         self.program.replace(v) != Some(v)
     }
 
     /// Whether texture `key` must be bound to unit 0.
-    pub fn texture(&mut self, key: usize) -> bool {
+    pub(crate) fn texture(&mut self, key: usize) -> bool {
         self.texture.replace(key) != Some(key)
     }
 
     /// Whether the frame uniforms (camera, lights) of generation `generation` must be set
     /// on the program of `v`.
-    pub fn frame_uniforms(&mut self, v: Variant, generation: u64) -> bool {
+    pub(crate) fn frame_uniforms(&mut self, v: Variant, generation: u64) -> bool {
         self.frame.insert(v, generation) != Some(generation)
     }
 
     /// Whether object `index`'s uniforms of generation `generation` must be set on the
     /// program of `v`.
-    pub fn object_uniforms(&mut self, v: Variant, index: usize, generation: u64) -> bool {
+    pub(crate) fn object_uniforms(&mut self, v: Variant, index: usize, generation: u64) -> bool {
         self.object.insert(v, (index, generation)) != Some((index, generation))
     }
 }

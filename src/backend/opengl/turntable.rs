@@ -22,7 +22,7 @@ use crate::scene::load::LoadedScene;
 
 /// Where the frames go.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Sink {
+pub(crate) enum Sink {
     /// Numbered PNGs next to this path (`out.png` -> `out-0000.png`, ...).
     Pngs(PathBuf),
     /// One animated GIF.
@@ -31,7 +31,7 @@ pub enum Sink {
 
 impl Sink {
     /// The sink for an output path: `.png` gives numbered PNGs, `.gif` an animated GIF.
-    pub fn for_output(path: &Path) -> Result<Sink> {
+    pub(crate) fn for_output(path: &Path) -> Result<Sink> {
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
@@ -48,7 +48,7 @@ impl Sink {
 }
 
 /// The path of frame `index` of a numbered-PNG turntable: `out.png` -> `out-0007.png`.
-pub fn frame_path(output: &Path, index: usize) -> PathBuf {
+pub(crate) fn frame_path(output: &Path, index: usize) -> PathBuf {
     let stem = output
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -58,7 +58,7 @@ pub fn frame_path(output: &Path, index: usize) -> PathBuf {
 
 /// How a turntable is drawn.
 #[derive(Clone, Copy, Debug)]
-pub struct Turntable {
+pub(crate) struct Turntable {
     /// Frames (360/frames degrees apart).
     pub frames: usize,
     /// Pixel buffers and encoder threads (else the plain render-read-encode loop).
@@ -71,7 +71,7 @@ pub struct Turntable {
 
 impl Turntable {
     /// The pipelined turntable: 3 readbacks in flight, one encoder per core (at least 2).
-    pub fn pipelined(frames: usize) -> Self {
+    pub(crate) fn pipelined(frames: usize) -> Self {
         let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
         Turntable {
             frames,
@@ -82,7 +82,7 @@ impl Turntable {
     }
 
     /// The plain loop: render, read, encode, write, one frame after the other.
-    pub fn plain(frames: usize) -> Self {
+    pub(crate) fn plain(frames: usize) -> Self {
         Turntable {
             frames,
             pipelined: false,
@@ -94,7 +94,7 @@ impl Turntable {
 
 /// What a turntable run took.
 #[derive(Clone, Copy, Debug)]
-pub struct Stats {
+pub(crate) struct Stats {
     /// Frames written.
     pub frames: usize,
     /// From the first draw to the last file written.
@@ -103,13 +103,13 @@ pub struct Stats {
 
 impl Stats {
     /// Frames per second.
-    pub fn fps(&self) -> f64 {
+    pub(crate) fn fps(&self) -> f64 {
         self.frames as f64 / self.elapsed.as_secs_f64()
     }
 }
 
 /// The model matrix of an object in frame `index` of `frames`: turned about world Y.
-pub fn turned(model: &DMat4, index: usize, frames: usize) -> DMat4 {
+pub(crate) fn turned(model: &DMat4, index: usize, frames: usize) -> DMat4 {
     let angle = std::f64::consts::TAU * index as f64 / frames.max(1) as f64;
     DMat4::from_rotation_y(angle) * *model
 }
@@ -236,7 +236,7 @@ impl Finisher {
 }
 
 /// Draws the turntable of `scene` into `sink`.
-pub fn run(
+pub(crate) fn run(
     renderer: &mut Renderer,
     scene: &LoadedScene,
     sink: &Sink,

@@ -39,13 +39,13 @@ use crate::scene::skip::Skips;
 
 mod raster;
 
+pub(crate) use crate::pipeline::cpu::to_unorm8;
 use crate::pipeline::cpu::{ClipVertex, Shader, VertexInput, program};
-pub use crate::pipeline::cpu::{ExactShader, to_unorm8};
 
 /// A rendered image before quantization: linear RGB per pixel in f64, as the fragment
 /// shader wrote it (not clamped), and which pixels a fragment was written to.
 #[derive(Clone, Debug, PartialEq)]
-pub struct LinearImage {
+pub(crate) struct LinearImage {
     /// Width in pixels.
     pub width: u32,
     /// Height in pixels.
@@ -59,22 +59,24 @@ pub struct LinearImage {
 
 impl LinearImage {
     /// The colour of pixel `(x, y)`, `y = 0` at the top.
-    pub fn pixel(&self, x: u32, y: u32) -> [f64; 3] {
+    #[cfg(test)]
+    pub(crate) fn pixel(&self, x: u32, y: u32) -> [f64; 3] {
         self.pixels[self.index(x, y)]
     }
 
     /// Whether a fragment was written to pixel `(x, y)`, `y = 0` at the top.
-    pub fn is_covered(&self, x: u32, y: u32) -> bool {
+    #[cfg(test)]
+    pub(crate) fn is_covered(&self, x: u32, y: u32) -> bool {
         self.covered[self.index(x, y)]
     }
 
     /// The number of covered pixels.
-    pub fn covered_count(&self) -> usize {
+    pub(crate) fn covered_count(&self) -> usize {
         self.covered.iter().filter(|&&c| c).count()
     }
 
     /// The number of NaN or infinite channels.
-    pub fn nonfinite_count(&self) -> usize {
+    pub(crate) fn nonfinite_count(&self) -> usize {
         self.pixels
             .iter()
             .flatten()
@@ -84,7 +86,7 @@ impl LinearImage {
 
     /// The 8-bit image the GL renderer's RGBA8 framebuffer would hold: each channel
     /// through [`to_unorm8`], alpha 255 (the shaders write 1; the clear writes 1).
-    pub fn to_rgba8(&self) -> image::RgbaImage {
+    pub(crate) fn to_rgba8(&self) -> image::RgbaImage {
         let mut out = image::RgbaImage::new(self.width, self.height);
         for (px, c) in out.pixels_mut().zip(&self.pixels) {
             *px = image::Rgba([to_unorm8(c[0]), to_unorm8(c[1]), to_unorm8(c[2]), 255]);
@@ -92,6 +94,7 @@ impl LinearImage {
         out
     }
 
+    #[cfg(test)]
     fn index(&self, x: u32, y: u32) -> usize {
         assert!(
             x < self.width && y < self.height,
@@ -107,19 +110,19 @@ impl LinearImage {
 ///
 /// Refuses the scenes the GL renderer refuses: the tutorial shader set takes exactly one
 /// light, the corrected set 1 to [`crate::scene::MAX_LIGHTS`] ([`crate::pipeline::check`]).
-pub fn render(scene: &LoadedScene) -> Result<image::RgbaImage> {
+pub(crate) fn render(scene: &LoadedScene) -> Result<image::RgbaImage> {
     render_with(scene, &Skips::default())
 }
 
 /// [`render`] as a GL renderer with `skips` ([`crate::backend::opengl::Renderer::skips`]) draws.
-pub fn render_with(scene: &LoadedScene, skips: &Skips) -> Result<image::RgbaImage> {
+pub(crate) fn render_with(scene: &LoadedScene, skips: &Skips) -> Result<image::RgbaImage> {
     Ok(render_linear_with(scene, skips)?.to_rgba8())
 }
 
 /// Renders `scene` in f64, giving each pixel's colour before the framebuffer's clamp and
 /// quantization, and the coverage mask, as the GL renderer does with its default skips.
 /// Same validation as [`render`].
-pub fn render_linear(scene: &LoadedScene) -> Result<LinearImage> {
+pub(crate) fn render_linear(scene: &LoadedScene) -> Result<LinearImage> {
     render_linear_with(scene, &Skips::default())
 }
 
@@ -132,7 +135,7 @@ pub fn render_linear(scene: &LoadedScene) -> Result<LinearImage> {
 /// matters where two objects tie exactly in the depth buffer). Frustum culling drops only
 /// objects that clipping would leave empty; the specialised shader variants compute what
 /// the general one does (the reference takes the specialised variant either way).
-pub fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearImage> {
+pub(crate) fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearImage> {
     let s = &scene.scene;
     crate::pipeline::check(scene, s.render.shaders)?;
     let (width, height) = (s.output.width, s.output.height);
@@ -217,7 +220,8 @@ pub fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<LinearIm
 /// [`crate::scene::skip::closed_objects`], with the model matrix, bounds and view frustum the GL
 /// renderer uses. (The GL renderer's [`crate::backend::opengl::GpuScene::culled_count`] counts the
 /// visible ones.)
-pub fn culled_objects(scene: &LoadedScene, skips: &Skips) -> Vec<bool> {
+#[cfg(test)]
+pub(crate) fn culled_objects(scene: &LoadedScene, skips: &Skips) -> Vec<bool> {
     crate::scene::skip::cull_decisions(scene, skips, &FrameUniforms::new(&scene.scene))
 }
 

@@ -22,7 +22,7 @@ use crate::pipeline::cpu::{ClipVertex, FlatVaryings, Varyings};
 /// evaluates the three edge functions exactly in integers at the pixel centres. Whether a
 /// pixel centre very close to an edge is inside is decided by that snapped edge, not by
 /// the exact one, so the reference snaps the same way. Measured without the snapping
-/// (16 sub-pixel bits instead of 8) on tests/reference.rs's 256x256 scenes: under flat
+/// (16 sub-pixel bits instead of 8) on src/tests/reference.rs's 256x256 scenes: under flat
 /// shading 8 pixels of the bunny, 6 of the sphere and 2 of the floor go to the triangle on
 /// the other side of an edge (a facet of another colour: up to 63 LSB off), and one
 /// silhouette pixel of the crate and of the sphere changes coverage; with it, none. The
@@ -127,7 +127,7 @@ impl Edge {
     /// that Gallium's "top" is GL's bottom (a window's framebuffer, which Mesa flips, may
     /// well get top-left in GL's coordinates instead). Read on the image as stored (row 0
     /// at the top), it is the familiar top-left rule. `fill_rule_matches_gl` in
-    /// tests/reference.rs measures it on edges through pixel centres: with "left and top"
+    /// src/tests/reference.rs measures it on edges through pixel centres: with "left and top"
     /// every centre on a horizontal edge goes to the other triangle.
     fn new(a: [i64; 2], b: [i64; 2]) -> Self {
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
@@ -181,7 +181,7 @@ pub(crate) struct Setup {
 /// `generate_viewport`), in f32: `r = 1 / w`, then `(x r) s + s` with `s = width / 2` as a
 /// fused multiply-add (`lp_build_fmuladd`). They decide, after snapping, which triangle
 /// covers a pixel centre next to an edge, and a pixel centre within the f32 rounding of an
-/// edge is decided by that rounding. Measured on tests/legacy.rs's 256x256 bunny (flat
+/// edge is decided by that rounding. Measured on src/tests/legacy/'s 256x256 bunny (flat
 /// shading, one point light, default camera), for the corrected set (both flat methods)
 /// and the fixed-function set: in f64, one pixel goes to the neighbouring facet (65-67 LSB
 /// off), and one of the fixed-function set's torus; in f32, none. Depth stays in f64.

@@ -16,7 +16,7 @@ const BUILTIN: &str = include_str!("../../../assets/frontier.toml");
 
 /// Which points are on the Pareto frontier of (time, error), both to be minimised: a point
 /// is on it when no other point is at most as slow and at most as wrong and better in one.
-pub fn pareto(points: &[(f64, f64)]) -> Vec<bool> {
+pub(crate) fn pareto(points: &[(f64, f64)]) -> Vec<bool> {
     points
         .iter()
         .map(|&(t, e)| {
@@ -28,7 +28,7 @@ pub fn pareto(points: &[(f64, f64)]) -> Vec<bool> {
 }
 
 /// The index of the fastest point whose error is within `budget`.
-pub fn cheapest_within(points: &[(f64, f64)], budget: f64) -> Option<usize> {
+pub(crate) fn cheapest_within(points: &[(f64, f64)], budget: f64) -> Option<usize> {
     points
         .iter()
         .enumerate()
@@ -40,7 +40,7 @@ pub fn cheapest_within(points: &[(f64, f64)], budget: f64) -> Option<usize> {
 /// One measured configuration in the frontier file.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Point {
+pub(crate) struct Point {
     /// Shading model.
     pub shading: ShadingModel,
     /// Segments (rings = segments / 2).
@@ -57,7 +57,7 @@ pub struct Point {
 /// The points of one primitive at one size under one reflection model.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Group {
+pub(crate) struct Group {
     /// `sphere` or `torus`.
     pub primitive: String,
     /// Image width of the measurement.
@@ -73,7 +73,7 @@ pub struct Group {
 /// The frontier file.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Frontier {
+pub(crate) struct Frontier {
     /// The driver it was measured on.
     pub renderer: String,
     /// The groups.
@@ -83,7 +83,7 @@ pub struct Frontier {
 
 /// What `render --max-rmse` changed in a scene.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Choice {
+pub(crate) struct Choice {
     /// The shading model chosen for the scene.
     pub shading: ShadingModel,
     /// (object index, segments) for each sphere or torus retessellated.
@@ -96,13 +96,13 @@ pub struct Choice {
 
 impl Frontier {
     /// The frontier built into the binary (`assets/frontier.toml` at build time).
-    pub fn builtin() -> Self {
+    pub(crate) fn builtin() -> Self {
         Frontier::parse(BUILTIN, Path::new("assets/frontier.toml (built in)"))
             .expect("the built-in frontier parses")
     }
 
     /// Reads a frontier file.
-    pub fn load(path: &Path) -> Result<Self> {
+    pub(crate) fn load(path: &Path) -> Result<Self> {
         let bytes = crate::files::read_bounded(path, crate::files::MAX_TEXT_FILE_BYTES)?;
         let text = String::from_utf8(bytes).map_err(|_| Error::Scene {
             path: path.into(),
@@ -112,7 +112,7 @@ impl Frontier {
     }
 
     /// Parses frontier TOML; `label` names it in errors.
-    pub fn parse(text: &str, label: &Path) -> Result<Self> {
+    pub(crate) fn parse(text: &str, label: &Path) -> Result<Self> {
         toml::from_str(text).map_err(|e| Error::Scene {
             path: label.into(),
             message: e.message().to_owned(),
@@ -120,7 +120,7 @@ impl Frontier {
     }
 
     /// The sweep's sphere and torus points as a frontier, its Pareto points marked.
-    pub fn from_sweep(renderer: &str, points: &[SweepPoint]) -> Self {
+    pub(crate) fn from_sweep(renderer: &str, points: &[SweepPoint]) -> Self {
         let mut groups: Vec<Group> = Vec::new();
         for p in points.iter().filter(|p| p.model.tessellated()) {
             let key = (p.model.name(), p.width, p.height, p.reflection);
@@ -161,7 +161,7 @@ impl Frontier {
     }
 
     /// The file's text: one line per point.
-    pub fn to_toml(&self) -> String {
+    pub(crate) fn to_toml(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(
             s,
@@ -191,7 +191,7 @@ impl Frontier {
 
     /// The group of `primitive` under `reflection` measured at the size nearest `size` (by
     /// pixel count, in ratio).
-    pub fn group(
+    pub(crate) fn group(
         &self,
         primitive: &str,
         reflection: ReflectionModel,
@@ -219,7 +219,7 @@ impl Frontier {
     /// (under the shading model that is most accurate overall), and `within_budget` is
     /// false. `None` when the scene has no sphere or torus, or the file has no group for
     /// them.
-    pub fn apply(&self, scene: &mut Scene, max_rmse: f64) -> Option<Choice> {
+    pub(crate) fn apply(&self, scene: &mut Scene, max_rmse: f64) -> Option<Choice> {
         let size = (scene.output.width, scene.output.height);
         let reflection = scene.render.reflection;
         let objects: Vec<(usize, Model, &Group)> = scene

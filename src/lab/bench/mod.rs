@@ -3,12 +3,12 @@
 //! milliseconds), the time-against-error sweep and its Pareto frontier, the before/after
 //! measurements of each skip, scaling, and the report files.
 
-pub mod frontier;
-pub mod plot;
-pub mod report;
-pub mod scaling;
-pub mod skips;
-pub mod sweep;
+pub(crate) mod frontier;
+pub(crate) mod plot;
+pub(crate) mod report;
+pub(crate) mod scaling;
+pub(crate) mod skips;
+pub(crate) mod sweep;
 
 use std::time::{Duration, Instant};
 
@@ -20,7 +20,7 @@ use crate::scene::load::LoadedScene;
 
 /// Summary of a run of frames.
 #[derive(Clone, Copy, Debug)]
-pub struct FrameStats {
+pub(crate) struct FrameStats {
     /// Frames timed (after the warm-up).
     pub frames: usize,
     /// Median frame time.
@@ -33,7 +33,7 @@ pub struct FrameStats {
 
 impl FrameStats {
     /// Statistics of a set of frame times (at least one).
-    pub fn from_times(mut times: Vec<Duration>) -> Self {
+    pub(crate) fn from_times(mut times: Vec<Duration>) -> Self {
         times.sort_unstable();
         let at = |q: f64| times[((times.len() - 1) as f64 * q).round() as usize];
         FrameStats {
@@ -47,7 +47,7 @@ impl FrameStats {
 
 /// Times `frames` frames of `scene` after `warmup` untimed ones: each frame is clear, draw
 /// and `glFinish`, timed by wall clock; no readback.
-pub fn time_frames(
+pub(crate) fn time_frames(
     renderer: &mut Renderer,
     scene: &LoadedScene,
     warmup: usize,
@@ -60,7 +60,7 @@ pub fn time_frames(
 /// How many frames a measurement takes: `warmup` untimed, then timed frames until both
 /// `min_frames` and `budget` are reached, or `max_frames`.
 #[derive(Clone, Copy, Debug)]
-pub struct Timing {
+pub(crate) struct Timing {
     /// Untimed frames first (shader compilation on first use, caches).
     pub warmup: usize,
     /// Timed frames at least.
@@ -73,7 +73,7 @@ pub struct Timing {
 
 impl Timing {
     /// A fixed number of frames.
-    pub fn frames(warmup: usize, frames: usize) -> Self {
+    pub(crate) fn frames(warmup: usize, frames: usize) -> Self {
         Timing {
             warmup,
             min_frames: frames.max(1),
@@ -86,7 +86,7 @@ impl Timing {
 /// Times frames of an uploaded scene (clear, draw, `glFinish`; no readback). With
 /// `timer`, each timed frame is also bracketed by a `GL_TIME_ELAPSED` query, whose median
 /// is returned second (only meaningful where [`crate::gl::timer_queries_valid`]).
-pub fn time_uploaded(
+pub(crate) fn time_uploaded(
     renderer: &mut Renderer,
     gpu: &GpuScene,
     timing: &Timing,
@@ -121,12 +121,12 @@ pub fn time_uploaded(
 }
 
 /// Milliseconds of a duration, for tables.
-pub fn ms(d: Duration) -> f64 {
+pub(crate) fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
 /// The six combinations of the tutorial, in the order the docs show them.
-pub fn six_combinations() -> [(ShadingModel, ReflectionModel); 6] {
+pub(crate) fn six_combinations() -> [(ShadingModel, ReflectionModel); 6] {
     let mut out = [(ShadingModel::Flat, ReflectionModel::Phong); 6];
     let mut i = 0;
     for r in [ReflectionModel::Phong, ReflectionModel::BlinnPhong] {
@@ -143,7 +143,7 @@ pub fn six_combinations() -> [(ShadingModel, ReflectionModel); 6] {
 }
 
 /// A progress bar on stderr (hidden when stderr is not a terminal).
-pub fn progress_bar(total: usize, what: &str) -> indicatif::ProgressBar {
+pub(crate) fn progress_bar(total: usize, what: &str) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(total as u64);
     let style = indicatif::ProgressStyle::with_template(
         "{prefix} [{bar:30}] {pos}/{len} {elapsed_precise} eta {eta} {msg}",
@@ -156,7 +156,11 @@ pub fn progress_bar(total: usize, what: &str) -> indicatif::ProgressBar {
 }
 
 /// Writes `text` to `dir/name` (creating `dir`), atomically.
-pub fn write_file(dir: &std::path::Path, name: &str, text: &str) -> Result<std::path::PathBuf> {
+pub(crate) fn write_file(
+    dir: &std::path::Path,
+    name: &str,
+    text: &str,
+) -> Result<std::path::PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
     let path = dir.join(name);
     crate::output::write_atomically(&path, text.as_bytes())?;
@@ -167,7 +171,7 @@ pub fn write_file(dir: &std::path::Path, name: &str, text: &str) -> Result<std::
 /// `sweep.md` (every point), `pareto-<reflection>.png`, `sweep-summary.md` (the section
 /// of `BENCHMARKS.md`) into `out`, and the frontier file to `frontier`. Returns the
 /// recommendations table, which `bench` prints.
-pub fn sweep_suite(
+pub(crate) fn sweep_suite(
     renderer: &mut Renderer,
     quick: bool,
     out: &std::path::Path,
@@ -251,7 +255,11 @@ pub fn sweep_suite(
 
 /// The skips suite: every skip before and after, in one run; writes `skips.md` (the
 /// section of `BENCHMARKS.md`) into `out` and returns its table.
-pub fn skips_suite(renderer: &mut Renderer, quick: bool, out: &std::path::Path) -> Result<String> {
+pub(crate) fn skips_suite(
+    renderer: &mut Renderer,
+    quick: bool,
+    out: &std::path::Path,
+) -> Result<String> {
     let bar = progress_bar(0, "skips");
     let measurements = skips::run(renderer, quick, |done, total, label| {
         bar.set_length(total as u64);
@@ -277,7 +285,7 @@ pub fn skips_suite(renderer: &mut Renderer, quick: bool, out: &std::path::Path) 
 
 /// The scaling suite: frame time against triangles and pixels, memory against
 /// triangles; writes `scaling.png` and `scaling.md` into `out` and returns the slopes.
-pub fn scaling_suite(
+pub(crate) fn scaling_suite(
     renderer: &mut Renderer,
     quick: bool,
     out: &std::path::Path,
@@ -308,7 +316,7 @@ pub fn scaling_suite(
 /// (`quick`: 6 frames at 256x192), the plain loop against the pipelined one, to numbered
 /// PNGs and to a GIF, with the render-only and encode-only times per frame that bound it.
 /// Writes `turntable.md` into `out` and returns its table.
-pub fn turntable_suite(
+pub(crate) fn turntable_suite(
     renderer: &mut Renderer,
     quick: bool,
     out: &std::path::Path,
@@ -473,7 +481,7 @@ type TargetRow = (String, String, String);
 /// The targets on this machine, each measured in this run (the end-to-end
 /// `render` time is measured by `scripts/benchmarks.sh`, from outside the process).
 /// Writes `targets.md` into `out` and returns its table.
-pub fn targets_suite(
+pub(crate) fn targets_suite(
     renderer: &mut Renderer,
     quick: bool,
     out: &std::path::Path,

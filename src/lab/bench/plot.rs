@@ -13,14 +13,14 @@ use plotters::prelude::*;
 use crate::error::{Error, Result};
 
 /// A colour, RGB.
-pub type Colour = (u8, u8, u8);
+pub(crate) type Colour = (u8, u8, u8);
 
 /// The shading models' colours: flat, Gouraud, Phong.
-pub const SHADING_COLOURS: [Colour; 3] = [(214, 39, 40), (44, 160, 44), (31, 119, 180)];
+pub(crate) const SHADING_COLOURS: [Colour; 3] = [(214, 39, 40), (44, 160, 44), (31, 119, 180)];
 
 /// One set of points in a panel.
 #[derive(Clone, Debug)]
-pub struct Series {
+pub(crate) struct Series {
     /// Legend entry (empty: none).
     pub label: String,
     /// Colour.
@@ -35,7 +35,7 @@ pub struct Series {
 
 /// One chart.
 #[derive(Clone, Debug)]
-pub struct Panel {
+pub(crate) struct Panel {
     /// Title above the chart.
     pub title: String,
     /// X axis description.
@@ -97,7 +97,12 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
 }
 
 /// Draws `panels` in a grid of `columns`, each `panel_size` pixels, into a PNG at `path`.
-pub fn draw(path: &Path, panels: &[Panel], columns: usize, panel_size: (u32, u32)) -> Result<()> {
+pub(crate) fn draw(
+    path: &Path,
+    panels: &[Panel],
+    columns: usize,
+    panel_size: (u32, u32),
+) -> Result<()> {
     let columns = columns.max(1);
     let rows = panels.len().div_ceil(columns).max(1);
     let (w, h) = (panel_size.0 * columns as u32, panel_size.1 * rows as u32);
@@ -226,7 +231,7 @@ fn draw_panel<DB: DrawingBackend>(
 }
 
 /// `v` with at most three significant digits and no trailing zeros.
-pub fn significant(v: f64) -> String {
+pub(crate) fn significant(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }
@@ -241,7 +246,7 @@ pub fn significant(v: f64) -> String {
 
 /// Least-squares fit of `log y = slope * log x + c` over the points with x, y > 0:
 /// (slope, c), or `None` with fewer than two distinct x.
-pub fn log_log_slope(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+pub(crate) fn log_log_slope(points: &[(f64, f64)]) -> Option<(f64, f64)> {
     let pts: Vec<(f64, f64)> = points
         .iter()
         .filter(|(x, y)| *x > 0.0 && *y > 0.0)

@@ -12,15 +12,15 @@ use crate::lab::markdown::{Align, Table};
 use crate::scene::lighting::{ReflectionModel, ShadingModel};
 
 /// The error budgets the recommendations are given for, RMSE in LSB.
-pub const BUDGETS: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
+pub(crate) const BUDGETS: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
 
 /// The CSV header.
-pub const CSV_HEADER: &str = "model,segments,triangles,width,height,shading,reflection,frames,\
+pub(crate) const CSV_HEADER: &str = "model,segments,triangles,width,height,shading,reflection,frames,\
 median_ms,p10_ms,p90_ms,gpu_ms,rmse_lsb,psnr_db,flip_mean,max_abs_lsb,peak_lsb,\
 compared_pixels,masked_pixels,coverage_mismatches,truth,pareto";
 
 /// The points grouped as the frontier is: (model, width, height, reflection).
-pub fn groups(points: &[SweepPoint]) -> Vec<Vec<&SweepPoint>> {
+pub(crate) fn groups(points: &[SweepPoint]) -> Vec<Vec<&SweepPoint>> {
     let mut out: Vec<Vec<&SweepPoint>> = Vec::new();
     for p in points {
         let key = |q: &SweepPoint| (q.model, q.width, q.height, q.reflection);
@@ -39,7 +39,7 @@ fn time_error(g: &[&SweepPoint]) -> Vec<(f64, f64)> {
 }
 
 /// Whether each point is on its group's frontier, in the order of `points`.
-pub fn on_frontier(points: &[SweepPoint]) -> Vec<bool> {
+pub(crate) fn on_frontier(points: &[SweepPoint]) -> Vec<bool> {
     let mut flags = vec![false; points.len()];
     for g in groups(points) {
         for (p, on) in g.iter().zip(pareto(&time_error(&g))) {
@@ -54,7 +54,7 @@ pub fn on_frontier(points: &[SweepPoint]) -> Vec<bool> {
 }
 
 /// The CSV, one line per point.
-pub fn csv(points: &[SweepPoint]) -> String {
+pub(crate) fn csv(points: &[SweepPoint]) -> String {
     let mut s = format!("{CSV_HEADER}\n");
     for (p, on) in points.iter().zip(on_frontier(points)) {
         let m = &p.metrics;
@@ -100,7 +100,7 @@ fn config(p: &SweepPoint) -> String {
 }
 
 /// The full table in Markdown.
-pub fn table(points: &[SweepPoint]) -> String {
+pub(crate) fn table(points: &[SweepPoint]) -> String {
     use Align::{Center, Left, Right};
     let mut t = Table::new([
         ("model", Left),
@@ -143,7 +143,7 @@ pub fn table(points: &[SweepPoint]) -> String {
 }
 
 /// For each group and budget, the cheapest configuration within it (Markdown).
-pub fn recommendations(points: &[SweepPoint]) -> String {
+pub(crate) fn recommendations(points: &[SweepPoint]) -> String {
     let mut t = Table::new([
         ("model", Align::Left),
         ("size", Align::Left),
@@ -178,7 +178,7 @@ fn shading_index(s: ShadingModel) -> usize {
 
 /// The time-against-error chart of one reflection model: a panel per (model, size), a
 /// colour per shading model, the Pareto frontier as a black line.
-pub fn chart(points: &[SweepPoint], reflection: ReflectionModel, path: &Path) -> Result<()> {
+pub(crate) fn chart(points: &[SweepPoint], reflection: ReflectionModel, path: &Path) -> Result<()> {
     let mut panels = Vec::new();
     let mut sizes: Vec<(u32, u32)> = points.iter().map(|p| (p.width, p.height)).collect();
     sizes.sort_unstable();

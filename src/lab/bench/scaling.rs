@@ -17,7 +17,7 @@ use crate::scene::load::LoadedScene;
 
 /// One triangle-count point.
 #[derive(Clone, Debug)]
-pub struct TrianglePoint {
+pub(crate) struct TrianglePoint {
     /// Sphere segments (rings = segments / 2).
     pub segments: u32,
     /// Triangles.
@@ -36,7 +36,7 @@ pub struct TrianglePoint {
 
 /// One pixel-count point.
 #[derive(Clone, Debug)]
-pub struct PixelPoint {
+pub(crate) struct PixelPoint {
     /// Image size.
     pub size: (u32, u32),
     /// Shading model.
@@ -46,7 +46,7 @@ pub struct PixelPoint {
 }
 
 /// `VmHWM` or `VmRSS` (or any `kB` line) of `/proc/self/status`, in bytes.
-pub fn proc_status_bytes(key: &str) -> Option<u64> {
+pub(crate) fn proc_status_bytes(key: &str) -> Option<u64> {
     let text = std::fs::read_to_string("/proc/self/status").ok()?;
     text.lines()
         .find_map(|l| l.strip_prefix(key)?.strip_prefix(':'))
@@ -56,7 +56,7 @@ pub fn proc_status_bytes(key: &str) -> Option<u64> {
 }
 
 /// Segments for about 1e2 .. 1e7 triangles in half-decade steps (`quick`: up to 1e4).
-pub fn segment_steps(quick: bool) -> Vec<u32> {
+pub(crate) fn segment_steps(quick: bool) -> Vec<u32> {
     let all = [12, 20, 34, 58, 102, 180, 318, 566, 1002, 1780, 3164];
     if quick {
         all[..5].to_vec()
@@ -78,7 +78,7 @@ fn timing(quick: bool, triangles: usize) -> Timing {
 }
 
 /// Frame time and memory against triangle count, at 1024x768 (`quick`: 256x192).
-pub fn triangles(
+pub(crate) fn triangles(
     renderer: &mut Renderer,
     quick: bool,
     mut progress: impl FnMut(&str),
@@ -109,7 +109,7 @@ pub fn triangles(
 }
 
 /// Frame time against pixel count: the bunny at 128x96 to 4096x3072 (`quick`: to 512x384).
-pub fn pixels(
+pub(crate) fn pixels(
     renderer: &mut Renderer,
     quick: bool,
     mut progress: impl FnMut(&str),
@@ -212,7 +212,7 @@ fn frame_time_panel(
 }
 
 /// The scaling section of `BENCHMARKS.md` and its chart (`scaling.png` in `out`).
-pub fn report(
+pub(crate) fn report(
     tris: &[TrianglePoint],
     pix: &[PixelPoint],
     out: &Path,

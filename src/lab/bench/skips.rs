@@ -20,7 +20,7 @@ use crate::scene::{Light, Scene};
 
 /// One skip's measurement.
 #[derive(Clone, Debug)]
-pub struct Measurement {
+pub(crate) struct Measurement {
     /// What is skipped.
     pub skip: String,
     /// The scene it was measured on.
@@ -35,7 +35,7 @@ pub struct Measurement {
 
 impl Measurement {
     /// Time saved, as a share of the time before (negative: slower).
-    pub fn gain(&self) -> f64 {
+    pub(crate) fn gain(&self) -> f64 {
         1.0 - self.after.median.as_secs_f64() / self.before.median.as_secs_f64()
     }
 }
@@ -349,7 +349,7 @@ fn frames(
 }
 
 /// Runs every experiment: `rounds` alternations of `per_round` frames before and after.
-pub fn run(
+pub(crate) fn run(
     renderer: &mut Renderer,
     quick: bool,
     progress: impl FnMut(usize, usize, &str),
@@ -359,7 +359,7 @@ pub fn run(
 
 /// The specialised variant against the general shader on the untextured, specular-free
 /// bunny with Phong shading (a target of the issue).
-pub fn specialised_vs_general(renderer: &mut Renderer, quick: bool) -> Result<Measurement> {
+pub(crate) fn specialised_vs_general(renderer: &mut Renderer, quick: bool) -> Result<Measurement> {
     run_matching(renderer, quick, "specialised variant", |_, _, _| {})?
         .into_iter()
         .next()
@@ -414,7 +414,7 @@ fn run_matching(
 /// The normal matrix of a rotation times a uniform scale: nanoseconds per call of
 /// `normal_matrix` (singularity test, inverse, transpose) and of the skip it could take
 /// (test for a rotation times a uniform scale s, then M / s^2).
-pub fn normal_matrix_ns(calls: usize) -> (f64, f64) {
+pub(crate) fn normal_matrix_ns(calls: usize) -> (f64, f64) {
     let models: Vec<DMat4> = (0..64)
         .map(|i| {
             DMat4::from_scale_rotation_translation(
@@ -454,7 +454,7 @@ pub fn normal_matrix_ns(calls: usize) -> (f64, f64) {
 
 /// The noise floor of a run: the control's |gain| (the same skips before and after), at
 /// least 3%.
-pub fn noise_floor(measurements: &[Measurement]) -> f64 {
+pub(crate) fn noise_floor(measurements: &[Measurement]) -> f64 {
     measurements
         .iter()
         .find(|m| m.skip.starts_with("none (control"))
@@ -464,7 +464,7 @@ pub fn noise_floor(measurements: &[Measurement]) -> f64 {
 
 /// The Markdown table of the measurements, with the normal-matrix line; "verdict" holds a
 /// gain against the run's noise floor ([`noise_floor`]).
-pub fn table(measurements: &[Measurement], normal: (f64, f64)) -> String {
+pub(crate) fn table(measurements: &[Measurement], normal: (f64, f64)) -> String {
     let noise = noise_floor(measurements);
     let verdict = |gain: f64| {
         if gain > noise {

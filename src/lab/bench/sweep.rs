@@ -25,7 +25,7 @@ const TORUS_TOML: &str = include_str!("../../../assets/scenes/torus.toml");
 
 /// What the sweep draws.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Model {
+pub(crate) enum Model {
     /// `accuracy::sphere_scene`: a lit UV sphere of N segments and N/2 rings.
     Sphere,
     /// `assets/scenes/torus.toml` with N segments and N/2 rings.
@@ -36,7 +36,7 @@ pub enum Model {
 
 impl Model {
     /// Lower-case name, as the CSV and the frontier file write it.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Model::Sphere => "sphere",
             Model::Torus => "torus",
@@ -45,7 +45,7 @@ impl Model {
     }
 
     /// Whether the model's tessellation is a parameter (sphere, torus).
-    pub fn tessellated(self) -> bool {
+    pub(crate) fn tessellated(self) -> bool {
         self != Model::Bunny
     }
 }
@@ -57,7 +57,7 @@ impl std::fmt::Display for Model {
 }
 
 /// Rings for `segments` segments, as the sweep (and `render --max-rmse`) tessellates.
-pub fn rings_for(model: Model, segments: u32) -> u32 {
+pub(crate) fn rings_for(model: Model, segments: u32) -> u32 {
     match model {
         Model::Torus => (segments / 2).max(3),
         _ => (segments / 2).max(2),
@@ -65,7 +65,7 @@ pub fn rings_for(model: Model, segments: u32) -> u32 {
 }
 
 /// The sweep's scene for one point.
-pub fn scene_for(
+pub(crate) fn scene_for(
     model: Model,
     segments: u32,
     shading: ShadingModel,
@@ -103,7 +103,7 @@ pub fn scene_for(
 
 /// What the sweep covers.
 #[derive(Clone, Debug)]
-pub struct SweepConfig {
+pub(crate) struct SweepConfig {
     /// Shading models (flat uses duplicated vertices, the default method).
     pub shadings: Vec<ShadingModel>,
     /// Reflection models.
@@ -129,7 +129,7 @@ const ALL_SHADINGS: [ShadingModel; 3] = [
 impl SweepConfig {
     /// The full sweep: 3 shadings x 2 reflections x (8 sphere + 8 torus tessellations of 8
     /// to 1024 segments + the bunny) x 2 sizes = 204 points, a few minutes on 2 cores.
-    pub fn full() -> Self {
+    pub(crate) fn full() -> Self {
         let segments = vec![8, 16, 32, 64, 128, 256, 512, 1024];
         SweepConfig {
             shadings: ALL_SHADINGS.to_vec(),
@@ -149,7 +149,7 @@ impl SweepConfig {
 
     /// A small sweep for CI (a few seconds): 3 shadings x Blinn-Phong x (2 sphere + 1 torus
     /// tessellations) at 128x128.
-    pub fn quick() -> Self {
+    pub(crate) fn quick() -> Self {
         SweepConfig {
             shadings: ALL_SHADINGS.to_vec(),
             reflections: vec![ReflectionModel::BlinnPhong],
@@ -182,20 +182,15 @@ impl SweepConfig {
     }
 
     /// Number of points.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         let tess: usize = self.models().iter().map(|(_, s)| s.len()).sum();
         tess * self.shadings.len() * self.reflections.len() * self.sizes.len()
-    }
-
-    /// Whether the sweep has no point.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 }
 
 /// One measured point.
 #[derive(Clone, Debug)]
-pub struct SweepPoint {
+pub(crate) struct SweepPoint {
     /// What was drawn.
     pub model: Model,
     /// Segments (0 for the bunny).
@@ -223,12 +218,12 @@ pub struct SweepPoint {
 
 impl SweepPoint {
     /// Median frame time in milliseconds.
-    pub fn median_ms(&self) -> f64 {
+    pub(crate) fn median_ms(&self) -> f64 {
         crate::lab::bench::ms(self.frame.median)
     }
 
     /// What the error was measured against.
-    pub fn truth(&self) -> &'static str {
+    pub(crate) fn truth(&self) -> &'static str {
         if self.model.tessellated() {
             "analytic"
         } else {
@@ -275,7 +270,7 @@ fn truth_of(model: Model, scene: &Scene) -> Result<Truth> {
 
 /// The index of the brightest (R + G + B) covered, unmasked pixel; among equally bright
 /// ones (a saturated highlight), the one nearest their centroid.
-pub fn highlight_peak(
+pub(crate) fn highlight_peak(
     image: &image::RgbaImage,
     mask: Option<&[bool]>,
     background: [u8; 3],
@@ -304,7 +299,7 @@ pub fn highlight_peak(
 }
 
 /// Runs the sweep; `progress` is called after each point with (done, total, label).
-pub fn run(
+pub(crate) fn run(
     renderer: &mut Renderer,
     config: &SweepConfig,
     mut progress: impl FnMut(usize, usize, &str),

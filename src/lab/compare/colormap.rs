@@ -7,7 +7,7 @@
 /// `matplotlib.cm.magma(numpy.linspace(0, 1, 256))`, dropping alpha and printing each
 /// component with `{:.6f}`; the six decimals are exact: they equal
 /// `matplotlib._cm_listed._magma_data`, the table matplotlib itself ships.
-pub const MAGMA: [[f64; 3]; 256] = [
+pub(crate) const MAGMA: [[f64; 3]; 256] = [
     [0.001462, 0.000466, 0.013866],
     [0.002258, 0.001295, 0.018331],
     [0.003279, 0.002305, 0.023708],
@@ -267,13 +267,14 @@ pub const MAGMA: [[f64; 3]; 256] = [
 ];
 
 /// Entry `index` of [`MAGMA`] in 8 bits per channel (each component times 255, rounded).
-pub fn magma_rgb8(index: u8) -> [u8; 3] {
+pub(crate) fn magma_rgb8(index: u8) -> [u8; 3] {
     MAGMA[usize::from(index)].map(|c| (c * 255.0).round() as u8)
 }
 
 /// The magma colour of `t` in `[0, 1]` (clamped; NaN maps to 0), in 8 bits: the entry
 /// nearest to `t * 255`.
-pub fn magma_at(t: f64) -> [u8; 3] {
+#[cfg(test)]
+pub(crate) fn magma_at(t: f64) -> [u8; 3] {
     let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
     magma_rgb8((t * 255.0).round() as u8)
 }

@@ -8,12 +8,13 @@
 
 use image::RgbaImage;
 
+#[cfg(test)]
 use super::colormap::magma_at;
 use crate::error::{Error, Result};
 
 /// Pixels per degree of visual angle for the paper's default observer: 0.7 m from a
 /// monitor 0.7 m wide and 3840 pixels across (≈ 67.02).
-pub fn pixels_per_degree() -> f32 {
+pub(crate) fn pixels_per_degree() -> f32 {
     nv_flip::pixels_per_degree(0.7, 3840.0, 0.7)
 }
 
@@ -21,12 +22,16 @@ pub fn pixels_per_degree() -> f32 {
 /// (0: no perceived difference), at the default [`pixels_per_degree`].
 ///
 /// Fails when the sizes differ. Empty images give an empty map.
-pub fn flip_map(reference: &RgbaImage, test: &RgbaImage) -> Result<Vec<f32>> {
+pub(crate) fn flip_map(reference: &RgbaImage, test: &RgbaImage) -> Result<Vec<f32>> {
     flip_map_with_ppd(reference, test, pixels_per_degree())
 }
 
 /// [`flip_map`] for an observer at `ppd` pixels per degree (finite and positive).
-pub fn flip_map_with_ppd(reference: &RgbaImage, test: &RgbaImage, ppd: f32) -> Result<Vec<f32>> {
+pub(crate) fn flip_map_with_ppd(
+    reference: &RgbaImage,
+    test: &RgbaImage,
+    ppd: f32,
+) -> Result<Vec<f32>> {
     super::check_sizes(reference, test)?;
     if !(ppd.is_finite() && ppd > 0.0) {
         return Err(Error::invalid(
@@ -50,7 +55,8 @@ pub fn flip_map_with_ppd(reference: &RgbaImage, test: &RgbaImage, ppd: f32) -> R
 /// single number the FLIP authors recommend reporting.
 ///
 /// Fails when the sizes differ or the images have no pixels.
-pub fn flip_mean(reference: &RgbaImage, test: &RgbaImage) -> Result<f64> {
+#[cfg(test)]
+pub(crate) fn flip_mean(reference: &RgbaImage, test: &RgbaImage) -> Result<f64> {
     let map = flip_map(reference, test)?;
     if map.is_empty() {
         return Err(Error::invalid("FLIP", "the images have no pixels"));
@@ -67,7 +73,8 @@ pub(super) fn mean(values: impl Iterator<Item = f32>) -> f64 {
 /// The FLIP error map of `test` against `reference` as a picture: each pixel's error in
 /// `[0, 1]` through the magma colour map (black-purple for 0, pale yellow for 1), opaque,
 /// the size of the inputs. This is the visualisation NVIDIA's tools write.
-pub fn flip_image(reference: &RgbaImage, test: &RgbaImage) -> Result<RgbaImage> {
+#[cfg(test)]
+pub(crate) fn flip_image(reference: &RgbaImage, test: &RgbaImage) -> Result<RgbaImage> {
     let map = flip_map(reference, test)?;
     let (width, height) = reference.dimensions();
     let mut out = RgbaImage::new(width, height);

@@ -7,19 +7,19 @@ use super::{CompareOptions, PixelClass, classify, max_channel_diff};
 
 /// Colour of a coverage mismatch in [`difference_map`] (and of pixels that only one image
 /// has, when the sizes differ): cyan, which magma never produces.
-pub const MISMATCH_COLOUR: [u8; 3] = [0, 255, 255];
+pub(crate) const MISMATCH_COLOUR: [u8; 3] = [0, 255, 255];
 
 /// Colour of a masked pixel in [`difference_map`]: mid grey, which magma never produces.
-pub const MASKED_COLOUR: [u8; 3] = [128, 128, 128];
+pub(crate) const MASKED_COLOUR: [u8; 3] = [128, 128, 128];
 
 /// Rows of [`SCALE_BAR_GAP_COLOUR`] between the map and its scale bar.
-pub const SCALE_BAR_GAP: u32 = 2;
+pub(crate) const SCALE_BAR_GAP: u32 = 2;
 
 /// Colour of the gap between the map and the scale bar: white, which magma never produces.
-pub const SCALE_BAR_GAP_COLOUR: [u8; 3] = [255, 255, 255];
+pub(crate) const SCALE_BAR_GAP_COLOUR: [u8; 3] = [255, 255, 255];
 
 /// Height of the scale bar at the bottom of [`difference_map`], in pixels.
-pub const SCALE_BAR_HEIGHT: u32 = 12;
+pub(crate) const SCALE_BAR_HEIGHT: u32 = 12;
 
 /// A heat map of how `b` differs from `a`, opaque, `width × (height + SCALE_BAR_GAP +
 /// SCALE_BAR_HEIGHT)`:

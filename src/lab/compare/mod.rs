@@ -15,15 +15,14 @@
 //! [`difference_map`] draws the same classification as a heat map, and [`flip`] holds the
 //! FLIP metric (NVIDIA's reference implementation, through the `nv-flip` crate).
 
-pub mod colormap;
-pub mod flip;
+pub(crate) mod colormap;
+pub(crate) mod flip;
 mod heatmap;
 
-pub use flip::{flip_image, flip_map, flip_mean};
-pub use heatmap::{
-    MASKED_COLOUR, MISMATCH_COLOUR, SCALE_BAR_GAP, SCALE_BAR_GAP_COLOUR, SCALE_BAR_HEIGHT,
-    difference_map,
-};
+pub(crate) use flip::flip_map;
+#[cfg(test)]
+pub(crate) use flip::flip_mean;
+pub use heatmap::difference_map;
 
 use std::fmt::Write as _;
 

@@ -25,26 +25,26 @@ use crate::scene::lighting::{Origin, ShaderSet, ShadingModel};
 use crate::scene::load::LoadedScene;
 
 /// The offsets measured, in world units.
-pub const OFFSETS: [f64; 5] = [1e3, 1e4, 1e5, 1e6, 1e7];
+pub(crate) const OFFSETS: [f64; 5] = [1e3, 1e4, 1e5, 1e6, 1e7];
 
 /// The share of pixels that must be within 1 LSB of the untranslated image.
-pub const REQUIRED_SHARE: f64 = 0.999;
+pub(crate) const REQUIRED_SHARE: f64 = 0.999;
 
 /// Camera-relative rendering must hold [`REQUIRED_SHARE`] at every offset up to this one.
-pub const REQUIRED_UP_TO: f64 = 1e6;
+pub(crate) const REQUIRED_UP_TO: f64 = 1e6;
 
 /// Width and height of the measured images (the bundled default scene, smaller).
-pub const FAR_SIZE: (u32, u32) = (320, 240);
+pub(crate) const FAR_SIZE: (u32, u32) = (320, 240);
 
 /// The direction of the translation: `(1, 2, -3) / sqrt(14)`, so that no coordinate of a
 /// translated position is a round number.
-pub fn direction() -> DVec3 {
+pub(crate) fn direction() -> DVec3 {
     DVec3::new(1.0, 2.0, -3.0).normalize()
 }
 
 /// One measured configuration: a backend with a shader set and a shading model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Config {
+pub(crate) struct Config {
     /// Which backend renders.
     pub backend: Backend,
     /// The shader set (the legacy backend: `fixed-function`, what it mirrors).
@@ -67,7 +67,7 @@ impl std::fmt::Display for Config {
 /// Every configuration measured, each once per origin: the GL backend with each shader
 /// set, the legacy fixed-function pipeline, and the f64 reference (which rounds the
 /// uniforms through f32 as GL receives them, then computes in f64).
-pub fn configurations() -> Vec<Config> {
+pub(crate) fn configurations() -> Vec<Config> {
     use ShadingModel::{Gouraud, Phong};
     let rows = [
         (Backend::Gl, ShaderSet::Tutorial, Phong),
@@ -92,10 +92,10 @@ pub fn configurations() -> Vec<Config> {
 }
 
 /// The eye of [`far_scene`]: the default's `(0, 0, 3)` moved off whole numbers.
-pub const FAR_EYE: [f64; 3] = [0.1, 0.2, 3.05];
+pub(crate) const FAR_EYE: [f64; 3] = [0.1, 0.2, 3.05];
 
 /// The light of [`far_scene`]: the default's `(2, 2, 2)` moved off whole numbers.
-pub const FAR_LIGHT: [f64; 3] = [2.1, 1.9, 2.3];
+pub(crate) const FAR_LIGHT: [f64; 3] = [2.1, 1.9, 2.3];
 
 /// The untranslated scene of `config`: the bundled default scene (the bunny under one
 /// point light) at [`FAR_SIZE`], with the configuration's set, shading and origin, the eye
@@ -104,7 +104,7 @@ pub const FAR_LIGHT: [f64; 3] = [2.1, 1.9, 2.3];
 /// The default scene's eye, light and object are whole numbers apart; translated, their
 /// f32 roundings then err by the same amount and cancel exactly in the differences the
 /// lighting takes, which hides what f32 does to a scene whose positions are arbitrary.
-pub fn far_scene(config: &Config) -> Result<LoadedScene> {
+pub(crate) fn far_scene(config: &Config) -> Result<LoadedScene> {
     let mut scene = Scene::bundled_default();
     (scene.output.width, scene.output.height) = FAR_SIZE;
     scene.camera.eye = FAR_EYE;
@@ -122,7 +122,7 @@ pub fn far_scene(config: &Config) -> Result<LoadedScene> {
 
 /// One translated image against the untranslated one.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample {
+pub(crate) struct Sample {
     /// The length of the translation.
     pub offset: f64,
     /// The share of all pixels whose channels are each within 1 LSB.
@@ -133,14 +133,14 @@ pub struct Sample {
 
 impl Sample {
     /// Whether the image meets [`REQUIRED_SHARE`].
-    pub fn holds(&self) -> bool {
+    pub(crate) fn holds(&self) -> bool {
         self.within_1_lsb >= REQUIRED_SHARE
     }
 }
 
 /// A configuration's samples, one per offset, in order.
 #[derive(Clone, Debug)]
-pub struct Row {
+pub(crate) struct Row {
     /// What was measured.
     pub config: Config,
     /// One per offset of [`OFFSETS`] (or of the offsets given to [`measure`]).
@@ -149,7 +149,7 @@ pub struct Row {
 
 impl Row {
     /// The largest offset up to which every sample holds (None: not even the first).
-    pub fn holds_up_to(&self) -> Option<f64> {
+    pub(crate) fn holds_up_to(&self) -> Option<f64> {
         self.samples
             .iter()
             .take_while(|s| s.holds())
@@ -160,7 +160,7 @@ impl Row {
 
 /// The share of pixels of `b` within 1 LSB of `a` in every channel, and the largest
 /// difference. Both images must have the same size.
-pub fn within_1_lsb(a: &image::RgbaImage, b: &image::RgbaImage) -> Result<(f64, u8)> {
+pub(crate) fn within_1_lsb(a: &image::RgbaImage, b: &image::RgbaImage) -> Result<(f64, u8)> {
     if a.dimensions() != b.dimensions() {
         return Err(Error::invalid(
             "image",
@@ -184,7 +184,7 @@ pub fn within_1_lsb(a: &image::RgbaImage, b: &image::RgbaImage) -> Result<(f64, 
 
 /// Renders `config`'s scene at the origin and translated by each of `offsets` along
 /// [`direction`], and compares.
-pub fn measure(backends: &mut Backends, config: &Config, offsets: &[f64]) -> Result<Row> {
+pub(crate) fn measure(backends: &mut Backends, config: &Config, offsets: &[f64]) -> Result<Row> {
     let base = far_scene(config)?;
     let at_origin = backends.render(config.backend, &base)?;
     let mut samples = Vec::with_capacity(offsets.len());
@@ -205,7 +205,7 @@ pub fn measure(backends: &mut Backends, config: &Config, offsets: &[f64]) -> Res
 }
 
 /// Every configuration of [`configurations`] at every offset of [`OFFSETS`].
-pub fn measure_all(backends: &mut Backends) -> Result<Vec<Row>> {
+pub(crate) fn measure_all(backends: &mut Backends) -> Result<Vec<Row>> {
     configurations()
         .iter()
         .map(|c| measure(backends, c, &OFFSETS))
@@ -214,7 +214,7 @@ pub fn measure_all(backends: &mut Backends) -> Result<Vec<Row>> {
 
 /// The rows' failures of the requirement: camera-relative rows that do not hold up to
 /// [`REQUIRED_UP_TO`].
-pub fn failures(rows: &[Row]) -> Vec<String> {
+pub(crate) fn failures(rows: &[Row]) -> Vec<String> {
     rows.iter()
         .filter(|r| r.config.origin == Origin::Camera)
         .flat_map(|r| {
@@ -237,7 +237,7 @@ pub fn failures(rows: &[Row]) -> Vec<String> {
 }
 
 /// An offset as the tables print it (`1e6`), or `-` for none.
-pub fn offset_label(offset: Option<f64>) -> String {
+pub(crate) fn offset_label(offset: Option<f64>) -> String {
     offset.map_or_else(|| "-".to_owned(), |o| format!("{o:e}"))
 }
 

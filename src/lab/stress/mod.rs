@@ -24,23 +24,20 @@
 //!
 //! [`far`] measures precision far from the origin (the same scene translated by up to 1e7).
 //!
-//! [`stability_report`] renders every case and the far-from-origin study and writes
-//! STABILITY.md; [`write_stability`] writes it to a file, for `blinn-phong stress` and
-//! `examples/stability.rs` alike.
+//! [`report::stability_report`] renders every case and the far-from-origin study and writes
+//! STABILITY.md; [`write_stability`] writes it to a file, for `blinn-phong stress` (and
+//! `examples/stability.rs`, which runs that command).
 
 mod cases;
-pub mod far;
+pub(crate) mod far;
 mod random;
 mod report;
 
-pub use cases::{cases, grid};
-pub use random::{
-    MAX_ANISOTROPY, RANDOM_RANGES, RANDOM_SILHOUETTE_TIES, RandomParams, check_random,
-    random_params, random_scene, silhouette_mask,
-};
-pub use report::{
-    NOTES, REPORT_RANDOM_SCENES, REPORT_SEED, Report, stability_report, write_stability,
-};
+pub(crate) use cases::cases;
+#[cfg(test)]
+pub(crate) use random::RandomParams;
+pub(crate) use random::{check_random, random_params};
+pub(crate) use report::write_stability;
 
 use crate::backend::legacy::LegacyRenderer;
 use crate::backend::opengl::Renderer;
@@ -52,18 +49,18 @@ use crate::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingMode
 use crate::scene::load::LoadedScene;
 
 /// Width and height of every stress image, in pixels.
-pub const SIZE: u32 = 64;
+pub(crate) const SIZE: u32 = 64;
 
 /// The clear colour of every stress scene: no lit pixel of these scenes takes this value.
 /// Whole 8-bit steps (77, 26, 153)/255, so that an RGBA8 framebuffer (the legacy
 /// pipeline's) stores exactly what quantizing the float value gives: 0.3 and 0.1 are
 /// half-way between two steps, where drivers may round either way.
-pub const BACKGROUND: [f32; 3] = [77.0 / 255.0, 26.0 / 255.0, 153.0 / 255.0];
+pub(crate) const BACKGROUND: [f32; 3] = [77.0 / 255.0, 26.0 / 255.0, 153.0 / 255.0];
 
 /// The accuracy bound of the GL-vs-reference comparison (8-bit, after the same clamp and
 /// rounding on both sides).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Bound {
+pub(crate) struct Bound {
     /// No compared pixel may differ by more than this many LSB in any channel.
     pub max_lsb: u8,
     /// At most this share of compared pixels may differ by more than 1 LSB.
@@ -74,7 +71,7 @@ pub struct Bound {
 
 /// The accuracy issue's bound: at most 0.01% of covered pixels > 1 LSB, none > 2 LSB, and
 /// the same coverage.
-pub const ACCURACY: Bound = Bound {
+pub(crate) const ACCURACY: Bound = Bound {
     max_lsb: 2,
     share_over_1: 1e-4,
     coverage_mismatches: 0,
@@ -82,7 +79,7 @@ pub const ACCURACY: Bound = Bound {
 
 /// One shading / reflection combination.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Combo {
+pub(crate) struct Combo {
     /// Where lighting is evaluated.
     pub shading: ShadingModel,
     /// How flat shading gets its face normal (ignored for Gouraud and Phong).
@@ -114,7 +111,7 @@ const fn combo(
 
 /// Every combination a case is rendered with: flat (both methods), Gouraud and Phong
 /// shading, each with the Phong and the Blinn-Phong reflection model.
-pub const COMBOS: [Combo; 8] = {
+pub(crate) const COMBOS: [Combo; 8] = {
     use FlatMethod::{Duplicate, Geometry};
     use ReflectionModel::{BlinnPhong, Phong as PhongR};
     use ShadingModel::{Flat, Gouraud, Phong};
@@ -132,7 +129,7 @@ pub const COMBOS: [Combo; 8] = {
 
 /// The combinations of the fixed-function set: what the pipeline can draw (flat and
 /// Gouraud shading, the Blinn-Phong reflection model).
-pub const FIXED_FUNCTION_COMBOS: [Combo; 2] = [
+pub(crate) const FIXED_FUNCTION_COMBOS: [Combo; 2] = [
     combo(
         ShadingModel::Flat,
         FlatMethod::Duplicate,
@@ -146,14 +143,14 @@ pub const FIXED_FUNCTION_COMBOS: [Combo; 2] = [
 ];
 
 /// Every shader set the suite checks, in the order of the tables.
-pub const SETS: [ShaderSet; 3] = [
+pub(crate) const SETS: [ShaderSet; 3] = [
     ShaderSet::Corrected,
     ShaderSet::Tutorial,
     ShaderSet::FixedFunction,
 ];
 
 /// The combinations `set` is rendered with: [`COMBOS`], or [`FIXED_FUNCTION_COMBOS`].
-pub fn combos(set: ShaderSet) -> &'static [Combo] {
+pub(crate) fn combos(set: ShaderSet) -> &'static [Combo] {
     match set {
         ShaderSet::FixedFunction => &FIXED_FUNCTION_COMBOS,
         _ => &COMBOS,
@@ -164,12 +161,12 @@ pub fn combos(set: ShaderSet) -> &'static [Combo] {
 /// (Mesa's, mirrored in `src/reference/fixed_function.rs`, see LEGACY.md), no NaN/Inf, the
 /// case's bound against the reference. Its light model adds the global ambient term and
 /// lights in eye space, so the corrected set's properties of the image do not apply.
-pub const FIXED_FUNCTION_NOTE: &str = "the fixed-function equations (Mesa's, mirrored by \
+pub(crate) const FIXED_FUNCTION_NOTE: &str = "the fixed-function equations (Mesa's, mirrored by \
     the reference; LEGACY.md): finite, within the bound";
 
 /// A rendered image as the checks see it: linear RGB in f64 (GL's f32 values widened),
 /// and the reference's coverage.
-pub struct Frame<'a> {
+pub(crate) struct Frame<'a> {
     /// `SIZE * SIZE` colours, top row first, before any clamp.
     pub pixels: &'a [[f64; 3]],
     /// Which pixels the reference covered (GL's coverage is compared separately).
@@ -179,11 +176,11 @@ pub struct Frame<'a> {
 }
 
 /// A property of the float image that a case's defined behaviour implies.
-pub type Property = fn(&Frame) -> std::result::Result<(), String>;
+pub(crate) type Property = fn(&Frame) -> std::result::Result<(), String>;
 
 /// What the tutorial shader set does on a case.
 #[derive(Clone, Copy, Debug)]
-pub enum Tutorial {
+pub(crate) enum Tutorial {
     /// Nothing undefined is evaluated: the same requirements as the corrected set.
     Agrees,
     /// In the combinations for which the function returns true the tutorial's shaders
@@ -195,11 +192,11 @@ pub enum Tutorial {
 }
 
 /// Builds a case's scene (or fails, for input that must be refused).
-pub type SceneBuilder = fn() -> Result<LoadedScene>;
+pub(crate) type SceneBuilder = fn() -> Result<LoadedScene>;
 
 /// What a case is about.
 #[derive(Clone, Copy)]
-pub enum Kind {
+pub(crate) enum Kind {
     /// A scene rendered and checked.
     Render {
         /// The GL-vs-reference bound (every set, where the set's result is defined).
@@ -222,7 +219,7 @@ pub enum Kind {
 
 /// One named hazard.
 #[derive(Clone, Copy)]
-pub struct Case {
+pub(crate) struct Case {
     /// A short kebab-case name (`shininess-0`).
     pub name: &'static str,
     /// What the hazard is.
@@ -238,7 +235,7 @@ pub struct Case {
 }
 
 /// The result of one case under one shader set and combination.
-pub struct Sample {
+pub(crate) struct Sample {
     /// The case's name.
     pub case: &'static str,
     /// The shader set.
@@ -259,7 +256,8 @@ pub struct Sample {
     /// Whether the set's result is defined here (false: the tutorial set reaching an
     /// undefined operation).
     pub defined: bool,
-    /// The bound the comparison is held to (when defined).
+    /// The bound the comparison is held to (when defined); nothing reads it back yet.
+    #[allow(dead_code)]
     pub bound: Bound,
     /// Failed checks, as messages (empty when the sample passes).
     pub failures: Vec<String>,
@@ -321,7 +319,7 @@ impl Sample {
     }
 
     /// Whether every check passed.
-    pub fn passed(&self) -> bool {
+    pub(crate) fn passed(&self) -> bool {
         self.failures.is_empty()
     }
 }
@@ -334,7 +332,10 @@ pub(crate) fn invalid(message: impl Into<String>) -> Error {
 // ------------------------------------------------------------------------ running ---
 
 /// The GL float framebuffer of `scene`, top row first.
-pub fn render_gl_float(renderer: &mut Renderer, scene: &LoadedScene) -> Result<Vec<[f32; 4]>> {
+pub(crate) fn render_gl_float(
+    renderer: &mut Renderer,
+    scene: &LoadedScene,
+) -> Result<Vec<[f32; 4]>> {
     let gpu = renderer.upload(scene, ColorFormat::Rgba32F)?;
     renderer.draw(&gpu)?;
     gpu.framebuffer()?.read_rgba32f()
@@ -342,7 +343,7 @@ pub fn render_gl_float(renderer: &mut Renderer, scene: &LoadedScene) -> Result<V
 
 /// Float RGBA as the 8-bit image an RGBA8 framebuffer would hold (NaN gives 0, as in
 /// [`to_unorm8`]).
-pub fn quantize(pixels: &[[f32; 4]], width: u32, height: u32) -> image::RgbaImage {
+pub(crate) fn quantize(pixels: &[[f32; 4]], width: u32, height: u32) -> image::RgbaImage {
     let mut out = image::RgbaImage::new(width, height);
     for (px, c) in out.pixels_mut().zip(pixels) {
         *px = image::Rgba([to_unorm8(c[0]), to_unorm8(c[1]), to_unorm8(c[2]), 255]);
@@ -351,7 +352,7 @@ pub fn quantize(pixels: &[[f32; 4]], width: u32, height: u32) -> image::RgbaImag
 }
 
 /// Non-finite channels of a float framebuffer.
-pub fn count_nonfinite(pixels: &[[f32; 4]]) -> usize {
+pub(crate) fn count_nonfinite(pixels: &[[f32; 4]]) -> usize {
     pixels.iter().flatten().filter(|v| !v.is_finite()).count()
 }
 
@@ -416,7 +417,7 @@ fn render_both(
 
 /// `case`'s scene with `set` and `combo` on GL (the float framebuffer) and on the
 /// reference, for a closer look (the example's `--dump`).
-pub fn render_case(
+pub(crate) fn render_case(
     renderer: &mut Renderer,
     case: &Case,
     set: ShaderSet,
@@ -441,7 +442,7 @@ fn refused_as_required(case: &Case, set: ShaderSet, needle: &str) -> Sample {
 ///
 /// A [`Kind::Refused`] case gives one sample, failing unless the scene is refused with the
 /// expected message.
-pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<Vec<Sample>> {
+pub(crate) fn run_case(gpu: &mut Renderer, case: &Case, set: ShaderSet) -> Result<Vec<Sample>> {
     let (bound, property, twin, tutorial) = match case.kind {
         Kind::Refused(needle) => return Ok(vec![refused_as_required(case, set, needle)]),
         Kind::Render {
@@ -454,14 +455,14 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
     };
     let mut samples = Vec::new();
     for &combo in combos(set) {
-        let r = match render_both(renderer, case.scene, set, combo) {
+        let r = match render_both(gpu, case.scene, set, combo) {
             Ok(r) => r,
             // The fixed-function set refuses what the pipeline cannot take: recorded, both
             // backends must refuse alike.
             Err(e @ Error::Refused { .. }) if set == ShaderSet::FixedFunction => {
                 let mut scene = (case.scene)()?;
                 set_options(&mut scene, set, combo);
-                let reference = reference::render_linear_with(&scene, &renderer.skips());
+                let reference = reference::render_linear_with(&scene, &gpu.skips());
                 samples.push(Sample::refused(
                     case.name,
                     set,
@@ -526,7 +527,7 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
                 }
             }
             if let Some((build, twin_bound)) = twin {
-                let t = render_both(renderer, build, set, combo)?;
+                let t = render_both(gpu, build, set, combo)?;
                 let pairs = [
                     ("GL", gl8.clone(), quantize(&t.gl, w, h)),
                     ("reference", ref8.clone(), t.reference.to_rgba8()),
@@ -562,7 +563,7 @@ pub fn run_case(renderer: &mut Renderer, case: &Case, set: ShaderSet) -> Result<
 /// Cases on which Mesa's fixed-function pipeline does not take the behaviour the shader
 /// sets and the reference define, with what it does instead: the legacy rows record the
 /// difference (`differs`) and do not require agreement.
-pub const LEGACY_DIVERGES: &[(&str, &str)] = &[(
+pub(crate) const LEGACY_DIVERGES: &[(&str, &str)] = &[(
     "singular-scale",
     "Mesa replaces the inverse of a singular modelview with the identity (`matrix_invert` in \
      src/mesa/math/m_matrix.c), so the pipeline lights with the untransformed object-space \
@@ -571,7 +572,7 @@ pub const LEGACY_DIVERGES: &[(&str, &str)] = &[(
 )];
 
 /// What Mesa's pipeline does instead on `case`, where it differs ([`LEGACY_DIVERGES`]).
-pub fn legacy_divergence(case: &str) -> Option<&'static str> {
+pub(crate) fn legacy_divergence(case: &str) -> Option<&'static str> {
     LEGACY_DIVERGES
         .iter()
         .find(|(name, _)| *name == case)
@@ -584,7 +585,7 @@ pub fn legacy_divergence(case: &str) -> Option<&'static str> {
 /// reference's). A scene the pipeline refuses must be refused by the reference too.
 ///
 /// The samples carry [`ShaderSet::FixedFunction`]; the report labels them `legacy`.
-pub fn run_legacy_case(legacy: &LegacyRenderer, case: &Case) -> Result<Vec<Sample>> {
+pub(crate) fn run_legacy_case(legacy: &LegacyRenderer, case: &Case) -> Result<Vec<Sample>> {
     let set = ShaderSet::FixedFunction;
     let bound = match case.kind {
         Kind::Refused(needle) => return Ok(vec![refused_as_required(case, set, needle)]),
@@ -663,6 +664,6 @@ fn empty_metrics() -> Metrics {
 }
 
 /// The case named `name`.
-pub fn case(name: &str) -> Option<Case> {
+pub(crate) fn case(name: &str) -> Option<Case> {
     cases().into_iter().find(|c| c.name == name)
 }

@@ -17,7 +17,7 @@ use crate::scene::load::LoadedScene;
 
 /// The parameters of one randomised scene; [`random_scene`] documents the ranges.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RandomParams {
+pub(crate) struct RandomParams {
     /// 0 sphere, 1 cube, 2 torus, 3 bunny.
     pub shape: u8,
     /// Per-axis scale, each in `[1e-3, 1e3]`, applied to a unit object; [`random_scene`]
@@ -47,10 +47,10 @@ pub struct RandomParams {
 /// the ties differently, by up to the full contrast of the two sides (measured: 193 LSB on
 /// 18 pixels of a torus scaled [243, 0.008, 3]). That is depth precision, not lighting,
 /// and is left out of the random scenes.
-pub const MAX_ANISOTROPY: f32 = 100.0;
+pub(crate) const MAX_ANISOTROPY: f32 = 100.0;
 
 /// The ranges the randomised scenes are drawn from, as documented in STABILITY.md.
-pub const RANDOM_RANGES: &str = "shape sphere / cube / torus / bunny; per-axis scale \
+pub(crate) const RANDOM_RANGES: &str = "shape sphere / cube / torus / bunny; per-axis scale \
     log-uniform in [1e-3, 1e3], the smaller ones raised to 1/100 of the largest (flatter \
     closed surfaces z-fight); rotation in [-180, 180] degrees per axis; a point light at \
     1.5 to 100 bounding radii in any direction, or a directional light; camera at 2 to 20 \
@@ -60,7 +60,7 @@ pub const RANDOM_RANGES: &str = "shape sphere / cube / torus / bunny; per-axis s
 /// Builds a randomised scene: the object at the origin, its bounding radius `R` (the
 /// largest scaled extent), the camera at `camera_distance * R` from the origin looking at
 /// it, the light at `light_distance * R`.
-pub fn random_scene(p: &RandomParams) -> Result<LoadedScene> {
+pub(crate) fn random_scene(p: &RandomParams) -> Result<LoadedScene> {
     let object = match p.shape % 4 {
         0 => "primitive = \"sphere\"\nsegments = 24\nrings = 12",
         1 => "primitive = \"cube\"",
@@ -125,7 +125,7 @@ pub fn random_scene(p: &RandomParams) -> Result<LoadedScene> {
 }
 
 /// A deterministic stream of [`RandomParams`] (xorshift64*), for the report.
-pub fn random_params(seed: u64, count: usize) -> Vec<RandomParams> {
+pub(crate) fn random_params(seed: u64, count: usize) -> Vec<RandomParams> {
     let mut state = seed.max(1);
     let mut next = move || {
         state ^= state >> 12;
@@ -173,11 +173,11 @@ pub fn random_params(seed: u64, count: usize) -> Vec<RandomParams> {
 /// the reference's f64 depth round differently. Measured: 8 of 6000 random scenes, one
 /// pixel each, up to 183 LSB (a lit front face against an unlit back face); everywhere
 /// else the accuracy bound held (at most 1 LSB).
-pub const RANDOM_SILHOUETTE_TIES: usize = 2;
+pub(crate) const RANDOM_SILHOUETTE_TIES: usize = 2;
 
 /// Pixels covered by both images with an uncovered 4-neighbour in the reference (the
 /// silhouette), row-major.
-pub fn silhouette_mask(reference: &LinearImage, gl: &[[f32; 4]]) -> Vec<bool> {
+pub(crate) fn silhouette_mask(reference: &LinearImage, gl: &[[f32; 4]]) -> Vec<bool> {
     let (w, h) = (reference.width as i64, reference.height as i64);
     let bg = BACKGROUND;
     (0..w * h)
@@ -202,7 +202,7 @@ pub fn silhouette_mask(reference: &LinearImage, gl: &[[f32; 4]]) -> Vec<bool> {
 /// Both backends render with the renderer's current skips: the reference culls the back
 /// faces GL culls ([`crate::scene::skip::culls_back_faces`]), and with
 /// [`crate::scene::skip::Skips::NONE`] both draw every triangle on both sides.
-pub fn check_random(renderer: &mut Renderer, p: &RandomParams) -> Result<Sample> {
+pub(crate) fn check_random(renderer: &mut Renderer, p: &RandomParams) -> Result<Sample> {
     let scene = random_scene(p)?;
     let gl = render_gl_float(renderer, &scene)?;
     let reference = reference::render_linear_with(&scene, &renderer.skips())?;

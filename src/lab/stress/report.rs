@@ -18,10 +18,10 @@ use crate::scene::lighting::{Origin, ShaderSet};
 use crate::scene::skip::Skips;
 
 /// How many randomised scenes the report renders.
-pub const REPORT_RANDOM_SCENES: usize = 64;
+pub(crate) const REPORT_RANDOM_SCENES: usize = 64;
 
 /// Every sample of the report, and whether all passed.
-pub struct Report {
+pub(crate) struct Report {
     /// STABILITY.md's text.
     pub markdown: String,
     /// Samples that failed a check (with the case and combination in each).
@@ -30,7 +30,7 @@ pub struct Report {
 
 /// Renders every case with every set and [`REPORT_RANDOM_SCENES`] random scenes, and
 /// writes the tables of STABILITY.md.
-pub fn stability_report(backends: &mut Backends) -> Result<Report> {
+pub(crate) fn stability_report(backends: &mut Backends) -> Result<Report> {
     let measured = measure(backends)?;
     Ok(Report {
         markdown: markdown(&measured),
@@ -40,7 +40,7 @@ pub fn stability_report(backends: &mut Backends) -> Result<Report> {
 
 /// Runs [`stability_report`] and writes its Markdown to `output` (atomically): STABILITY.md's
 /// one generator, behind both `blinn-phong stress` and `cargo run --example stability`.
-pub fn write_stability(backends: &mut Backends, output: &std::path::Path) -> Result<Report> {
+pub(crate) fn write_stability(backends: &mut Backends, output: &std::path::Path) -> Result<Report> {
     let report = stability_report(backends)?;
     crate::output::write_atomically(output, report.markdown.as_bytes())?;
     Ok(report)
@@ -566,10 +566,10 @@ fn combination_table(cases: &[CaseSamples]) -> Table {
 }
 
 /// The seed of the report's random scenes.
-pub const REPORT_SEED: u64 = 0x5EED_0006;
+pub(crate) const REPORT_SEED: u64 = 0x5EED_0006;
 
 /// What the tables alone do not say, in STABILITY.md's notes.
-pub const NOTES: &[&str] = &[
+pub(crate) const NOTES: &[&str] = &[
     "**Tiny, denormal and huge normals.** Vertex normals are normalized on the CPU in f64 \
      before upload (`mesh::unit_normal`, the reference does the same), so a normal scaled by \
      1e-40 (every component an f32 denormal, which llvmpipe flushes to zero), 1e-20 (squared \

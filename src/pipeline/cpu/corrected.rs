@@ -72,18 +72,18 @@ pub(crate) struct Program {
 /// Where each stage's `out` variables live in [`Varyings`] / [`FlatVaryings`].
 mod slot {
     // SHADING_PHONG: vertex -> fragment.
-    pub const V_WORLD_POSITION: usize = 0;
-    pub const V_NORMAL: usize = 3;
+    pub(crate) const V_WORLD_POSITION: usize = 0;
+    pub(crate) const V_NORMAL: usize = 3;
     // SHADING_GOURAUD: vertex -> fragment; SHADING_FLAT: the same in the flat varyings.
-    pub const V_AMBIENT_DIFFUSE: usize = 0;
-    pub const V_SPECULAR: usize = 3;
+    pub(crate) const V_AMBIENT_DIFFUSE: usize = 0;
+    pub(crate) const V_SPECULAR: usize = 3;
     // USE_TEXTURE: `v_texcoord` after the others (flat shading has no smooth others).
-    pub const V_TEXCOORD: usize = 6;
-    pub const V_TEXCOORD_FLAT: usize = 0;
+    pub(crate) const V_TEXCOORD: usize = 6;
+    pub(crate) const V_TEXCOORD_FLAT: usize = 0;
     // FLAT_GEOMETRY: vertex -> geometry.
-    pub const G_WORLD_POSITION: usize = 0;
-    pub const G_OBJECT_POSITION: usize = 3;
-    pub const G_TEXCOORD: usize = 6;
+    pub(crate) const G_WORLD_POSITION: usize = 0;
+    pub(crate) const G_OBJECT_POSITION: usize = 3;
+    pub(crate) const G_TEXCOORD: usize = 6;
 }
 
 /// GLSL `reflect(I, N)`: `I - 2 dot(N, I) N`.

@@ -114,18 +114,18 @@ pub(crate) struct Program {
 /// two-sided selection, which moves them into the front slots of back-facing triangles.
 mod slot {
     // SHADING_PHONG: vertex -> fragment.
-    pub const V_EYE_POSITION: usize = 0;
-    pub const V_NORMAL: usize = 3;
+    pub(crate) const V_EYE_POSITION: usize = 0;
+    pub(crate) const V_NORMAL: usize = 3;
     // SHADING_GOURAUD (smooth) and SHADING_FLAT (flat): the front colours.
-    pub const V_FRONT_PRIMARY: usize = 0;
-    pub const V_FRONT_SECONDARY: usize = 3;
+    pub(crate) const V_FRONT_PRIMARY: usize = 0;
+    pub(crate) const V_FRONT_SECONDARY: usize = 3;
     // Two-sided lighting: the back colours, in the other kind of slot.
-    pub const V_BACK_PRIMARY: usize = 0;
-    pub const V_BACK_SECONDARY: usize = 3;
+    pub(crate) const V_BACK_PRIMARY: usize = 0;
+    pub(crate) const V_BACK_SECONDARY: usize = 3;
     // SHADING_PHONG with two-sided lighting: 1 for a back-facing triangle (flat).
-    pub const BACK_FACING: usize = 0;
+    pub(crate) const BACK_FACING: usize = 0;
     // USE_TEXTURE: `v_texcoord`.
-    pub const V_TEXCOORD: usize = 6;
+    pub(crate) const V_TEXCOORD: usize = 6;
 }
 
 /// The program of the fixed-function variant `key` with the uniforms the GL renderer sets for

@@ -71,7 +71,7 @@ impl ClipVertex {
 /// 2.1.6 with the clamp of section 4.1.7 for fixed-point buffers):
 /// `round(clamp(c, 0, 1) * 255)`. NaN, which GL leaves undefined, gives 0. Takes f32 (a
 /// clear colour) or f64 (a linear image channel of the reference backend).
-pub fn to_unorm8(c: impl Into<f64>) -> u8 {
+pub(crate) fn to_unorm8(c: impl Into<f64>) -> u8 {
     let c: f64 = c.into();
     if c.is_nan() {
         0
@@ -182,7 +182,7 @@ impl Precision {
 /// `mat4_f32` / `mat3_f32`), so both backends compute from identical inputs; only the
 /// arithmetic after that differs (f64 here, the driver's f32 there). Measured: with the
 /// unrounded f64 uniforms instead, each flat-shaded bunny combination of
-/// tests/reference.rs has one pixel on the neighbouring facet (up to 43 LSB off: a vertex
+/// src/tests/reference.rs has one pixel on the neighbouring facet (up to 43 LSB off: a vertex
 /// whose window position then rounds to another point of the 1/256 pixel grid); with the
 /// rounded ones, none.
 pub(crate) fn program(
@@ -225,14 +225,18 @@ pub(super) fn diffuse_texture(object: &LoadedObject) -> Texture {
 /// The corrected set's per-fragment lighting — shader.frag's `main` under SHADING_PHONG,
 /// with USE_TEXTURE where the object has a texture — in f64 on the unrounded uniforms,
 /// for a caller that has its own surface points (the analytic backend's exact hits).
-pub struct ExactShader {
+pub(crate) struct ExactShader {
     program: corrected::Program,
 }
 
 impl ExactShader {
     /// The shader of `object` under the frame's camera and lights (all of them) with the
     /// given reflection model.
-    pub fn new(frame: &FrameUniforms, object: &LoadedObject, reflection: ReflectionModel) -> Self {
+    pub(crate) fn new(
+        frame: &FrameUniforms,
+        object: &LoadedObject,
+        reflection: ReflectionModel,
+    ) -> Self {
         // Every light: the backends take at most MAX lights (`pipeline::check`).
         let key = CorrectedKey {
             shading: Shading::Phong,
@@ -250,7 +254,7 @@ impl ExactShader {
     /// The colour of the surface point at `world_position` with (not necessarily unit)
     /// world-space `normal` and texture coordinates `texcoord` — `v_worldPosition`,
     /// `v_normal` and `v_texcoord` of the GLSL — before the framebuffer's clamp.
-    pub fn shade(&self, world_position: DVec3, normal: DVec3, texcoord: DVec2) -> DVec3 {
+    pub(crate) fn shade(&self, world_position: DVec3, normal: DVec3, texcoord: DVec2) -> DVec3 {
         let input = corrected::FragmentInput::Phong {
             world_position,
             normal,

@@ -65,20 +65,20 @@ pub(crate) struct Program {
 /// Where each stage's `out` variables live in [`Varyings`] / [`FlatVaryings`].
 mod slot {
     // SHADING_PHONG: vertex -> fragment.
-    pub const O_NORMAL: usize = 0;
-    pub const O_TO_LIGHT: usize = 3;
-    pub const O_TO_CAMERA: usize = 6;
-    pub const O_TEXCOORDS_PHONG: usize = 9;
+    pub(crate) const O_NORMAL: usize = 0;
+    pub(crate) const O_TO_LIGHT: usize = 3;
+    pub(crate) const O_TO_CAMERA: usize = 6;
+    pub(crate) const O_TEXCOORDS_PHONG: usize = 9;
     // SHADING_GOURAUD: vertex -> fragment.
-    pub const O_LIGHTING_GOURAUD: usize = 0;
-    pub const O_TEXCOORDS_GOURAUD: usize = 3;
+    pub(crate) const O_LIGHTING_GOURAUD: usize = 0;
+    pub(crate) const O_TEXCOORDS_GOURAUD: usize = 3;
     // SHADING_FLAT (either method): `flat out vec3 o_lighting` and `out vec2 o_texcoords`.
-    pub const O_LIGHTING_FLAT: usize = 0;
-    pub const O_TEXCOORDS_FLAT: usize = 0;
+    pub(crate) const O_LIGHTING_FLAT: usize = 0;
+    pub(crate) const O_TEXCOORDS_FLAT: usize = 0;
     // FLAT_GEOMETRY: vertex -> geometry.
-    pub const G_WORLD_POSITION: usize = 0;
-    pub const G_OBJECT_POSITION: usize = 3;
-    pub const G_TEXCOORDS: usize = 6;
+    pub(crate) const G_WORLD_POSITION: usize = 0;
+    pub(crate) const G_OBJECT_POSITION: usize = 3;
+    pub(crate) const G_TEXCOORDS: usize = 6;
 }
 
 /// GLSL `normalize(v)`: `v / length(v)` (NaN for a zero vector, as in GLSL).

@@ -12,7 +12,7 @@ use crate::scene::mesh::ObjMaterial;
 /// The reflectances of one side of a surface, as the fixed-function pipeline keeps them
 /// per face.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FaceMaterial {
+pub(crate) struct FaceMaterial {
     /// `GL_AMBIENT`.
     pub ambient: [f32; 3],
     /// `GL_DIFFUSE`.
@@ -27,7 +27,7 @@ pub struct FaceMaterial {
 
 /// A material with every value decided: what the shaders receive.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ResolvedMaterial {
+pub(crate) struct ResolvedMaterial {
     /// `u_matAmbientReflectance`.
     pub ambient: [f32; 3],
     /// `u_matDiffuseReflectance`.
@@ -70,7 +70,7 @@ impl Default for ResolvedMaterial {
 
 impl ResolvedMaterial {
     /// The front face's values.
-    pub fn front(&self) -> FaceMaterial {
+    pub(crate) fn front(&self) -> FaceMaterial {
         FaceMaterial {
             ambient: self.ambient,
             diffuse: self.diffuse,
@@ -89,7 +89,7 @@ impl Material {
     /// MTL values are taken as they are; checking their range is the caller's business.
     /// Emission comes from the scene only (none by default); the back material's unset
     /// values are the front's resolved ones.
-    pub fn resolve(&self, mtl: Option<&ObjMaterial>) -> ResolvedMaterial {
+    pub(crate) fn resolve(&self, mtl: Option<&ObjMaterial>) -> ResolvedMaterial {
         let d = ResolvedMaterial::default();
         let none = ObjMaterial::default();
         let m = mtl.unwrap_or(&none);

@@ -7,7 +7,7 @@ use glam::DMat4;
 
 mod material;
 
-pub use material::{FaceMaterial, ResolvedMaterial};
+pub(crate) use material::{FaceMaterial, ResolvedMaterial};
 
 use crate::error::{Error, Result};
 use crate::scene::mesh::{self, Mesh, MeshPart, primitives};
@@ -17,11 +17,11 @@ use crate::scene::{Scene, Shape};
 const BUNNY_OBJ: &str = include_str!("../../../assets/models/bunny.obj");
 
 /// The largest mesh a scene may load, in triangles (guards memory on malformed input).
-pub const DEFAULT_MAX_TRIANGLES: usize = 20_000_000;
+pub(crate) const DEFAULT_MAX_TRIANGLES: usize = 20_000_000;
 
 /// One drawable: a mesh, its material and texture, and its model matrix.
 #[derive(Clone, Debug)]
-pub struct LoadedObject {
+pub(crate) struct LoadedObject {
     /// The object's label in messages (file and part name, or primitive).
     pub label: String,
     /// The index of the scene object (`scene.objects`) it came from; the parts of one OBJ
@@ -43,7 +43,7 @@ pub struct LoadedScene {
     /// The description the objects came from.
     pub scene: Scene,
     /// Every object (an OBJ with several parts gives several).
-    pub objects: Vec<LoadedObject>,
+    pub(crate) objects: Vec<LoadedObject>,
 }
 
 impl LoadedScene {

@@ -12,14 +12,16 @@ use glam::{Vec2, Vec3};
 use crate::error::{Error, Result};
 
 mod obj;
-pub mod primitives;
+pub(crate) mod primitives;
 
-pub use obj::{LOCAL_ORIGIN_GRID, MeshPart, ObjMaterial, load_obj, load_obj_str, local_origin};
-pub use primitives::{cube, plane, sphere, torus};
+pub(crate) use obj::{MeshPart, ObjMaterial, load_obj, load_obj_str};
+pub(crate) use primitives::{cube, sphere};
+#[cfg(test)]
+pub(crate) use primitives::{plane, torus};
 /// The normal a backend draws with: `n` normalized in f64 (zero stays zero). Done on the
 /// CPU so that tiny and denormal normals keep their direction on every driver (llvmpipe
 /// flushes f32 denormals to zero) and both backends start from the same unit vectors.
-pub fn unit_normal(n: Vec3) -> Vec3 {
+pub(crate) fn unit_normal(n: Vec3) -> Vec3 {
     n.as_dvec3().normalize_or_zero().as_vec3()
 }
 
@@ -30,7 +32,7 @@ pub fn unit_normal(n: Vec3) -> Vec3 {
 /// `indices.len() % 3 == 0`; every index is `< positions.len()`. Triangles wind
 /// counter-clockwise seen from their front side.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct Mesh {
+pub(crate) struct Mesh {
     /// Vertex positions.
     pub positions: Vec<Vec3>,
     /// One normal per vertex (unit length, or zero where none can be defined).
@@ -43,7 +45,7 @@ pub struct Mesh {
 
 impl Mesh {
     /// The number of triangles (`indices.len() / 3`).
-    pub fn triangle_count(&self) -> usize {
+    pub(crate) fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }
 
@@ -66,7 +68,7 @@ impl Mesh {
     /// cancel out), gets `Vec3::ZERO`. Vertices are smoothed only across faces that share the
     /// same vertex index: split vertices (e.g. at a texture seam) keep separate normals.
     /// Triangles with an out-of-range index are ignored.
-    pub fn compute_smooth_normals(&mut self) {
+    pub(crate) fn compute_smooth_normals(&mut self) {
         let mut sums = vec![Vec3::ZERO; self.positions.len()];
         for [a, b, c] in self.triangles() {
             let (p0, p1, p2) = (self.positions[a], self.positions[b], self.positions[c]);
@@ -85,7 +87,7 @@ impl Mesh {
     /// from) stays last. All three carry the face normal `normalize((p1 - p0) x (p2 - p0))`
     /// in object space (zero for a degenerate triangle). Texcoords, when present, are copied.
     /// The indices become `0..3n`. Triangles with an out-of-range index are dropped.
-    pub fn flat_shaded(&self) -> Mesh {
+    pub(crate) fn flat_shaded(&self) -> Mesh {
         let tris: Vec<[usize; 3]> = self.triangles().collect();
         let mut positions = Vec::with_capacity(tris.len() * 3);
         let mut normals = Vec::with_capacity(tris.len() * 3);
@@ -113,7 +115,7 @@ impl Mesh {
 
     /// Axis-aligned bounds `(min, max)` of the positions (all vertices, used or not).
     /// An empty mesh gives `(Vec3::ZERO, Vec3::ZERO)`.
-    pub fn bounds(&self) -> (Vec3, Vec3) {
+    pub(crate) fn bounds(&self) -> (Vec3, Vec3) {
         let mut it = self.positions.iter().copied();
         let Some(first) = it.next() else {
             return (Vec3::ZERO, Vec3::ZERO);
@@ -124,7 +126,7 @@ impl Mesh {
     /// Checks the invariants listed on [`Mesh`] and that every position, normal and texcoord
     /// is finite. Errors are [`Error::Mesh`] with `label` (the file, or a name for a
     /// generated mesh) as the path.
-    pub fn validate(&self, label: &Path) -> Result<()> {
+    pub(crate) fn validate(&self, label: &Path) -> Result<()> {
         let fail = |message: String| {
             Err(Error::Mesh {
                 path: label.to_path_buf(),
@@ -172,10 +174,10 @@ impl Mesh {
 
 /// The largest texture width or height accepted, in pixels (the `GL_MAX_TEXTURE_SIZE` of
 /// llvmpipe and of most GPUs; the GL renderer checks the device's own limit at upload).
-pub const MAX_TEXTURE_SIZE: u32 = 16384;
+pub(crate) const MAX_TEXTURE_SIZE: u32 = 16384;
 
 /// The most memory decoding one texture may take: an 8192 x 8192 RGBA8 image.
-pub const MAX_TEXTURE_BYTES: u64 = 256 << 20;
+pub(crate) const MAX_TEXTURE_BYTES: u64 = 256 << 20;
 
 /// Loads a texture image (PNG or JPEG, detected from the file's contents, falling back to its
 /// extension) as 8-bit RGBA, rows top-first as stored in the file (no vertical flip: row 0 is
@@ -186,7 +188,7 @@ pub const MAX_TEXTURE_BYTES: u64 = 256 << 20;
 /// side, or more than [`MAX_TEXTURE_BYTES`] decoded) gives [`Error::Image`]. The limits are
 /// checked against the header before the image is allocated, so that a small file claiming
 /// a huge image is refused instead of allocating it.
-pub fn load_texture(path: &Path) -> Result<image::RgbaImage> {
+pub(crate) fn load_texture(path: &Path) -> Result<image::RgbaImage> {
     let mut reader = image::ImageReader::open(path)
         .and_then(|r| r.with_guessed_format())
         .map_err(|e| Error::io(path, e))?;
@@ -216,7 +218,7 @@ pub(crate) mod test_util {
     use std::sync::atomic::{AtomicU32, Ordering};
 
     /// A fresh, empty directory under the system temp dir, unique to this process and call.
-    pub fn temp_dir(tag: &str) -> PathBuf {
+    pub(crate) fn temp_dir(tag: &str) -> PathBuf {
         static COUNTER: AtomicU32 = AtomicU32::new(0);
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let dir =

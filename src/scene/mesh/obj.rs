@@ -21,7 +21,7 @@ use crate::error::{Error, Result};
 
 /// Material values read from an MTL file, each optional (`None` when the file does not set it).
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct ObjMaterial {
+pub(crate) struct ObjMaterial {
     /// The name given by `newmtl`.
     pub name: String,
     /// Ambient reflectance (`Ka`).
@@ -38,7 +38,7 @@ pub struct ObjMaterial {
 
 /// One part of an OBJ: a mesh and the material its faces use.
 #[derive(Debug, Clone, PartialEq)]
-pub struct MeshPart {
+pub(crate) struct MeshPart {
     /// The part's name, from the `o`/`g` statement before its faces (`unnamed_object`
     /// when there is none). Parts split by `usemtl` share their object's name.
     pub name: String,
@@ -58,10 +58,10 @@ pub struct MeshPart {
 /// 1e6) keeps its detail: f32 then only holds the offsets within the mesh. A file whose
 /// first vertex is within half a grid step of zero (most assets) keeps the origin at zero
 /// and its positions exactly as f32 reads them.
-pub const LOCAL_ORIGIN_GRID: f64 = 256.0;
+pub(crate) const LOCAL_ORIGIN_GRID: f64 = 256.0;
 
 /// [`LOCAL_ORIGIN_GRID`]'s origin for a first vertex at `p`.
-pub fn local_origin(p: DVec3) -> DVec3 {
+pub(crate) fn local_origin(p: DVec3) -> DVec3 {
     (p / LOCAL_ORIGIN_GRID).round() * LOCAL_ORIGIN_GRID
 }
 
@@ -85,7 +85,7 @@ pub fn local_origin(p: DVec3) -> DVec3 {
 /// texcoords and others not, a missing or malformed MTL file (named in the error), a
 /// `usemtl` naming a material no earlier `mtllib` defines, no triangles at all, or more than
 /// `max_triangles` triangles in the whole file.
-pub fn load_obj(path: &Path, max_triangles: usize) -> Result<Vec<MeshPart>> {
+pub(crate) fn load_obj(path: &Path, max_triangles: usize) -> Result<Vec<MeshPart>> {
     let bytes = crate::files::read_bounded(path, crate::files::MAX_MESH_FILE_BYTES)?;
     let text = utf8(path, bytes)?;
     let dir = match path.parent() {
@@ -98,7 +98,7 @@ pub fn load_obj(path: &Path, max_triangles: usize) -> Result<Vec<MeshPart>> {
 /// Same as [`load_obj`], from OBJ text in memory (e.g. a model embedded with
 /// `include_str!`). `label` names it in errors. There is no directory to resolve material
 /// libraries against, so `mtllib` is an error here, and so is `usemtl`.
-pub fn load_obj_str(label: &str, text: &str, max_triangles: usize) -> Result<Vec<MeshPart>> {
+pub(crate) fn load_obj_str(label: &str, text: &str, max_triangles: usize) -> Result<Vec<MeshPart>> {
     load(Path::new(label), text, max_triangles, None)
 }
 

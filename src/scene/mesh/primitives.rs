@@ -13,7 +13,7 @@ use super::Mesh;
 use crate::error::{Error, Result};
 
 /// The most vertices a primitive may have (2^24).
-pub const MAX_VERTICES: u64 = 1 << 24;
+pub(crate) const MAX_VERTICES: u64 = 1 << 24;
 
 /// `(a + 1) * (b + 1)` grid vertices, refused above [`MAX_VERTICES`].
 fn grid_vertices(what: &str, a: u32, b: u32) -> Result<usize> {
@@ -73,7 +73,7 @@ fn turn(k: u32, n: u32) -> (f64, f64) {
 ///
 /// Requires `segments >= 3`, `rings >= 2` and at most 2^24 vertices
 /// (`(segments + 1) * (rings + 1)`); otherwise [`Error::Invalid`].
-pub fn sphere(segments: u32, rings: u32) -> Result<Mesh> {
+pub(crate) fn sphere(segments: u32, rings: u32) -> Result<Mesh> {
     at_least("sphere segments", segments, 3)?;
     at_least("sphere rings", rings, 2)?;
     let n = grid_vertices("sphere", segments, rings)?;
@@ -122,7 +122,7 @@ pub fn sphere(segments: u32, rings: u32) -> Result<Mesh> {
 /// -Z; -X: +Z; +Z: +X; -Z: -X); on the top (+Y) u = +X, v = -Z; on the bottom (-Y) u = +X,
 /// v = +Z. The face's corners are in the order (0,0), (1,0), (1,1), (0,1), split into the
 /// triangles (0, 1, 2) and (0, 2, 3).
-pub fn cube() -> Mesh {
+pub(crate) fn cube() -> Mesh {
     // (normal, u, v) per face.
     const FACES: [[Vec3; 3]; 6] = [
         [Vec3::X, Vec3::NEG_Z, Vec3::Y],
@@ -169,7 +169,7 @@ pub fn cube() -> Mesh {
 ///
 /// Requires `segments >= 1` and at most 2^24 vertices (`(segments + 1)^2`); otherwise
 /// [`Error::Invalid`].
-pub fn plane(segments: u32) -> Result<Mesh> {
+pub(crate) fn plane(segments: u32) -> Result<Mesh> {
     at_least("plane segments", segments, 1)?;
     let n = grid_vertices("plane", segments, segments)?;
     let s = f64::from(segments);
@@ -212,7 +212,12 @@ pub fn plane(segments: u32) -> Result<Mesh> {
 /// Requires finite radii with `0 < minor_radius < major_radius`, `segments >= 3`,
 /// `rings >= 3` and at most 2^24 vertices (`(segments + 1) * (rings + 1)`); otherwise
 /// [`Error::Invalid`].
-pub fn torus(major_radius: f32, minor_radius: f32, segments: u32, rings: u32) -> Result<Mesh> {
+pub(crate) fn torus(
+    major_radius: f32,
+    minor_radius: f32,
+    segments: u32,
+    rings: u32,
+) -> Result<Mesh> {
     if !(major_radius.is_finite()
         && minor_radius.is_finite()
         && 0.0 < minor_radius

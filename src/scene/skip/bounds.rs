@@ -7,7 +7,7 @@ use crate::scene::mesh::Mesh;
 
 /// A sphere that contains a mesh.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BoundingSphere {
+pub(crate) struct BoundingSphere {
     /// Centre.
     pub centre: DVec3,
     /// Radius.
@@ -16,7 +16,7 @@ pub struct BoundingSphere {
 
 impl BoundingSphere {
     /// The sphere about the centre of the mesh's bounding box through its farthest vertex.
-    pub fn of_mesh(mesh: &Mesh) -> Self {
+    pub(crate) fn of_mesh(mesh: &Mesh) -> Self {
         let (lo, hi) = mesh.bounds();
         let centre = (lo.as_dvec3() + hi.as_dvec3()) * 0.5;
         let radius = mesh
@@ -29,7 +29,7 @@ impl BoundingSphere {
 
     /// The sphere transformed by `model` (the radius grows by the largest axis scale, so it
     /// still contains the transformed mesh).
-    pub fn transformed(&self, model: &DMat4) -> Self {
+    pub(crate) fn transformed(&self, model: &DMat4) -> Self {
         let m = DMat3::from_mat4(*model);
         let scale = [m.x_axis, m.y_axis, m.z_axis]
             .iter()
@@ -44,13 +44,13 @@ impl BoundingSphere {
 
 /// The six planes of a view frustum, each `n . p + d >= 0` inside (n not normalized).
 #[derive(Clone, Copy, Debug)]
-pub struct Frustum {
+pub(crate) struct Frustum {
     planes: [DVec4; 6],
 }
 
 impl Frustum {
     /// The frustum of `proj * view` (Gribb and Hartmann: rows of the clip matrix).
-    pub fn new(view_proj: &DMat4) -> Self {
+    pub(crate) fn new(view_proj: &DMat4) -> Self {
         let r = |i: usize| view_proj.row(i);
         let (x, y, z, w) = (r(0), r(1), r(2), r(3));
         Frustum {
@@ -59,7 +59,7 @@ impl Frustum {
     }
 
     /// Whether any part of `s` may be inside (conservative: true near the corners).
-    pub fn intersects(&self, s: &BoundingSphere) -> bool {
+    pub(crate) fn intersects(&self, s: &BoundingSphere) -> bool {
         self.planes.iter().all(|p| {
             let n = p.truncate();
             let len = n.length();
@@ -69,7 +69,7 @@ impl Frustum {
 
     /// Whether `s` lies entirely on the inner side of the near plane (so clipping never
     /// opens a closed mesh inside it).
-    pub fn beyond_near(&self, s: &BoundingSphere) -> bool {
+    pub(crate) fn beyond_near(&self, s: &BoundingSphere) -> bool {
         let p = self.planes[4];
         let n = p.truncate();
         let len = n.length();
@@ -82,7 +82,7 @@ impl Frustum {
 /// inverse-transpose is the matrix itself divided by the scale squared. The renderer does
 /// not take this skip: the test costs more than the 3x3 inverse it would save (measured by
 /// `bench --suite skips`), and it runs once per object per upload, not per frame.
-pub fn uniform_scale(m: &DMat3) -> Option<f64> {
+pub(crate) fn uniform_scale(m: &DMat3) -> Option<f64> {
     let cols = [m.x_axis, m.y_axis, m.z_axis];
     let s2 = cols[0].length_squared();
     let tol = 1e-12 * s2;

@@ -31,9 +31,9 @@ use std::sync::Arc;
 
 use glam::{DMat3, DMat4};
 
-pub use bounds::{BoundingSphere, Frustum, uniform_scale};
-pub use order::{draw_order, sort_front_to_back, view_depth};
-pub use topology::{closed_objects, is_closed, shape_is_closed};
+pub(crate) use bounds::{BoundingSphere, Frustum, uniform_scale};
+pub(crate) use order::{draw_order, sort_front_to_back, view_depth};
+pub(crate) use topology::{closed_objects, is_closed};
 
 use crate::scene::frame::FrameUniforms;
 use crate::scene::load::LoadedScene;
@@ -43,7 +43,7 @@ use crate::scene::mesh::Mesh;
 /// general shader, every object drawn in scene order with no culling, every uniform set
 /// on every draw).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Skips {
+pub(crate) struct Skips {
     /// Untextured objects get a variant without sampler and texcoord attribute (else the
     /// general variant samples a 1x1 white texture).
     pub specialise_texture: bool,
@@ -74,7 +74,7 @@ impl Default for Skips {
 
 impl Skips {
     /// Every skip on (the default).
-    pub const ALL: Skips = Skips {
+    pub(crate) const ALL: Skips = Skips {
         specialise_texture: true,
         specialise_specular: true,
         specialise_light_count: true,
@@ -86,7 +86,7 @@ impl Skips {
     };
 
     /// No skip at all.
-    pub const NONE: Skips = Skips {
+    pub(crate) const NONE: Skips = Skips {
         specialise_texture: false,
         specialise_specular: false,
         specialise_light_count: false,
@@ -107,7 +107,7 @@ impl Skips {
 /// The GL renderer enables `GL_CULL_FACE` for the object exactly when this holds; the
 /// reference then drops the triangles GL drops, those clockwise in window coordinates
 /// (counter-clockwise front faces, `glFrontFace(GL_CCW)`).
-pub fn culls_back_faces(
+pub(crate) fn culls_back_faces(
     skips: &Skips,
     closed: bool,
     model: &DMat4,
@@ -126,7 +126,11 @@ pub fn culls_back_faces(
 /// frame's origin and its bounding sphere. The decision every backend takes: the reference
 /// renderer and the legacy pipeline call this; the GL renderer makes the same calls per
 /// object as it places them (turntables move them).
-pub fn cull_decisions(scene: &LoadedScene, skips: &Skips, frame: &FrameUniforms) -> Vec<bool> {
+pub(crate) fn cull_decisions(
+    scene: &LoadedScene,
+    skips: &Skips,
+    frame: &FrameUniforms,
+) -> Vec<bool> {
     let mut checked: HashMap<*const Mesh, bool> = HashMap::new();
     let closed = closed_objects(scene, skips, |mesh| {
         *checked

@@ -9,13 +9,13 @@ use crate::scene::skip::{BoundingSphere, Skips};
 
 /// The view depth by which `front_to_back` orders objects: how far in front of the eye the
 /// centre of the object's world bounding sphere is.
-pub fn view_depth(view: &DMat4, world: &BoundingSphere) -> f64 {
+pub(crate) fn view_depth(view: &DMat4, world: &BoundingSphere) -> f64 {
     -(view.transform_point3(world.centre).z)
 }
 
 /// Sorts `order` nearest first by `depth` (stable: objects at equal depth keep their
 /// order).
-pub fn sort_front_to_back(order: &mut [usize], depth: impl Fn(usize) -> f64) {
+pub(crate) fn sort_front_to_back(order: &mut [usize], depth: impl Fn(usize) -> f64) {
     order.sort_by(|&a, &b| depth(a).total_cmp(&depth(b)));
 }
 
@@ -24,7 +24,7 @@ pub fn sort_front_to_back(order: &mut [usize], depth: impl Fn(usize) -> f64) {
 /// this way as it places objects; the reference draws in this order too, so that where two
 /// objects tie exactly in the depth buffer (`LESS`: the first drawn stays) both keep the
 /// same one.
-pub fn draw_order(scene: &LoadedScene, skips: &Skips, frame: &FrameUniforms) -> Vec<usize> {
+pub(crate) fn draw_order(scene: &LoadedScene, skips: &Skips, frame: &FrameUniforms) -> Vec<usize> {
     let mut order: Vec<usize> = (0..scene.objects.len()).collect();
     if skips.front_to_back && order.len() > 1 {
         let depths: Vec<f64> = scene

@@ -11,7 +11,7 @@ use crate::scene::skip::Skips;
 
 /// Whether the shape's mesh is closed, when the shape alone says so: sphere, cube and torus
 /// are; the plane is not; a mesh file must be looked at ([`is_closed`]).
-pub fn shape_is_closed(shape: &Shape) -> Option<bool> {
+pub(crate) fn shape_is_closed(shape: &Shape) -> Option<bool> {
     match shape {
         Shape::Sphere { .. } | Shape::Cube | Shape::Torus { .. } => Some(true),
         Shape::Plane { .. } => Some(false),
@@ -23,7 +23,7 @@ pub fn shape_is_closed(shape: &Shape) -> Option<bool> {
 /// welded (seams and split normals do not open a mesh), every directed edge `a -> b` of a
 /// triangle occurs exactly once, and so does `b -> a`. Degenerate triangles (two welded
 /// corners) are ignored. An empty mesh is not closed.
-pub fn is_closed(mesh: &Mesh) -> bool {
+pub(crate) fn is_closed(mesh: &Mesh) -> bool {
     let mut ids: HashMap<[u32; 3], u32> = HashMap::with_capacity(mesh.positions.len());
     let weld: Vec<u32> = mesh
         .positions
@@ -65,7 +65,7 @@ pub fn is_closed(mesh: &Mesh) -> bool {
 /// looked at and every object counts as open.
 ///
 /// [`LoadedObject::source`]: crate::scene::load::LoadedObject::source
-pub fn closed_objects(
+pub(crate) fn closed_objects(
     scene: &LoadedScene,
     skips: &Skips,
     mut mesh_closed: impl FnMut(&Arc<Mesh>) -> bool,

@@ -9,17 +9,17 @@ use crate::scene::lighting::{ReflectionModel, ShaderSet, ShadingModel};
 use crate::scene::{Light, LightSource, RenderOptions, Scene};
 
 /// How far one arrow key press moves the light, in radians (10 degrees).
-pub const LIGHT_STEP: f32 = 10.0 * std::f32::consts::PI / 180.0;
+pub(crate) const LIGHT_STEP: f32 = 10.0 * std::f32::consts::PI / 180.0;
 
 /// How fast auto-rotation turns the camera, in radians per second (a turn in 12 s).
-pub const AUTO_ROTATE_SPEED: f32 = std::f32::consts::TAU / 12.0;
+pub(crate) const AUTO_ROTATE_SPEED: f32 = std::f32::consts::TAU / 12.0;
 
 /// The light never comes closer than this to the up axis through the target (radians).
 const LIGHT_POLE_MARGIN: f32 = 5.0 * std::f32::consts::PI / 180.0;
 
 /// One thing a key asks for.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Action {
+pub(crate) enum Action {
     /// 1, 2, 3: flat, Gouraud, Phong shading.
     Shading(ShadingModel),
     /// B: Blinn-Phong <-> Phong reflection.
@@ -43,7 +43,7 @@ pub enum Action {
 
 /// The action of a key press, if the key has one. Letters go by the character they type
 /// (any layout); digits also by their key position, so 1/2/3 work where they need Shift.
-pub fn action_for_key(logical: &Key, physical: PhysicalKey) -> Option<Action> {
+pub(crate) fn action_for_key(logical: &Key, physical: PhysicalKey) -> Option<Action> {
     let by_char = match logical {
         Key::Named(NamedKey::Escape) => Some(Action::Quit),
         Key::Named(NamedKey::ArrowLeft) => Some(Action::MoveLight {
@@ -90,7 +90,7 @@ pub fn action_for_key(logical: &Key, physical: PhysicalKey) -> Option<Action> {
 
 /// Everything the user can change, on top of the scene it started from.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ViewState {
+pub(crate) struct ViewState {
     /// Shading, reflection, shader set (and the scene's flat method).
     pub render: RenderOptions,
     /// The scene's lights, as moved by the arrow keys.
@@ -107,7 +107,7 @@ pub struct ViewState {
 
 impl ViewState {
     /// The state that shows `scene` as it is.
-    pub fn new(scene: &Scene) -> Self {
+    pub(crate) fn new(scene: &Scene) -> Self {
         ViewState {
             render: scene.render,
             lights: scene.lights.clone(),
@@ -120,7 +120,7 @@ impl ViewState {
 
     /// Carries out `action` (all but [`Action::Screenshot`] and [`Action::Quit`], which the
     /// window does). Returns whether the image changes.
-    pub fn apply(&mut self, action: Action) -> bool {
+    pub(crate) fn apply(&mut self, action: Action) -> bool {
         self.note = None;
         match action {
             Action::Shading(s) => {
@@ -198,7 +198,7 @@ impl ViewState {
     }
 
     /// Advances auto-rotation by `seconds`; returns whether it is on.
-    pub fn advance(&mut self, seconds: f32) -> bool {
+    pub(crate) fn advance(&mut self, seconds: f32) -> bool {
         if self.auto_rotate {
             self.orbit.rotate(AUTO_ROTATE_SPEED * seconds, 0.0);
         }
@@ -206,14 +206,15 @@ impl ViewState {
     }
 
     /// `base` with this state's options, lights, eye and size.
-    pub fn scene(&self, base: &Scene) -> Scene {
+    #[cfg(test)]
+    pub(crate) fn scene(&self, base: &Scene) -> Scene {
         let mut scene = base.clone();
         self.write_into(&mut scene);
         scene
     }
 
     /// Writes this state's options, lights, eye and size into `scene`.
-    pub fn write_into(&self, scene: &mut Scene) {
+    pub(crate) fn write_into(&self, scene: &mut Scene) {
         scene.render = self.render;
         scene.lights.clone_from(&self.lights);
         self.orbit.apply(&mut scene.camera);
@@ -222,7 +223,7 @@ impl ViewState {
     }
 
     /// The modes part of the window title.
-    pub fn modes(&self) -> String {
+    pub(crate) fn modes(&self) -> String {
         let mut s = format!(
             "{} shading | {} reflection | {} shaders",
             self.render.shading, self.render.reflection, self.render.shaders
@@ -238,7 +239,7 @@ impl ViewState {
     }
 
     /// The window title: program, modes, and the last frame time when there is one.
-    pub fn title(&self, frame_ms: Option<f64>) -> String {
+    pub(crate) fn title(&self, frame_ms: Option<f64>) -> String {
         match frame_ms {
             Some(ms) => format!("blinn-phong | {} | frame {ms:.2} ms", self.modes()),
             None => format!("blinn-phong | {}", self.modes()),
@@ -250,7 +251,7 @@ impl ViewState {
 /// (radians), stopping short of the axis. A point light moves on its sphere about the
 /// target; a directional light's direction turns the same way (the light "moves" as a
 /// point light infinitely far away would).
-pub fn rotate_light(light: &mut Light, target: DVec3, up: Vec3, yaw: f32, pitch: f32) {
+pub(crate) fn rotate_light(light: &mut Light, target: DVec3, up: Vec3, yaw: f32, pitch: f32) {
     match &mut light.source {
         LightSource::Point { position } => {
             let offset = (DVec3::from(*position) - target).as_vec3();

@@ -26,11 +26,8 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::platform::x11::EventLoopBuilderExtX11;
 use winit::window::{Window, WindowId};
 
-pub use controls::{
-    AUTO_ROTATE_SPEED, Action, LIGHT_STEP, ViewState, action_for_key, rotate_light,
-};
-pub use orbit::Orbit;
-pub use screenshot::{SCREENSHOT_DIR_ENV, Screenshots, screenshot_dir_from_env};
+pub(crate) use controls::{Action, ViewState, action_for_key};
+pub(crate) use screenshot::{Screenshots, screenshot_dir_from_env};
 
 use crate::backend::opengl::{GpuScene, Renderer};
 use crate::error::{Error, Result};
@@ -39,7 +36,8 @@ use crate::scene::Scene;
 use crate::scene::load::LoadedScene;
 
 /// What the last part of every "cannot open a window" message says.
-pub const RENDER_HINT: &str = "`blinn-phong render` renders the same scene to a PNG without one";
+pub(crate) const RENDER_HINT: &str =
+    "`blinn-phong render` renders the same scene to a PNG without one";
 
 /// Radians the camera turns per pixel dragged.
 const DRAG_SPEED: f64 = 0.01;
@@ -52,7 +50,7 @@ const TITLE_INTERVAL: Duration = Duration::from_millis(250);
 
 /// What `blinn-phong view` shows.
 #[derive(Clone, Debug)]
-pub struct ViewOptions {
+pub(crate) struct ViewOptions {
     /// The scene, with the command line's overrides applied; its output size is the
     /// window's initial inner size.
     pub scene: Scene,
@@ -63,7 +61,7 @@ pub struct ViewOptions {
 
 impl ViewOptions {
     /// Shows `scene`, with screenshots where [`screenshot_dir_from_env`] says.
-    pub fn new(scene: Scene) -> Self {
+    pub(crate) fn new(scene: Scene) -> Self {
         ViewOptions {
             scene,
             screenshot_dir: None,
@@ -122,7 +120,7 @@ fn choose_display() -> Result<DisplayChoice> {
 /// Fails, with a one-line message that points to `blinn-phong render`, when there is no
 /// display or it cannot be reached, or it gives no OpenGL 3.3 core context. Must be called
 /// on the main thread.
-pub fn run(opts: ViewOptions) -> Result<()> {
+pub(crate) fn run(opts: ViewOptions) -> Result<()> {
     let display = choose_display()?;
     let loaded = LoadedScene::load(opts.scene)?;
     let dir = opts.screenshot_dir.unwrap_or_else(screenshot_dir_from_env);

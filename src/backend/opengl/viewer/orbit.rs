@@ -13,7 +13,7 @@ const MAX_PITCH: f32 = 89.0 * std::f32::consts::PI / 180.0;
 /// Yaw turns about the camera's `up` (0 is where the scene puts the eye), pitch is the
 /// elevation above the plane perpendicular to `up`, and `distance` the sphere's radius.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Orbit {
+pub(crate) struct Orbit {
     /// World space, f64 like the scene's positions (the offsets about it are f32).
     target: DVec3,
     up: Vec3,
@@ -33,7 +33,7 @@ pub struct Orbit {
 
 impl Orbit {
     /// The orbit through `camera`'s eye about its target.
-    pub fn from_camera(camera: &Camera) -> Self {
+    pub(crate) fn from_camera(camera: &Camera) -> Self {
         let target = DVec3::from(camera.target);
         let eye = DVec3::from(camera.eye);
         let up = Vec3::from(camera.up).normalize_or(Vec3::Y);
@@ -63,7 +63,7 @@ impl Orbit {
     }
 
     /// The eye position now.
-    pub fn eye(&self) -> DVec3 {
+    pub(crate) fn eye(&self) -> DVec3 {
         if let Some(eye) = self.initial_eye {
             return eye;
         }
@@ -74,27 +74,29 @@ impl Orbit {
     }
 
     /// The target the eye looks at.
-    pub fn target(&self) -> DVec3 {
+    pub(crate) fn target(&self) -> DVec3 {
         self.target
     }
 
     /// The camera's (normalized) up direction.
-    pub fn up(&self) -> Vec3 {
+    pub(crate) fn up(&self) -> Vec3 {
         self.up
     }
 
     /// The distance from the eye to the target.
-    pub fn distance(&self) -> f32 {
+    #[cfg(test)]
+    pub(crate) fn distance(&self) -> f32 {
         self.distance
     }
 
     /// The elevation in radians.
-    pub fn pitch(&self) -> f32 {
+    #[cfg(test)]
+    pub(crate) fn pitch(&self) -> f32 {
         self.pitch
     }
 
     /// Turns by `yaw` about `up` and tilts by `pitch` (radians); pitch stops short of the poles.
-    pub fn rotate(&mut self, yaw: f32, pitch: f32) {
+    pub(crate) fn rotate(&mut self, yaw: f32, pitch: f32) {
         if yaw == 0.0 && pitch == 0.0 {
             return;
         }
@@ -105,7 +107,7 @@ impl Orbit {
 
     /// Moves the eye `steps` wheel notches closer (positive) or farther (negative), 10% each,
     /// between twice the near plane and half the far plane.
-    pub fn zoom(&mut self, steps: f32) {
+    pub(crate) fn zoom(&mut self, steps: f32) {
         if steps == 0.0 || !steps.is_finite() {
             return;
         }
@@ -115,7 +117,7 @@ impl Orbit {
     }
 
     /// `camera` with the eye on the orbit.
-    pub fn apply(&self, camera: &mut Camera) {
+    pub(crate) fn apply(&self, camera: &mut Camera) {
         camera.eye = self.eye().to_array();
     }
 }

@@ -1,13 +1,13 @@
 //! Where the S key's screenshots go: `blinn-phong-screenshot-N.png`, N counting from 1 past
 //! the files already there, in `BLINN_PHONG_SCREENSHOT_DIR` or the current directory.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// The environment variable naming the screenshot directory.
-pub const SCREENSHOT_DIR_ENV: &str = "BLINN_PHONG_SCREENSHOT_DIR";
+pub(crate) const SCREENSHOT_DIR_ENV: &str = "BLINN_PHONG_SCREENSHOT_DIR";
 
 /// `BLINN_PHONG_SCREENSHOT_DIR` when set and not empty, else the current directory (`.`).
-pub fn screenshot_dir_from_env() -> PathBuf {
+pub(crate) fn screenshot_dir_from_env() -> PathBuf {
     match std::env::var_os(SCREENSHOT_DIR_ENV) {
         Some(dir) if !dir.is_empty() => PathBuf::from(dir),
         _ => PathBuf::from("."),
@@ -16,25 +16,20 @@ pub fn screenshot_dir_from_env() -> PathBuf {
 
 /// Numbers the screenshots of one viewer session.
 #[derive(Clone, Debug)]
-pub struct Screenshots {
+pub(crate) struct Screenshots {
     dir: PathBuf,
     next: u32,
 }
 
 impl Screenshots {
     /// Screenshots into `dir`, starting at number 1.
-    pub fn new(dir: PathBuf) -> Self {
+    pub(crate) fn new(dir: PathBuf) -> Self {
         Screenshots { dir, next: 1 }
-    }
-
-    /// The directory screenshots are written to.
-    pub fn dir(&self) -> &Path {
-        &self.dir
     }
 
     /// The next free path, `blinn-phong-screenshot-N.png` with the smallest N not yet used
     /// by this session nor taken by an existing file.
-    pub fn next_path(&mut self) -> PathBuf {
+    pub(crate) fn next_path(&mut self) -> PathBuf {
         loop {
             let path = self
                 .dir

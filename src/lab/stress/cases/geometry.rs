@@ -106,7 +106,7 @@ pub(super) fn triangle_sizes() -> Vec<Case> {
 }
 
 /// Why huge-triangles-1e6 holds a wider bound than the accuracy bound.
-pub const HUGE_TRIANGLES_WHY: &str = "llvmpipe clips and interpolates in f32, the \
+pub(crate) const HUGE_TRIANGLES_WHY: &str = "llvmpipe clips and interpolates in f32, the \
     reference in f64. Coordinates of a triangle 2e6 across are resolved to about \
     1e6 * 2^-24 = 0.06 units, which near the camera (near = 0.1) is a large part of a pixel, \
     and the interpolated world position is off enough for per-fragment lighting to differ \

@@ -79,7 +79,7 @@ fn mesh_scene(camera: &str, light: &str, shininess: f32, mesh: Mesh) -> Result<L
 
 /// The square `[-1, 1]^2` in the plane z = 0 facing +Z, `n x n` quads of two triangles
 /// (CCW seen from +Z), every normal `normal`.
-pub fn grid(n: u32, normal: Vec3) -> Mesh {
+pub(crate) fn grid(n: u32, normal: Vec3) -> Mesh {
     height_field(n, |_, _| (0.0, normal.as_dvec3()))
 }
 
@@ -140,7 +140,7 @@ fn sphere_scene_with(mesh: Mesh) -> Result<LoadedScene> {
 }
 
 /// Why the exact-coincidence cases are rendered with `origin = "world"`.
-pub const EXACT_COINCIDENCE_WHY: &str = "n-dot-l-zero and light-at-point need a value that \
+pub(crate) const EXACT_COINCIDENCE_WHY: &str = "n-dot-l-zero and light-at-point need a value that \
     is exactly 0 where the shader computes it: the light in the surface's plane, the light at a \
     vertex. They hold in the frame where the plane passes through the origin (z = 0 \
     interpolates to exactly 0); in the default camera-relative frame the plane is at z = -3, \
@@ -303,7 +303,7 @@ const fn render_with(tutorial: Tutorial, property: Property) -> Kind {
 }
 
 /// Every hazard, in the order of STABILITY.md.
-pub fn cases() -> Vec<Case> {
+pub(crate) fn cases() -> Vec<Case> {
     [
         lighting::exponents(),
         lighting::light_and_view(),

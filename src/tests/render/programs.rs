@@ -1,0 +1,124 @@
+//! Every shader variant compiles and links, with the uniforms its options need.
+
+use std::collections::HashSet;
+
+use crate::pipeline::Variant;
+use crate::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+
+use super::common::renderer;
+
+/// Every shader variant (both sets, flat by both methods, Gouraud, Phong, both reflection
+/// models, and each set's own options) compiles and links; a failure shows the driver's
+/// log through `ShaderError`. The active uniforms are those the variant's options need.
+#[test]
+fn test_every_shader_variant_compiles_and_links() {
+    let mut r = renderer();
+    let info = r.info();
+    println!(
+        "context: {} / {} / GL {} / GLSL {}",
+        info.vendor, info.renderer, info.version, info.glsl_version
+    );
+    let all = Variant::all();
+    let mut failures = Vec::new();
+    for v in &all {
+        match r.program(*v) {
+            // The fixed-function set's uniforms are checked in src/tests/legacy/.
+            Ok(_) if v.set() == ShaderSet::FixedFunction => {}
+            Ok(p) => {
+                let mut missing = Vec::new();
+                let mut want = vec![
+                    "u_modelMat",
+                    "u_viewMat",
+                    "u_projMat",
+                    "u_normalMat",
+                    "u_cameraPosition",
+                    "u_lightPosition",
+                    "u_lightAmbientIntensity",
+                    "u_lightDiffuseIntensity",
+                    "u_lightSpecularIntensity",
+                    "u_matAmbientReflectance",
+                    "u_matDiffuseReflectance",
+                    "u_matSpecularReflectance",
+                    "u_matShininess",
+                ];
+                // The tutorial's fragment shader always samples; the corrected one only
+                // with USE_TEXTURE.
+                let samples = v.set() == ShaderSet::Tutorial || v.textured();
+                if samples {
+                    want.push("u_diffuseTexture");
+                }
+                // NO_SPECULAR: no specular term, so neither its inputs nor the view vector.
+                let unspecular = [
+                    "u_cameraPosition",
+                    "u_lightSpecularIntensity",
+                    "u_matSpecularReflectance",
+                    "u_matShininess",
+                ];
+                if !v.specular() {
+                    want.retain(|u| !unspecular.contains(u));
+                    missing.extend(
+                        unspecular
+                            .iter()
+                            .filter(|u| p.has_uniform(u))
+                            .map(|_| "(specular uniforms should be inactive)"),
+                    );
+                }
+                for u in want {
+                    if !p.has_uniform(u) {
+                        missing.push(u);
+                    }
+                }
+                if !samples && p.has_uniform("u_diffuseTexture") {
+                    missing.push("(u_diffuseTexture should be inactive)");
+                }
+                if !missing.is_empty() {
+                    failures.push(format!(
+                        "{}: uniforms not as expected: {missing:?}; active: {:?}",
+                        v.name(),
+                        p.uniform_names()
+                    ));
+                }
+            }
+            Err(e) => failures.push(format!("{}: {e}", v.name())),
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} variants failed:\n{}",
+        failures.len(),
+        all.len(),
+        failures.join("\n\n")
+    );
+
+    // The list covers what it claims: 2 sets x (flat duplicate, flat geometry, Gouraud,
+    // Phong) x 2 reflection models, times the tutorial's point/directional (2) and the
+    // corrected set's light counts {1, 8} x untextured/textured x point/directional x
+    // with/without specular (16): 16 + 128; then the fixed-function set's 3 shading
+    // models x {1, 8} lights x untextured/textured: 12.
+    let names: HashSet<String> = all.iter().map(Variant::name).collect();
+    assert_eq!(names.len(), all.len(), "variant names are not unique");
+    assert_eq!(all.len(), 144 + 12, "{names:?}");
+    for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
+        for (shading, method) in [
+            (ShadingModel::Flat, FlatMethod::Duplicate),
+            (ShadingModel::Flat, FlatMethod::Geometry),
+            (ShadingModel::Gouraud, FlatMethod::Duplicate),
+            (ShadingModel::Phong, FlatMethod::Duplicate),
+        ] {
+            for reflection in [ReflectionModel::Phong, ReflectionModel::BlinnPhong] {
+                let n = all
+                    .iter()
+                    .filter(|v| {
+                        v.set() == set
+                            && v.shading() == shading
+                            && v.reflection() == reflection
+                            && (shading != ShadingModel::Flat || v.flat_method() == Some(method))
+                    })
+                    .count();
+                let want = if set == ShaderSet::Tutorial { 2 } else { 16 };
+                assert_eq!(n, want, "{set:?} {shading:?} {method:?} {reflection:?}");
+            }
+        }
+    }
+    assert!(all.iter().any(|v| v.uses_geometry_shader()));
+}

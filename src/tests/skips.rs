@@ -1,0 +1,157 @@
+//! The skips of `src/skip.rs` change no image: every scene renders the same with all of
+//! them and with none; and each applies where it should (closed meshes culled, objects out
+//! of view skipped).
+
+use crate::tests::common;
+
+use crate::backend::opengl::Renderer;
+use crate::gl::ColorFormat;
+use crate::gl::DeviceSelector;
+use crate::scene::load::LoadedScene;
+use crate::scene::skip::Skips;
+
+use common::load;
+
+fn file(name: &str, size: u32) -> LoadedScene {
+    let mut s = common::example(name);
+    s.output.width = size;
+    s.output.height = size * 3 / 4;
+    LoadedScene::load(s).unwrap()
+}
+
+fn render(r: &mut Renderer, s: &LoadedScene, skips: Skips) -> image::RgbaImage {
+    r.set_skips(skips);
+    let img = r.render(s).unwrap();
+    r.set_skips(Skips::ALL);
+    img
+}
+
+fn max_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> u8 {
+    a.as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(x, y)| x.abs_diff(*y))
+        .max()
+        .unwrap_or(0)
+}
+
+/// Many spheres and cubes in a row receding from the camera, half of them out of view,
+/// one without specular, under two lights: every skip has something to do.
+pub const CROWD: &str = r#"
+[output]
+width = 160
+height = 120
+[camera]
+eye = [0.0, 0.5, 4.0]
+[[light]]
+position = [2.0, 2.0, 2.0]
+[[light]]
+type = "directional"
+direction = [-1.0, -1.0, -1.0]
+[[object]]
+primitive = "sphere"
+segments = 24
+rings = 12
+translate = [-0.5, 0.0, 0.0]
+[[object]]
+primitive = "cube"
+translate = [0.8, 0.0, -2.0]
+rotate_deg = [20.0, 30.0, 0.0]
+scale = [0.5, 0.5, 0.5]
+[object.material]
+specular = [0.0, 0.0, 0.0]
+[[object]]
+primitive = "torus"
+translate = [0.0, -0.5, -4.0]
+[[object]]
+primitive = "sphere"
+translate = [30.0, 0.0, 0.0]
+[[object]]
+primitive = "plane"
+translate = [0.0, -1.0, 0.0]
+scale = [3.0, 1.0, 3.0]
+"#;
+
+#[test]
+fn every_scene_renders_the_same_with_and_without_skips() {
+    let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
+    let mut scenes: Vec<(String, LoadedScene)> = [
+        "default.toml",
+        "multiple-lights.toml",
+        "directional-light.toml",
+        "textured-crate.toml",
+        "torus.toml",
+        "flat-cube.toml",
+        "checker-plane.toml",
+        "tutorial-shaders.toml",
+    ]
+    .iter()
+    .map(|n| (n.to_string(), file(n, 160)))
+    .collect();
+    scenes.push(("crowd".into(), load(CROWD)));
+    for (name, s) in &scenes {
+        let all = render(&mut r, s, Skips::ALL);
+        let none = render(&mut r, s, Skips::NONE);
+        let d = max_diff(&all, &none);
+        println!("{name}: {d} LSB");
+        assert!(d <= 1, "{name}: skips change the image by {d} LSB");
+        // Drawn twice in a row with the tracker remembering: the same again.
+        r.set_skips(Skips::ALL);
+        let gpu = r.upload(s, ColorFormat::Rgba8).unwrap();
+        r.draw(&gpu).unwrap();
+        r.draw(&gpu).unwrap();
+        let again = gpu.framebuffer().unwrap().read_rgba8().unwrap();
+        assert_eq!(max_diff(&all, &again), 0, "{name}: second frame differs");
+    }
+}
+
+#[test]
+fn closed_meshes_culled_and_objects_out_of_view_skipped() {
+    let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
+    let crowd = load(CROWD);
+    let gpu = r.upload(&crowd, ColorFormat::Rgba8).unwrap();
+    assert_eq!(gpu.object_count(), 5);
+    assert_eq!(
+        gpu.visible_count(),
+        4,
+        "the sphere at x = 30 is out of view"
+    );
+    assert_eq!(
+        gpu.culled_count(),
+        3,
+        "sphere, cube and torus culled; the plane is open"
+    );
+    let bunny = file("default.toml", 64);
+    let gpu = r.upload(&bunny, ColorFormat::Rgba8).unwrap();
+    assert_eq!(gpu.culled_count(), 1, "the bundled bunny is closed");
+    r.set_skips(Skips::NONE);
+    let gpu = r.upload(&crowd, ColorFormat::Rgba8).unwrap();
+    assert_eq!((gpu.visible_count(), gpu.culled_count()), (5, 0));
+}
+
+#[test]
+fn reference_takes_the_renderers_culling_decisions() {
+    let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
+    let crowd = load(CROWD);
+    for skips in [Skips::ALL, Skips::NONE] {
+        r.set_skips(skips);
+        let gpu = r.upload(&crowd, ColorFormat::Rgba8).unwrap();
+        let culled = crate::backend::reference::culled_objects(&crowd, &skips);
+        // The sphere at x = 30 is beyond the near plane too, but out of view: GL counts the
+        // objects it draws.
+        let expect = if skips.cull_back_faces {
+            vec![true, true, true, true, false]
+        } else {
+            vec![false; 5]
+        };
+        assert_eq!(culled, expect, "{skips:?}");
+        let visible = [true, true, true, !skips.frustum_cull, true];
+        let culled_visible = culled
+            .iter()
+            .zip(visible)
+            .filter(|(c, v)| **c && *v)
+            .count();
+        assert_eq!(gpu.culled_count(), culled_visible, "{skips:?}");
+    }
+    r.set_skips(Skips::ALL);
+}
