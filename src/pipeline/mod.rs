@@ -1,6 +1,7 @@
 //! The shader sets. Each set is one module that owns everything about it: what it refuses
 //! (naming the key), its typed variant key and the `#define`s that key gives, how a variant
-//! is chosen for an object, its uniform table and upload:
+//! is chosen for an object, its uniform table and upload, and (`<set>/cpu.rs`) the f64 twin
+//! of its GLSL with the constructor of its CPU program for the reference backend:
 //!
 //! - [`tutorial`]: the tutorial's shaders as the text means them (one light);
 //! - [`corrected`]: per-fragment L and V, several lights, specialised variants;

@@ -1,22 +1,21 @@
-//! The shader sets' programs in f64 on the CPU, stage by stage as the rasterizer of the
-//! reference backend calls them: `tutorial.rs`, `corrected.rs` and `fixed_function.rs`
-//! mirror the GLSL of each set function by function (same names, same order); `texture.rs`
-//! samples as `GL_LINEAR` / `GL_REPEAT` does. The reference backend and the analytic
+//! What the shader sets' CPU programs share: the [`Shader`] interface the reference
+//! backend's rasterizer calls stage by stage, vertex inputs and varyings, uniform rounding,
+//! and `texture.rs`, which samples as `GL_LINEAR` / `GL_REPEAT` does. Each set's own twin of
+//! its GLSL (same function names, same order) is that set's `cpu.rs`
+//! (`pipeline/tutorial/cpu.rs`, `corrected/cpu.rs`, `fixed_function/cpu.rs`). The reference backend and the analytic
 //! backend ([`ExactShader`]) both take their programs from here.
 
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 
 use crate::pipeline::corrected::Key as CorrectedKey;
 use crate::pipeline::{LightCount, Shading, Variant};
+use crate::pipeline::{corrected, fixed_function, tutorial};
 use crate::scene::frame::{FrameUniforms, mat3_f32, mat4_f32, normal_matrix, vec3_f32};
 use crate::scene::lighting::ReflectionModel;
 use crate::scene::load::LoadedObject;
 use crate::scene::mesh::Mesh;
 
-mod corrected;
-mod fixed_function;
-mod texture;
-mod tutorial;
+pub(crate) mod texture;
 
 use texture::Texture;
 
@@ -135,7 +134,7 @@ pub(crate) struct Matrices {
 
 /// Whether a program's uniforms are rounded to f32 as GL receives them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Precision {
+pub(crate) enum Precision {
     /// Rounded to f32 as the GL renderer rounds them: what the GL renderer's programs see.
     Gl,
     /// The f64 values of [`FrameUniforms`] and the model matrix as they are.
@@ -144,7 +143,7 @@ pub(super) enum Precision {
 
 impl Precision {
     /// A vector uniform (`glUniform3f` takes f32).
-    fn vec3(self, v: DVec3) -> DVec3 {
+    pub(crate) fn vec3(self, v: DVec3) -> DVec3 {
         match self {
             Precision::Gl => DVec3::from(vec3_f32(v).map(f64::from)),
             Precision::Exact => v,
@@ -152,7 +151,7 @@ impl Precision {
     }
 
     /// A vec4 uniform.
-    fn vec4(self, v: DVec4) -> DVec4 {
+    pub(crate) fn vec4(self, v: DVec4) -> DVec4 {
         match self {
             Precision::Gl => v.as_vec4().as_dvec4(),
             Precision::Exact => v,
@@ -160,7 +159,7 @@ impl Precision {
     }
 
     /// A mat4 uniform (through `mat4_f32`, as the GL renderer sends it).
-    fn mat4(self, m: &DMat4) -> DMat4 {
+    pub(crate) fn mat4(self, m: &DMat4) -> DMat4 {
         match self {
             Precision::Gl => DMat4::from_cols_array(&mat4_f32(m).map(f64::from)),
             Precision::Exact => *m,
@@ -168,7 +167,7 @@ impl Precision {
     }
 
     /// A mat3 uniform (through `mat3_f32`).
-    fn mat3(self, m: &DMat3) -> DMat3 {
+    pub(crate) fn mat3(self, m: &DMat3) -> DMat3 {
         match self {
             Precision::Gl => DMat3::from_cols_array(&mat3_f32(m).map(f64::from)),
             Precision::Exact => *m,
@@ -191,15 +190,17 @@ pub(crate) fn program(
     object: &LoadedObject,
 ) -> Box<dyn Shader> {
     match variant {
-        Variant::Tutorial(key) => Box::new(tutorial::program(key, frame, object)),
-        Variant::Corrected(key) => Box::new(corrected::program(key, frame, object, Precision::Gl)),
-        Variant::FixedFunction(key) => Box::new(fixed_function::program(key, frame, object)),
+        Variant::Tutorial(key) => Box::new(tutorial::cpu::program(key, frame, object)),
+        Variant::Corrected(key) => {
+            Box::new(corrected::cpu::program(key, frame, object, Precision::Gl))
+        }
+        Variant::FixedFunction(key) => Box::new(fixed_function::cpu::program(key, frame, object)),
     }
 }
 
 /// `u_modelMat`, `u_viewMat`, `u_projMat`, `u_normalMat` for `object` (relative to the
 /// frame's origin, as the GL renderer sends them).
-pub(super) fn matrices(frame: &FrameUniforms, object: &LoadedObject, p: Precision) -> Matrices {
+pub(crate) fn matrices(frame: &FrameUniforms, object: &LoadedObject, p: Precision) -> Matrices {
     let model = frame.model(&object.model);
     Matrices {
         model: p.mat4(&model),
@@ -210,12 +211,12 @@ pub(super) fn matrices(frame: &FrameUniforms, object: &LoadedObject, p: Precisio
 }
 
 /// A material reflectance (already f32 in the scene).
-pub(super) fn reflectance(c: [f32; 3]) -> DVec3 {
+pub(crate) fn reflectance(c: [f32; 3]) -> DVec3 {
     DVec3::from(c.map(f64::from))
 }
 
 /// `u_diffuseTexture`: the object's texture, or the GL renderer's 1x1 white one.
-pub(super) fn diffuse_texture(object: &LoadedObject) -> Texture {
+pub(crate) fn diffuse_texture(object: &LoadedObject) -> Texture {
     object
         .texture
         .as_deref()
@@ -226,7 +227,7 @@ pub(super) fn diffuse_texture(object: &LoadedObject) -> Texture {
 /// with USE_TEXTURE where the object has a texture — in f64 on the unrounded uniforms,
 /// for a caller that has its own surface points (the analytic backend's exact hits).
 pub(crate) struct ExactShader {
-    program: corrected::Program,
+    program: corrected::cpu::Program,
 }
 
 impl ExactShader {
@@ -247,7 +248,7 @@ impl ExactShader {
             specular: true,
         };
         ExactShader {
-            program: corrected::program(&key, frame, object, Precision::Exact),
+            program: corrected::cpu::program(&key, frame, object, Precision::Exact),
         }
     }
 
@@ -255,7 +256,7 @@ impl ExactShader {
     /// world-space `normal` and texture coordinates `texcoord` — `v_worldPosition`,
     /// `v_normal` and `v_texcoord` of the GLSL — before the framebuffer's clamp.
     pub(crate) fn shade(&self, world_position: DVec3, normal: DVec3, texcoord: DVec2) -> DVec3 {
-        let input = corrected::FragmentInput::Phong {
+        let input = corrected::cpu::FragmentInput::Phong {
             world_position,
             normal,
         };
@@ -309,12 +310,12 @@ mod tests {
         let Ok(Variant::Corrected(key)) = variant else {
             panic!("a corrected variant: {variant:?}");
         };
-        let gl = corrected::program(&key, &frame, object, Precision::Gl);
+        let gl = corrected::cpu::program(&key, &frame, object, Precision::Gl);
         for (p, n) in [
             (DVec3::new(0.0, 0.0, 1.0), DVec3::Z),
             (DVec3::new(0.6, 0.0, 0.8), DVec3::new(0.6, 0.0, 0.8) * 3.0),
         ] {
-            let input = corrected::FragmentInput::Phong {
+            let input = corrected::cpu::FragmentInput::Phong {
                 world_position: p,
                 normal: n,
             };

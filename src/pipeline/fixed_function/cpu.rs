@@ -16,9 +16,9 @@
 
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 
-use super::texture::Texture;
-use super::{ClipVertex, FlatVaryings, Varyings};
-use super::{Shader, VertexInput, get2, get3, put2, put3};
+use crate::pipeline::cpu::texture::Texture;
+use crate::pipeline::cpu::{ClipVertex, FlatVaryings, Varyings};
+use crate::pipeline::cpu::{Shader, VertexInput, get2, get3, put2, put3};
 use crate::pipeline::fixed_function::{
     FixedFunctionLight, FixedFunctionMatrices, FixedFunctionModel, Key,
 };
@@ -174,7 +174,7 @@ pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -
         separate_specular: model.separate_specular,
         front: side(&material),
         back: side(&object.material.back),
-        diffuse_texture: super::diffuse_texture(object),
+        diffuse_texture: crate::pipeline::cpu::diffuse_texture(object),
     }
 }
 

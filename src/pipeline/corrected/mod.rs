@@ -2,6 +2,8 @@
 //! [`MAX_LIGHTS`] lights; variants specialised to the object (texture, specular term, light
 //! count, directional lights) as the skips allow.
 
+pub(crate) mod cpu;
+
 use super::defines::Define;
 use super::{Family, LightCount, ObjectUniforms, Shading};
 use crate::error::{Refusal, Result};
@@ -14,10 +16,10 @@ use crate::scene::{Light, MAX_LIGHTS, RenderOptions, Scene};
 
 pub(super) const FAMILY: Family = Family {
     dir: "glsl/corrected",
-    lighting: include_str!("../../glsl/corrected/lighting.glsl"),
-    vert: include_str!("../../glsl/corrected/shader.vert"),
-    geom: include_str!("../../glsl/corrected/shader.geom"),
-    frag: include_str!("../../glsl/corrected/shader.frag"),
+    lighting: include_str!("../../../glsl/corrected/lighting.glsl"),
+    vert: include_str!("../../../glsl/corrected/shader.vert"),
+    geom: include_str!("../../../glsl/corrected/shader.geom"),
+    frag: include_str!("../../../glsl/corrected/shader.frag"),
 };
 
 /// What selects a corrected-set program.

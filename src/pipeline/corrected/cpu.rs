@@ -8,14 +8,14 @@
 
 use glam::{DVec2, DVec3, DVec4};
 
-use super::texture::Texture;
-use super::{ClipVertex, FlatVaryings, Varyings};
-use super::{
+use crate::pipeline::Shading;
+use crate::pipeline::corrected::Key;
+use crate::pipeline::cpu::texture::Texture;
+use crate::pipeline::cpu::{ClipVertex, FlatVaryings, Varyings};
+use crate::pipeline::cpu::{
     Matrices, Precision, Shader, VertexInput, diffuse_texture, get2, get3, matrices, put2, put3,
     reflectance,
 };
-use crate::pipeline::Shading;
-use crate::pipeline::corrected::Key;
 use crate::scene::frame::FrameUniforms;
 use crate::scene::lighting::FlatMethod;
 use crate::scene::lighting::{ReflectionModel, ShadingModel};
@@ -307,7 +307,7 @@ impl Program {
 
 /// The program of the corrected-set variant `key` with the uniforms the GL renderer sets for
 /// `object` in `frame`, at precision `p`.
-pub(super) fn program(
+pub(crate) fn program(
     key: &Key,
     frame: &FrameUniforms,
     object: &LoadedObject,

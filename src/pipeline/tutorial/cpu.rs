@@ -8,13 +8,13 @@
 
 use glam::DVec3;
 
-use super::texture::Texture;
-use super::{ClipVertex, FlatVaryings, Varyings};
-use super::{
+use crate::pipeline::Shading;
+use crate::pipeline::cpu::texture::Texture;
+use crate::pipeline::cpu::{ClipVertex, FlatVaryings, Varyings};
+use crate::pipeline::cpu::{
     Matrices, Precision, Shader, VertexInput, diffuse_texture, get2, get3, matrices, put2, put3,
     reflectance,
 };
-use crate::pipeline::Shading;
 use crate::pipeline::tutorial::Key;
 use crate::scene::frame::FrameUniforms;
 use crate::scene::lighting::FlatMethod;
@@ -250,7 +250,7 @@ impl Shader for Program {
 
 /// The program of the tutorial-set variant `key` with the uniforms the GL renderer sets for
 /// `object` in `frame`, rounded to f32 as it sends them.
-pub(super) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -> Program {
+pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -> Program {
     let p = Precision::Gl;
     let m = &object.material;
     // `pipeline::check` guarantees exactly one light.

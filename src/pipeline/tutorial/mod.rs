@@ -1,6 +1,8 @@
 //! The tutorial set: the tutorial's shaders, corrected only so that they compile and mean
 //! what the text says. One light, always sampled, always specular.
 
+pub(crate) mod cpu;
+
 use super::defines::Define;
 use super::{Family, ObjectUniforms, Shading};
 use crate::error::{Error, Refusal, Result};
@@ -11,10 +13,10 @@ use crate::scene::{Light, RenderOptions, Scene};
 
 pub(super) const FAMILY: Family = Family {
     dir: "glsl/tutorial",
-    lighting: include_str!("../../glsl/tutorial/lighting.glsl"),
-    vert: include_str!("../../glsl/tutorial/shader.vert"),
-    geom: include_str!("../../glsl/tutorial/shader.geom"),
-    frag: include_str!("../../glsl/tutorial/shader.frag"),
+    lighting: include_str!("../../../glsl/tutorial/lighting.glsl"),
+    vert: include_str!("../../../glsl/tutorial/shader.vert"),
+    geom: include_str!("../../../glsl/tutorial/shader.geom"),
+    frag: include_str!("../../../glsl/tutorial/shader.frag"),
 };
 
 /// What selects a tutorial-set program.

@@ -2,6 +2,8 @@
 //! glLightModel) in GLSL 3.30, lights in eye space as the pipeline holds them. Also the
 //! fixed-function uniform types the legacy backend hands OpenGL itself.
 
+pub(crate) mod cpu;
+
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
 use super::defines::Define;
@@ -22,10 +24,10 @@ use crate::scene::{
 // lit colour, a `flat` varying.
 pub(super) const FAMILY: Family = Family {
     dir: "glsl/fixed-function",
-    lighting: include_str!("../../glsl/fixed-function/lighting.glsl"),
-    vert: include_str!("../../glsl/fixed-function/shader.vert"),
+    lighting: include_str!("../../../glsl/fixed-function/lighting.glsl"),
+    vert: include_str!("../../../glsl/fixed-function/shader.vert"),
     geom: "",
-    frag: include_str!("../../glsl/fixed-function/shader.frag"),
+    frag: include_str!("../../../glsl/fixed-function/shader.frag"),
 };
 
 /// What selects a fixed-function-set program. Blinn-Phong is the pipeline's only specular
