@@ -193,7 +193,7 @@ impl NormalMode {
 }
 
 /// The `[lighting]` table: the fixed-function light model (`glLightModel`, and
-/// `GL_NORMALIZE` / `GL_RESCALE_NORMAL`). See the [module docs](crate::scene) for why
+/// `GL_NORMALIZE` / `GL_RESCALE_NORMAL`). See the scene format (`src/scene/mod.rs`) for why
 /// some keys are optional: `None` means "not set", which each shader set reads its own way.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -460,7 +460,7 @@ impl Shape {
 }
 
 /// The `[object.material]` table as written: every reflectance is optional, so that the
-/// values of the mesh's MTL file apply where the scene sets none (see [`Material::resolve`]).
+/// values of the mesh's MTL file apply where the scene sets none (`Material::resolve`).
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Material {
@@ -501,7 +501,7 @@ impl Scene {
     /// The same scene moved by `offset` (world space): the camera's eye and target, point
     /// lights and objects move; directions (`up`, directional lights, spot directions) stay.
     /// Sums are taken in f64; the result is validated (each coordinate within
-    /// +-[`MAX_COORDINATE`](crate::scene::MAX_COORDINATE)).
+    /// +-1e9, `MAX_COORDINATE`).
     pub fn translated(&self, offset: DVec3) -> Result<Scene> {
         let shift = |p: &mut [f64; 3]| *p = (DVec3::from(*p) + offset).to_array();
         let mut next = self.clone();

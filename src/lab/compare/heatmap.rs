@@ -31,9 +31,9 @@ pub(crate) const SCALE_BAR_HEIGHT: u32 = 12;
 ///   the darkest entry;
 /// - pixels background in both images are compared too (they are identical, so they show
 ///   magma's darkest entry);
-/// - coverage mismatches are [`MISMATCH_COLOUR`] (cyan); masked pixels [`MASKED_COLOUR`]
+/// - coverage mismatches are `MISMATCH_COLOUR` (cyan); masked pixels `MASKED_COLOUR`
 ///   (grey);
-/// - below the map, [`SCALE_BAR_GAP`] white rows, then a [`SCALE_BAR_HEIGHT`]-pixel strip
+/// - below the map, `SCALE_BAR_GAP` white rows, then a `SCALE_BAR_HEIGHT`-pixel strip
 ///   with the magma gradient from 0 (left) to the maximum (right).
 ///
 /// It never fails: [`super::compare`] reports size and mask errors. When the sizes differ

@@ -42,8 +42,8 @@ pub struct CompareOptions<'a> {
     pub mask: Option<&'a [bool]>,
 }
 
-/// The difference between two images; see the [module docs](self) for which pixels each
-/// number covers. Differences are in 8-bit units ("LSB": one step of an 8-bit channel).
+/// The difference between two images; see [`compare`] and [`CompareOptions`] for which
+/// pixels each number covers. Differences are in 8-bit units ("LSB": one step of an 8-bit channel).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Metrics {
     /// The largest absolute difference over compared pixels and their R, G, B channels.
@@ -67,7 +67,7 @@ pub struct Metrics {
     pub masked_pixels: usize,
     /// Mean LDR-FLIP error over the compared pixels, in `[0, 1]`. The FLIP map itself is
     /// computed over the whole images (its filters see the neighbours); only its average is
-    /// restricted, so with no background and no mask this is [`flip_mean`] of the images.
+    /// restricted, so with no background and no mask this is the FLIP mean of the images.
     /// 0 when nothing is compared.
     pub flip_mean: f64,
 }

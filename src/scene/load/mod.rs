@@ -49,7 +49,7 @@ pub struct LoadedScene {
 impl LoadedScene {
     /// Loads every mesh and texture the scene names.
     ///
-    /// All objects together are held to [`DEFAULT_MAX_TRIANGLES`]; a primitive's count is
+    /// All objects together are held to 20 million triangles (`DEFAULT_MAX_TRIANGLES`); a primitive's count is
     /// known from its parameters and checked before it is built.
     pub fn load(scene: Scene) -> Result<Self> {
         let mut budget = DEFAULT_MAX_TRIANGLES;
