@@ -128,7 +128,7 @@ pub(crate) fn render_linear(scene: &LoadedScene) -> Result<LinearImage> {
 
 /// [`render_linear`] as a GL renderer with `skips` draws: [`Skips::NONE`] draws both sides
 /// of every triangle, [`Skips::ALL`] culls the back faces of the objects
-/// [`culled_objects`] names.
+/// `culled_objects` names.
 ///
 /// Of the skips, `cull_back_faces` changes what the reference computes, and
 /// `front_to_back` the order it draws in ([`crate::scene::skip::draw_order`], as GL does: it

@@ -251,7 +251,7 @@ pub(crate) struct Sample {
     /// Pixels the reference covers.
     pub covered: usize,
     /// Random scenes: silhouette pixels more than 2 LSB off (see
-    /// [`RANDOM_SILHOUETTE_TIES`]); 0 for the cases, which compare every pixel.
+    /// `RANDOM_SILHOUETTE_TIES`); 0 for the cases, which compare every pixel.
     pub silhouette_ties: usize,
     /// Whether the set's result is defined here (false: the tutorial set reaching an
     /// undefined operation).

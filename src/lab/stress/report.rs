@@ -200,7 +200,7 @@ fn introduction(doc: &mut Doc, renderer: &str) {
          OpenGL into an RGBA32F framebuffer, so that \
          values are seen before the 8-bit clamp, and by the f64 reference. Both float images \
          are then quantized the same way, `round(clamp(c, 0, 1) * 255)` with NaN as 0, and \
-         compared with `compare::compare`. `tests/stress.rs` runs the same checks, one test per \
+         compared with `compare::compare`. `src/tests/stress.rs` runs the same checks, one test per \
          hazard."
     ))
     .paragraph(
@@ -402,7 +402,7 @@ fn random_section(doc: &mut Doc, none: &[Sample], default: &[Sample]) {
     }
     doc.heading(2, "Randomised scenes")
         .paragraph(format!(
-            "{REPORT_RANDOM_SCENES} scenes from a fixed seed, corrected set (tests/stress.rs draws \
+            "{REPORT_RANDOM_SCENES} scenes from a fixed seed, corrected set (src/tests/stress.rs draws \
              others with proptest; `cargo run --release --example stability -- --random N` draws \
              N more). Ranges: {RANDOM_RANGES}. Both backends render them with no skips (`Skips::NONE`: \
              every object drawn, both sides); the second line uses the renderer's default skips \
@@ -429,7 +429,7 @@ fn far_section(doc: &mut Doc, rows: &[far::Row]) {
              within 1 LSB in every channel; it is required to hold every offset up to {:e} with \
              `origin = \"camera\"` (the default: matrices composed in f64 and sent relative to the \
              eye, `src/scene/frame.rs`). `origin = \"world\"` sends world coordinates, as the tutorial \
-             does. `src/lab/stress/far.rs`; `tests/stress.rs` checks the same.",
+             does. `src/lab/stress/far.rs`; `src/tests/stress.rs` checks the same.",
             d.x,
             d.y,
             d.z,

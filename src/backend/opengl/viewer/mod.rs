@@ -54,7 +54,7 @@ pub(crate) struct ViewOptions {
     /// The scene, with the command line's overrides applied; its output size is the
     /// window's initial inner size.
     pub scene: Scene,
-    /// Where S saves screenshots; `None`: [`SCREENSHOT_DIR_ENV`] when set, else the current
+    /// Where S saves screenshots; `None`: `SCREENSHOT_DIR_ENV` when set, else the current
     /// directory.
     pub screenshot_dir: Option<PathBuf>,
 }
