@@ -4,7 +4,7 @@
 //!
 //! One ray per pixel, through the pixel centre (x + 0.5, y + 0.5), from the camera through
 //! the inverse of `proj * view`; the nearest hit in front of the near plane wins. The
-//! texcoords follow each primitive's mesh parametrization (src/mesh/primitives.rs), so a
+//! texcoords follow each primitive's mesh parametrization (src/scene/mesh/primitives.rs), so a
 //! texture lands where it lands on the mesh.
 
 use glam::{DMat4, DVec2, DVec3, DVec4};
@@ -152,7 +152,7 @@ fn sphere_texcoord(p: DVec3) -> DVec2 {
     )
 }
 
-/// The cube's faces, (normal, u, v) each, in the mesh's own order (src/mesh/primitives.rs).
+/// The cube's faces, (normal, u, v) each, in the mesh's own order (src/scene/mesh/primitives.rs).
 const CUBE_FACES: [[DVec3; 3]; 6] = [
     [DVec3::X, DVec3::NEG_Z, DVec3::Y],
     [DVec3::NEG_X, DVec3::Z, DVec3::Y],

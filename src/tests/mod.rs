@@ -9,7 +9,7 @@
 
 mod analytic;
 mod bench;
-mod common;
+pub(crate) mod common;
 mod context;
 mod fuzz_loaders;
 mod legacy;

@@ -235,16 +235,7 @@ fn triangle(vertices: &[ClipVertex], t: &[u32]) -> Option<[ClipVertex; 3]> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Scene;
-    use std::path::Path;
-
-    fn scene(extra: &str) -> LoadedScene {
-        let text = format!(
-            "[output]\nwidth = 32\nheight = 24\nbackground = [0.25, 0.5, 1.0]\n{extra}\n[[object]]\nprimitive = \"sphere\"\nsegments = 16\nrings = 8\n"
-        );
-        let s = Scene::from_toml_str(&text, Path::new("."), Path::new("<test>")).unwrap();
-        LoadedScene::load(s).unwrap()
-    }
+    use crate::tests::common::small_sphere as scene;
 
     #[test]
     fn light_counts_are_checked_like_gl() {

@@ -256,9 +256,6 @@ pub(crate) struct Sample {
     /// Whether the set's result is defined here (false: the tutorial set reaching an
     /// undefined operation).
     pub defined: bool,
-    /// The bound the comparison is held to (when defined); nothing reads it back yet.
-    #[allow(dead_code)]
-    pub bound: Bound,
     /// Failed checks, as messages (empty when the sample passes).
     pub failures: Vec<String>,
     /// Whether a check of the reference's own image failed (NaN/Inf, the defined
@@ -277,7 +274,6 @@ impl Sample {
         case: &'static str,
         set: ShaderSet,
         combo: Combo,
-        bound: Bound,
         failures: Vec<String>,
         refused: Option<String>,
     ) -> Self {
@@ -291,7 +287,6 @@ impl Sample {
             covered: 0,
             silhouette_ties: 0,
             defined: true,
-            bound,
             reference_failed: !failures.is_empty(),
             failures,
             refused,
@@ -304,7 +299,6 @@ impl Sample {
         case: &'static str,
         set: ShaderSet,
         combo: Combo,
-        bound: Bound,
         who: &str,
         error: &Error,
         reference_rendered: bool,
@@ -315,7 +309,7 @@ impl Sample {
             )],
             false => Vec::new(),
         };
-        Sample::unrendered(case, set, combo, bound, failures, Some(error.to_string()))
+        Sample::unrendered(case, set, combo, failures, Some(error.to_string()))
     }
 
     /// Whether every check passed.
@@ -435,7 +429,7 @@ fn refused_as_required(case: &Case, set: ShaderSet, needle: &str) -> Sample {
         Err(e) if e.to_string().contains(needle) => Vec::new(),
         Err(e) => vec![format!("refused, but the message {e:?} lacks {needle:?}")],
     };
-    Sample::unrendered(case.name, set, combos(set)[0], ACCURACY, failures, None)
+    Sample::unrendered(case.name, set, combos(set)[0], failures, None)
 }
 
 /// Renders `case` with `set` under every combination of [`combos`] and checks each.
@@ -467,7 +461,6 @@ pub(crate) fn run_case(gpu: &mut Renderer, case: &Case, set: ShaderSet) -> Resul
                     case.name,
                     set,
                     combo,
-                    bound,
                     "GL",
                     &e,
                     reference.is_ok(),
@@ -551,7 +544,6 @@ pub(crate) fn run_case(gpu: &mut Renderer, case: &Case, set: ShaderSet) -> Resul
             covered: r.reference.covered_count(),
             silhouette_ties: 0,
             defined,
-            bound,
             failures,
             reference_failed,
             refused: None,
@@ -604,7 +596,6 @@ pub(crate) fn run_legacy_case(legacy: &LegacyRenderer, case: &Case) -> Result<Ve
                     case.name,
                     set,
                     combo,
-                    bound,
                     "the pipeline",
                     &e,
                     rendered,
@@ -640,7 +631,6 @@ pub(crate) fn run_legacy_case(legacy: &LegacyRenderer, case: &Case) -> Result<Ve
             covered: reference.covered_count(),
             silhouette_ties: 0,
             defined,
-            bound,
             reference_failed: reference_nonfinite > 0,
             failures,
             refused: None,

@@ -255,7 +255,6 @@ pub(crate) fn check_random(renderer: &mut Renderer, p: &RandomParams) -> Result<
         covered: reference.covered_count(),
         silhouette_ties: ties,
         defined: true,
-        bound: ACCURACY,
         failures,
         reference_failed,
         refused: None,

@@ -636,7 +636,6 @@ mod tests {
             covered: 1000 + i,
             silhouette_ties: i % 9 / 8,
             defined: i % 6 != 1,
-            bound: super::super::ACCURACY,
             failures: match i % 13 {
                 0 => vec![format!("made-up failure {i}")],
                 _ => Vec::new(),

@@ -287,18 +287,8 @@ pub(crate) fn get2(slots: &[f64], at: usize) -> DVec2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Scene;
-    use crate::scene::load::LoadedScene;
     use crate::scene::skip::Skips;
-    use std::path::Path;
-
-    fn scene(extra: &str) -> LoadedScene {
-        let text = format!(
-            "[output]\nwidth = 32\nheight = 24\nbackground = [0.25, 0.5, 1.0]\n{extra}\n[[object]]\nprimitive = \"sphere\"\nsegments = 16\nrings = 8\n"
-        );
-        let s = Scene::from_toml_str(&text, Path::new("."), Path::new("<test>")).unwrap();
-        LoadedScene::load(s).unwrap()
-    }
+    use crate::tests::common::small_sphere as scene;
 
     #[test]
     fn exact_shader_is_the_corrected_phong_fragment_on_unrounded_uniforms() {

@@ -9,6 +9,8 @@ mod context;
 mod failures;
 mod images;
 mod scenes;
+// One source for both test builds: the integration tests of tests/ use it too.
+#[path = "../../../tests/common/tempdir.rs"]
 mod tempdir;
 
 // Each crate uses some of these.

@@ -26,6 +26,15 @@ pub fn load(toml: &str) -> LoadedScene {
     LoadedScene::load(scene(toml)).unwrap_or_else(|e| panic!("loading the test scene: {e}\n{toml}"))
 }
 
+/// A 32x24 scene of one 16x8 sphere on a (0.25, 0.5, 1.0) background, with `extra` TOML
+/// (lights, options) before the object, loaded.
+pub fn small_sphere(extra: &str) -> LoadedScene {
+    load(&format!(
+        "[output]\nwidth = 32\nheight = 24\nbackground = [0.25, 0.5, 1.0]\n{extra}\n\
+         [[object]]\nprimitive = \"sphere\"\nsegments = 16\nrings = 8\n"
+    ))
+}
+
 /// Loads (meshes, textures) and renders `scene` with `renderer`.
 pub fn render_scene(renderer: &mut Renderer, scene: Scene) -> RgbaImage {
     let loaded = LoadedScene::load(scene).unwrap_or_else(|e| panic!("loading the scene: {e}"));
