@@ -68,6 +68,7 @@ pub use output::write_png;
 pub use scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
 pub use scene::load::LoadedScene;
 pub use scene::{
-    BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, DEFAULT_SCENE_TOML, Light, LightSource, Lighting,
-    MAX_LIGHTS, Material, NormalMode, Object, Output, RenderOptions, Scene, Shape,
+    BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, DEFAULT_SCENE_TOML, Import, Light, LightSource,
+    Lighting, MAX_LIGHTS, Material, NormalMode, Object, Output, RenderOptions, Scene, Shape,
 };
+pub use scene::{LoadWarning, WarningKind, Warnings};

@@ -341,7 +341,7 @@ fn obj_binary_bytes() {
         .collect();
     d.write("binary.obj", &bytes);
     let s = scene(&d, "s.toml", &mesh_scene("binary.obj"));
-    check_render_fails(&d, &[&s], "out.png", &["binary.obj", "utf-8"]);
+    check_render_fails(&d, &[&s], "out.png", &["binary.obj", "binary data"]);
 }
 
 #[test]
@@ -351,7 +351,7 @@ fn obj_binary_bytes_after_valid_lines() {
     bytes.extend_from_slice(&[0xff, 0x00, 0xfe, 0x80, b'\n', 0xc3]);
     d.write("tail.obj", &bytes);
     let s = scene(&d, "s.toml", &mesh_scene("tail.obj"));
-    check_render_fails(&d, &[&s], "out.png", &["tail.obj", "utf-8"]);
+    check_render_fails(&d, &[&s], "out.png", &["tail.obj", "binary data"]);
 }
 
 #[test]
@@ -369,7 +369,8 @@ fn obj_index_out_of_range() {
 
 #[test]
 fn obj_negative_normal_index_out_of_range() {
-    // `tobj` 4.0.5 panics on this one (overflow in debug builds) unless it is caught first.
+    // `tobj` 4.0.5 panicked on this one (overflow in debug builds). The face is skipped,
+    // and a file with no other face has no triangles.
     let d = TempDir::new("obj-neg-index");
     d.write(
         "neg.obj",
@@ -394,9 +395,9 @@ fn mtl_missing() {
     let s = scene(&d, "s.toml", &mesh_scene("m.obj"));
     check_render_fails(
         &d,
-        &[&s],
+        &[&s, "--strict"],
         "out.png",
-        &["absent.mtl", "m.obj", "no such file"],
+        &["absent.mtl", "m.obj", "no such file", "strict"],
     );
 }
 
@@ -406,7 +407,42 @@ fn mtl_texture_missing() {
     d.write("m.mtl", "newmtl m\nKd 1 1 1\nmap_Kd absent.png\n");
     d.write("m.obj", obj_with_mtl("m.mtl"));
     let s = scene(&d, "s.toml", &mesh_scene("m.obj"));
-    check_render_fails(&d, &[&s], "out.png", &["absent.png", "no such file"]);
+    check_render_fails(
+        &d,
+        &[&s, "--strict"],
+        "out.png",
+        &["absent.png", "texture not found", "strict"],
+    );
+}
+
+#[test]
+fn quirky_obj_renders_with_one_warning_line_per_kind() {
+    let d = TempDir::new("obj-quirks");
+    d.write(
+        "q.obj",
+        b"mtllib absent.mtl\nusemtl m\no caf\xe9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n\
+          f 1 2 3\nf 2 4 3\nl 1 2\nl 2 3\nf 1 2 9\n",
+    );
+    let args = [
+        "render", "--mesh", "q.obj", "--size", "16x16", "-o", "q.png",
+    ];
+    let out = run_in(d.path(), &args);
+    let what = describe(&args, &out);
+    assert_eq!(out.status.code(), Some(0), "{what}");
+    assert!(d.join("q.png").is_file(), "{what}");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = stderr.lines().collect();
+    // Latin-1, the missing library, the unknown material, the lines, the bad face.
+    assert_eq!(lines.len(), 5, "{what}");
+    assert!(lines.iter().all(|l| l.starts_with("warning: ")), "{what}");
+    assert!(stderr.contains("2 times, first at line 10"), "{what}");
+    // Strict: one error line, no output.
+    check_render_fails(
+        &d,
+        &["--mesh", "q.obj", "--size", "16x16", "--strict"],
+        "strict.png",
+        &["q.obj", "strict"],
+    );
 }
 
 #[test]

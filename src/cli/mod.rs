@@ -103,6 +103,9 @@ struct OverrideArgs {
     /// Render this OBJ instead of the scene's objects (keeping the first object's material).
     #[arg(long, value_name = "PATH")]
     mesh: Option<PathBuf>,
+    /// Refuse a mesh file when its loader skips or guesses anything (`[import] strict`).
+    #[arg(long)]
+    strict: bool,
 }
 
 impl OverrideArgs {
@@ -123,6 +126,7 @@ impl OverrideArgs {
         set(&mut render.shaders, self.shaders);
         set(&mut render.flat_method, self.flat_method);
         set(&mut render.origin, self.origin);
+        scene.import.strict |= self.strict;
         if let Some((width, height)) = self.size {
             scene.output.width = width;
             scene.output.height = height;

@@ -50,6 +50,8 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
         choose_quality(&mut scene, max, args)?;
     }
     let loaded = LoadedScene::load(scene)?;
+    // What the mesh loaders skipped or guessed: one line per kind.
+    eprint!("{}", loaded.warnings);
     if let Some(frames) = args.frames {
         return spin(args, frames, &loaded, device);
     }

@@ -129,6 +129,7 @@ fn with_set(scene: &LoadedScene, set: ShaderSet) -> Result<LoadedScene> {
     Ok(LoadedScene {
         scene: s,
         objects: scene.objects.clone(),
+        warnings: Default::default(),
     })
 }
 
@@ -206,6 +207,7 @@ pub(crate) fn report(
             let variant = LoadedScene {
                 scene: s,
                 objects: scene.objects.clone(),
+                warnings: Default::default(),
             };
             let legacy = backends.render(Backend::Legacy, &variant)?;
             let corrected =

@@ -119,14 +119,16 @@ mod raw;
 mod schema;
 pub(crate) mod skip;
 mod validate;
+pub(crate) mod warnings;
 
 use std::path::Path;
 
 pub(crate) use load::{FaceMaterial, ResolvedMaterial};
 pub use schema::{
-    BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Light, LightSource, Lighting, Material,
+    BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Import, Light, LightSource, Lighting, Material,
     NormalMode, Object, Output, RenderOptions, Scene, Shape,
 };
+pub use warnings::{LoadWarning, WarningKind, Warnings};
 
 use crate::error::{Error, Result};
 

@@ -15,7 +15,8 @@ use crate::scene::schema::{
     DEFAULT_SPOT_DIRECTION, NO_CONE,
 };
 use crate::scene::{
-    Camera, Light, LightSource, Lighting, Material, Object, Output, RenderOptions, Scene, Shape,
+    Camera, Import, Light, LightSource, Lighting, Material, Object, Output, RenderOptions, Scene,
+    Shape,
 };
 
 /// Parses scene text into a [`Scene`], unvalidated: syntax, unknown keys and wrong types
@@ -88,6 +89,8 @@ struct RawScene {
     render: RenderOptions,
     #[serde(default)]
     lighting: Lighting,
+    #[serde(default)]
+    import: Import,
     #[serde(default, rename = "light")]
     lights: Option<Vec<Spanned<RawLight>>>,
     #[serde(default, rename = "object")]
@@ -221,6 +224,7 @@ impl RawScene {
             lights,
             objects,
             lighting: self.lighting,
+            import: self.import,
             base_dir: base_dir.to_path_buf(),
         })
     }

@@ -25,6 +25,8 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// The fixed-function light model (`[lighting]`).
     pub lighting: Lighting,
+    /// How mesh files are read (`[import]`).
+    pub import: Import,
     /// The directory relative paths were resolved against (not part of the file).
     pub base_dir: PathBuf,
 }
@@ -139,6 +141,15 @@ impl Camera {
             f64::from(self.far),
         )
     }
+}
+
+/// The `[import]` table: how mesh files are read.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Import {
+    /// Refuse a mesh file when its loader skipped or guessed anything (`strict`; the
+    /// command line's `--strict`): the first warning becomes the error.
+    pub strict: bool,
 }
 
 /// The `[render]` table: which of the tutorial's models to use.

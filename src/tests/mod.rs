@@ -13,6 +13,7 @@ pub(crate) mod common;
 mod context;
 mod fuzz_loaders;
 mod legacy;
+mod loaders;
 mod pipeline;
 mod reference;
 mod render;

@@ -10,7 +10,8 @@ mod material;
 pub(crate) use material::{FaceMaterial, ResolvedMaterial};
 
 use crate::error::{Error, Result};
-use crate::scene::mesh::{self, Mesh, MeshPart, primitives};
+use crate::scene::mesh::{self, Mesh, MeshFile, MeshPart, primitives};
+use crate::scene::warnings::Warnings;
 use crate::scene::{Scene, Shape};
 
 /// The bundled Stanford bunny (see `assets/README.md` for its source and terms).
@@ -44,18 +45,39 @@ pub struct LoadedScene {
     pub scene: Scene,
     /// Every object (an OBJ with several parts gives several).
     pub(crate) objects: Vec<LoadedObject>,
+    /// What the mesh loaders skipped or guessed (empty under `[import] strict`, where a
+    /// warning is an error).
+    pub warnings: Warnings,
 }
 
 impl LoadedScene {
     /// Loads every mesh and texture the scene names.
     ///
     /// All objects together are held to 20 million triangles (`DEFAULT_MAX_TRIANGLES`); a primitive's count is
-    /// known from its parameters and checked before it is built.
+    /// known from its parameters and checked before it is built. What a loader skipped or
+    /// guessed is kept in [`LoadedScene::warnings`]; with `[import] strict` the first
+    /// warning is an [`Error::Mesh`] instead.
     pub fn load(scene: Scene) -> Result<Self> {
         let mut budget = DEFAULT_MAX_TRIANGLES;
         let mut objects = Vec::new();
+        let mut warnings = Warnings::default();
         for (source, object) in scene.objects.iter().enumerate() {
-            let parts = load_shape(&object.shape, budget)?;
+            let file = load_shape(&object.shape, budget)?;
+            let parts = file.parts;
+            warnings.extend(file.warnings);
+            if scene.import.strict
+                && let Some(w) = warnings.0.first()
+            {
+                let text = w.to_string();
+                let prefix = format!("{}: ", w.file.display());
+                let what = text.strip_prefix(&prefix).unwrap_or(&text);
+                return Err(Error::Mesh {
+                    path: w.file.clone(),
+                    message: format!(
+                        "{what} (refused: [import] strict / --strict turns warnings into errors)"
+                    ),
+                });
+            }
             budget -= parts.iter().map(|p| p.mesh.triangle_count()).sum::<usize>();
             let model = object.model_matrix_f64();
             for part in parts {
@@ -76,7 +98,11 @@ impl LoadedScene {
                 });
             }
         }
-        Ok(LoadedScene { scene, objects })
+        Ok(LoadedScene {
+            scene,
+            objects,
+            warnings,
+        })
     }
 
     /// The same scene moved by `offset` (see [`Scene::translated`]); meshes and textures are
@@ -92,7 +118,11 @@ impl LoadedScene {
                 ..o.clone()
             })
             .collect();
-        Ok(LoadedScene { scene, objects })
+        Ok(LoadedScene {
+            scene,
+            objects,
+            warnings: self.warnings.clone(),
+        })
     }
 
     /// Total triangles over all objects.
@@ -116,7 +146,7 @@ fn primitive_triangles(shape: &Shape) -> Option<usize> {
 }
 
 /// Loads or builds `shape`, refusing it when it has more than `budget` triangles.
-fn load_shape(shape: &Shape, budget: usize) -> Result<Vec<MeshPart>> {
+fn load_shape(shape: &Shape, budget: usize) -> Result<MeshFile> {
     if let Some(t) = primitive_triangles(shape).filter(|t| *t > budget) {
         return Err(Error::invalid(
             shape.describe(),
@@ -125,13 +155,14 @@ fn load_shape(shape: &Shape, budget: usize) -> Result<Vec<MeshPart>> {
             ),
         ));
     }
-    let single = |name: &str, mesh: Mesh| {
-        vec![MeshPart {
+    let single = |name: &str, mesh: Mesh| MeshFile {
+        parts: vec![MeshPart {
             name: name.to_owned(),
             mesh,
             material: None,
             origin: glam::DVec3::ZERO,
-        }]
+        }],
+        warnings: Warnings::default(),
     };
     Ok(match shape {
         Shape::Mesh(path) => load_mesh_file(path, budget)?,
@@ -153,11 +184,11 @@ fn load_shape(shape: &Shape, budget: usize) -> Result<Vec<MeshPart>> {
     })
 }
 
-fn load_mesh_file(path: &Path, budget: usize) -> Result<Vec<MeshPart>> {
-    let mut parts = mesh::load_obj(path, budget)?;
+fn load_mesh_file(path: &Path, budget: usize) -> Result<MeshFile> {
+    let mut loaded = mesh::load_obj(path, budget)?;
     let file = path.file_name().map(PathBuf::from).unwrap_or_default();
-    for p in &mut parts {
+    for p in &mut loaded.parts {
         p.name = format!("{}:{}", file.display(), p.name);
     }
-    Ok(parts)
+    Ok(loaded)
 }

@@ -12,9 +12,20 @@ use glam::{Vec2, Vec3};
 use crate::error::{Error, Result};
 
 mod obj;
+mod polygon;
 pub(crate) mod primitives;
+mod text;
 
 pub(crate) use obj::{MeshPart, ObjMaterial, load_obj, load_obj_str};
+
+/// What a mesh file gave: its parts, and what was skipped or guessed reading it.
+#[derive(Debug, Clone)]
+pub(crate) struct MeshFile {
+    /// The parts, in the file's order (at least one).
+    pub parts: Vec<MeshPart>,
+    /// What the loader skipped or guessed.
+    pub warnings: crate::scene::warnings::Warnings,
+}
 pub(crate) use primitives::{cube, sphere};
 #[cfg(test)]
 pub(crate) use primitives::{plane, torus};
@@ -28,7 +39,8 @@ pub(crate) fn unit_normal(n: Vec3) -> Vec3 {
 /// An indexed triangle mesh in object space.
 ///
 /// Invariants (checked by [`Mesh::validate`], kept by every constructor in this module):
-/// `normals.len() == positions.len()`; `texcoords`, when present, has the same length;
+/// `normals.len() == positions.len()`; `texcoords` and `colors`, when present, have the
+/// same length;
 /// `indices.len() % 3 == 0`; every index is `< positions.len()`. Triangles wind
 /// counter-clockwise seen from their front side.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -39,6 +51,9 @@ pub(crate) struct Mesh {
     pub normals: Vec<Vec3>,
     /// One texcoord per vertex, or `None` when the mesh has none.
     pub texcoords: Option<Vec<Vec2>>,
+    /// One linear RGB colour per vertex (`v x y z r g b`), or `None`. Read and kept by
+    /// every mesh operation; no backend draws it yet.
+    pub colors: Option<Vec<Vec3>>,
     /// Three indices per triangle, into the vertex arrays.
     pub indices: Vec<u32>,
 }
@@ -95,6 +110,10 @@ impl Mesh {
             .texcoords
             .as_ref()
             .map(|_| Vec::with_capacity(tris.len() * 3));
+        let mut colors = self
+            .colors
+            .as_ref()
+            .map(|_| Vec::with_capacity(tris.len() * 3));
         for tri in &tris {
             let [p0, p1, p2] = tri.map(|i| self.positions[i]);
             let n = (p1 - p0).cross(p2 - p0).normalize_or_zero();
@@ -103,12 +122,16 @@ impl Mesh {
             if let (Some(out), Some(tc)) = (texcoords.as_mut(), self.texcoords.as_ref()) {
                 out.extend(tri.map(|i| tc.get(i).copied().unwrap_or(Vec2::ZERO)));
             }
+            if let (Some(out), Some(c)) = (colors.as_mut(), self.colors.as_ref()) {
+                out.extend(tri.map(|i| c.get(i).copied().unwrap_or(Vec3::ONE)));
+            }
         }
         let indices = (0..positions.len()).map(|i| i as u32).collect();
         Mesh {
             positions,
             normals,
             texcoords,
+            colors,
             indices,
         }
     }
@@ -142,6 +165,11 @@ impl Mesh {
         {
             return fail(format!("{} texcoords for {n} vertices", tc.len()));
         }
+        if let Some(c) = &self.colors
+            && c.len() != n
+        {
+            return fail(format!("{} colours for {n} vertices", c.len()));
+        }
         if self.indices.len() % 3 != 0 {
             return fail(format!(
                 "{} indices is not a whole number of triangles",
@@ -167,6 +195,9 @@ impl Mesh {
         }
         if let Some(v) = self.texcoords.iter().flatten().position(|t| !t.is_finite()) {
             return fail(format!("vertex {v} has a non-finite texcoord"));
+        }
+        if let Some(v) = self.colors.iter().flatten().position(|c| !c.is_finite()) {
+            return fail(format!("vertex {v} has a non-finite colour"));
         }
         Ok(())
     }
@@ -268,6 +299,7 @@ mod tests {
             normals: vec![Vec3::ZERO; 8],
             positions,
             texcoords: None,
+            colors: None,
             indices,
         }
     }
@@ -312,6 +344,7 @@ mod tests {
             normals: vec![Vec3::X; 6],
             positions,
             texcoords: None,
+            colors: None,
             indices: vec![0, 1, 2, 0, 3, 4],
         };
         m.compute_smooth_normals();
@@ -355,6 +388,7 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::X * 2.0],
             normals: vec![Vec3::Y; 3],
             texcoords: None,
+            colors: None,
             indices: vec![0, 1, 2],
         };
         let f = m.flat_shaded();

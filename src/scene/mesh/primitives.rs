@@ -108,6 +108,7 @@ pub(crate) fn sphere(segments: u32, rings: u32) -> Result<Mesh> {
         normals: positions.clone(),
         positions,
         texcoords: Some(texcoords),
+        colors: None,
         indices,
     })
 }
@@ -142,6 +143,7 @@ pub(crate) fn cube() -> Mesh {
         positions: Vec::with_capacity(24),
         normals: Vec::with_capacity(24),
         texcoords: Some(Vec::with_capacity(24)),
+        colors: None,
         indices: Vec::with_capacity(36),
     };
     for (f, [n, u, v]) in FACES.into_iter().enumerate() {
@@ -194,6 +196,7 @@ pub(crate) fn plane(segments: u32) -> Result<Mesh> {
         normals: vec![Vec3::Y; n],
         positions,
         texcoords: Some(texcoords),
+        colors: None,
         indices,
     })
 }
@@ -264,6 +267,7 @@ pub(crate) fn torus(
         positions,
         normals,
         texcoords: Some(texcoords),
+        colors: None,
         indices,
     })
 }

@@ -21,7 +21,7 @@ proptest! {
         let bytes = apply(&obj_seeds()[seed], &mutations);
         let text = String::from_utf8_lossy(&bytes).into_owned();
         let r = must_return(describe(&bytes), move || {
-            load_obj_str("fuzz.obj", &text, 100_000).map(|parts| parts.len())
+            load_obj_str("fuzz.obj", &text, 100_000).map(|f| f.parts.len())
         });
         prop_assert!(r.is_ok(), "{}", r.err().unwrap_or_default());
     }
@@ -37,7 +37,7 @@ proptest! {
         let dir = TempDir::new("mtl");
         dir.write("m.mtl", &mtl);
         let obj = dir.write("m.obj", b"mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl crate\nf 1 2 3\n");
-        let r = must_return(describe(&mtl), move || load_obj(&obj, 1000).map(|p| p.len()));
+        let r = must_return(describe(&mtl), move || load_obj(&obj, 1000).map(|f| f.parts.len()));
         prop_assert!(r.is_ok(), "{}", r.err().unwrap_or_default());
     }
 
@@ -47,7 +47,7 @@ proptest! {
         let bytes = apply(&obj_seeds()[seed], &mutations);
         let dir = TempDir::new("obj");
         let path = dir.write("f.obj", &bytes);
-        let r = must_return(describe(&bytes), move || load_obj(&path, 100_000).map(|p| p.len()));
+        let r = must_return(describe(&bytes), move || load_obj(&path, 100_000).map(|f| f.parts.len()));
         prop_assert!(r.is_ok(), "{}", r.err().unwrap_or_default());
     }
 }

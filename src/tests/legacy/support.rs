@@ -30,6 +30,7 @@ pub(crate) fn with_set(scene: &LoadedScene, set: ShaderSet) -> LoadedScene {
     LoadedScene {
         scene: s,
         objects: scene.objects.clone(),
+        warnings: Default::default(),
     }
 }
 
@@ -40,6 +41,7 @@ pub(crate) fn changed(scene: &LoadedScene, change: impl FnOnce(&mut Scene)) -> L
     LoadedScene {
         scene: s,
         objects: scene.objects.clone(),
+        warnings: Default::default(),
     }
 }
 

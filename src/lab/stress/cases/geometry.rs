@@ -202,6 +202,7 @@ fn slivers() -> Mesh {
         positions,
         normals: vec![normal; count],
         texcoords: None,
+        colors: None,
         indices,
     }
 }
@@ -234,6 +235,7 @@ fn tiny_triangles(s: f64) -> Mesh {
         positions,
         normals: vec![Vec3::Z; count],
         texcoords: None,
+        colors: None,
         indices,
     }
 }

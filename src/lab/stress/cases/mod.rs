@@ -112,6 +112,7 @@ fn height_field(n: u32, f: impl Fn(f64, f64) -> (f64, DVec3)) -> Mesh {
         positions,
         normals,
         texcoords: Some(texcoords),
+        colors: None,
         indices,
     }
 }

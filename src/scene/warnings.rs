@@ -1,0 +1,194 @@
+//! What a mesh loader skipped or guessed: [`Warnings`], a plain list of [`LoadWarning`]s,
+//! one per file and [`WarningKind`], each with how often it happened and where first.
+//!
+//! The loaders return them beside the meshes; the CLI prints them (one line each, to
+//! stderr) and `[import] strict = true` (`--strict`) turns the first into an error.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// The kinds of thing a loader accepts with a warning, each with its sensible default.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum WarningKind {
+    /// Text that is not UTF-8, read as Windows-1252 (Latin-1 with the 0x80..0x9F signs).
+    Latin1Text,
+    /// UTF-16 text with a byte order mark, decoded.
+    Utf16Text,
+    /// A `mtllib` file that is missing or unreadable: its materials are the default.
+    MissingMaterialLibrary,
+    /// A `mtllib` after the first face: its materials apply to the whole file.
+    LateMaterialLibrary,
+    /// A `usemtl` naming a material no library defines: the default material.
+    UnknownMaterial,
+    /// A `newmtl` without a name: its statements are ignored.
+    UnnamedMaterial,
+    /// MTL statements this renderer does not use (`Ni`, `d`, `illum`, `map_Bump`...).
+    IgnoredStatement,
+    /// Texture options (`-s`, `-o`, `-bm`...) before a texture's file name: ignored.
+    TextureOptions,
+    /// A texture path that was not found as written but was found after guessing
+    /// (Windows separators, the file name beside the MTL, another letter case).
+    TexturePathGuessed,
+    /// A texture that cannot be found: the material is drawn untextured.
+    MissingTexture,
+    /// Lines (`l`) and points (`p`): not drawn.
+    LinesAndPoints,
+    /// A face with an index out of range, a repeated index or fewer than 3 vertices:
+    /// skipped.
+    InvalidFace,
+    /// A part in which some corners have normals or texcoords and others do not: smooth
+    /// normals for the whole part, texcoord (0, 0) where one is missing.
+    PartialAttributes,
+    /// Vertex colours on some vertices only: white where one is missing.
+    PartialColors,
+    /// A non-convex polygon too large for ear clipping: triangulated as a fan.
+    LargePolygonFan,
+}
+
+impl WarningKind {
+    /// What happened and what was done instead, as one clause.
+    fn describe(self) -> &'static str {
+        match self {
+            WarningKind::Latin1Text => "text is not UTF-8; read as Windows-1252 (Latin-1)",
+            WarningKind::Utf16Text => "text is UTF-16 with a byte order mark; decoded",
+            WarningKind::MissingMaterialLibrary => {
+                "material library missing or unreadable; its materials are the default"
+            }
+            WarningKind::LateMaterialLibrary => {
+                "mtllib after the first face; its materials apply to the whole file"
+            }
+            WarningKind::UnknownMaterial => {
+                "usemtl names a material no library defines; the default material is used"
+            }
+            WarningKind::UnnamedMaterial => "newmtl without a name; its statements are ignored",
+            WarningKind::IgnoredStatement => "statements this renderer does not use, ignored",
+            WarningKind::TextureOptions => "texture options ignored",
+            WarningKind::TexturePathGuessed => "texture not found as written; found as",
+            WarningKind::MissingTexture => "texture not found; the material is drawn untextured",
+            WarningKind::LinesAndPoints => "lines and points are not drawn; skipped",
+            WarningKind::InvalidFace => "invalid faces skipped",
+            WarningKind::PartialAttributes => {
+                "some corners lack normals or texcoords; smooth normals / texcoord (0, 0) used"
+            }
+            WarningKind::PartialColors => "some vertices lack a colour; white used",
+            WarningKind::LargePolygonFan => {
+                "non-convex polygon too large for ear clipping; triangulated as a fan"
+            }
+        }
+    }
+}
+
+/// One kind of thing skipped or guessed in one file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadWarning {
+    /// The file it happened in (an OBJ, its MTL, a PLY...).
+    pub file: PathBuf,
+    /// What happened.
+    pub kind: WarningKind,
+    /// How many times (lines, faces, statements).
+    pub count: usize,
+    /// The line of the first time, where the format has lines.
+    pub first_line: Option<usize>,
+    /// The first time's particulars (a name, an index, a path).
+    pub detail: String,
+}
+
+impl fmt::Display for LoadWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.file.display(), self.kind.describe())?;
+        let times = if self.count == 1 { "time" } else { "times" };
+        write!(f, " ({} {times}", self.count)?;
+        if let Some(line) = self.first_line {
+            write!(f, ", first at line {line}")?;
+        }
+        if !self.detail.is_empty() {
+            write!(f, ": {}", self.detail)?;
+        }
+        write!(f, ")")
+    }
+}
+
+/// Everything a load skipped or guessed, in the order first seen; one entry per file and
+/// kind. `Display` writes one line per entry.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Warnings(pub Vec<LoadWarning>);
+
+impl Warnings {
+    /// Counts one more `kind` in `file`; `detail` is kept only the first time.
+    pub(crate) fn add(
+        &mut self,
+        file: &Path,
+        kind: WarningKind,
+        line: Option<usize>,
+        detail: impl FnOnce() -> String,
+    ) {
+        match self.0.iter_mut().find(|w| w.kind == kind && w.file == file) {
+            Some(w) => w.count += 1,
+            None => self.0.push(LoadWarning {
+                file: file.to_path_buf(),
+                kind,
+                count: 1,
+                first_line: line,
+                detail: detail(),
+            }),
+        }
+    }
+
+    /// Appends `other`'s entries, merging those of the same file and kind.
+    pub(crate) fn extend(&mut self, other: Warnings) {
+        for w in other.0 {
+            match self
+                .0
+                .iter_mut()
+                .find(|x| x.kind == w.kind && x.file == w.file)
+            {
+                Some(x) => x.count += w.count,
+                None => self.0.push(w),
+            }
+        }
+    }
+
+    /// Whether nothing was skipped or guessed.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// Whether a warning of `kind` was given.
+    pub fn has(&self, kind: WarningKind) -> bool {
+        self.0.iter().any(|w| w.kind == kind)
+    }
+}
+
+impl fmt::Display for Warnings {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for w in &self.0 {
+            writeln!(f, "warning: {w}")?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_line_per_kind_with_count_and_first_line() {
+        let mut w = Warnings::default();
+        let f = Path::new("m.obj");
+        w.add(f, WarningKind::UnknownMaterial, Some(4), || {
+            "\"red\"".into()
+        });
+        w.add(f, WarningKind::UnknownMaterial, Some(9), || {
+            "\"blue\"".into()
+        });
+        w.add(f, WarningKind::LinesAndPoints, Some(7), String::new);
+        assert_eq!(
+            w.to_string(),
+            "warning: m.obj: usemtl names a material no library defines; the default \
+             material is used (2 times, first at line 4: \"red\")\n\
+             warning: m.obj: lines and points are not drawn; skipped (1 time, first at line 7)\n"
+        );
+    }
+}
