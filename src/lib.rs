@@ -71,4 +71,4 @@ pub use scene::{
     BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, DEFAULT_SCENE_TOML, Import, Light, LightSource,
     Lighting, MAX_LIGHTS, Material, NormalMode, Object, Output, RenderOptions, Scene, Shape,
 };
-pub use scene::{LoadWarning, WarningKind, Warnings};
+pub use scene::{LoadWarning, MeshNormals, WarningKind, Warnings};

@@ -21,7 +21,7 @@ use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use crate::gl::{DEVICE_ENV, DeviceSelector};
 use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
-use crate::scene::{Object, Scene, Shape};
+use crate::scene::{MeshNormals, Object, Scene, Shape};
 use crate::{Error, Result};
 
 #[derive(Parser)]
@@ -106,6 +106,10 @@ struct OverrideArgs {
     /// Refuse a mesh file when its loader skips or guesses anything (`[import] strict`).
     #[arg(long)]
     strict: bool,
+    /// Which normals mesh files get: the file's (STL facet normals), smooth or faceted
+    /// (`[import] normals`).
+    #[arg(long, value_enum)]
+    normals: Option<MeshNormals>,
 }
 
 impl OverrideArgs {
@@ -127,6 +131,7 @@ impl OverrideArgs {
         set(&mut render.flat_method, self.flat_method);
         set(&mut render.origin, self.origin);
         scene.import.strict |= self.strict;
+        set(&mut scene.import.normals, self.normals);
         if let Some((width, height)) = self.size {
             scene.output.width = width;
             scene.output.height = height;

@@ -126,7 +126,7 @@ use std::path::Path;
 pub(crate) use load::{FaceMaterial, ResolvedMaterial};
 pub use schema::{
     BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Import, Light, LightSource, Lighting, Material,
-    NormalMode, Object, Output, RenderOptions, Scene, Shape,
+    MeshNormals, NormalMode, Object, Output, RenderOptions, Scene, Shape,
 };
 pub use warnings::{LoadWarning, WarningKind, Warnings};
 

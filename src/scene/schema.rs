@@ -150,6 +150,22 @@ pub struct Import {
     /// Refuse a mesh file when its loader skipped or guessed anything (`strict`; the
     /// command line's `--strict`): the first warning becomes the error.
     pub strict: bool,
+    /// Which normals mesh files' triangles get (`normals`; the command line's `--normals`).
+    pub normals: MeshNormals,
+}
+
+/// Which normals a mesh file's triangles get (`[import] normals`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum MeshNormals {
+    /// The file's: OBJ `vn` and PLY `nx ny nz` (smooth ones computed where the file has
+    /// none), STL facet normals.
+    #[default]
+    File,
+    /// Area-weighted smooth normals, computed (STL corners at equal positions merged).
+    Smooth,
+    /// Each triangle's own normal, computed (flat-looking under every shading model).
+    Faceted,
 }
 
 /// The `[render]` table: which of the tutorial's models to use.

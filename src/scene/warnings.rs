@@ -44,6 +44,10 @@ pub enum WarningKind {
     PartialColors,
     /// A non-convex polygon too large for ear clipping: triangulated as a fan.
     LargePolygonFan,
+    /// An STL facet normal that is zero or not finite: the triangle's own normal is used.
+    FacetNormalComputed,
+    /// PLY elements and properties this loader does not read: ignored.
+    IgnoredProperty,
 }
 
 impl WarningKind {
@@ -72,6 +76,10 @@ impl WarningKind {
                 "some corners lack normals or texcoords; smooth normals / texcoord (0, 0) used"
             }
             WarningKind::PartialColors => "some vertices lack a colour; white used",
+            WarningKind::FacetNormalComputed => {
+                "facet normal zero or not finite; the triangle's own normal is used"
+            }
+            WarningKind::IgnoredProperty => "PLY elements or properties not read, ignored",
             WarningKind::LargePolygonFan => {
                 "non-convex polygon too large for ear clipping; triangulated as a fan"
             }

@@ -11,6 +11,7 @@ mod analytic;
 mod bench;
 pub(crate) mod common;
 mod context;
+pub(crate) mod formats;
 mod fuzz_loaders;
 mod legacy;
 mod loaders;

@@ -12,7 +12,7 @@ pub(crate) use material::{FaceMaterial, ResolvedMaterial};
 use crate::error::{Error, Result};
 use crate::scene::mesh::{self, Mesh, MeshFile, MeshPart, primitives};
 use crate::scene::warnings::Warnings;
-use crate::scene::{Scene, Shape};
+use crate::scene::{MeshNormals, Scene, Shape};
 
 /// The bundled Stanford bunny (see `assets/README.md` for its source and terms).
 const BUNNY_OBJ: &str = include_str!("../../../assets/models/bunny.obj");
@@ -62,7 +62,7 @@ impl LoadedScene {
         let mut objects = Vec::new();
         let mut warnings = Warnings::default();
         for (source, object) in scene.objects.iter().enumerate() {
-            let file = load_shape(&object.shape, budget)?;
+            let file = load_shape(&object.shape, budget, scene.import.normals)?;
             let parts = file.parts;
             warnings.extend(file.warnings);
             if scene.import.strict
@@ -146,7 +146,7 @@ fn primitive_triangles(shape: &Shape) -> Option<usize> {
 }
 
 /// Loads or builds `shape`, refusing it when it has more than `budget` triangles.
-fn load_shape(shape: &Shape, budget: usize) -> Result<MeshFile> {
+fn load_shape(shape: &Shape, budget: usize, normals: MeshNormals) -> Result<MeshFile> {
     if let Some(t) = primitive_triangles(shape).filter(|t| *t > budget) {
         return Err(Error::invalid(
             shape.describe(),
@@ -165,7 +165,7 @@ fn load_shape(shape: &Shape, budget: usize) -> Result<MeshFile> {
         warnings: Warnings::default(),
     };
     Ok(match shape {
-        Shape::Mesh(path) => load_mesh_file(path, budget)?,
+        Shape::Mesh(path) => load_mesh_file(path, budget, normals)?,
         Shape::Bunny => mesh::load_obj_str("bunny (bundled)", BUNNY_OBJ, budget)?,
         Shape::Sphere { segments, rings } => {
             single("sphere", primitives::sphere(*segments, *rings)?)
@@ -184,8 +184,8 @@ fn load_shape(shape: &Shape, budget: usize) -> Result<MeshFile> {
     })
 }
 
-fn load_mesh_file(path: &Path, budget: usize) -> Result<MeshFile> {
-    let mut loaded = mesh::load_obj(path, budget)?;
+fn load_mesh_file(path: &Path, budget: usize, normals: MeshNormals) -> Result<MeshFile> {
+    let mut loaded = mesh::load_mesh_file(path, budget, normals)?;
     let file = path.file_name().map(PathBuf::from).unwrap_or_default();
     for p in &mut loaded.parts {
         p.name = format!("{}:{}", file.display(), p.name);

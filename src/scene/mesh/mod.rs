@@ -12,11 +12,44 @@ use glam::{Vec2, Vec3};
 use crate::error::{Error, Result};
 
 mod obj;
+mod ply;
 mod polygon;
 pub(crate) mod primitives;
+mod stl;
 mod text;
 
-pub(crate) use obj::{MeshPart, ObjMaterial, load_obj, load_obj_str};
+#[cfg(test)]
+pub(crate) use obj::load_obj;
+pub(crate) use obj::{MeshPart, ObjMaterial, load_obj_str};
+
+pub(crate) use crate::scene::MeshNormals;
+
+/// Loads a mesh file, its format chosen by content: PLY by its `ply` magic line, a binary
+/// STL by its size (84 + 50 bytes a triangle), an ASCII STL by `solid` and `facet`, and
+/// anything else as OBJ text. `normals` says which normals the meshes get (see
+/// [`MeshNormals`]); the triangle budget is `max_triangles`.
+pub(crate) fn load_mesh_file(
+    path: &Path,
+    max_triangles: usize,
+    normals: MeshNormals,
+) -> Result<MeshFile> {
+    let bytes = crate::files::read_bounded(path, crate::files::MAX_MESH_FILE_BYTES)?;
+    let mut file = if stl::is_binary(&bytes) || stl::is_ascii(&bytes) {
+        stl::load_stl(path, bytes, max_triangles)?
+    } else if ply::is_ply(&bytes) {
+        ply::load_ply(path, &bytes, max_triangles)?
+    } else {
+        obj::load_obj_bytes(path, bytes, max_triangles)?
+    };
+    for part in &mut file.parts {
+        match normals {
+            MeshNormals::File => {}
+            MeshNormals::Smooth => part.mesh.smooth_normals_by_position(),
+            MeshNormals::Faceted => part.mesh = part.mesh.flat_shaded(),
+        }
+    }
+    Ok(file)
+}
 
 /// What a mesh file gave: its parts, and what was skipped or guessed reading it.
 #[derive(Debug, Clone)]
@@ -93,6 +126,32 @@ impl Mesh {
             sums[c] += n;
         }
         self.normals = sums.into_iter().map(Vec3::normalize_or_zero).collect();
+    }
+
+    /// Replaces the normals with smooth ones shared by all vertices at the same position
+    /// (bit for bit), whatever their other attributes: [`Mesh::compute_smooth_normals`]
+    /// with the vertices grouped by position, so that a file of unshared corners (STL,
+    /// a seam in the texcoords) is smooth across them. Texcoords and colours stay as
+    /// they are.
+    pub(crate) fn smooth_normals_by_position(&mut self) {
+        let mut groups = std::collections::HashMap::new();
+        let group: Vec<usize> = self
+            .positions
+            .iter()
+            .map(|p| {
+                let next = groups.len();
+                *groups.entry(p.to_array().map(f32::to_bits)).or_insert(next)
+            })
+            .collect();
+        let mut sums = vec![Vec3::ZERO; groups.len()];
+        for [a, b, c] in self.triangles() {
+            let (p0, p1, p2) = (self.positions[a], self.positions[b], self.positions[c]);
+            let n = (p1 - p0).cross(p2 - p0);
+            sums[group[a]] += n;
+            sums[group[b]] += n;
+            sums[group[c]] += n;
+        }
+        self.normals = group.iter().map(|&g| sums[g].normalize_or_zero()).collect();
     }
 
     /// A flat-shading copy: every triangle gets its own three vertices.

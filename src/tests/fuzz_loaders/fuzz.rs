@@ -2,13 +2,13 @@
 //! input returns, in time, without a large allocation.
 
 use crate::scene::Scene;
-use crate::scene::mesh::{load_obj, load_obj_str, load_texture};
+use crate::scene::mesh::{MeshNormals, load_mesh_file, load_obj, load_obj_str, load_texture};
 use proptest::prelude::*;
 
 use super::common::TempDir;
 use super::inputs::{
-    BINARY_TOKENS, TEXT_TOKENS, apply, asset, fix_png_crcs, fuzz_config, mutation, obj_seeds,
-    scene_seeds, texture_seeds,
+    BINARY_TOKENS, MESH_TOKENS, TEXT_TOKENS, apply, asset, fix_png_crcs, fuzz_config, mutation,
+    obj_seeds, scene_seeds, texture_seeds,
 };
 use super::watch::{TEXTURE_ALLOC_LIMIT, describe, must_return, must_return_within};
 
@@ -48,6 +48,36 @@ proptest! {
         let dir = TempDir::new("obj");
         let path = dir.write("f.obj", &bytes);
         let r = must_return(describe(&bytes), move || load_obj(&path, 100_000).map(|f| f.parts.len()));
+        prop_assert!(r.is_ok(), "{}", r.err().unwrap_or_default());
+    }
+}
+
+/// The STL and PLY seeds: a few triangles of the formats test's sphere in each encoding.
+fn mesh_seeds() -> Vec<Vec<u8>> {
+    use crate::tests::formats::{ply, stl_ascii, stl_binary, triangles};
+    let tris = &triangles()[..6];
+    vec![
+        stl_binary(tris),
+        stl_ascii(tris),
+        ply(tris, "ascii"),
+        ply(tris, "binary_little_endian"),
+        ply(tris, "binary_big_endian"),
+    ]
+}
+
+proptest! {
+    #![proptest_config(fuzz_config(1500))]
+
+    /// STL (binary, ASCII) and PLY (ASCII, binary LE and BE) files under byte mutation,
+    /// read from disk with the format found from the content.
+    #[test]
+    fn fuzz_stl_and_ply_files(seed in 0usize..5, text in any::<bool>(), mutations in prop::collection::vec(mutation(MESH_TOKENS), 1..12), binary in prop::collection::vec(mutation(BINARY_TOKENS), 1..12)) {
+        let bytes = apply(&mesh_seeds()[seed], if text { &mutations } else { &binary });
+        let dir = TempDir::new("mesh");
+        let path = dir.write("f.mesh", &bytes);
+        let r = must_return(describe(&bytes), move || {
+            load_mesh_file(&path, 100_000, MeshNormals::File).map(|f| f.parts.len())
+        });
         prop_assert!(r.is_ok(), "{}", r.err().unwrap_or_default());
     }
 }

@@ -133,6 +133,40 @@ pub(crate) const TEXT_TOKENS: &[&[u8]] = &[
     b"width = 0",
 ];
 
+/// Tokens that reach the interesting paths of STL and PLY (headers, counts, keywords).
+pub(crate) const MESH_TOKENS: &[&[u8]] = &[
+    b"solid ",
+    b"solid",
+    b"facet normal ",
+    b"outer loop\n",
+    b"vertex ",
+    b"endloop\n",
+    b"endfacet\n",
+    b"endsolid",
+    b"ply\n",
+    b"format ascii 1.0\n",
+    b"format binary_little_endian 1.0\n",
+    b"format binary_big_endian 1.0\n",
+    b"element vertex 4294967295\n",
+    b"element face 2147483647\n",
+    b"element edge 3\n",
+    b"property float x\n",
+    b"property double nx\n",
+    b"property uchar red\n",
+    b"property list uchar int vertex_indices\n",
+    b"property list uint uint vertex_indices\n",
+    b"end_header\n",
+    b"255 ",
+    b"-1 ",
+    b"nan ",
+    b"1e39 ",
+    b"\n",
+    b"\x00",
+    b"\xff\xff\xff\xff",
+    b"\x00\x00\x80\x7f",
+    b"\x00\x00\xc0\x7f",
+];
+
 /// Tokens for binary formats (PNG chunk names, big-endian sizes).
 pub(crate) const BINARY_TOKENS: &[&[u8]] = &[
     b"IHDR",

@@ -55,7 +55,14 @@ pub(crate) fn local_origin(p: DVec3) -> DVec3 {
     (p / LOCAL_ORIGIN_GRID).round() * LOCAL_ORIGIN_GRID
 }
 
-/// Loads an OBJ file and the MTL files it names with `mtllib` (resolved relative to the
+/// [`load_obj_bytes`] of the file at `path`; [`Error::Io`] when it cannot be read.
+#[cfg(test)]
+pub(crate) fn load_obj(path: &Path, max_triangles: usize) -> Result<MeshFile> {
+    let bytes = crate::files::read_bounded(path, crate::files::MAX_MESH_FILE_BYTES)?;
+    load_obj_bytes(path, bytes, max_triangles)
+}
+
+/// Loads the OBJ file `path` (its `bytes`, already read) and the MTL files it names with `mtllib` (resolved relative to the
 /// OBJ's directory; each `map_Kd` relative to its MTL's directory, see [`mtl`]).
 ///
 /// Convex polygons are triangulated as fans (`a b c d` gives `a b c` and `a c d`), others
@@ -78,12 +85,15 @@ pub(crate) fn local_origin(p: DVec3) -> DVec3 {
 /// face, a `usemtl` naming no known material (the default material); the MTL quirks of
 /// [`mtl`].
 ///
-/// Errors are [`Error::Io`] when the OBJ cannot be read and otherwise [`Error::Mesh`]
+/// Errors are [`Error::Mesh`]
 /// naming the file and line: binary data, a malformed or non-finite number, a malformed
 /// face reference, no triangles at all (saying so when the file has only lines and
 /// points), or more than `max_triangles` triangles.
-pub(crate) fn load_obj(path: &Path, max_triangles: usize) -> Result<MeshFile> {
-    let bytes = crate::files::read_bounded(path, crate::files::MAX_MESH_FILE_BYTES)?;
+pub(crate) fn load_obj_bytes(
+    path: &Path,
+    bytes: Vec<u8>,
+    max_triangles: usize,
+) -> Result<MeshFile> {
     let mut warnings = Warnings::default();
     let text = super::text::decode(path, bytes, &mut warnings)?;
     let dir = match path.parent() {
