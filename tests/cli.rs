@@ -446,6 +446,49 @@ fn quirky_obj_renders_with_one_warning_line_per_kind() {
 }
 
 #[test]
+fn stl_and_ply_render_with_mesh_and_normals() {
+    let d = TempDir::new("stl-ply");
+    // One triangle facing the default camera, as a binary STL and an ASCII PLY.
+    let corners = [[-1.0f32, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]];
+    let mut stl = vec![b' '; 80];
+    stl.extend(1u32.to_le_bytes());
+    for v in std::iter::once([0.0f32, 0.0, 1.0]).chain(corners) {
+        stl.extend(v.iter().flat_map(|c| c.to_le_bytes()));
+    }
+    stl.extend([0, 0]);
+    d.write("t.stl", &stl);
+    d.write(
+        "t.ply",
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+         property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
+         -1 -1 0\n1 -1 0\n0 1 0\n3 0 1 2\n",
+    );
+    for (mesh, normals) in [("t.stl", "file"), ("t.stl", "smooth"), ("t.ply", "faceted")] {
+        let args = [
+            "render",
+            "--mesh",
+            mesh,
+            "--normals",
+            normals,
+            "--size",
+            "16x16",
+            "-o",
+            "out.png",
+        ];
+        let out = run_in(d.path(), &args);
+        assert_eq!(out.status.code(), Some(0), "{}", describe(&args, &out));
+        assert!(out.stderr.is_empty(), "{}", describe(&args, &out));
+        let img = open_png(&d.join("out.png"));
+        assert_ne!(
+            img.get_pixel(8, 8).0,
+            [0, 0, 0],
+            "{}",
+            describe(&args, &out)
+        );
+    }
+}
+
+#[test]
 fn scene_texture_missing() {
     let d = TempDir::new("texture-missing");
     let s = scene(
