@@ -32,6 +32,10 @@
 //! # separate_specular = false         # GL_LIGHT_MODEL_COLOR_CONTROL = GL_SEPARATE_SPECULAR_COLOR
 //! # normals = "none"                  # none | rescale | normalize (GL_RESCALE_NORMAL, GL_NORMALIZE)
 //!
+//! [import]                          # how mesh files are read
+//! strict = false                    # true: a loader's first warning is an error (--strict)
+//! normals = "file"                  # file | smooth | faceted (--normals)
+//!
 //! [[light]]                         # up to 8; none given = this one light
 //! type = "point"                    # point | directional
 //! position = [2.0, 2.0, 2.0]        # world space (point lights only)
@@ -45,7 +49,7 @@
 //! spot_cutoff_deg = 180.0           # 0..=90, or 180: no cone
 //!
 //! [[object]]                        # at least one
-//! mesh = "../models/bunny.obj"      # relative to the scene file
+//! mesh = "../models/bunny.obj"      # OBJ, STL or PLY (found from the content), relative to the scene file
 //! # or: primitive = "sphere", segments = 64, rings = 32
 //! translate = [0.0, 0.0, 0.0]       # model = T * Rz * Ry * Rx * S
 //! rotate_deg = [0.0, 0.0, 0.0]

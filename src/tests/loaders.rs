@@ -155,3 +155,27 @@ fn quirky_files_draw_their_polygon() {
         assert!(e.contains("strict"), "{name}: {e}");
     }
 }
+
+#[test]
+fn the_import_table_parses_and_names_bad_values() {
+    let dir = TempDir::new("import");
+    let s = scene(
+        &dir,
+        "m.obj",
+        "[import]\nstrict = true\nnormals = \"smooth\"\n",
+    );
+    assert!(s.import.strict);
+    assert_eq!(s.import.normals, crate::scene::MeshNormals::Smooth);
+    let d = scene(&dir, "m.obj", "");
+    assert_eq!(d.import, crate::scene::Import::default());
+    assert!(!d.import.strict);
+    assert_eq!(d.import.normals, crate::scene::MeshNormals::File);
+    let e = Scene::from_toml_str(
+        "[import]\nnormals = \"round\"\n",
+        dir.path(),
+        std::path::Path::new("s.toml"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("round") && e.contains("line 2"), "{e}");
+}
