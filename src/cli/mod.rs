@@ -3,6 +3,7 @@
 
 mod accuracy;
 mod bench;
+mod check;
 mod compare;
 mod grid;
 mod info;
@@ -76,6 +77,11 @@ enum Command {
     Grid(grid::GridArgs),
     /// Write every shader variant's complete source (for glslangValidator).
     Shaders(shaders::ShadersArgs),
+    /// Render scenes and compare each with its baseline: one line per scene, JUnit XML and
+    /// an HTML report on request, --update to write the baselines.
+    ///
+    /// Exit code 0 when every scene passes, 1 when one fails, 2 on an error (as compare).
+    Check(check::CheckArgs),
 }
 
 /// The flags that override a scene's settings (shared by every command that renders).
@@ -189,16 +195,17 @@ fn run(cli: &Cli) -> Result<ExitCode> {
         Command::Grid(args) => done(grid::run(args, device)),
         Command::Info => done(info::run(device)),
         Command::Shaders(args) => done(shaders::run(args)),
+        Command::Check(args) => check::run(args, device),
     }
 }
 
 /// The `blinn-phong` command: parses `args` (the program's name first, as
 /// [`std::env::args_os`] gives them), runs the command and turns an error into one line on
 /// stderr. The exit status is 0 on success, 1 on a failure or bad input (2 for `compare`
-/// errors, as diff(1) does), and clap's 2 for a command line it refuses.
+/// and `check` errors, as diff(1) does), and clap's 2 for a command line it refuses.
 ///
 /// `blinn-phong --help` lists the commands: `render`, `info`, `compare`, `accuracy`,
-/// `stress`, `legacy-report`, `view`, `bench`, `grid` and `shaders`.
+/// `stress`, `legacy-report`, `view`, `bench`, `grid`, `shaders` and `check`.
 pub fn main<I, T>(args: I) -> ExitCode
 where
     I: IntoIterator<Item = T>,
@@ -209,7 +216,7 @@ where
         Ok(cli) => cli,
         Err(e) => return refused_value(e, &args),
     };
-    let compare = matches!(cli.command, Command::Compare(_));
+    let compare = matches!(cli.command, Command::Compare(_) | Command::Check(_));
     run(&cli).unwrap_or_else(|e| fail(&e, compare))
 }
 
@@ -231,7 +238,7 @@ fn refused_value(e: clap::Error, args: &[std::ffi::OsString]) -> ExitCode {
             let compare = Cli::command()
                 .ignore_errors(true)
                 .try_get_matches_from(args)
-                .is_ok_and(|m| m.subcommand_name() == Some("compare"));
+                .is_ok_and(|m| matches!(m.subcommand_name(), Some("compare" | "check")));
             fail(error, compare)
         }
         None => e.exit(),

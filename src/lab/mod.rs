@@ -3,6 +3,7 @@
 
 pub(crate) mod accuracy;
 pub(crate) mod bench;
+pub(crate) mod check;
 pub(crate) mod compare;
 pub(crate) mod legacy_report;
 pub(crate) mod markdown;
