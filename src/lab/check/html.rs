@@ -15,13 +15,13 @@ use crate::lab::compare::{CompareOptions, difference_map};
 
 const STYLE: &str = "body{font-family:sans-serif;margin:1.5em;color:#222}\
 table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}\
-td:first-child,td:nth-child(2),td:nth-child(3){text-align:left}\
+th,td:first-child,td:nth-child(2),td:nth-child(3){text-align:left}\
 tr.pass td:nth-child(2){color:#070}tr.fail td:nth-child(2),tr.error td:nth-child(2){color:#b00;font-weight:bold}\
 section{border-top:1px solid #ccc;margin-top:1.5em}figure{display:inline-block;margin:0 1em 1em 0;vertical-align:top}\
-img{image-rendering:pixelated;display:block;max-width:100%}.frame{position:relative}\
+img{image-rendering:pixelated;display:block}.frame{position:relative;display:inline-block}\
 .mark{position:absolute;border:2px solid #0f0;box-sizing:border-box}\
-.compare{position:relative}.compare img.top{position:absolute;left:0;top:0;clip-path:inset(0 0 0 var(--pos,50%))}\
-input.slide{width:100%}";
+.compare{position:relative;display:inline-block}.compare img.top{position:absolute;left:0;top:0;clip-path:inset(0 0 0 var(--pos,50%))}\
+input.slide{display:block}";
 
 const SCRIPT: &str = "document.querySelectorAll('input.slide').forEach(function(s){\
 s.addEventListener('input',function(){\
@@ -93,9 +93,21 @@ fn url(name: &str) -> String {
     out
 }
 
-fn figure(caption: &str, name: &str) -> String {
+/// The width images are shown at: small ones enlarged (by a whole factor, pixelated) to
+/// about 320 pixels, so that a difference of a few pixels can be seen.
+fn shown_width(o: &Outcome) -> u32 {
+    let w = o
+        .actual
+        .as_ref()
+        .or(o.baseline.as_ref())
+        .map_or(0, |i| i.width());
+    w * (320 / w.max(1)).max(1)
+}
+
+fn figure(caption: &str, name: &str, width: u32) -> String {
     format!(
-        "<figure><figcaption>{caption}</figcaption><img src=\"{}\" alt=\"{caption}\"></figure>",
+        "<figure><figcaption>{caption}</figcaption><img src=\"{}\" width=\"{width}\" \
+         alt=\"{caption}\"></figure>",
         url(name)
     )
 }
@@ -173,11 +185,12 @@ fn scene_section(h: &mut String, o: &Outcome, f: &Files) {
         escape(&o.scene.display().to_string()),
         escape(&o.baseline_path.display().to_string()),
     );
+    let width = shown_width(o);
     if let Some(b) = &f.baseline {
-        h.push_str(&figure("baseline", b));
+        h.push_str(&figure("baseline", b, width));
     }
     if let Some(a) = &f.actual {
-        h.push_str(&figure("actual", a));
+        h.push_str(&figure("actual", a, width));
     }
     if let Some((d, height, region)) = &f.diff {
         let mark = match (region, &o.actual) {
@@ -208,7 +221,7 @@ fn scene_section(h: &mut String, o: &Outcome, f: &Files) {
         let _ = write!(
             h,
             "<figure><figcaption>{caption}</figcaption><div class=\"frame\">\
-             <img src=\"{}\" alt=\"difference\">{mark}</div></figure>",
+             <img src=\"{}\" width=\"{width}\" alt=\"difference\">{mark}</div></figure>",
             url(d)
         );
     }
@@ -216,9 +229,9 @@ fn scene_section(h: &mut String, o: &Outcome, f: &Files) {
         let _ = write!(
             h,
             "<figure><figcaption>slide: baseline (left) | actual (right)</figcaption>\
-             <div class=\"compare\"><img src=\"{}\" alt=\"baseline\">\
-             <img class=\"top\" src=\"{}\" alt=\"actual\"></div>\
-             <input class=\"slide\" type=\"range\" min=\"0\" max=\"100\" value=\"50\" \
+             <div class=\"compare\"><img src=\"{}\" width=\"{width}\" alt=\"baseline\">\
+             <img class=\"top\" src=\"{}\" width=\"{width}\" alt=\"actual\"></div>\
+             <input class=\"slide\" style=\"width:{width}px\" type=\"range\" min=\"0\" max=\"100\" value=\"50\" \
              aria-label=\"baseline or actual\"></figure>",
             url(b),
             url(a)

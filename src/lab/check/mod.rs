@@ -302,7 +302,8 @@ impl Outcome {
                     .join("; "),
             },
             Verdict::Pass => match self.closest() {
-                Some(c) => format!("closest: {}", c.describe()),
+                Some(c) if c.ratio() > 0.0 => format!("closest: {}", c.describe()),
+                Some(_) => "no difference".to_owned(),
                 None => "no limits".to_owned(),
             },
         };
