@@ -8,6 +8,7 @@ mod grid;
 mod info;
 mod legacy_report;
 mod render;
+mod render_batch;
 mod shaders;
 mod stress;
 mod values;

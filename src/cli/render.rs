@@ -1,6 +1,6 @@
 //! `blinn-phong render`: one image, or a turntable of frames, of a scene.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
@@ -8,6 +8,7 @@ use crate::backend::opengl::Renderer;
 use crate::backend::opengl::turntable::{self, Sink, Turntable};
 use crate::backend::{Backend, Backends};
 use crate::gl::DeviceSelector;
+use crate::lab::batch::Shard;
 use crate::lab::bench::frontier::Frontier;
 use crate::scene::Scene;
 use crate::scene::load::LoadedScene;
@@ -17,14 +18,30 @@ use super::{OverrideArgs, load_scene};
 
 #[derive(Args)]
 pub(crate) struct RenderArgs {
-    /// Scene file (TOML); the bundled default scene (the bunny) when omitted.
-    scene: Option<PathBuf>,
+    /// Scene file (TOML); the bundled default scene (the bunny) when omitted. With
+    /// --out-dir: any number of scene files, directories (their *.toml files) and
+    /// patterns (`scenes/*.toml`, quoted or not).
+    #[arg(value_name = "SCENE")]
+    pub(super) scenes: Vec<PathBuf>,
     /// Output PNG.
     #[arg(short, long, default_value = "out.png")]
     output: PathBuf,
+    /// Render every scene given in one process into DIR/<scene file stem>.png (sorted by
+    /// path; two scenes with one stem are refused). A scene that fails is reported and
+    /// the others go on; the exit status is then 1.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["output", "frames"])]
+    pub(super) out_dir: Option<PathBuf>,
+    /// With --out-dir: threads that load scenes and encode and write PNGs while one
+    /// thread draws (1: all on one thread); the number of CPUs when omitted.
+    #[arg(long, value_name = "N", requires = "out_dir", value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub(super) jobs: Option<u16>,
+    /// With --out-dir: only the K-th of N slices of the sorted scenes (scene i, from 0,
+    /// is in slice i % N + 1), to spread a set over the machines of a CI job matrix.
+    #[arg(long, value_name = "K/N", requires = "out_dir", value_parser = super::values::shard)]
+    pub(super) shard: Option<Shard>,
     /// Which renderer draws the image.
     #[arg(long, value_enum, default_value_t = Backend::Gl)]
-    backend: Backend,
+    pub(super) backend: Backend,
     #[command(flatten)]
     pub(super) overrides: OverrideArgs,
     /// A turntable of N frames, each object turned 360/N degrees more about Y each frame:
@@ -37,7 +54,7 @@ pub(crate) struct RenderArgs {
     /// Pick the shading model and the spheres' and tori's tessellation: the cheapest
     /// configuration whose measured RMSE against the exact surface is within X LSB.
     #[arg(long, value_name = "X")]
-    max_rmse: Option<f64>,
+    pub(super) max_rmse: Option<f64>,
     /// With --max-rmse: the measured frontier to pick from (written by `bench`); the one
     /// built in (assets/frontier.toml) when omitted.
     #[arg(long, value_name = "FILE", requires = "max_rmse")]
@@ -45,10 +62,21 @@ pub(crate) struct RenderArgs {
 }
 
 pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
-    let mut scene = load_scene(args.scene.as_deref(), &args.overrides)?;
-    if let Some(max) = args.max_rmse {
-        choose_quality(&mut scene, max, args)?;
+    if let Some(dir) = &args.out_dir {
+        return super::render_batch::run(args, dir, device);
     }
+    let scene = match args.scenes.as_slice() {
+        [] => None,
+        [one] if !one.is_dir() => Some(one.as_path()),
+        _ => {
+            return Err(Error::invalid(
+                "render",
+                "several scenes, or a directory of them, are rendered with --out-dir DIR",
+            ));
+        }
+    };
+    let frontier = args.max_rmse.map(|_| frontier(args)).transpose()?;
+    let scene = prepare(scene, args, frontier.as_ref())?;
     let loaded = LoadedScene::load(scene)?;
     if let Some(frames) = args.frames {
         return spin(args, frames, &loaded, device);
@@ -87,8 +115,35 @@ fn spin(
     Ok(())
 }
 
+/// The scene at `path` (the bundled one when `None`) with the overrides and `--max-rmse`
+/// (picking from `frontier`) applied.
+pub(super) fn prepare(
+    path: Option<&Path>,
+    args: &RenderArgs,
+    frontier: Option<&(Frontier, String)>,
+) -> Result<Scene> {
+    let mut scene = load_scene(path, &args.overrides)?;
+    if let (Some(max), Some(frontier)) = (args.max_rmse, frontier) {
+        choose_quality(&mut scene, max, args, frontier)?;
+    }
+    Ok(scene)
+}
+
+/// The frontier `--max-rmse` picks from, and where it came from.
+pub(super) fn frontier(args: &RenderArgs) -> Result<(Frontier, String)> {
+    Ok(match &args.frontier {
+        Some(path) => (Frontier::load(path)?, path.display().to_string()),
+        None => (Frontier::builtin(), "the built-in frontier".to_owned()),
+    })
+}
+
 /// `render --max-rmse`: the shading model and tessellation from the measured frontier.
-fn choose_quality(scene: &mut Scene, max: f64, args: &RenderArgs) -> Result<()> {
+fn choose_quality(
+    scene: &mut Scene,
+    max: f64,
+    args: &RenderArgs,
+    (frontier, source): &(Frontier, String),
+) -> Result<()> {
     if !(max.is_finite() && max >= 0.0) {
         return Err(Error::invalid(
             "--max-rmse",
@@ -101,10 +156,6 @@ fn choose_quality(scene: &mut Scene, max: f64, args: &RenderArgs) -> Result<()> 
             "picks the shading model itself; leave out --shading",
         ));
     }
-    let (frontier, source) = match &args.frontier {
-        Some(path) => (Frontier::load(path)?, path.display().to_string()),
-        None => (Frontier::builtin(), "the built-in frontier".to_owned()),
-    };
     match frontier.apply(scene, max) {
         Some(c) => {
             let segments: Vec<String> = c

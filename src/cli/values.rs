@@ -59,6 +59,11 @@ pub(crate) fn rgb(text: &str) -> Result<[u8; 3]> {
     parts.try_into().map_err(|_| bad())
 }
 
+/// `--shard`: `K/N` with 1 <= K <= N.
+pub(crate) fn shard(text: &str) -> Result<crate::lab::batch::Shard> {
+    crate::lab::batch::Shard::parse(text)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

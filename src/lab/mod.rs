@@ -2,6 +2,7 @@
 //! accuracy study, and the report writers that turn their figures into Markdown.
 
 pub(crate) mod accuracy;
+pub(crate) mod batch;
 pub(crate) mod bench;
 pub(crate) mod compare;
 pub(crate) mod legacy_report;

@@ -8,6 +8,7 @@
 //! soak test (it counts GL objects over its whole process), stays in `tests/`.
 
 mod analytic;
+mod batch;
 mod bench;
 pub(crate) mod common;
 mod context;

@@ -5,12 +5,14 @@ use std::sync::Arc;
 
 use glam::DMat4;
 
+mod cache;
 mod material;
 
+pub(crate) use cache::LoadCache;
 pub(crate) use material::{FaceMaterial, ResolvedMaterial};
 
 use crate::error::{Error, Result};
-use crate::scene::mesh::{self, Mesh, MeshPart, primitives};
+use crate::scene::mesh::{self, Mesh, MeshPart, ObjMaterial, primitives};
 use crate::scene::{Scene, Shape};
 
 /// The bundled Stanford bunny (see `assets/README.md` for its source and terms).
@@ -52,23 +54,44 @@ impl LoadedScene {
     /// All objects together are held to 20 million triangles (`DEFAULT_MAX_TRIANGLES`); a primitive's count is
     /// known from its parameters and checked before it is built.
     pub fn load(scene: Scene) -> Result<Self> {
+        Self::load_with(scene, None)
+    }
+
+    /// [`LoadedScene::load`], taking mesh files, the bundled bunny and textures from `cache`
+    /// (loading them into it the first time): a batch loads each file once.
+    pub(crate) fn load_cached(scene: Scene, cache: &LoadCache) -> Result<Self> {
+        Self::load_with(scene, Some(cache))
+    }
+
+    fn load_with(scene: Scene, cache: Option<&LoadCache>) -> Result<Self> {
         let mut budget = DEFAULT_MAX_TRIANGLES;
         let mut objects = Vec::new();
         for (source, object) in scene.objects.iter().enumerate() {
-            let parts = load_shape(&object.shape, budget)?;
-            budget -= parts.iter().map(|p| p.mesh.triangle_count()).sum::<usize>();
+            let parts = shape_parts(&object.shape, budget, cache)?;
+            let triangles: usize = parts.iter().map(|p| p.mesh.triangle_count()).sum();
+            // Only reachable with a cache (which loads a file against the whole limit).
+            if triangles > budget {
+                return Err(Error::invalid(
+                    object.shape.describe(),
+                    format!(
+                        "{triangles} triangles exceed the limit of {budget} left of {DEFAULT_MAX_TRIANGLES} for the whole scene"
+                    ),
+                ));
+            }
+            budget -= triangles;
             let model = object.model_matrix_f64();
-            for part in parts {
+            for part in parts.iter() {
                 let material = object.material.resolve(part.material.as_ref());
                 material::check_material(&part.name, &material)?;
-                let texture = match &material.texture {
-                    Some(path) => Some(Arc::new(mesh::load_texture(path)?)),
-                    None => None,
+                let texture = match (&material.texture, cache) {
+                    (Some(path), Some(c)) => Some(c.texture(path, || mesh::load_texture(path))?),
+                    (Some(path), None) => Some(Arc::new(mesh::load_texture(path)?)),
+                    (None, _) => None,
                 };
                 objects.push(LoadedObject {
-                    label: part.name,
+                    label: part.name.clone(),
                     source,
-                    mesh: Arc::new(part.mesh),
+                    mesh: part.mesh.clone(),
                     material,
                     texture,
                     // The part's positions are relative to its file's local origin.
@@ -112,6 +135,42 @@ fn primitive_triangles(shape: &Shape) -> Option<usize> {
             segments, rings, ..
         } => Some(2 * n(segments) * n(rings)),
         Shape::Mesh(_) | Shape::Bunny => None,
+    }
+}
+
+/// One part of a loaded shape, its mesh shared (see [`MeshPart`]).
+pub(crate) struct SharedPart {
+    name: String,
+    mesh: Arc<Mesh>,
+    material: Option<ObjMaterial>,
+    origin: glam::DVec3,
+}
+
+/// The parts of `shape`: mesh files and the bunny through `cache` when there is one
+/// (loaded against the whole scene's limit, the caller checks `budget`), anything else
+/// built or loaded here against `budget`.
+fn shape_parts(
+    shape: &Shape,
+    budget: usize,
+    cache: Option<&LoadCache>,
+) -> Result<Arc<Vec<SharedPart>>> {
+    let share = |parts: Vec<MeshPart>| -> Vec<SharedPart> {
+        parts
+            .into_iter()
+            .map(|p| SharedPart {
+                name: p.name,
+                mesh: Arc::new(p.mesh),
+                material: p.material,
+                origin: p.origin,
+            })
+            .collect()
+    };
+    match (shape, cache) {
+        (Shape::Mesh(path), Some(c)) => c.mesh(path, || {
+            Ok(share(load_mesh_file(path, DEFAULT_MAX_TRIANGLES)?))
+        }),
+        (Shape::Bunny, Some(c)) => c.bunny(|| Ok(share(load_shape(shape, DEFAULT_MAX_TRIANGLES)?))),
+        _ => Ok(Arc::new(share(load_shape(shape, budget)?))),
     }
 }
 
