@@ -5,25 +5,28 @@
 //! error (a scene that does not render, a baseline that cannot be read, bad flags), as
 //! `compare` does.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::{Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
 use clap::{Args, ValueEnum};
 use image::RgbaImage;
 
-use crate::backend::{Backend, Backends};
+use crate::backend::Backend;
 use crate::gl::DeviceSelector;
+use crate::lab::batch::{self, BatchOptions, Shard};
 use crate::lab::check::manifest::Manifest;
 use crate::lab::check::{Limits, Outcome, Summary, Verdict, html, junit};
-use crate::scene::load::LoadedScene;
 use crate::{Error, Result, output};
 
-use super::{OverrideArgs, load_scene};
+use super::{OverrideArgs, load_scene, values};
 
 #[derive(Args)]
 pub(crate) struct CheckArgs {
-    /// Scene files, or folders whose `*.toml` files are the scenes (not recursive).
+    /// Scene files, folders whose `*.toml` files are the scenes (not recursive), or
+    /// patterns such as `scenes/*.toml` (as `render` takes them).
     #[arg(required = true, value_name = "SCENES")]
     scenes: Vec<PathBuf>,
     /// The folder of baselines: `DIR/<scene stem>.png`, and the per-scene tolerances in
@@ -40,9 +43,10 @@ pub(crate) struct CheckArgs {
     /// that fail or are missing. Nothing is written when a scene has an error.
     #[arg(long, value_enum, num_args = 0..=1, require_equals = true, default_missing_value = "all")]
     update: Option<Update>,
-    /// Check only the K-th of N slices of the scenes (K from 1; by sorted path, every N-th).
-    #[arg(long, value_name = "K/N", value_parser = shard)]
-    shard: Option<(usize, usize)>,
+    /// Check only the K-th of N slices of the scenes (K from 1; by sorted path, every N-th),
+    /// as `render --shard` does.
+    #[arg(long, value_name = "K/N", value_parser = values::shard)]
+    shard: Option<Shard>,
     /// Limit on the largest channel difference (LSB); not judged by default.
     #[arg(long, value_name = "N")]
     max_lsb: Option<u8>,
@@ -72,23 +76,6 @@ enum Update {
     Failed,
 }
 
-/// `--shard K/N`: `1 <= K <= N`.
-fn shard(text: &str) -> Result<(usize, usize)> {
-    let bad = || {
-        Error::invalid(
-            "--shard",
-            format!("expected K/N with 1 <= K <= N, such as 2/4, got {text:?}"),
-        )
-    };
-    let (k, n) = text.split_once('/').ok_or_else(bad)?;
-    let k: usize = k.trim().parse().map_err(|_| bad())?;
-    let n: usize = n.trim().parse().map_err(|_| bad())?;
-    if k == 0 || k > n {
-        return Err(bad());
-    }
-    Ok((k, n))
-}
-
 impl CheckArgs {
     /// The limits the flags set.
     fn limits(&self) -> Result<Limits> {
@@ -107,7 +94,9 @@ impl CheckArgs {
 
 pub(crate) fn run(args: &CheckArgs, device: &DeviceSelector) -> Result<ExitCode> {
     let flags = args.limits()?;
-    let all = scene_files(&args.scenes)?;
+    let all = batch::scene_paths(&args.scenes)?;
+    // Checked on the whole set, so that every shard of it agrees.
+    batch::output_paths(&all, &args.baseline)?;
     if !args.baseline.is_dir() {
         if args.update.is_none() {
             return Err(Error::invalid(
@@ -122,15 +111,19 @@ pub(crate) fn run(args: &CheckArgs, device: &DeviceSelector) -> Result<ExitCode>
     }
     let manifest = Manifest::load(&args.baseline)?;
     manifest.check_names(all.iter().map(|p| stem(p)))?;
-    let scenes: Vec<PathBuf> = match args.shard {
-        Some((k, n)) => all.into_iter().skip(k - 1).step_by(n).collect(),
+    let scenes = match args.shard {
+        Some(shard) => shard.select(&all),
         None => all,
     };
+    let baselines = batch::output_paths(&scenes, &args.baseline)?;
     let mut outcomes = Vec::with_capacity(scenes.len());
-    for (path, (rendered, time)) in scenes.iter().zip(render_scenes(&scenes, device)) {
+    for ((path, (rendered, time)), baseline_path) in scenes
+        .iter()
+        .zip(render_scenes(&scenes, device)?)
+        .zip(baselines)
+    {
         let started = Instant::now();
         let name = stem(path).to_owned();
-        let baseline_path = args.baseline.join(format!("{name}.png"));
         let limits = Limits::DEFAULT
             .overlay(&flags)
             .overlay(&manifest.limits(&name));
@@ -237,81 +230,40 @@ fn stem(path: &Path) -> &str {
     path.file_stem().and_then(|s| s.to_str()).unwrap_or("scene")
 }
 
-/// The scene files that `inputs` name, each folder's `*.toml` files sorted; two scenes with
-/// one stem (one baseline name) are refused.
-fn scene_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
-    let mut files = Vec::new();
-    for input in inputs {
-        if input.is_dir() {
-            let mut found: Vec<PathBuf> = std::fs::read_dir(input)
-                .map_err(|e| Error::io(input, e))?
-                .filter_map(|entry| entry.ok().map(|e| e.path()))
-                .filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "toml"))
-                .collect();
-            if found.is_empty() {
-                return Err(Error::invalid(
-                    "check",
-                    format!("{} holds no .toml scene files", input.display()),
-                ));
-            }
-            found.sort();
-            files.extend(found);
-        } else {
-            files.push(input.clone());
-        }
-    }
-    let mut stems: Vec<(&str, &PathBuf)> = files.iter().map(|p| (stem(p), p)).collect();
-    stems.sort();
-    if let Some(w) = stems.windows(2).find(|w| w[0].0 == w[1].0) {
-        return Err(Error::invalid(
-            "check",
-            format!(
-                "{} and {} would share the baseline {}.png",
-                w[0].1.display(),
-                w[1].1.display(),
-                w[0].0
-            ),
-        ));
-    }
-    Ok(files)
-}
-
 /// A rendered scene: the image and its background colour (what marks uncovered pixels).
 type Rendered = Result<(RgbaImage, [u8; 3])>;
 
-/// Renders every scene in one process (one context), each with the time it took; a scene
-/// that fails gives its error and the others go on.
-fn render_scenes(scenes: &[PathBuf], device: &DeviceSelector) -> Vec<(Rendered, Duration)> {
-    let mut backends = Backends::new(device.clone());
-    scenes
-        .iter()
-        .map(|path| {
-            let started = Instant::now();
-            let rendered = (|| {
-                let scene = load_scene(Some(path), &OverrideArgs::default())?;
-                let background = scene
-                    .output
-                    .background
-                    .map(crate::backend::reference::to_unorm8);
-                let loaded = LoadedScene::load(scene)?;
-                Ok((backends.render(Backend::Gl, &loaded)?, background))
-            })();
-            (rendered, started.elapsed())
-        })
-        .collect()
+/// Renders every scene in one process through the batch renderer (one context, programs
+/// and files shared), each with the time it took; a scene that fails gives its error and
+/// the others go on. The error returned stops the whole run (no context).
+fn render_scenes(scenes: &[PathBuf], device: &DeviceSelector) -> Result<Vec<(Rendered, Duration)>> {
+    let backgrounds = Mutex::new(HashMap::new());
+    let prepare = |path: &Path| {
+        let scene = load_scene(Some(path), &OverrideArgs::default())?;
+        let background = scene
+            .output
+            .background
+            .map(crate::backend::reference::to_unorm8);
+        lock(&backgrounds).insert(path.to_path_buf(), background);
+        Ok(scene)
+    };
+    let options = BatchOptions {
+        backend: Backend::Gl,
+        jobs: 1,
+    };
+    let mut out = Vec::with_capacity(scenes.len());
+    let mut last = Instant::now();
+    batch::render_scenes(scenes, device, &options, prepare, |r| {
+        let rendered = r.image.map(|image| {
+            let background = lock(&backgrounds).get(&r.path).copied().unwrap_or([0; 3]);
+            (image, background)
+        });
+        out.push((rendered, last.elapsed()));
+        last = Instant::now();
+    })?;
+    Ok(out)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn shards() {
-        assert_eq!(shard("2/4").unwrap(), (2, 4));
-        assert_eq!(shard("1/1").unwrap(), (1, 1));
-        for bad in ["0/4", "5/4", "2", "a/b", "1/0"] {
-            let e = shard(bad).unwrap_err().to_string();
-            assert!(e.starts_with("--shard: "), "{bad}: {e}");
-        }
-    }
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
 }
