@@ -8,6 +8,7 @@ uncovered pixels, as `check` does) and prints a Markdown table, one row per scen
 largest value of each metric. docs/CHECK.md quotes its output.
 
     cargo build --release && python3 scripts/driver-tolerances.py [--bin PATH] [--size WxH]
+        [--exclude STEM]...
 """
 
 import argparse
@@ -59,6 +60,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--bin", default=str(ROOT / "target/release/blinn-phong"))
     parser.add_argument("--size", help="render every scene at WxH instead of its own size")
+    parser.add_argument("--exclude", action="append", default=[], metavar="STEM",
+                        help="list this scene but leave it out of the largest values")
     args = parser.parse_args()
     scenes = sorted((ROOT / "assets/scenes").glob("*.toml"))
     rows, worst = [], {}
@@ -75,11 +78,15 @@ def main():
             )
             m = json.loads(out.stdout)
             rows.append((scene.stem, m))
+            if scene.stem in args.exclude:
+                continue
             for key, _, _ in METRICS:
                 worst[key] = max(worst.get(key, 0), m[key])
     print("| scene | " + " | ".join(h for _, h, _ in METRICS) + " |")
     print("|---|" + "---:|" * len(METRICS))
     for stem, m in rows:
+        if stem in args.exclude:
+            stem += " (excluded)"
         print(f"| {stem} | " + " | ".join(f.format(m[k]) for k, _, f in METRICS) + " |")
     print("| **largest** | " + " | ".join(f.format(worst[k]) for k, _, f in METRICS) + " |")
     return 0
