@@ -9,7 +9,7 @@ mod common;
 use std::path::Path;
 use std::process::{Command, Output};
 
-use common::TempDir;
+use common::{TempDir, describe, run_in};
 
 const BIN: &str = env!("CARGO_BIN_EXE_blinn-phong");
 
@@ -67,29 +67,26 @@ const CHANGES: [(&str, &str, &str); 4] = [
     ),
 ];
 
-fn run(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
-        .arg("check")
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run blinn-phong")
+/// `blinn-phong check args...`
+fn full<'a>(args: &[&'a str]) -> Vec<&'a str> {
+    std::iter::once("check")
+        .chain(args.iter().copied())
+        .collect()
 }
 
-fn describe(args: &[&str], out: &Output) -> String {
-    format!(
-        "blinn-phong check {}\n  status: {:?}\n  stdout: {}\n  stderr: {}",
-        args.join(" "),
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
+fn run(dir: &Path, args: &[&str]) -> Output {
+    run_in(dir, &full(args))
 }
 
 /// Runs `check args` in `dir`, asserts the exit code, returns stdout.
 fn expect(dir: &Path, args: &[&str], code: i32) -> String {
     let out = run(dir, args);
-    assert_eq!(out.status.code(), Some(code), "{}", describe(args, &out));
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "{}",
+        describe(&full(args), &out)
+    );
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
@@ -333,7 +330,12 @@ fn limits_from_flags_and_the_manifest() {
         let mut args = vec!["scenes", "--baseline", "base"];
         args.extend_from_slice(bad);
         let out = run(dir.path(), &args);
-        assert_eq!(out.status.code(), Some(2), "{}", describe(&args, &out));
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{}",
+            describe(&full(&args), &out)
+        );
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(err.lines().count(), 1, "{err}");
         assert!(err.starts_with("blinn-phong: error: "), "{err}");

@@ -10,32 +10,12 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-use common::TempDir;
-
-const BIN: &str = env!("CARGO_BIN_EXE_blinn-phong");
+use common::{TempDir, describe, run_in};
 
 /// Bytes an existing output file holds before a failing run; they must survive it.
 const OLD_OUTPUT: &[u8] = b"an existing output file that a failed run must leave alone\n";
-
-fn run_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run blinn-phong")
-}
-
-fn describe(args: &[&str], out: &Output) -> String {
-    format!(
-        "blinn-phong {}\n  status: {:?}\n  stdout: {:?}\n  stderr: {:?}",
-        args.join(" "),
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
-}
 
 /// Checks the shape of the error on one run: exit code 1, exactly one `blinn-phong: error:`
 /// line on stderr, nothing on stdout. Returns the line.

@@ -6,3 +6,26 @@
 mod tempdir;
 
 pub use tempdir::*;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Runs the `blinn-phong` binary with `args` in `dir`.
+pub fn run_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_blinn-phong"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run blinn-phong")
+}
+
+/// The command line and what it gave, for an assertion's message.
+pub fn describe(args: &[&str], out: &Output) -> String {
+    format!(
+        "blinn-phong {}\n  status: {:?}\n  stdout: {:?}\n  stderr: {:?}",
+        args.join(" "),
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
