@@ -338,7 +338,11 @@ fn limits_from_flags_and_the_manifest() {
         );
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(err.lines().count(), 1, "{err}");
-        assert!(err.starts_with("blinn-phong: error: "), "{err}");
+        let flag = bad[0];
+        assert!(
+            err.starts_with(&format!("blinn-phong: error: {flag}: ")),
+            "{err}"
+        );
     }
 }
 

@@ -87,7 +87,19 @@ impl CheckArgs {
             flip_mean: self.max_flip,
             coverage_mismatches: self.max_coverage_mismatches,
         };
-        limits.validate("--max limit ")?;
+        // The error names the metric; the user typed its flag.
+        limits.validate("").map_err(|e| match e {
+            Error::Invalid { what, message } => {
+                let flag = match what.as_str() {
+                    "share_over_1_lsb" => "--max-share-over-1",
+                    "share_over_2_lsb" => "--max-share-over-2",
+                    "rmse_lsb" => "--max-rmse",
+                    _ => "--max-flip",
+                };
+                Error::invalid(flag, message)
+            }
+            e => e,
+        })?;
         Ok(limits)
     }
 }

@@ -117,6 +117,10 @@ pub(crate) mod load;
 pub(crate) mod mesh;
 mod raw;
 mod schema;
+
+/// A TOML error as one line with its line and column (the scene files' and the other TOML
+/// files' messages).
+pub(crate) use raw::condense_toml_error;
 pub(crate) mod skip;
 mod validate;
 

@@ -52,7 +52,7 @@ fn one_line(s: &str) -> String {
         .join("; ")
 }
 
-fn condense_toml_error(text: &str, e: &toml::de::Error) -> String {
+pub(crate) fn condense_toml_error(text: &str, e: &toml::de::Error) -> String {
     match e.span() {
         Some(span) => {
             let (line, column) = line_column(text, span.start);

@@ -52,7 +52,7 @@ impl Manifest {
     pub(crate) fn parse(text: &str, path: &Path) -> Result<Manifest> {
         let mut manifest: Manifest = toml::from_str(text).map_err(|e| Error::Scene {
             path: path.to_path_buf(),
-            message: e.message().replace('\n', " "),
+            message: crate::scene::condense_toml_error(text, &e),
         })?;
         for (name, limits) in &manifest.scene {
             limits
@@ -113,7 +113,7 @@ mod tests {
         for (text, mention) in [
             ("[scene.a]\nrmse = 1.0\n", "rmse"),
             ("[scene.a]\nrmse_lsb = -1.0\n", "scene.a.rmse_lsb"),
-            ("[scene.a]\nmax_abs_lsb = 300\n", "max_abs_lsb"),
+            ("[scene.a]\nmax_abs_lsb = 300\n", "line 2, column 15"),
             ("[scenes.a]\n", "scenes"),
             ("[scene.a\n", "table"),
         ] {
