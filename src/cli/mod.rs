@@ -4,6 +4,7 @@
 mod accuracy;
 mod bench;
 mod compare;
+mod framing;
 mod grid;
 mod info;
 mod legacy_report;
@@ -21,7 +22,7 @@ use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use crate::gl::{DEVICE_ENV, DeviceSelector};
 use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
-use crate::scene::{Object, Scene, Shape};
+use crate::scene::{Object, Scene, Shape, View};
 use crate::{Error, Result};
 
 #[derive(Parser)]
@@ -49,8 +50,10 @@ struct Cli {
 enum Command {
     /// Render a scene file (or the bundled bunny) to a PNG.
     Render(render::RenderArgs),
-    /// Print the EGL devices and the OpenGL context this machine gives.
-    Info,
+    /// Print the EGL devices and the OpenGL context this machine gives; with a MODEL, what
+    /// the model file holds (parts, triangles, materials, textures, bounds, up axis),
+    /// without rendering it.
+    Info(info::InfoArgs),
     /// Compare two backends on a scene, or two PNGs: metrics, difference map, exit code.
     ///
     /// Exit code 0 when within --max-rmse / --max-lsb (or when no bound is given), 1 when
@@ -76,6 +79,11 @@ enum Command {
     Grid(grid::GridArgs),
     /// Write every shader variant's complete source (for glslangValidator).
     Shaders(shaders::ShadersArgs),
+    /// Measure where the model lies in rendered PNGs: coverage, bounding box, framed or not.
+    ///
+    /// Framed: pixels other than the background cover 10% to 80% of the image and none is
+    /// on its border. Exit code 0 when every image is framed, 1 when one is not.
+    Framing(framing::FramingArgs),
 }
 
 /// The flags that override a scene's settings (shared by every command that renders).
@@ -100,9 +108,16 @@ struct OverrideArgs {
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", value_parser = values::size)]
     size: Option<(u32, u32)>,
-    /// Render this OBJ instead of the scene's objects (keeping the first object's material).
+    /// Render this model instead of the scene's objects (keeping the first object's
+    /// material), with the camera fitted to it.
     #[arg(long, value_name = "PATH")]
     mesh: Option<PathBuf>,
+    /// Fit the camera to the model, seen from this side (implied by --mesh: three-quarter).
+    #[arg(long, value_enum)]
+    view: Option<View>,
+    /// The up direction (the model's, when the camera is fitted): STL and CAD files are +z.
+    #[arg(long, value_name = "AXIS", value_parser = values::up_axis, allow_hyphen_values = true)]
+    up: Option<[f32; 3]>,
 }
 
 impl OverrideArgs {
@@ -114,7 +129,8 @@ impl OverrideArgs {
     /// Sets what the flags give, then validates the scene.
     ///
     /// `--mesh` replaces all objects with a single object drawing that mesh, with the
-    /// identity transform and the first object's material (its texture included). The path
+    /// identity transform and the first object's material (its texture included), and fits
+    /// the camera to it (`[camera] fit`); so does `--view`, to the scene's objects. The path
     /// is used as given (relative to the working directory, not to the scene file).
     fn apply(&self, scene: &mut Scene) -> Result<()> {
         let render = &mut scene.render;
@@ -139,6 +155,12 @@ impl OverrideArgs {
             let mut object = Object::with_shape(Shape::Mesh(mesh.clone()));
             object.material = material;
             scene.objects = vec![object];
+            scene.camera.fit = true;
+        }
+        set(&mut scene.camera.up, self.up);
+        if let Some(view) = self.view {
+            scene.camera.view = view;
+            scene.camera.fit = true;
         }
         scene.validate()?;
         // What the scene's shader set refuses, as any backend's check would.
@@ -157,7 +179,11 @@ fn set<T>(field: &mut T, value: Option<T>) {
 fn load_scene(path: Option<&Path>, overrides: &OverrideArgs) -> Result<Scene> {
     let mut scene = match path {
         Some(p) => Scene::load(p)?,
-        None => Scene::bundled_default(),
+        // The bundled scene's light is the default look: a fitted camera places it.
+        None => Scene {
+            default_lights: true,
+            ..Scene::bundled_default()
+        },
     };
     overrides.apply(&mut scene).map_err(|e| match path {
         Some(p) => e.in_file(p),
@@ -187,8 +213,9 @@ fn run(cli: &Cli) -> Result<ExitCode> {
         Command::Accuracy(args) => done(accuracy::run(args, device)),
         Command::LegacyReport(args) => done(legacy_report::run(args, device)),
         Command::Grid(args) => done(grid::run(args, device)),
-        Command::Info => done(info::run(device)),
+        Command::Info(args) => done(info::run(args, device)),
         Command::Shaders(args) => done(shaders::run(args)),
+        Command::Framing(args) => framing::run(args).map(status),
     }
 }
 

@@ -9,8 +9,8 @@ use crate::backend::opengl::turntable::{self, Sink, Turntable};
 use crate::backend::{Backend, Backends};
 use crate::gl::DeviceSelector;
 use crate::lab::bench::frontier::Frontier;
-use crate::scene::Scene;
 use crate::scene::load::LoadedScene;
+use crate::scene::{Scene, fit};
 use crate::{Error, Result, output};
 
 use super::{OverrideArgs, load_scene};
@@ -42,6 +42,10 @@ pub(crate) struct RenderArgs {
     /// built in (assets/frontier.toml) when omitted.
     #[arg(long, value_name = "FILE", requires = "max_rmse")]
     frontier: Option<PathBuf>,
+    /// Print the fitted camera (with --mesh, --view or `[camera] fit`) on stderr, as
+    /// `[camera]` and `[[light]]` tables to paste into a scene file.
+    #[arg(short, long)]
+    verbose: bool,
 }
 
 pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
@@ -50,6 +54,12 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
         choose_quality(&mut scene, max, args)?;
     }
     let loaded = LoadedScene::load(scene)?;
+    if args.verbose && loaded.fitted {
+        eprint!(
+            "# the fitted camera, as a scene file's tables\n{}",
+            fit::camera_toml(&loaded.scene)
+        );
+    }
     if let Some(frames) = args.frames {
         return spin(args, frames, &loaded, device);
     }

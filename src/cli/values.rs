@@ -44,6 +44,27 @@ pub(crate) fn size(s: &str) -> Result<(u32, u32)> {
     Ok((parse(w, "width")?, parse(h, "height")?))
 }
 
+/// `--up`: an axis, `+x`, `-x`, `+y`, `-y`, `+z` or `-z` (the sign may be left out for +).
+pub(crate) fn up_axis(text: &str) -> Result<[f32; 3]> {
+    let t = text.trim().to_ascii_lowercase();
+    let (sign, axis) = match t.strip_prefix('-') {
+        Some(rest) => (-1.0, rest),
+        None => (1.0, t.strip_prefix('+').unwrap_or(&t)),
+    };
+    let mut v = [0.0; 3];
+    let i = ["x", "y", "z"]
+        .iter()
+        .position(|a| *a == axis)
+        .ok_or_else(|| {
+            Error::invalid(
+                "--up",
+                format!("expected an axis: +x, -x, +y, -y, +z or -z, got {text:?}"),
+            )
+        })?;
+    v[i] = sign;
+    Ok(v)
+}
+
 /// `--background`: `R,G,B`, each 0-255.
 pub(crate) fn rgb(text: &str) -> Result<[u8; 3]> {
     let bad = || {

@@ -126,10 +126,7 @@ fn with_set(scene: &LoadedScene, set: ShaderSet) -> Result<LoadedScene> {
     let mut s = scene.scene.clone();
     s.render.shaders = set;
     s.validate()?;
-    Ok(LoadedScene {
-        scene: s,
-        objects: scene.objects.clone(),
-    })
+    Ok(scene.with_scene(s))
 }
 
 fn row(label: &str, m: &Metrics) -> String {
@@ -203,10 +200,7 @@ pub(crate) fn report(
         if let Some((label, change)) = &case.variant {
             let mut s = scene.scene.clone();
             change(&mut s);
-            let variant = LoadedScene {
-                scene: s,
-                objects: scene.objects.clone(),
-            };
+            let variant = scene.with_scene(s);
             let legacy = backends.render(Backend::Legacy, &variant)?;
             let corrected =
                 backends.render(Backend::Gl, &with_set(&variant, ShaderSet::Corrected)?)?;

@@ -111,6 +111,7 @@
 //! resolved materials, textures) is [`load`]'s; the f64 frame uniforms are [`frame`]'s;
 //! what a frame may leave out, [`skip`]'s.
 
+pub(crate) mod fit;
 pub(crate) mod frame;
 pub(crate) mod lighting;
 pub(crate) mod load;
@@ -122,6 +123,7 @@ mod validate;
 
 use std::path::Path;
 
+pub use fit::View;
 pub(crate) use load::{FaceMaterial, ResolvedMaterial};
 pub use schema::{
     BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Light, LightSource, Lighting, Material,
@@ -315,7 +317,8 @@ minor_radius = 0.5
                 up: [0.0, 1.0, 0.0],
                 fovy_deg: 60.0,
                 near: 0.5,
-                far: 50.0
+                far: 50.0,
+                ..Camera::default()
             }
         );
         assert_eq!(
@@ -434,7 +437,8 @@ minor_radius = 0.5
                 up: [0.0, 1.0, 0.0],
                 fovy_deg: 45.0,
                 near: 0.1,
-                far: 100.0
+                far: 100.0,
+                ..Camera::default()
             }
         );
         assert_eq!(s.render.shading, ShadingModel::Phong);

@@ -16,6 +16,7 @@ use crate::scene::schema::{
 };
 use crate::scene::{
     Camera, Light, LightSource, Lighting, Material, Object, Output, RenderOptions, Scene, Shape,
+    View,
 };
 
 /// Parses scene text into a [`Scene`], unvalidated: syntax, unknown keys and wrong types
@@ -83,7 +84,7 @@ struct RawScene {
     #[serde(default)]
     output: Output,
     #[serde(default)]
-    camera: Camera,
+    camera: RawCamera,
     #[serde(default)]
     render: RenderOptions,
     #[serde(default)]
@@ -92,6 +93,64 @@ struct RawScene {
     lights: Option<Vec<Spanned<RawLight>>>,
     #[serde(default, rename = "object")]
     objects: Vec<Spanned<RawObject>>,
+}
+
+/// `[camera]`: the keys a fitted camera computes are kept with their positions, so that
+/// giving one with `fit = true` is named.
+#[derive(Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCamera {
+    #[serde(default)]
+    eye: Option<Spanned<[f64; 3]>>,
+    #[serde(default)]
+    target: Option<Spanned<[f64; 3]>>,
+    #[serde(default)]
+    up: Option<[f32; 3]>,
+    #[serde(default)]
+    fovy_deg: Option<f32>,
+    #[serde(default)]
+    near: Option<Spanned<f32>>,
+    #[serde(default)]
+    far: Option<Spanned<f32>>,
+    #[serde(default)]
+    fit: bool,
+    #[serde(default)]
+    view: Option<Spanned<View>>,
+}
+
+impl RawCamera {
+    fn resolve(self, text: &str, label: &Path) -> Result<Camera> {
+        let d = Camera::default();
+        if self.fit {
+            let computed = [
+                ("eye", self.eye.as_ref().map(Spanned::span)),
+                ("target", self.target.as_ref().map(Spanned::span)),
+                ("near", self.near.as_ref().map(Spanned::span)),
+                ("far", self.far.as_ref().map(Spanned::span)),
+            ];
+            if let Some((key, Some(span))) = computed.into_iter().find(|(_, s)| s.is_some()) {
+                let message = format!(
+                    "camera.{key}: a fitted camera (`fit = true`) computes `{key}` from the \
+                     model's bounds; leave it out, or leave out `fit`"
+                );
+                return Err(at(text, label, span, message));
+            }
+        } else if let Some(v) = &self.view {
+            let message = "camera.view: `view` places a fitted camera; add `fit = true` (or \
+                           give `eye` and `target`)";
+            return Err(at(text, label, v.span(), message.into()));
+        }
+        Ok(Camera {
+            eye: self.eye.map_or(d.eye, Spanned::into_inner),
+            target: self.target.map_or(d.target, Spanned::into_inner),
+            up: self.up.unwrap_or(d.up),
+            fovy_deg: self.fovy_deg.unwrap_or(d.fovy_deg),
+            near: self.near.map_or(d.near, Spanned::into_inner),
+            far: self.far.map_or(d.far, Spanned::into_inner),
+            fit: self.fit,
+            view: self.view.map_or(d.view, Spanned::into_inner),
+        })
+    }
 }
 
 #[derive(Clone, Copy, Default, Deserialize)]
@@ -196,6 +255,7 @@ struct RawObject {
 
 impl RawScene {
     fn resolve(self, text: &str, base_dir: &Path, label: &Path) -> Result<Scene> {
+        let default_lights = self.lights.is_none();
         let lights = match self.lights {
             None => vec![Light::default()],
             Some(lights) => lights
@@ -216,12 +276,13 @@ impl RawScene {
             .collect::<Result<_>>()?;
         Ok(Scene {
             output: self.output,
-            camera: self.camera,
+            camera: self.camera.resolve(text, label)?,
             render: self.render,
             lights,
             objects,
             lighting: self.lighting,
             base_dir: base_dir.to_path_buf(),
+            default_lights,
         })
     }
 }

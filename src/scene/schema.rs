@@ -8,6 +8,7 @@ use glam::{DMat4, DVec3, Mat4, Vec3};
 use serde::Deserialize;
 
 use crate::error::Result;
+use crate::scene::fit::View;
 use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
 
 /// A complete, validated scene.
@@ -27,6 +28,10 @@ pub struct Scene {
     pub lighting: Lighting,
     /// The directory relative paths were resolved against (not part of the file).
     pub base_dir: PathBuf,
+    /// Whether `lights` is the default light (the file names no `[[light]]`): a fitted
+    /// camera then places it as its key light (see `crate::scene::fit`); lights a file
+    /// gives stay where it puts them.
+    pub default_lights: bool,
 }
 
 /// The `[output]` table: the image size and background.
@@ -79,6 +84,12 @@ pub struct Camera {
     pub near: f32,
     /// Far clip distance, `> near`.
     pub far: f32,
+    /// `fit = true`: `eye`, `target`, `near` and `far` are computed from the bounds of what
+    /// is drawn when the scene is loaded (`crate::scene::fit`), looking from `view` with
+    /// `up` as the model's up direction.
+    pub fit: bool,
+    /// Where a fitted camera looks from (`view`; only with `fit`).
+    pub view: View,
 }
 
 impl Default for Camera {
@@ -90,6 +101,8 @@ impl Default for Camera {
             fovy_deg: 45.0,
             near: 0.1,
             far: 100.0,
+            fit: false,
+            view: View::default(),
         }
     }
 }

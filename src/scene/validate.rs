@@ -57,22 +57,23 @@ fn validate_output(out: &Output) -> Result<()> {
 }
 
 /// The camera's positions, field of view, clip planes and orientation.
+///
+/// A camera still to be fitted (`fit`) has only its field of view and up direction checked:
+/// the rest is computed when the scene is loaded, and checked then.
 fn validate_camera(cam: &Camera) -> Result<()> {
+    check_vec("camera.up", cam.up)?;
+    if cam.fit {
+        check_fovy(cam.fovy_deg)?;
+        if cam.up == [0.0; 3] {
+            return Err(Error::invalid("camera.up", "must be nonzero"));
+        }
+        return Ok(());
+    }
     check_position("camera.eye", cam.eye)?;
     check_position("camera.target", cam.target)?;
-    check_vec("camera.up", cam.up)?;
-    check_finite("camera.fovy_deg", cam.fovy_deg)?;
+    check_fovy(cam.fovy_deg)?;
     check_finite("camera.near", cam.near)?;
     check_finite("camera.far", cam.far)?;
-    if !(cam.fovy_deg > 0.0 && cam.fovy_deg < 180.0) {
-        return Err(Error::invalid(
-            "camera.fovy_deg",
-            format!(
-                "must be strictly between 0 and 180 degrees, got {}",
-                cam.fovy_deg
-            ),
-        ));
-    }
     if cam.near <= 0.0 {
         return Err(Error::invalid(
             "camera.near",
@@ -103,6 +104,17 @@ fn validate_camera(cam: &Camera) -> Result<()> {
         return Err(Error::invalid(
             "camera.up",
             "must not be parallel to the view direction (camera.target - camera.eye)",
+        ));
+    }
+    Ok(())
+}
+
+fn check_fovy(fovy_deg: f32) -> Result<()> {
+    check_finite("camera.fovy_deg", fovy_deg)?;
+    if !(fovy_deg > 0.0 && fovy_deg < 180.0) {
+        return Err(Error::invalid(
+            "camera.fovy_deg",
+            format!("must be strictly between 0 and 180 degrees, got {fovy_deg}"),
         ));
     }
     Ok(())

@@ -11,6 +11,7 @@ mod analytic;
 mod bench;
 pub(crate) mod common;
 mod context;
+mod framing;
 mod fuzz_loaders;
 mod legacy;
 mod pipeline;

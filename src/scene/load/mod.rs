@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use glam::DMat4;
 
+pub(crate) mod inspect;
 mod material;
 
 pub(crate) use material::{FaceMaterial, ResolvedMaterial};
@@ -44,14 +45,18 @@ pub struct LoadedScene {
     pub scene: Scene,
     /// Every object (an OBJ with several parts gives several).
     pub(crate) objects: Vec<LoadedObject>,
+    /// Whether `scene.camera` was fitted to the objects when loading (`[camera] fit`, see
+    /// [`crate::scene::fit`]); the scene's camera is then the fitted one.
+    pub(crate) fitted: bool,
 }
 
 impl LoadedScene {
-    /// Loads every mesh and texture the scene names.
+    /// Loads every mesh and texture the scene names, then fits the camera to them when the
+    /// scene asks for it (`[camera] fit`, see [`crate::scene::fit`]).
     ///
     /// All objects together are held to 20 million triangles (`DEFAULT_MAX_TRIANGLES`); a primitive's count is
     /// known from its parameters and checked before it is built.
-    pub fn load(scene: Scene) -> Result<Self> {
+    pub fn load(mut scene: Scene) -> Result<Self> {
         let mut budget = DEFAULT_MAX_TRIANGLES;
         let mut objects = Vec::new();
         for (source, object) in scene.objects.iter().enumerate() {
@@ -76,7 +81,15 @@ impl LoadedScene {
                 });
             }
         }
-        Ok(LoadedScene { scene, objects })
+        let fitted = scene.camera.fit;
+        if fitted {
+            crate::scene::fit::fit(&mut scene, &objects)?;
+        }
+        Ok(LoadedScene {
+            scene,
+            objects,
+            fitted,
+        })
     }
 
     /// The same scene moved by `offset` (see [`Scene::translated`]); meshes and textures are
@@ -92,7 +105,21 @@ impl LoadedScene {
                 ..o.clone()
             })
             .collect();
-        Ok(LoadedScene { scene, objects })
+        Ok(LoadedScene {
+            scene,
+            objects,
+            fitted: self.fitted,
+        })
+    }
+
+    /// The same objects under `scene` (a changed copy of this one's scene: another shader
+    /// set, a moved light), without loading anything again.
+    pub(crate) fn with_scene(&self, scene: Scene) -> Self {
+        LoadedScene {
+            scene,
+            objects: self.objects.clone(),
+            fitted: self.fitted,
+        }
     }
 
     /// Total triangles over all objects.

@@ -27,20 +27,14 @@ pub(crate) fn with_set(scene: &LoadedScene, set: ShaderSet) -> LoadedScene {
     s.render.shaders = set;
     s.validate()
         .unwrap_or_else(|e| panic!("switching to the {set} set: {e}"));
-    LoadedScene {
-        scene: s,
-        objects: scene.objects.clone(),
-    }
+    scene.with_scene(s)
 }
 
 /// `scene` with a change made after validation (as a caller of the library can).
 pub(crate) fn changed(scene: &LoadedScene, change: impl FnOnce(&mut Scene)) -> LoadedScene {
     let mut s = scene.scene.clone();
     change(&mut s);
-    LoadedScene {
-        scene: s,
-        objects: scene.objects.clone(),
-    }
+    scene.with_scene(s)
 }
 
 /// An example scene of `assets/scenes/`.
