@@ -69,5 +69,5 @@ pub use scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, Shadin
 pub use scene::load::LoadedScene;
 pub use scene::{
     BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, DEFAULT_SCENE_TOML, Light, LightSource, Lighting,
-    MAX_LIGHTS, Material, NormalMode, Object, Output, RenderOptions, Scene, Shape, View,
+    Limits, MAX_LIGHTS, Material, NormalMode, Object, Output, RenderOptions, Scene, Shape, View,
 };

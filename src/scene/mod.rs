@@ -17,6 +17,8 @@
 //! fovy_deg = 45.0                   # vertical field of view; aspect = width/height
 //! near = 0.1
 //! far = 100.0
+//! # fit = true                      # eye, target, near, far computed from the objects' bounds
+//! # view = "three-quarter"          # with fit: front | back | left | right | top | bottom | iso
 //!
 //! [render]
 //! shading = "phong"                 # flat | gouraud | phong
@@ -31,6 +33,9 @@
 //! # local_viewer = false              # GL_LIGHT_MODEL_LOCAL_VIEWER
 //! # separate_specular = false         # GL_LIGHT_MODEL_COLOR_CONTROL = GL_SEPARATE_SPECULAR_COLOR
 //! # normals = "none"                  # none | rescale | normalize (GL_RESCALE_NORMAL, GL_NORMALIZE)
+//!
+//! [limits]
+//! max_triangles = 20000000          # all objects together; up to 200000000
 //!
 //! [[light]]                         # up to 8; none given = this one light
 //! type = "point"                    # point | directional
@@ -126,7 +131,7 @@ use std::path::Path;
 pub use fit::View;
 pub(crate) use load::{FaceMaterial, ResolvedMaterial};
 pub use schema::{
-    BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Light, LightSource, Lighting, Material,
+    BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Light, LightSource, Lighting, Limits, Material,
     NormalMode, Object, Output, RenderOptions, Scene, Shape,
 };
 
@@ -141,6 +146,9 @@ pub(crate) const MAX_COORDINATE: f64 = 1e9;
 pub(crate) const MAX_SIZE: u32 = 16384;
 /// The largest number of lights a scene may have.
 pub const MAX_LIGHTS: usize = 8;
+/// The largest accepted `[limits] max_triangles`: ten times the default (some 10 GB of
+/// vertices).
+pub(crate) const MAX_TRIANGLE_LIMIT: usize = 200_000_000;
 /// The largest accepted `segments` or `rings` of a primitive.
 pub(crate) const MAX_SEGMENTS: u32 = 4096;
 

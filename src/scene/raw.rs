@@ -15,8 +15,8 @@ use crate::scene::schema::{
     DEFAULT_SPOT_DIRECTION, NO_CONE,
 };
 use crate::scene::{
-    Camera, Light, LightSource, Lighting, Material, Object, Output, RenderOptions, Scene, Shape,
-    View,
+    Camera, Light, LightSource, Lighting, Limits, Material, Object, Output, RenderOptions, Scene,
+    Shape, View,
 };
 
 /// Parses scene text into a [`Scene`], unvalidated: syntax, unknown keys and wrong types
@@ -89,6 +89,8 @@ struct RawScene {
     render: RenderOptions,
     #[serde(default)]
     lighting: Lighting,
+    #[serde(default)]
+    limits: Limits,
     #[serde(default, rename = "light")]
     lights: Option<Vec<Spanned<RawLight>>>,
     #[serde(default, rename = "object")]
@@ -282,6 +284,7 @@ impl RawScene {
             objects,
             lighting: self.lighting,
             base_dir: base_dir.to_path_buf(),
+            limits: self.limits,
             default_lights,
         })
     }

@@ -28,6 +28,8 @@ pub struct Scene {
     pub lighting: Lighting,
     /// The directory relative paths were resolved against (not part of the file).
     pub base_dir: PathBuf,
+    /// What the loader may take (`[limits]`).
+    pub limits: Limits,
     /// Whether `lights` is the default light (the file names no `[[light]]`): a fitted
     /// camera then places it as its key light (see `crate::scene::fit`); lights a file
     /// gives stay where it puts them.
@@ -151,6 +153,25 @@ impl Camera {
             f64::from(self.near),
             f64::from(self.far),
         )
+    }
+}
+
+/// The `[limits]` table: what the loader may take, against malformed or unexpectedly large
+/// files.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Limits {
+    /// The most triangles all objects together may have (`max_triangles`), `1..=` 200
+    /// million; 20 million by default. A file or primitive over it is refused with both
+    /// numbers.
+    pub max_triangles: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_triangles: crate::scene::load::DEFAULT_MAX_TRIANGLES,
+        }
     }
 }
 

@@ -7,7 +7,7 @@ use glam::{DVec3, Vec3};
 use crate::error::{Error, Result};
 use crate::scene::{
     Camera, Light, LightSource, MAX_COORDINATE, MAX_FIXED_FUNCTION_EXPONENT, MAX_LIGHTS,
-    MAX_SEGMENTS, MAX_SIZE, Object, Output, Scene, Shape,
+    MAX_SEGMENTS, MAX_SIZE, MAX_TRIANGLE_LIMIT, Object, Output, Scene, Shape,
 };
 
 impl Scene {
@@ -16,6 +16,13 @@ impl Scene {
     pub(crate) fn validate(&self) -> Result<()> {
         validate_output(&self.output)?;
         validate_camera(&self.camera)?;
+        let t = self.limits.max_triangles;
+        if !(1..=MAX_TRIANGLE_LIMIT).contains(&t) {
+            return Err(Error::invalid(
+                "limits.max_triangles",
+                format!("must be in 1..={MAX_TRIANGLE_LIMIT}, got {t}"),
+            ));
+        }
         let n = self.lights.len();
         if n == 0 || n > MAX_LIGHTS {
             return Err(Error::invalid(

@@ -122,26 +122,26 @@ pub(crate) fn inspect(path: &Path) -> Result<ModelReport> {
     Ok(report)
 }
 
-/// The model's probable up axis: the one of Y and Z whose lowest vertex is at 0 while the
-/// other's is not (a model resting on its ground plane); else the one of them along which
-/// the model is flat (under a fifth of its largest extent, the other not: a plate lies on
-/// its floor); else the format's convention: STL files come from CAD programs, which are
-/// Z-up; OBJ and PLY files are mostly Y-up.
+/// The model's probable up axis: the one of Y and Z along which the model is flat (under a
+/// fifth of its largest extent, the other not: a plate lies on its floor); else the one of
+/// them whose lowest vertex is at 0 while the other's is not (a model resting on its ground
+/// plane); else the format's convention: STL files come from CAD programs, which are Z-up;
+/// OBJ and PLY files are mostly Y-up.
 pub(crate) fn guess_up(path: &Path, (lo, hi): (DVec3, DVec3)) -> UpGuess {
-    let size = (hi - lo).max_element().max(f64::MIN_POSITIVE);
+    let extent = hi - lo;
+    let size = extent.max_element().max(f64::MIN_POSITIVE);
+    let flat = |v: f64| v < 0.2 * size;
     let rests = |v: f64| v.abs() <= 1e-3 * size;
     let stl = path
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
-    let extent = hi - lo;
-    let flat = |v: f64| v < 0.2 * size;
-    let (axis, reason) = match (rests(lo.y), rests(lo.z)) {
-        (true, false) => ("+y", "its lowest Y is 0 (it rests on the XZ plane)"),
-        (false, true) => ("+z", "its lowest Z is 0 (it rests on the XY plane)"),
-        _ => match (flat(extent.y), flat(extent.z)) {
-            (true, false) => ("+y", "it is flat along Y (it lies in the XZ plane)"),
-            (false, true) => ("+z", "it is flat along Z (it lies in the XY plane)"),
+    let (axis, reason) = match (flat(extent.y), flat(extent.z)) {
+        (true, false) => ("+y", "it is flat along Y (it lies in the XZ plane)"),
+        (false, true) => ("+z", "it is flat along Z (it lies in the XY plane)"),
+        _ => match (rests(lo.y), rests(lo.z)) {
+            (true, false) => ("+y", "its lowest Y is 0 (it rests on the XZ plane)"),
+            (false, true) => ("+z", "its lowest Z is 0 (it rests on the XY plane)"),
             _ if stl => ("+z", "STL files are Z-up by convention (CAD)"),
             _ => ("+y", "OBJ and PLY files are Y-up by convention"),
         },
@@ -157,7 +157,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_up_guess_prefers_a_ground_plane_then_the_format() {
+    fn the_up_guess_takes_flatness_then_a_ground_plane_then_the_format() {
         let b = |lo: [f64; 3], hi: [f64; 3]| (DVec3::from(lo), DVec3::from(hi));
         let obj = Path::new("m.obj");
         let stl = Path::new("m.STL");

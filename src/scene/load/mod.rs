@@ -54,13 +54,15 @@ impl LoadedScene {
     /// Loads every mesh and texture the scene names, then fits the camera to them when the
     /// scene asks for it (`[camera] fit`, see [`crate::scene::fit`]).
     ///
-    /// All objects together are held to 20 million triangles (`DEFAULT_MAX_TRIANGLES`); a primitive's count is
-    /// known from its parameters and checked before it is built.
+    /// All objects together are held to `[limits] max_triangles` (20 million by default,
+    /// `DEFAULT_MAX_TRIANGLES`); a primitive's count is known from its parameters and
+    /// checked before it is built.
     pub fn load(mut scene: Scene) -> Result<Self> {
-        let mut budget = DEFAULT_MAX_TRIANGLES;
+        let limit = scene.limits.max_triangles;
+        let mut budget = limit;
         let mut objects = Vec::new();
         for (source, object) in scene.objects.iter().enumerate() {
-            let parts = load_shape(&object.shape, budget)?;
+            let parts = load_shape(&object.shape, budget, limit)?;
             budget -= parts.iter().map(|p| p.mesh.triangle_count()).sum::<usize>();
             let model = object.model_matrix_f64();
             for part in parts {
@@ -142,13 +144,15 @@ fn primitive_triangles(shape: &Shape) -> Option<usize> {
     }
 }
 
-/// Loads or builds `shape`, refusing it when it has more than `budget` triangles.
-fn load_shape(shape: &Shape, budget: usize) -> Result<Vec<MeshPart>> {
+/// Loads or builds `shape`, refusing it when it has more than `budget` triangles (of the
+/// scene's `limit`).
+fn load_shape(shape: &Shape, budget: usize, limit: usize) -> Result<Vec<MeshPart>> {
     if let Some(t) = primitive_triangles(shape).filter(|t| *t > budget) {
         return Err(Error::invalid(
             shape.describe(),
             format!(
-                "{t} triangles exceed the limit of {budget} left of {DEFAULT_MAX_TRIANGLES} for the whole scene"
+                "{t} triangles exceed the limit of {budget} left of {limit} for the whole scene \
+                 ([limits] max_triangles)"
             ),
         ));
     }

@@ -189,9 +189,32 @@ pub(crate) const MAX_TEXTURE_BYTES: u64 = 256 << 20;
 /// checked against the header before the image is allocated, so that a small file claiming
 /// a huge image is refused instead of allocating it.
 pub(crate) fn load_texture(path: &Path) -> Result<image::RgbaImage> {
-    let mut reader = image::ImageReader::open(path)
-        .and_then(|r| r.with_guessed_format())
-        .map_err(|e| Error::io(path, e))?;
+    let open = || {
+        image::ImageReader::open(path)
+            .and_then(|r| r.with_guessed_format())
+            .map_err(|e| Error::io(path, e))
+    };
+    // The size from the header first, so that a refusal names the numbers.
+    if let Ok((w, h)) = open()?.into_dimensions() {
+        let refuse = |message: String| Error::Image {
+            path: path.to_path_buf(),
+            message,
+        };
+        if w > MAX_TEXTURE_SIZE || h > MAX_TEXTURE_SIZE {
+            return Err(refuse(format!(
+                "{w}x{h} pixels exceed the texture limit of {MAX_TEXTURE_SIZE} on a side"
+            )));
+        }
+        let bytes = u64::from(w) * u64::from(h) * 4;
+        if bytes > MAX_TEXTURE_BYTES {
+            return Err(refuse(format!(
+                "{w}x{h} pixels take {} MiB as RGBA, over the texture limit of {} MiB",
+                bytes >> 20,
+                MAX_TEXTURE_BYTES >> 20
+            )));
+        }
+    }
+    let mut reader = open()?;
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(MAX_TEXTURE_SIZE);
     limits.max_image_height = Some(MAX_TEXTURE_SIZE);

@@ -97,3 +97,38 @@ fn scene_primitives_are_held_to_the_triangle_limit() {
         ),
     }
 }
+
+/// `[limits] max_triangles` lowers or raises the budget; a refusal names both numbers, for
+/// a primitive and for a mesh file.
+#[test]
+fn the_triangle_limit_is_a_scene_key() {
+    let sphere = "[[object]]\nprimitive = \"sphere\"\nsegments = 64\nrings = 32\n";
+    let load = |text: &str| {
+        let scene = Scene::from_toml_str(text, Path::new(ROOT), Path::new("limits")).unwrap();
+        LoadedScene::load(scene).map(|l| l.triangle_count())
+    };
+    let e = load(&format!("[limits]\nmax_triangles = 1000\n{sphere}"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("3968 triangles exceed the limit of 1000") && e.contains("max_triangles"),
+        "{e}"
+    );
+    assert_eq!(
+        load(&format!("[limits]\nmax_triangles = 3968\n{sphere}")).unwrap(),
+        3968
+    );
+    let dir = TempDir::new("limits");
+    let obj = dir.write("two.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+    let mesh = format!(
+        "[limits]\nmax_triangles = 1\n[[object]]\nmesh = {:?}\n",
+        obj.display().to_string()
+    );
+    let e = load(&mesh).unwrap_err().to_string();
+    assert!(e.contains("2 triangles exceed the limit of 1"), "{e}");
+    for bad in ["0", "200000001"] {
+        let text = format!("[limits]\nmax_triangles = {bad}\n{sphere}");
+        let e = Scene::from_toml_str(&text, Path::new(ROOT), Path::new("limits")).unwrap_err();
+        assert!(e.to_string().contains("limits.max_triangles"), "{e}");
+    }
+}

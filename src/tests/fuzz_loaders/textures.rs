@@ -88,5 +88,13 @@ fn texture_header_claims_are_bounded() {
             outcome.largest_alloc,
             bytes.len()
         );
+        if refused_early {
+            // The refusal names the numbers.
+            let m = outcome.value.unwrap_err().to_string();
+            assert!(
+                m.contains(&format!("{w}x{h} pixels")) && m.contains("limit"),
+                "{m}"
+            );
+        }
     }
 }
