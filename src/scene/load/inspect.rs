@@ -123,14 +123,14 @@ pub(crate) fn inspect(path: &Path) -> Result<ModelReport> {
 }
 
 /// The model's probable up axis: the one of Y and Z along which the model is flat (under a
-/// fifth of its largest extent, the other not: a plate lies on its floor); else the one of
-/// them whose lowest vertex is at 0 while the other's is not (a model resting on its ground
-/// plane); else the format's convention: STL files come from CAD programs, which are Z-up;
-/// OBJ and PLY files are mostly Y-up.
+/// quarter of its largest extent, the other not: a plate, rim and all, lies on its floor);
+/// else the one of them whose lowest vertex is at 0 while the other's is not (a model
+/// resting on its ground plane); else the format's convention: STL files come from CAD
+/// programs, which are Z-up; OBJ and PLY files are mostly Y-up.
 pub(crate) fn guess_up(path: &Path, (lo, hi): (DVec3, DVec3)) -> UpGuess {
     let extent = hi - lo;
     let size = extent.max_element().max(f64::MIN_POSITIVE);
-    let flat = |v: f64| v < 0.2 * size;
+    let flat = |v: f64| v < 0.25 * size;
     let rests = |v: f64| v.abs() <= 1e-3 * size;
     let stl = path
         .extension()
