@@ -69,6 +69,7 @@ pub use scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, Shadin
 pub use scene::load::LoadedScene;
 pub use scene::{
     BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, DEFAULT_SCENE_TOML, Import, Light, LightSource,
-    Lighting, MAX_LIGHTS, Material, NormalMode, Object, Output, RenderOptions, Scene, Shape,
+    Lighting, Limits, MAX_LIGHTS, Material, NormalMode, Object, Output, RenderOptions, Scene,
+    Shape, View,
 };
 pub use scene::{LoadWarning, MeshNormals, WarningKind, Warnings};

@@ -5,6 +5,7 @@ mod accuracy;
 mod bench;
 mod check;
 mod compare;
+mod framing;
 mod grid;
 mod info;
 mod legacy_report;
@@ -23,7 +24,7 @@ use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use crate::gl::{DEVICE_ENV, DeviceSelector};
 use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
-use crate::scene::{MeshNormals, Object, Scene, Shape};
+use crate::scene::{MeshNormals, Object, Scene, Shape, View};
 use crate::{Error, Result};
 
 #[derive(Parser)]
@@ -51,8 +52,10 @@ struct Cli {
 enum Command {
     /// Render a scene file (or the bundled bunny) to a PNG.
     Render(render::RenderArgs),
-    /// Print the EGL devices and the OpenGL context this machine gives.
-    Info,
+    /// Print the EGL devices and the OpenGL context this machine gives; with a MODEL, what
+    /// the model file holds (parts, triangles, materials, textures, bounds, up axis),
+    /// without rendering it.
+    Info(info::InfoArgs),
     /// Compare two backends on a scene, or two PNGs: metrics, difference map, exit code.
     ///
     /// Exit code 0 when within --max-rmse / --max-lsb (or when no bound is given), 1 when
@@ -83,6 +86,11 @@ enum Command {
     ///
     /// Exit code 0 when every scene passes, 1 when one fails, 2 on an error (as compare).
     Check(check::CheckArgs),
+    /// Measure where the model lies in rendered PNGs: coverage, bounding box, framed or not.
+    ///
+    /// Framed: pixels other than the background cover 10% to 80% of the image and none is
+    /// on its border. Exit code 0 when every image is framed, 1 when one is not.
+    Framing(framing::FramingArgs),
 }
 
 /// The flags that override a scene's settings (shared by every command that renders).
@@ -107,7 +115,8 @@ struct OverrideArgs {
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", value_parser = values::size)]
     size: Option<(u32, u32)>,
-    /// Render this OBJ instead of the scene's objects (keeping the first object's material).
+    /// Render this model instead of the scene's objects (keeping the first object's
+    /// material), with the camera fitted to it.
     #[arg(long, value_name = "PATH")]
     mesh: Option<PathBuf>,
     /// Refuse a mesh file when its loader skips or guesses anything (`[import] strict`).
@@ -117,6 +126,12 @@ struct OverrideArgs {
     /// (`[import] normals`).
     #[arg(long, value_enum)]
     normals: Option<MeshNormals>,
+    /// Fit the camera to the model, seen from this side (implied by --mesh: three-quarter).
+    #[arg(long, value_enum)]
+    view: Option<View>,
+    /// The up direction (the model's, when the camera is fitted): STL and CAD files are +z.
+    #[arg(long, value_name = "AXIS", value_parser = values::up_axis, allow_hyphen_values = true)]
+    up: Option<[f32; 3]>,
 }
 
 impl OverrideArgs {
@@ -128,7 +143,8 @@ impl OverrideArgs {
     /// Sets what the flags give, then validates the scene.
     ///
     /// `--mesh` replaces all objects with a single object drawing that mesh, with the
-    /// identity transform and the first object's material (its texture included). The path
+    /// identity transform and the first object's material (its texture included), and fits
+    /// the camera to it (`[camera] fit`); so does `--view`, to the scene's objects. The path
     /// is used as given (relative to the working directory, not to the scene file).
     fn apply(&self, scene: &mut Scene) -> Result<()> {
         let render = &mut scene.render;
@@ -155,6 +171,12 @@ impl OverrideArgs {
             let mut object = Object::with_shape(Shape::Mesh(mesh.clone()));
             object.material = material;
             scene.objects = vec![object];
+            scene.camera.fit = true;
+        }
+        set(&mut scene.camera.up, self.up);
+        if let Some(view) = self.view {
+            scene.camera.view = view;
+            scene.camera.fit = true;
         }
         scene.validate()?;
         // What the scene's shader set refuses, as any backend's check would.
@@ -173,7 +195,11 @@ fn set<T>(field: &mut T, value: Option<T>) {
 fn load_scene(path: Option<&Path>, overrides: &OverrideArgs) -> Result<Scene> {
     let mut scene = match path {
         Some(p) => Scene::load(p)?,
-        None => Scene::bundled_default(),
+        // The bundled scene's light is the default look: a fitted camera places it.
+        None => Scene {
+            default_lights: true,
+            ..Scene::bundled_default()
+        },
     };
     overrides.apply(&mut scene).map_err(|e| match path {
         Some(p) => e.in_file(p),
@@ -203,9 +229,10 @@ fn run(cli: &Cli) -> Result<ExitCode> {
         Command::Accuracy(args) => done(accuracy::run(args, device)),
         Command::LegacyReport(args) => done(legacy_report::run(args, device)),
         Command::Grid(args) => done(grid::run(args, device)),
-        Command::Info => done(info::run(device)),
+        Command::Info(args) => done(info::run(args, device)),
         Command::Shaders(args) => done(shaders::run(args)),
         Command::Check(args) => check::run(args, device),
+        Command::Framing(args) => framing::run(args).map(status),
     }
 }
 

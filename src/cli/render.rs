@@ -10,8 +10,8 @@ use crate::backend::{Backend, Backends};
 use crate::gl::DeviceSelector;
 use crate::lab::batch::Shard;
 use crate::lab::bench::frontier::Frontier;
-use crate::scene::Scene;
 use crate::scene::load::LoadedScene;
+use crate::scene::{Scene, fit};
 use crate::{Error, Result, output};
 
 use super::{OverrideArgs, load_scene};
@@ -59,6 +59,10 @@ pub(crate) struct RenderArgs {
     /// built in (assets/frontier.toml) when omitted.
     #[arg(long, value_name = "FILE", requires = "max_rmse")]
     frontier: Option<PathBuf>,
+    /// Print the fitted camera (with --mesh, --view or `[camera] fit`) on stderr, as
+    /// `[camera]` and `[[light]]` tables to paste into a scene file.
+    #[arg(short, long)]
+    verbose: bool,
 }
 
 pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
@@ -80,6 +84,12 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
     let loaded = LoadedScene::load(scene)?;
     // What the mesh loaders skipped or guessed: one line per kind.
     eprint!("{}", loaded.warnings);
+    if args.verbose && loaded.fitted {
+        eprint!(
+            "# the fitted camera, as a scene file's tables\n{}",
+            fit::camera_toml(&loaded.scene)
+        );
+    }
     if let Some(frames) = args.frames {
         return spin(args, frames, &loaded, device);
     }

@@ -126,11 +126,7 @@ fn with_set(scene: &LoadedScene, set: ShaderSet) -> Result<LoadedScene> {
     let mut s = scene.scene.clone();
     s.render.shaders = set;
     s.validate()?;
-    Ok(LoadedScene {
-        scene: s,
-        objects: scene.objects.clone(),
-        warnings: Default::default(),
-    })
+    Ok(scene.with_scene(s))
 }
 
 fn row(label: &str, m: &Metrics) -> String {
@@ -204,11 +200,7 @@ pub(crate) fn report(
         if let Some((label, change)) = &case.variant {
             let mut s = scene.scene.clone();
             change(&mut s);
-            let variant = LoadedScene {
-                scene: s,
-                objects: scene.objects.clone(),
-                warnings: Default::default(),
-            };
+            let variant = scene.with_scene(s);
             let legacy = backends.render(Backend::Legacy, &variant)?;
             let corrected =
                 backends.render(Backend::Gl, &with_set(&variant, ShaderSet::Corrected)?)?;

@@ -6,6 +6,7 @@ pub(crate) mod batch;
 pub(crate) mod bench;
 pub(crate) mod check;
 pub(crate) mod compare;
+pub(crate) mod framing;
 pub(crate) mod legacy_report;
 pub(crate) mod markdown;
 pub(crate) mod stress;

@@ -17,6 +17,8 @@
 //! fovy_deg = 45.0                   # vertical field of view; aspect = width/height
 //! near = 0.1
 //! far = 100.0
+//! # fit = true                      # eye, target, near, far computed from the objects' bounds
+//! # view = "three-quarter"          # with fit: front | back | left | right | top | bottom | iso
 //!
 //! [render]
 //! shading = "phong"                 # flat | gouraud | phong
@@ -35,6 +37,8 @@
 //! [import]                          # how mesh files are read
 //! strict = false                    # true: a loader's first warning is an error (--strict)
 //! normals = "file"                  # file | smooth | faceted (--normals)
+//! [limits]
+//! max_triangles = 20000000          # all objects together; up to 200000000
 //!
 //! [[light]]                         # up to 8; none given = this one light
 //! type = "point"                    # point | directional
@@ -115,6 +119,7 @@
 //! resolved materials, textures) is [`load`]'s; the f64 frame uniforms are [`frame`]'s;
 //! what a frame may leave out, [`skip`]'s.
 
+pub(crate) mod fit;
 pub(crate) mod frame;
 pub(crate) mod lighting;
 pub(crate) mod load;
@@ -131,10 +136,11 @@ pub(crate) mod warnings;
 
 use std::path::Path;
 
+pub use fit::View;
 pub(crate) use load::{FaceMaterial, ResolvedMaterial};
 pub use schema::{
-    BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Import, Light, LightSource, Lighting, Material,
-    MeshNormals, NormalMode, Object, Output, RenderOptions, Scene, Shape,
+    BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Import, Light, LightSource, Lighting, Limits,
+    Material, MeshNormals, NormalMode, Object, Output, RenderOptions, Scene, Shape,
 };
 pub use warnings::{LoadWarning, WarningKind, Warnings};
 
@@ -149,6 +155,9 @@ pub(crate) const MAX_COORDINATE: f64 = 1e9;
 pub(crate) const MAX_SIZE: u32 = 16384;
 /// The largest number of lights a scene may have.
 pub const MAX_LIGHTS: usize = 8;
+/// The largest accepted `[limits] max_triangles`: ten times the default (some 10 GB of
+/// vertices).
+pub(crate) const MAX_TRIANGLE_LIMIT: usize = 200_000_000;
 /// The largest accepted `segments` or `rings` of a primitive.
 pub(crate) const MAX_SEGMENTS: u32 = 4096;
 
@@ -325,7 +334,8 @@ minor_radius = 0.5
                 up: [0.0, 1.0, 0.0],
                 fovy_deg: 60.0,
                 near: 0.5,
-                far: 50.0
+                far: 50.0,
+                ..Camera::default()
             }
         );
         assert_eq!(
@@ -444,7 +454,8 @@ minor_radius = 0.5
                 up: [0.0, 1.0, 0.0],
                 fovy_deg: 45.0,
                 near: 0.1,
-                far: 100.0
+                far: 100.0,
+                ..Camera::default()
             }
         );
         assert_eq!(s.render.shading, ShadingModel::Phong);

@@ -8,6 +8,7 @@ use glam::{DMat4, DVec3, Mat4, Vec3};
 use serde::Deserialize;
 
 use crate::error::Result;
+use crate::scene::fit::View;
 use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
 
 /// A complete, validated scene.
@@ -29,6 +30,12 @@ pub struct Scene {
     pub import: Import,
     /// The directory relative paths were resolved against (not part of the file).
     pub base_dir: PathBuf,
+    /// What the loader may take (`[limits]`).
+    pub limits: Limits,
+    /// Whether `lights` is the default light (the file names no `[[light]]`): a fitted
+    /// camera then places it as its key light (see `crate::scene::fit`); lights a file
+    /// gives stay where it puts them.
+    pub default_lights: bool,
 }
 
 /// The `[output]` table: the image size and background.
@@ -81,6 +88,12 @@ pub struct Camera {
     pub near: f32,
     /// Far clip distance, `> near`.
     pub far: f32,
+    /// `fit = true`: `eye`, `target`, `near` and `far` are computed from the bounds of what
+    /// is drawn when the scene is loaded (`crate::scene::fit`), looking from `view` with
+    /// `up` as the model's up direction.
+    pub fit: bool,
+    /// Where a fitted camera looks from (`view`; only with `fit`).
+    pub view: View,
 }
 
 impl Default for Camera {
@@ -92,6 +105,8 @@ impl Default for Camera {
             fovy_deg: 45.0,
             near: 0.1,
             far: 100.0,
+            fit: false,
+            view: View::default(),
         }
     }
 }
@@ -166,6 +181,25 @@ pub enum MeshNormals {
     Smooth,
     /// Each triangle's own normal, computed (flat-looking under every shading model).
     Faceted,
+}
+
+/// The `[limits]` table: what the loader may take, against malformed or unexpectedly large
+/// files.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Limits {
+    /// The most triangles all objects together may have (`max_triangles`), `1..=` 200
+    /// million; 20 million by default. A file or primitive over it is refused with both
+    /// numbers.
+    pub max_triangles: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_triangles: crate::scene::load::DEFAULT_MAX_TRIANGLES,
+        }
+    }
 }
 
 /// The `[render]` table: which of the tutorial's models to use.

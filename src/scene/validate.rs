@@ -7,7 +7,7 @@ use glam::{DVec3, Vec3};
 use crate::error::{Error, Result};
 use crate::scene::{
     Camera, Light, LightSource, MAX_COORDINATE, MAX_FIXED_FUNCTION_EXPONENT, MAX_LIGHTS,
-    MAX_SEGMENTS, MAX_SIZE, Object, Output, Scene, Shape,
+    MAX_SEGMENTS, MAX_SIZE, MAX_TRIANGLE_LIMIT, Object, Output, Scene, Shape,
 };
 
 impl Scene {
@@ -16,6 +16,13 @@ impl Scene {
     pub(crate) fn validate(&self) -> Result<()> {
         validate_output(&self.output)?;
         validate_camera(&self.camera)?;
+        let t = self.limits.max_triangles;
+        if !(1..=MAX_TRIANGLE_LIMIT).contains(&t) {
+            return Err(Error::invalid(
+                "limits.max_triangles",
+                format!("must be in 1..={MAX_TRIANGLE_LIMIT}, got {t}"),
+            ));
+        }
         let n = self.lights.len();
         if n == 0 || n > MAX_LIGHTS {
             return Err(Error::invalid(
@@ -57,22 +64,23 @@ fn validate_output(out: &Output) -> Result<()> {
 }
 
 /// The camera's positions, field of view, clip planes and orientation.
+///
+/// A camera still to be fitted (`fit`) has only its field of view and up direction checked:
+/// the rest is computed when the scene is loaded, and checked then.
 fn validate_camera(cam: &Camera) -> Result<()> {
+    check_vec("camera.up", cam.up)?;
+    if cam.fit {
+        check_fovy(cam.fovy_deg)?;
+        if cam.up == [0.0; 3] {
+            return Err(Error::invalid("camera.up", "must be nonzero"));
+        }
+        return Ok(());
+    }
     check_position("camera.eye", cam.eye)?;
     check_position("camera.target", cam.target)?;
-    check_vec("camera.up", cam.up)?;
-    check_finite("camera.fovy_deg", cam.fovy_deg)?;
+    check_fovy(cam.fovy_deg)?;
     check_finite("camera.near", cam.near)?;
     check_finite("camera.far", cam.far)?;
-    if !(cam.fovy_deg > 0.0 && cam.fovy_deg < 180.0) {
-        return Err(Error::invalid(
-            "camera.fovy_deg",
-            format!(
-                "must be strictly between 0 and 180 degrees, got {}",
-                cam.fovy_deg
-            ),
-        ));
-    }
     if cam.near <= 0.0 {
         return Err(Error::invalid(
             "camera.near",
@@ -103,6 +111,17 @@ fn validate_camera(cam: &Camera) -> Result<()> {
         return Err(Error::invalid(
             "camera.up",
             "must not be parallel to the view direction (camera.target - camera.eye)",
+        ));
+    }
+    Ok(())
+}
+
+fn check_fovy(fovy_deg: f32) -> Result<()> {
+    check_finite("camera.fovy_deg", fovy_deg)?;
+    if !(fovy_deg > 0.0 && fovy_deg < 180.0) {
+        return Err(Error::invalid(
+            "camera.fovy_deg",
+            format!("must be strictly between 0 and 180 degrees, got {fovy_deg}"),
         ));
     }
     Ok(())

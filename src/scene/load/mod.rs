@@ -6,6 +6,7 @@ use std::sync::Arc;
 use glam::DMat4;
 
 mod cache;
+pub(crate) mod inspect;
 mod material;
 
 pub(crate) use cache::LoadCache;
@@ -50,15 +51,20 @@ pub struct LoadedScene {
     /// What the mesh loaders skipped or guessed (empty under `[import] strict`, where a
     /// warning is an error).
     pub warnings: Warnings,
+    /// Whether `scene.camera` was fitted to the objects when loading (`[camera] fit`, see
+    /// [`crate::scene::fit`]); the scene's camera is then the fitted one.
+    pub(crate) fitted: bool,
 }
 
 impl LoadedScene {
-    /// Loads every mesh and texture the scene names.
+    /// Loads every mesh and texture the scene names, then fits the camera to them when the
+    /// scene asks for it (`[camera] fit`, see [`crate::scene::fit`]).
     ///
-    /// All objects together are held to 20 million triangles (`DEFAULT_MAX_TRIANGLES`); a primitive's count is
-    /// known from its parameters and checked before it is built. What a loader skipped or
-    /// guessed is kept in [`LoadedScene::warnings`]; with `[import] strict` the first
-    /// warning is an [`Error::Mesh`] instead.
+    /// All objects together are held to `[limits] max_triangles` (20 million by default,
+    /// `DEFAULT_MAX_TRIANGLES`); a primitive's count is known from its parameters and
+    /// checked before it is built. What a loader skipped or guessed is kept in
+    /// [`LoadedScene::warnings`]; with `[import] strict` the first warning is an
+    /// [`Error::Mesh`] instead.
     pub fn load(scene: Scene) -> Result<Self> {
         Self::load_with(scene, None)
     }
@@ -69,12 +75,13 @@ impl LoadedScene {
         Self::load_with(scene, Some(cache))
     }
 
-    fn load_with(scene: Scene, cache: Option<&LoadCache>) -> Result<Self> {
-        let mut budget = DEFAULT_MAX_TRIANGLES;
+    fn load_with(mut scene: Scene, cache: Option<&LoadCache>) -> Result<Self> {
+        let limit = scene.limits.max_triangles;
+        let mut budget = limit;
         let mut objects = Vec::new();
         let mut warnings = Warnings::default();
         for (source, object) in scene.objects.iter().enumerate() {
-            let file = shape_parts(&object.shape, budget, scene.import.normals, cache)?;
+            let file = shape_parts(&object.shape, budget, limit, scene.import.normals, cache)?;
             warnings.extend(file.warnings.clone());
             if scene.import.strict
                 && let Some(w) = warnings.0.first()
@@ -96,7 +103,8 @@ impl LoadedScene {
                 return Err(Error::invalid(
                     object.shape.describe(),
                     format!(
-                        "{triangles} triangles exceed the limit of {budget} left of {DEFAULT_MAX_TRIANGLES} for the whole scene"
+                        "{triangles} triangles exceed the limit of {budget} left of {limit} for the whole scene \
+                         ([limits] max_triangles)"
                     ),
                 ));
             }
@@ -121,10 +129,15 @@ impl LoadedScene {
                 });
             }
         }
+        let fitted = scene.camera.fit;
+        if fitted {
+            crate::scene::fit::fit(&mut scene, &objects)?;
+        }
         Ok(LoadedScene {
             scene,
             objects,
             warnings,
+            fitted,
         })
     }
 
@@ -145,7 +158,19 @@ impl LoadedScene {
             scene,
             objects,
             warnings: self.warnings.clone(),
+            fitted: self.fitted,
         })
+    }
+
+    /// The same objects under `scene` (a changed copy of this one's scene: another shader
+    /// set, a moved light), without loading anything again.
+    pub(crate) fn with_scene(&self, scene: Scene) -> Self {
+        LoadedScene {
+            scene,
+            objects: self.objects.clone(),
+            warnings: self.warnings.clone(),
+            fitted: self.fitted,
+        }
     }
 
     /// Total triangles over all objects.
@@ -183,11 +208,12 @@ pub(crate) struct SharedFile {
 }
 
 /// The parts of `shape`: mesh files and the bunny through `cache` when there is one
-/// (loaded against the whole scene's limit, the caller checks `budget`), anything else
+/// (loaded against the scene's whole `limit`, the caller checks `budget`), anything else
 /// built or loaded here against `budget`.
 fn shape_parts(
     shape: &Shape,
     budget: usize,
+    limit: usize,
     normals: MeshNormals,
     cache: Option<&LoadCache>,
 ) -> Result<Arc<SharedFile>> {
@@ -206,23 +232,28 @@ fn shape_parts(
             warnings: file.warnings,
         }
     };
-    let whole = DEFAULT_MAX_TRIANGLES;
+    let load = |budget| load_shape(shape, budget, limit, normals);
     match (shape, cache) {
-        (Shape::Mesh(path), Some(c)) => c.mesh(path, normals, || {
-            Ok(share(load_mesh_file(path, whole, normals)?))
-        }),
-        (Shape::Bunny, Some(c)) => c.bunny(|| Ok(share(load_shape(shape, whole, normals)?))),
-        _ => Ok(Arc::new(share(load_shape(shape, budget, normals)?))),
+        (Shape::Mesh(path), Some(c)) => c.mesh(path, normals, || Ok(share(load(limit)?))),
+        (Shape::Bunny, Some(c)) => c.bunny(|| Ok(share(load(limit)?))),
+        _ => Ok(Arc::new(share(load(budget)?))),
     }
 }
 
-/// Loads or builds `shape`, refusing it when it has more than `budget` triangles.
-fn load_shape(shape: &Shape, budget: usize, normals: MeshNormals) -> Result<MeshFile> {
+/// Loads or builds `shape`, refusing it when it has more than `budget` triangles (of the
+/// scene's `limit`).
+fn load_shape(
+    shape: &Shape,
+    budget: usize,
+    limit: usize,
+    normals: MeshNormals,
+) -> Result<MeshFile> {
     if let Some(t) = primitive_triangles(shape).filter(|t| *t > budget) {
         return Err(Error::invalid(
             shape.describe(),
             format!(
-                "{t} triangles exceed the limit of {budget} left of {DEFAULT_MAX_TRIANGLES} for the whole scene"
+                "{t} triangles exceed the limit of {budget} left of {limit} for the whole scene \
+                 ([limits] max_triangles)"
             ),
         ));
     }
