@@ -91,6 +91,7 @@ struct RawScene {
     lighting: Lighting,
     #[serde(default)]
     import: Import,
+    #[serde(default)]
     limits: Limits,
     #[serde(default, rename = "light")]
     lights: Option<Vec<Spanned<RawLight>>>,

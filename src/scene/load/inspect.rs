@@ -8,6 +8,7 @@ use glam::DVec3;
 
 use crate::error::Result;
 use crate::scene::load::{DEFAULT_MAX_TRIANGLES, load_mesh_file};
+use crate::scene::warnings::WarningKind;
 use crate::scene::{MeshNormals, mesh};
 
 /// One part of a model, as loaded.
@@ -115,6 +116,19 @@ pub(crate) fn inspect(path: &Path) -> Result<ModelReport> {
             "{} texture(s) cannot be loaded (a scene with this model is refused until they can)",
             missing.count()
         ));
+    }
+    // The loader leaves a texture it cannot find out (drawn untextured) with a warning:
+    // count those among the missing ones (the warning names the first such file).
+    for w in loaded.warnings.0.iter() {
+        if w.kind == WarningKind::MissingTexture {
+            report.textures.push(TextureReport {
+                path: PathBuf::from(&w.detail),
+                problem: Some(format!(
+                    "not found; drawn untextured ({} material(s) in all)",
+                    w.count
+                )),
+            });
+        }
     }
     report.up = guess_up(path, report.bounds);
     Ok(report)
