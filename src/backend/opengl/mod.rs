@@ -1,6 +1,7 @@
 //! The OpenGL renderer: uploads a loaded scene, draws it with the variant its options
 //! select, and reads the image back.
 
+mod palette;
 pub(crate) mod turntable;
 pub(crate) mod viewer;
 

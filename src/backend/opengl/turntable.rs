@@ -1,10 +1,15 @@
 //! Turntables: `render --frames N` draws the scene N times, every object turned a further
 //! 360/N degrees about the world's Y axis each frame, and writes numbered PNGs
-//! (`out.png` -> `out-0000.png`, `out-0001.png`, ...) or one animated GIF (`spin.gif`).
+//! (`out.png` -> `out-0000.png`, `out-0001.png`, ...), one animated GIF (`spin.gif`) or
+//! one lossless animated PNG (`spin.apng`).
+//!
+//! A GIF has one palette for the whole animation ([`Palette`]), learnt once from frames
+//! spread over the turn (up to 4, drawn first and counted in the turntable's time), each
+//! frame mapped to it by a table lookup on the encoder threads.
 //!
 //! The pipelined loop keeps the renderer busy: each frame's pixels are copied into a pixel
 //! buffer object (2 or 3 in flight) and picked up a few frames later, and encoding (PNG, or
-//! GIF palette quantization) runs on worker threads, so that frames per second approach
+//! GIF palette mapping and LZW) runs on worker threads, so that frames per second approach
 //! 1 / max(render, encode) rather than 1 / (render + read + encode), the plain loop's.
 
 use std::collections::BTreeMap;
@@ -16,6 +21,7 @@ use std::time::{Duration, Instant};
 use glam::DMat4;
 
 use crate::backend::opengl::Renderer;
+use crate::backend::opengl::palette::Palette;
 use crate::error::{Error, Result};
 use crate::gl::{ColorFormat, PixelBuffers};
 use crate::scene::load::LoadedScene;
@@ -27,10 +33,13 @@ pub(crate) enum Sink {
     Pngs(PathBuf),
     /// One animated GIF.
     Gif(PathBuf),
+    /// One animated PNG (APNG): lossless, every frame exactly as drawn.
+    Apng(PathBuf),
 }
 
 impl Sink {
-    /// The sink for an output path: `.png` gives numbered PNGs, `.gif` an animated GIF.
+    /// The sink for an output path: `.png` gives numbered PNGs, `.gif` an animated GIF,
+    /// `.apng` an animated PNG.
     pub(crate) fn for_output(path: &Path) -> Result<Sink> {
         let ext = path
             .extension()
@@ -39,9 +48,11 @@ impl Sink {
         match ext.as_deref() {
             Some("png") => Ok(Sink::Pngs(path.to_path_buf())),
             Some("gif") => Ok(Sink::Gif(path.to_path_buf())),
+            Some("apng") => Ok(Sink::Apng(path.to_path_buf())),
             _ => Err(Error::Image {
                 path: path.into(),
-                message: "a turntable is written as numbered .png files or one .gif".into(),
+                message: "a turntable is written as numbered .png files, one .gif or one .apng"
+                    .into(),
             }),
         }
     }
@@ -120,13 +131,21 @@ enum Encoded {
     Written,
     /// Quantized for the GIF, to be written in order.
     GifFrame(gif::Frame<'static>),
+    /// RGB8 rows for the APNG, to be written in order.
+    Rgb(Vec<u8>),
 }
 
 /// GIF frame delay, hundredths of a second (25 frames/s).
 const GIF_DELAY: u16 = 4;
 
-fn encode(sink: &Sink, index: usize, image: image::RgbaImage) -> Result<Encoded> {
-    match sink {
+/// Where frames go, and the GIF's palette.
+struct Encoding<'a> {
+    sink: &'a Sink,
+    palette: Option<Palette>,
+}
+
+fn encode(encoding: &Encoding, index: usize, image: image::RgbaImage) -> Result<Encoded> {
+    match encoding.sink {
         Sink::Pngs(base) => {
             crate::output::write_png(&frame_path(base, index), &image)?;
             Ok(Encoded::Written)
@@ -142,13 +161,26 @@ fn encode(sink: &Sink, index: usize, image: image::RgbaImage) -> Result<Encoded>
                     });
                 }
             };
-            let mut rgba = image.into_raw();
-            let mut frame = gif::Frame::from_rgba_speed(w, h, &mut rgba, 10);
-            frame.delay = GIF_DELAY;
+            let palette = encoding.palette.as_ref().ok_or_else(|| Error::Image {
+                path: path.clone(),
+                message: "no palette learnt for the GIF".into(),
+            })?;
+            let mut frame = gif::Frame {
+                width: w,
+                height: h,
+                buffer: std::borrow::Cow::Owned(palette.map(image.as_raw())),
+                delay: GIF_DELAY,
+                ..gif::Frame::default()
+            };
             // LZW-compress here, on the worker, so the in-order writer only copies bytes.
             frame.make_lzw_pre_encoded();
             Ok(Encoded::GifFrame(frame))
         }
+        Sink::Apng(_) => Ok(Encoded::Rgb(
+            image::DynamicImage::ImageRgba8(image)
+                .into_rgb8()
+                .into_raw(),
+        )),
     }
 }
 
@@ -161,7 +193,7 @@ struct GifWriter {
 }
 
 impl GifWriter {
-    fn new(path: &Path, (w, h): (u32, u32)) -> Result<Self> {
+    fn new(path: &Path, (w, h): (u32, u32), palette: &Palette) -> Result<Self> {
         let err = |e: &dyn std::fmt::Display| Error::Image {
             path: path.into(),
             message: e.to_string(),
@@ -170,7 +202,8 @@ impl GifWriter {
             u16::try_from(w).map_err(|e| err(&e))?,
             u16::try_from(h).map_err(|e| err(&e))?,
         );
-        let mut encoder = gif::Encoder::new(Vec::new(), w, h, &[]).map_err(|e| err(&e))?;
+        let mut encoder =
+            gif::Encoder::new(Vec::new(), w, h, palette.rgb()).map_err(|e| err(&e))?;
         encoder
             .set_repeat(gif::Repeat::Infinite)
             .map_err(|e| err(&e))?;
@@ -205,34 +238,126 @@ impl GifWriter {
     }
 }
 
-/// Takes encoded frames: nothing for PNGs (already written), in-order writing for a GIF.
-struct Finisher {
-    gif: Option<GifWriter>,
+/// The bytes of a file being encoded, shared with the encoder that writes them.
+#[derive(Clone, Default)]
+struct Bytes(Arc<Mutex<Vec<u8>>>);
+
+impl std::io::Write for Bytes {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let mut bytes = self
+            .0
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        bytes.extend_from_slice(buf);
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Writes an APNG's frames in order as they arrive (out of order) and the file at the end.
+struct ApngWriter {
+    path: PathBuf,
+    bytes: Bytes,
+    writer: png::Writer<Bytes>,
+    pending: BTreeMap<usize, Vec<u8>>,
+    next: usize,
+}
+
+impl ApngWriter {
+    fn new(path: &Path, (w, h): (u32, u32), frames: usize) -> Result<Self> {
+        let err = |e: png::EncodingError| Error::Image {
+            path: path.into(),
+            message: e.to_string(),
+        };
+        let bytes = Bytes::default();
+        let mut encoder = png::Encoder::new(bytes.clone(), w, h);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_compression(png::Compression::Fast);
+        let frames = u32::try_from(frames).map_err(|_| Error::invalid("--frames", "too many"))?;
+        encoder.set_animated(frames, 0).map_err(err)?;
+        encoder.set_frame_delay(1, 100 / GIF_DELAY).map_err(err)?;
+        Ok(ApngWriter {
+            path: path.into(),
+            bytes,
+            writer: encoder.write_header().map_err(err)?,
+            pending: BTreeMap::new(),
+            next: 0,
+        })
+    }
+
+    fn add(&mut self, index: usize, rgb: Vec<u8>) -> Result<()> {
+        self.pending.insert(index, rgb);
+        while let Some(rgb) = self.pending.remove(&self.next) {
+            self.writer
+                .write_image_data(&rgb)
+                .map_err(|e| Error::Image {
+                    path: self.path.clone(),
+                    message: e.to_string(),
+                })?;
+            self.next += 1;
+        }
+        Ok(())
+    }
+
+    fn finish(self) -> Result<()> {
+        self.writer.finish().map_err(|e| Error::Image {
+            path: self.path.clone(),
+            message: e.to_string(),
+        })?;
+        let bytes = std::mem::take(
+            &mut *self
+                .bytes
+                .0
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner),
+        );
+        crate::output::write_atomically(&self.path, &bytes)
+    }
+}
+
+/// Takes encoded frames: nothing for PNGs (already written), in-order writing for a GIF
+/// or an APNG.
+enum Finisher {
+    Pngs,
+    Gif(GifWriter),
+    Apng(ApngWriter),
 }
 
 impl Finisher {
-    fn new(sink: &Sink, size: (u32, u32)) -> Result<Self> {
-        Ok(Finisher {
-            gif: match sink {
-                Sink::Gif(path) => Some(GifWriter::new(path, size)?),
-                Sink::Pngs(_) => None,
-            },
+    fn new(encoding: &Encoding, size: (u32, u32), frames: usize) -> Result<Self> {
+        Ok(match (encoding.sink, &encoding.palette) {
+            (Sink::Gif(path), Some(palette)) => Finisher::Gif(GifWriter::new(path, size, palette)?),
+            (Sink::Apng(path), _) => Finisher::Apng(ApngWriter::new(path, size, frames)?),
+            _ => Finisher::Pngs,
         })
     }
 
     fn add(&mut self, index: usize, encoded: Encoded) -> Result<()> {
-        match (encoded, self.gif.as_mut()) {
-            (Encoded::GifFrame(f), Some(g)) => g.add(index, f),
+        match (encoded, self) {
+            (Encoded::GifFrame(f), Finisher::Gif(g)) => g.add(index, f),
+            (Encoded::Rgb(rgb), Finisher::Apng(a)) => a.add(index, rgb),
             _ => Ok(()),
         }
     }
 
     fn finish(self) -> Result<()> {
-        match self.gif {
-            Some(g) => g.finish(),
-            None => Ok(()),
+        match self {
+            Finisher::Gif(g) => g.finish(),
+            Finisher::Apng(a) => a.finish(),
+            Finisher::Pngs => Ok(()),
         }
     }
+}
+
+/// The frames a GIF's palette is learnt from: up to 4, spread over the turn.
+fn palette_frames(frames: usize) -> Vec<usize> {
+    let mut picked: Vec<usize> = (0..4).map(|q| q * frames / 4).collect();
+    picked.dedup();
+    picked
 }
 
 /// Draws the turntable of `scene` into `sink`.
@@ -255,13 +380,26 @@ pub(crate) fn run(
         }
     };
     let start = Instant::now();
+    let palette = match sink {
+        Sink::Gif(_) => {
+            let mut samples = Vec::new();
+            for i in palette_frames(frames) {
+                place(&mut gpu, i);
+                renderer.draw(&gpu)?;
+                samples.push(gpu.framebuffer()?.read_rgba8()?);
+            }
+            Some(Palette::learn(&samples.iter().collect::<Vec<_>>()))
+        }
+        Sink::Pngs(_) | Sink::Apng(_) => None,
+    };
+    let encoding = &Encoding { sink, palette };
     if !turntable.pipelined {
-        let mut finisher = Finisher::new(sink, size)?;
+        let mut finisher = Finisher::new(encoding, size, frames)?;
         for i in 0..frames {
             place(&mut gpu, i);
             renderer.draw(&gpu)?;
             let image = gpu.framebuffer()?.read_rgba8()?;
-            finisher.add(i, encode(sink, i, image)?)?;
+            finisher.add(i, encode(encoding, i, image)?)?;
         }
         finisher.finish()?;
         return Ok(Stats {
@@ -287,7 +425,7 @@ pub(crate) fn run(
                 loop {
                     let job = job_rx.lock().map(|rx| rx.recv());
                     let Ok(Ok((i, image))) = job else { break };
-                    if done_tx.send((i, encode(sink, i, image))).is_err() {
+                    if done_tx.send((i, encode(encoding, i, image))).is_err() {
                         break;
                     }
                 }
@@ -295,7 +433,7 @@ pub(crate) fn run(
         }
         drop(done_tx);
         let finisher = scope.spawn(move || -> Result<()> {
-            let mut finisher = Finisher::new(sink, size)?;
+            let mut finisher = Finisher::new(encoding, size, frames)?;
             let mut first_error = None;
             for (i, r) in done_rx {
                 let r = r.and_then(|e| finisher.add(i, e));

@@ -1,0 +1,81 @@
+//! One GIF palette for a whole animation: NeuQuant (`color_quant`) learns 256 colours once
+//! from samples of several frames, and each frame is then mapped to it through a lookup
+//! table of 2^18 entries (6 bits per channel) that fills itself as colours are met, shared
+//! by the encoder threads. No frame has a palette of its own, so nothing flickers between
+//! frames, and the expensive quantization runs once instead of once per frame.
+
+use std::sync::atomic::{AtomicU16, Ordering};
+
+use color_quant::NeuQuant;
+
+/// At most this many pixels, spread over the sample frames, train the palette.
+const TRAINING_PIXELS: usize = 1 << 18;
+
+/// NeuQuant's sampling factor: 1 learns from every training pixel, 30 from a thirtieth.
+const SAMPLE_FACTOR: i32 = 3;
+
+/// Bits per channel of the lookup table's key.
+const KEY_BITS: u32 = 6;
+
+/// A lookup entry not filled yet.
+const EMPTY: u16 = u16::MAX;
+
+/// A palette of 256 colours and the table that maps a colour to its index.
+pub(crate) struct Palette {
+    quant: NeuQuant,
+    rgb: Vec<u8>,
+    table: Vec<AtomicU16>,
+}
+
+impl Palette {
+    /// Learns the palette from `frames` (RGBA8), a spread of pixels of each.
+    pub(crate) fn learn(frames: &[&image::RgbaImage]) -> Palette {
+        let total: usize = frames.iter().map(|f| f.as_raw().len() / 4).sum();
+        let step = total.div_ceil(TRAINING_PIXELS).max(1);
+        let mut samples = Vec::with_capacity(4 * (total / step + frames.len()));
+        for frame in frames {
+            for px in frame.as_raw().chunks_exact(4).step_by(step) {
+                samples.extend_from_slice(&[px[0], px[1], px[2], 255]);
+            }
+        }
+        let quant = NeuQuant::new(SAMPLE_FACTOR, 256, &samples);
+        let rgb = quant.color_map_rgb();
+        let table = (0..1usize << (3 * KEY_BITS))
+            .map(|_| AtomicU16::new(EMPTY))
+            .collect();
+        Palette { quant, rgb, table }
+    }
+
+    /// The palette, 256 RGB triples (the GIF's global colour table).
+    pub(crate) fn rgb(&self) -> &[u8] {
+        &self.rgb
+    }
+
+    /// The palette index of each pixel of `rgba` (RGBA8; alpha is ignored).
+    pub(crate) fn map(&self, rgba: &[u8]) -> Vec<u8> {
+        let shift = 8 - KEY_BITS;
+        rgba.chunks_exact(4)
+            .map(|px| {
+                let key = (usize::from(px[0] >> shift) << (2 * KEY_BITS))
+                    | (usize::from(px[1] >> shift) << KEY_BITS)
+                    | usize::from(px[2] >> shift);
+                let slot = &self.table[key];
+                match slot.load(Ordering::Relaxed) {
+                    EMPTY => {
+                        // The middle of the key's cell; two threads may both fill it, alike.
+                        let centre = |c: u8| (c >> shift << shift) | (1 << (shift - 1));
+                        let index = self.quant.index_of(&[
+                            centre(px[0]),
+                            centre(px[1]),
+                            centre(px[2]),
+                            255,
+                        ]);
+                        slot.store(index as u16, Ordering::Relaxed);
+                        index as u8
+                    }
+                    index => index as u8,
+                }
+            })
+            .collect()
+    }
+}
