@@ -23,6 +23,40 @@ use crate::error::{Error, Result};
 
 /// Writes `image` as an 8-bit RGB PNG to `path` atomically.
 pub fn write_png(path: &Path, image: &image::RgbaImage) -> Result<()> {
+    check_png_path(path)?;
+    let bytes = encode_png(image).map_err(|message| Error::Image {
+        path: path.into(),
+        message,
+    })?;
+    write_atomically(path, &bytes)
+}
+
+/// `image` as the bytes of an 8-bit RGB PNG, compressed with the encoder's fast setting
+/// (adaptive filters, fdeflate; what `image` 0.25 picks by default, pinned here so that an
+/// upgrade does not slow every render down), the alpha channel dropped without a copy of
+/// the RGBA image. `blinn-phong render --timings` shows the encoding time.
+pub(crate) fn encode_png(image: &image::RgbaImage) -> std::result::Result<Vec<u8>, String> {
+    use image::ImageEncoder;
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let rgb: Vec<u8> = image
+        .as_raw()
+        .chunks_exact(4)
+        .flat_map(|px| [px[0], px[1], px[2]])
+        .collect();
+    let mut bytes = Vec::new();
+    PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Adaptive)
+        .write_image(
+            &rgb,
+            image.width(),
+            image.height(),
+            image::ExtendedColorType::Rgb8,
+        )
+        .map_err(|e| e.to_string())?;
+    Ok(bytes)
+}
+
+/// An error unless `path` ends in `.png`.
+pub(crate) fn check_png_path(path: &Path) -> Result<()> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -33,17 +67,7 @@ pub fn write_png(path: &Path, image: &image::RgbaImage) -> Result<()> {
             message: "output must be a .png file".into(),
         });
     }
-    let rgb = image::DynamicImage::ImageRgba8(image.clone()).into_rgb8();
-    let mut bytes = Vec::new();
-    rgb.write_to(
-        &mut std::io::Cursor::new(&mut bytes),
-        image::ImageFormat::Png,
-    )
-    .map_err(|e| Error::Image {
-        path: path.into(),
-        message: e.to_string(),
-    })?;
-    write_atomically(path, &bytes)
+    Ok(())
 }
 
 /// Writes `bytes` to `path` atomically: through an anonymous file where the system has

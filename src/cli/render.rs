@@ -51,6 +51,10 @@ pub(crate) struct RenderArgs {
     /// With --frames: the plain render-read-encode loop instead of the pipelined one.
     #[arg(long, requires = "frames")]
     plain: bool,
+    /// Print how long each phase of the render took (context, loading, shader
+    /// compilation, upload, drawing, readback, PNG encoding, writing) on stderr.
+    #[arg(long, conflicts_with_all = ["frames", "out_dir"])]
+    timings: bool,
     /// Pick the shading model and the spheres' and tori's tessellation: the cheapest
     /// configuration whose measured RMSE against the exact surface is within X LSB.
     #[arg(long, value_name = "X")]
@@ -76,6 +80,9 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
         }
     };
     let frontier = args.max_rmse.map(|_| frontier(args)).transpose()?;
+    if args.timings {
+        return timings(args, scene, frontier.as_ref(), device);
+    }
     let scene = prepare(scene, args, frontier.as_ref())?;
     let loaded = LoadedScene::load(scene)?;
     if let Some(frames) = args.frames {
@@ -84,6 +91,26 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
     let mut backends = Backends::new(device.clone());
     let image = backends.render(args.backend, &loaded)?;
     output::write_png(&args.output, &image)
+}
+
+/// `render --timings`: one GL render, each phase's time on stderr.
+fn timings(
+    args: &RenderArgs,
+    scene: Option<&Path>,
+    frontier: Option<&(Frontier, String)>,
+    device: &DeviceSelector,
+) -> Result<()> {
+    if args.backend != Backend::Gl {
+        return Err(Error::invalid("--timings", "times --backend gl"));
+    }
+    let load = || LoadedScene::load(prepare(scene, args, frontier)?);
+    let phases = crate::lab::bench::cold::timed_render(device, load, &args.output)?;
+    let total: f64 = phases.iter().map(|(_, d)| d.as_secs_f64()).sum();
+    for (name, d) in &phases {
+        eprintln!("{:>8.2} ms  {name}", d.as_secs_f64() * 1e3);
+    }
+    eprintln!("{:>8.2} ms  in all", total * 1e3);
+    Ok(())
 }
 
 /// `render --frames N`: the turntable, its frame rate on stderr.

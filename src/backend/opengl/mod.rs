@@ -134,6 +134,18 @@ impl Renderer {
         }
     }
 
+    /// Builds (once) the programs of the variants `scene`'s objects use, and no others
+    /// ([`Renderer::upload`] does it too; this lets a caller time the compilation apart).
+    pub(crate) fn build_programs(&mut self, scene: &LoadedScene) -> Result<()> {
+        let options = scene.scene.render;
+        crate::pipeline::check(scene, options.shaders)?;
+        for object in &scene.objects {
+            let variant = Variant::for_object(&options, scene, object, &self.skips)?;
+            self.program(variant)?;
+        }
+        Ok(())
+    }
+
     /// Renders `scene` to an 8-bit image, top row first.
     pub fn render(&mut self, scene: &LoadedScene) -> Result<image::RgbaImage> {
         let gpu = self.upload(scene, ColorFormat::Rgba8)?;

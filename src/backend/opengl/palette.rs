@@ -9,10 +9,10 @@ use std::sync::atomic::{AtomicU16, Ordering};
 use color_quant::NeuQuant;
 
 /// At most this many pixels, spread over the sample frames, train the palette.
-const TRAINING_PIXELS: usize = 1 << 18;
+const TRAINING_PIXELS: usize = 1 << 16;
 
 /// NeuQuant's sampling factor: 1 learns from every training pixel, 30 from a thirtieth.
-const SAMPLE_FACTOR: i32 = 3;
+const SAMPLE_FACTOR: i32 = 10;
 
 /// Bits per channel of the lookup table's key.
 const KEY_BITS: u32 = 6;

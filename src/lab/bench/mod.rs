@@ -3,12 +3,14 @@
 //! milliseconds), the time-against-error sweep and its Pareto frontier, the before/after
 //! measurements of each skip, scaling, and the report files.
 
+pub(crate) mod cold;
 pub(crate) mod frontier;
 pub(crate) mod plot;
 pub(crate) mod report;
 pub(crate) mod scaling;
 pub(crate) mod skips;
 pub(crate) mod sweep;
+mod throughput;
 
 use std::time::{Duration, Instant};
 
@@ -493,7 +495,10 @@ pub(crate) fn targets_suite(
     bar.inc(1);
     rows.push(turntable_target(renderer, size, quick)?);
     bar.inc(1);
+    rows.push(throughput::gif_target(renderer, size, quick)?);
     bar.finish_and_clear();
+    let exe = std::env::current_exe().map_err(|e| crate::Error::io("the running program", e))?;
+    rows.push(throughput::batch_target(&exe, quick)?);
     rows.push(fixed_function_target(size, quick)?);
     let mut t = String::from("| target | measured | |\n|---|---|---|\n");
     for (target, measured, verdict) in &rows {
