@@ -41,6 +41,8 @@ echo "benchmarks: scaling" >&2
 "$bin" bench --suite scaling --out "$out" >/dev/null
 echo "benchmarks: turntable" >&2
 "$bin" bench --suite turntable --out "$out" >/dev/null
+echo "benchmarks: cold start" >&2
+cold=$(scripts/cold-start.sh "$runs")
 load_end=$(cut -d' ' -f1-3 /proc/loadavg)
 
 ms() { awk -v us="$1" 'BEGIN { printf "%.1f", us / 1000 }'; }
@@ -91,5 +93,22 @@ $(cat "$out/skips.md")
 $(cat "$out/scaling.md")
 
 $(cat "$out/turntable.md")
+
+## Cold start: \`render\` against a bare EGL context
+
+\`scripts/cold-start.sh\`: the whole process, \`blinn-phong render -o out.png\` of the default
+scene against \`examples/bare_context.rs\` (creates a surfaceless OpenGL 3.3 context, asks
+for GL_RENDERER, exits), alternating; then the phases inside one render.
+
+| target | measured | |
+|---|---|---|
+${cold}
+
+## Peers
+
+\`scripts/peers.sh\` (installs f3d, Xvfb and pyrender where missing; minutes) is run apart
+from this script; its last output is kept in \`benchmarks/peers.md\`:
+
+$(cat "$out/peers.md" 2>/dev/null || echo "(not measured yet: run scripts/peers.sh > benchmarks/peers.md)")
 MD
 echo "wrote BENCHMARKS.md, ${out}/ and assets/frontier.toml"

@@ -170,3 +170,36 @@ fn two_scenes_with_one_stem_are_refused_and_nothing_is_written() {
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     assert!(stderr(&out).contains("--out-dir"), "{}", stderr(&out));
 }
+
+#[test]
+fn timings_name_every_phase_of_one_render() {
+    let dir = TempDir::new("timings");
+    let png = dir.join("t.png");
+    let out = run(&[
+        "render",
+        "--timings",
+        "--size",
+        "32x24",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    let err = stderr(&out);
+    assert!(out.status.success(), "{err}");
+    for phase in [
+        "context creation",
+        "scene and mesh loading",
+        "shader compilation",
+        "upload",
+        "drawing",
+        "readback",
+        "PNG encoding",
+        "writing",
+        "in all",
+    ] {
+        assert!(err.contains(&format!(" ms  {phase}")), "{phase}: {err}");
+    }
+    assert_eq!(
+        image::open(&png).unwrap().into_rgb8().dimensions(),
+        (32, 24)
+    );
+}
