@@ -45,7 +45,8 @@ pub(crate) struct RenderArgs {
     #[command(flatten)]
     pub(super) overrides: OverrideArgs,
     /// A turntable of N frames, each object turned 360/N degrees more about Y each frame:
-    /// numbered PNGs (`-o out.png` gives out-0000.png ...) or an animated GIF (`-o spin.gif`).
+    /// numbered PNGs (`-o out.png` gives out-0000.png ...), an animated GIF with one palette
+    /// (`-o spin.gif`) or a lossless animated PNG (`-o spin.apng`).
     #[arg(long, value_name = "N")]
     frames: Option<usize>,
     /// With --frames: the plain render-read-encode loop instead of the pipelined one.
