@@ -1,6 +1,7 @@
 //! The OpenGL renderer: uploads a loaded scene, draws it with the variant its options
 //! select, and reads the image back.
 
+mod palette;
 pub(crate) mod turntable;
 pub(crate) mod viewer;
 
@@ -131,6 +132,18 @@ impl Renderer {
             Entry::Occupied(e) => Ok(e.into_mut()),
             Entry::Vacant(e) => Ok(e.insert(variant.build(&self.gl)?)),
         }
+    }
+
+    /// Builds (once) the programs of the variants `scene`'s objects use, and no others
+    /// ([`Renderer::upload`] does it too; this lets a caller time the compilation apart).
+    pub(crate) fn build_programs(&mut self, scene: &LoadedScene) -> Result<()> {
+        let options = scene.scene.render;
+        crate::pipeline::check(scene, options.shaders)?;
+        for object in &scene.objects {
+            let variant = Variant::for_object(&options, scene, object, &self.skips)?;
+            self.program(variant)?;
+        }
+        Ok(())
     }
 
     /// Renders `scene` to an 8-bit image, top row first.
