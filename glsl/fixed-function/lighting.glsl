@@ -1,7 +1,8 @@
 // The fixed-function pipeline's lighting (OpenGL 2.1 specification, section 2.14.1), in
 // eye space, written after Mesa's fixed-function vertex program (src/mesa/main/
 // ffvertex_prog.c), which the legacy backend runs. The loader puts this file after
-// `#version` and the variant's #defines (LIGHT_COUNT, SHADING_*, USE_TEXTURE).
+// `#version` and the variant's #defines (LIGHT_COUNT, SHADING_*, USE_TEXTURE,
+// USE_VERTEX_COLOR).
 // src/reference/ mirrors these functions name by name, in this order.
 //
 //     c = e_cm + a_cm * a_cs
@@ -29,6 +30,9 @@
 //  F9  Each colour is clamped to [0, 1] per vertex (GL_CLAMP_VERTEX_COLOR), before
 //      interpolation; under GL_SEPARATE_SPECULAR_COLOR the primary (emission + ambient +
 //      diffuse) and the secondary (specular) colours are clamped apart.
+//  F10 USE_VERTEX_COLOR is GL_COLOR_MATERIAL with glColorMaterial(GL_FRONT_AND_BACK,
+//      GL_AMBIENT_AND_DIFFUSE): the vertex colour is both materials' ambient and diffuse
+//      reflectance (and u_mat*/u_backMat* Ambient and Diffuse are unused).
 
 // u_lightPosition[i]: eye-space position (w = 1), or unit eye-space direction to the light
 // (w = 0); the legacy backend gives glLightfv the world-space value with the view matrix
@@ -130,15 +134,22 @@ void lightSide(int i, float NdotL, float NdotH, float att, vec3 ambient, vec3 di
         primary += s;
 }
 
-// the lit colours of one vertex at eyePosition with the eye-space normal N, clamped:
-// front and back, primary (alpha: the diffuse alpha, 1) and secondary (zero under
-// GL_SINGLE_COLOR); the back colours are zero unless two-sided lighting is on
-void lightVertex(vec3 eyePosition, vec3 N, out vec4 frontPrimary, out vec3 frontSecondary,
-                 out vec4 backPrimary, out vec3 backSecondary)
+// the lit colours of one vertex at eyePosition with the eye-space normal N and the vertex
+// colour (read under USE_VERTEX_COLOR only), clamped: front and back, primary (alpha: the
+// diffuse alpha, 1) and secondary (zero under GL_SINGLE_COLOR); the back colours are zero
+// unless two-sided lighting is on
+void lightVertex(vec3 eyePosition, vec3 N, vec3 color, out vec4 frontPrimary,
+                 out vec3 frontSecondary, out vec4 backPrimary, out vec3 backSecondary)
 {
-    vec3 front0 = u_matEmission + u_globalAmbient * u_matAmbientReflectance;
+#if defined(USE_VERTEX_COLOR)
+    vec3 ambient = color, diffuse = color, backAmbient = color, backDiffuse = color;
+#else
+    vec3 ambient = u_matAmbientReflectance, diffuse = u_matDiffuseReflectance;
+    vec3 backAmbient = u_backMatAmbientReflectance, backDiffuse = u_backMatDiffuseReflectance;
+#endif
+    vec3 front0 = u_matEmission + u_globalAmbient * ambient;
     vec3 front1 = vec3(0.0);
-    vec3 back0 = u_backMatEmission + u_globalAmbient * u_backMatAmbientReflectance;
+    vec3 back0 = u_backMatEmission + u_globalAmbient * backAmbient;
     vec3 back1 = vec3(0.0);
     vec3 eyeHat = normalizeRsq(eyePosition);
     for (int i = 0; i < LIGHT_COUNT; ++i)
@@ -162,12 +173,11 @@ void lightVertex(vec3 eyePosition, vec3 N, out vec4 frontPrimary, out vec3 front
             H = normalizeRsq(VP + vec3(0.0, 0.0, 1.0));
         float NdotL = dot(N, VP);
         float NdotH = dot(N, H);
-        lightSide(i, NdotL, NdotH, att, u_matAmbientReflectance, u_matDiffuseReflectance,
-                  u_matSpecularReflectance, u_matShininess, front0, front1);
+        lightSide(i, NdotL, NdotH, att, ambient, diffuse, u_matSpecularReflectance,
+                  u_matShininess, front0, front1);
         if (u_twoSided)
-            lightSide(i, -NdotL, -NdotH, att, u_backMatAmbientReflectance,
-                      u_backMatDiffuseReflectance, u_backMatSpecularReflectance,
-                      u_backMatShininess, back0, back1);
+            lightSide(i, -NdotL, -NdotH, att, backAmbient, backDiffuse,
+                      u_backMatSpecularReflectance, u_backMatShininess, back0, back1);
     }
     frontPrimary = vec4(clamp(front0, 0.0, 1.0), 1.0);
     frontSecondary = clamp(front1, 0.0, 1.0);

@@ -14,6 +14,9 @@
 #if defined(SHADING_PHONG)
 in vec3 v_eyePosition;
 in vec3 v_normal;
+#if defined(USE_VERTEX_COLOR)
+in vec3 v_color;
+#endif
 #else
 SHADED in vec4 v_frontPrimary;
 SHADED in vec3 v_frontSecondary;
@@ -35,7 +38,12 @@ void main(void)
     vec3 frontSecondary;
     vec4 backPrimary;
     vec3 backSecondary;
-    lightVertex(v_eyePosition, normalizeRsq(v_normal), frontPrimary, frontSecondary,
+#if defined(USE_VERTEX_COLOR)
+    vec3 vertexColor = v_color;
+#else
+    vec3 vertexColor = vec3(1.0);
+#endif
+    lightVertex(v_eyePosition, normalizeRsq(v_normal), vertexColor, frontPrimary, frontSecondary,
                 backPrimary, backSecondary);
 #else
     vec4 frontPrimary = v_frontPrimary;

@@ -2,7 +2,8 @@
 // position by the modelview, clip position by the CPU-computed modelview-projection
 // product, normal by n M^-1) and lights the vertex (SHADING_GOURAUD, SHADING_FLAT: the
 // `flat` varyings take the provoking, i.e. last, vertex's colours, which is what
-// glShadeModel(GL_FLAT) does); SHADING_PHONG passes eye position and normal on instead.
+// glShadeModel(GL_FLAT) does); SHADING_PHONG passes eye position and normal (and the
+// USE_VERTEX_COLOR colour) on instead.
 
 #if defined(SHADING_FLAT)
 #define SHADED flat
@@ -16,6 +17,9 @@ layout(location = 1) in vec3 i_normal;
 layout(location = 2) in vec2 i_texcoord0;
 out vec2 v_texcoord;
 #endif
+#if defined(USE_VERTEX_COLOR)
+layout(location = 3) in vec3 i_color;
+#endif
 
 uniform mat4 u_modelViewMat;
 uniform mat4 u_mvpMat;
@@ -23,6 +27,9 @@ uniform mat4 u_mvpMat;
 #if defined(SHADING_PHONG)
 out vec3 v_eyePosition;
 out vec3 v_normal;
+#if defined(USE_VERTEX_COLOR)
+out vec3 v_color;
+#endif
 #else
 SHADED out vec4 v_frontPrimary;
 SHADED out vec3 v_frontSecondary;
@@ -34,13 +41,21 @@ void main(void)
 {
     vec4 eyePosition = u_modelViewMat * vec4(i_position, 1.0);
     vec3 normal = eyeNormal(i_normal);
+#if defined(USE_VERTEX_COLOR)
+    vec3 vertexColor = i_color;
+#else
+    vec3 vertexColor = vec3(1.0);
+#endif
 
 #if defined(SHADING_PHONG)
     v_eyePosition = eyePosition.xyz;
     v_normal = normal;
+#if defined(USE_VERTEX_COLOR)
+    v_color = vertexColor;
+#endif
 #else
-    lightVertex(eyePosition.xyz, normal, v_frontPrimary, v_frontSecondary, v_backPrimary,
-                v_backSecondary);
+    lightVertex(eyePosition.xyz, normal, vertexColor, v_frontPrimary, v_frontSecondary,
+                v_backPrimary, v_backSecondary);
 #endif
 
 #if defined(USE_TEXTURE)

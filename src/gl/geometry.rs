@@ -1,4 +1,5 @@
-//! Meshes on the GPU: one vertex array with position (0), normal (1), texcoord (2).
+//! Meshes on the GPU: one vertex array with position (0), normal (1), texcoord (2),
+//! colour (3).
 
 use std::sync::Arc;
 
@@ -18,11 +19,12 @@ pub(crate) struct GpuMesh {
 
 /// A mesh's vertex arrays as every backend uploads them: positions, the unit normals of
 /// [`crate::scene::mesh::unit_normal`] (normalized in f64, so tiny and denormal normals keep their
-/// direction on every driver), and texcoords when the mesh has them; flat f32.
+/// direction on every driver), and texcoords and colours when the mesh has them; flat f32.
 pub(super) struct VertexData {
     pub(super) positions: Vec<f32>,
     pub(super) normals: Vec<f32>,
     pub(super) texcoords: Option<Vec<f32>>,
+    pub(super) colors: Option<Vec<f32>>,
 }
 
 impl VertexData {
@@ -38,6 +40,10 @@ impl VertexData {
                 .texcoords
                 .as_ref()
                 .map(|t| t.iter().flat_map(|t| t.to_array()).collect()),
+            colors: mesh
+                .colors
+                .as_ref()
+                .map(|c| c.iter().flat_map(|c| c.to_array()).collect()),
         }
     }
 }
@@ -46,9 +52,12 @@ impl VertexData {
 const POSITION: u32 = 0;
 const NORMAL: u32 = 1;
 const TEXCOORD: u32 = 2;
+const COLOR: u32 = 3;
 
 impl GpuMesh {
-    /// Uploads `mesh`. Without texcoords, attribute 2 stays disabled and reads (0, 0).
+    /// Uploads `mesh`. Without texcoords, attribute 2 stays disabled and reads (0, 0);
+    /// without colours, attribute 3 stays disabled (only USE_VERTEX_COLOR variants read it,
+    /// and only meshes with colours get them).
     pub(crate) fn new(gl: &Arc<glow::Context>, mesh: &Mesh) -> Result<Self> {
         let index_count = i32::try_from(mesh.indices.len())
             .map_err(|_| Error::invalid("mesh", "more indices than OpenGL can draw at once"))?;
@@ -70,6 +79,9 @@ impl GpuMesh {
             gpu.attribute(NORMAL, 3, &data.normals)?;
             if let Some(tc) = &data.texcoords {
                 gpu.attribute(TEXCOORD, 2, tc)?;
+            }
+            if let Some(c) = &data.colors {
+                gpu.attribute(COLOR, 3, c)?;
             }
             let ebo = gl.create_buffer().map_err(Error::Gl)?;
             gpu.buffers.push(ebo);

@@ -63,6 +63,9 @@ const MODULATE: u32 = 0x2100;
 const VERTEX_ARRAY: u32 = 0x8074;
 const NORMAL_ARRAY: u32 = 0x8075;
 const TEXTURE_COORD_ARRAY: u32 = 0x8078;
+const COLOR_ARRAY: u32 = 0x8076;
+const FRONT_AND_BACK: u32 = 0x0408;
+const AMBIENT_AND_DIFFUSE: u32 = 0x1602;
 const FLOAT: u32 = 0x1406;
 
 type FnEnum = unsafe extern "system" fn(u32);
@@ -74,6 +77,7 @@ type FnEnumEnumInt = unsafe extern "system" fn(u32, u32, i32);
 type FnPtr = unsafe extern "system" fn(*const f32);
 type FnSizeTypeStridePtr = unsafe extern "system" fn(i32, u32, i32, *const c_void);
 type FnTypeStridePtr = unsafe extern "system" fn(u32, i32, *const c_void);
+type FnEnumEnum = unsafe extern "system" fn(u32, u32);
 
 /// The fixed-function entry points, loaded once per context.
 #[derive(Clone, Copy)]
@@ -93,6 +97,8 @@ struct Entry {
     normal_pointer: FnTypeStridePtr,
     tex_coord_pointer: FnSizeTypeStridePtr,
     tex_env_i: FnEnumEnumInt,
+    color_pointer: FnSizeTypeStridePtr,
+    color_material: FnEnumEnum,
 }
 
 impl Entry {
@@ -122,6 +128,8 @@ impl Entry {
             get("glNormalPointer"),
             get("glTexCoordPointer"),
             get("glTexEnvi"),
+            get("glColorPointer"),
+            get("glColorMaterial"),
         ];
         if !missing.is_empty() {
             return Err(Error::Context(format!(
@@ -150,6 +158,8 @@ impl Entry {
                 normal_pointer: transmute::<*const c_void, FnTypeStridePtr>(p[12]),
                 tex_coord_pointer: transmute::<*const c_void, FnSizeTypeStridePtr>(p[13]),
                 tex_env_i: transmute::<*const c_void, FnEnumEnumInt>(p[14]),
+                color_pointer: transmute::<*const c_void, FnSizeTypeStridePtr>(p[15]),
+                color_material: transmute::<*const c_void, FnEnumEnum>(p[16]),
             })
         }
     }
@@ -508,7 +518,8 @@ impl FixedFunction {
         unsafe { (self.entry.shade_model)(mode) };
     }
 
-    /// `glEnable` or `glDisable(GL_LIGHTING)`; `GL_COLOR_MATERIAL` is always disabled.
+    /// `glEnable` or `glDisable(GL_LIGHTING)`; `GL_COLOR_MATERIAL` is disabled (a mesh with
+    /// colours enables it for its own draw, [`LegacyMesh::draw`]).
     pub(crate) fn lighting(&self, on: bool) {
         self.set(LIGHTING, on);
         self.set(COLOR_MATERIAL, false);
@@ -543,18 +554,21 @@ impl FixedFunction {
 }
 
 /// A mesh in buffer objects, drawn through the fixed-function vertex arrays
-/// (`glVertexPointer`, `glNormalPointer`, `glTexCoordPointer`) with `u32` indices.
+/// (`glVertexPointer`, `glNormalPointer`, `glTexCoordPointer`, `glColorPointer`) with
+/// `u32` indices.
 pub(crate) struct LegacyMesh {
     gl: Arc<glow::Context>,
-    /// Positions, normals, indices, then texcoords when the mesh has them.
+    /// Positions, normals, indices, then texcoords and colours when the mesh has them.
     buffers: Vec<glow::Buffer>,
+    /// Where in `buffers` the texcoords and the colours are.
+    texcoords: Option<usize>,
+    colors: Option<usize>,
     index_count: i32,
 }
 
 const POSITIONS: usize = 0;
 const NORMALS: usize = 1;
 const INDICES: usize = 2;
-const TEXCOORDS: usize = 3;
 
 impl LegacyMesh {
     /// Uploads `mesh`. Without texcoords the texcoord array stays disabled and the current
@@ -567,10 +581,13 @@ impl LegacyMesh {
             positions,
             normals,
             texcoords,
+            colors,
         } = VertexData::of(mesh);
         let mut out = LegacyMesh {
             gl: Arc::clone(gl),
-            buffers: Vec::with_capacity(4),
+            buffers: Vec::with_capacity(5),
+            texcoords: None,
+            colors: None,
             index_count,
         };
         let mut data = vec![
@@ -579,7 +596,12 @@ impl LegacyMesh {
             (glow::ELEMENT_ARRAY_BUFFER, bytes_of_u32(&mesh.indices)),
         ];
         if let Some(t) = &texcoords {
+            out.texcoords = Some(data.len());
             data.push((glow::ARRAY_BUFFER, bytes_of_f32(t)));
+        }
+        if let Some(c) = &colors {
+            out.colors = Some(data.len());
+            data.push((glow::ARRAY_BUFFER, bytes_of_f32(c)));
         }
         for (target, bytes) in data {
             // SAFETY: a new buffer is filled from a byte slice of exactly its length; the
@@ -597,7 +619,10 @@ impl LegacyMesh {
         Ok(out)
     }
 
-    /// Draws every triangle through the vertex, normal and texcoord arrays.
+    /// Draws every triangle through the vertex, normal and texcoord arrays; a mesh with
+    /// colours draws them through the colour array with `GL_COLOR_MATERIAL` enabled and
+    /// `glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)` (both disabled again
+    /// after the draw, so the next object's `glMaterial` holds).
     pub(crate) fn draw(&self, fixed: &FixedFunction) {
         let gl = &self.gl;
         let e = &fixed.entry;
@@ -613,13 +638,20 @@ impl LegacyMesh {
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(b[NORMALS]));
             (e.enable_client_state)(NORMAL_ARRAY);
             (e.normal_pointer)(FLOAT, 0, std::ptr::null());
-            match b.get(TEXCOORDS) {
-                Some(&t) => {
-                    gl.bind_buffer(glow::ARRAY_BUFFER, Some(t));
+            match self.texcoords {
+                Some(t) => {
+                    gl.bind_buffer(glow::ARRAY_BUFFER, Some(b[t]));
                     (e.enable_client_state)(TEXTURE_COORD_ARRAY);
                     (e.tex_coord_pointer)(2, FLOAT, 0, std::ptr::null());
                 }
                 None => (e.disable_client_state)(TEXTURE_COORD_ARRAY),
+            }
+            if let Some(c) = self.colors {
+                gl.bind_buffer(glow::ARRAY_BUFFER, Some(b[c]));
+                (e.color_material)(FRONT_AND_BACK, AMBIENT_AND_DIFFUSE);
+                gl.enable(COLOR_MATERIAL);
+                (e.enable_client_state)(COLOR_ARRAY);
+                (e.color_pointer)(3, FLOAT, 0, std::ptr::null());
             }
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(b[INDICES]));
             gl.draw_elements(glow::TRIANGLES, self.index_count, glow::UNSIGNED_INT, 0);
@@ -628,6 +660,8 @@ impl LegacyMesh {
             (e.disable_client_state)(VERTEX_ARRAY);
             (e.disable_client_state)(NORMAL_ARRAY);
             (e.disable_client_state)(TEXTURE_COORD_ARRAY);
+            (e.disable_client_state)(COLOR_ARRAY);
+            gl.disable(COLOR_MATERIAL);
         }
     }
 }

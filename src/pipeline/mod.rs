@@ -563,7 +563,7 @@ mod tests {
         let all = Variant::all();
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
-        assert_eq!(all.len(), 156);
+        assert_eq!(all.len(), 168);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

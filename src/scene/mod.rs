@@ -35,6 +35,7 @@
 //! [import]                          # how mesh files are read
 //! strict = false                    # true: a loader's first warning is an error (--strict)
 //! normals = "file"                  # file | smooth | faceted (--normals)
+//! vertex_colors = true              # false: ignore the files' vertex colours (see below)
 //!
 //! [[light]]                         # up to 8; none given = this one light
 //! type = "point"                    # point | directional
@@ -71,6 +72,17 @@
 //! chosen primitive (or to a mesh) is an error.
 //!
 //! A directional light given no `direction` travels along `[-1, -1, -1]`.
+//!
+//! # Vertex colours
+//!
+//! A mesh file's vertex colours (OBJ `v x y z r g b`, PLY `red green blue`) are the
+//! per-vertex ambient and diffuse reflectance, in place of the material's `ambient` and
+//! `diffuse` (specular, shininess, emission and the texture stay the material's): what
+//! `glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)` does, on both faces. The
+//! `fixed-function` shader set and the legacy backend draw them (the reference backend
+//! through the set's twin); the tutorial and corrected sets do not yet, and draw the
+//! material's colours. `[import] vertex_colors = false` drops the colours when the file is
+//! loaded, so that every backend draws the material's colours.
 //!
 //! # Fixed-function state
 //!

@@ -144,7 +144,7 @@ impl Camera {
 }
 
 /// The `[import]` table: how mesh files are read.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Import {
     /// Refuse a mesh file when its loader skipped or guessed anything (`strict`; the
@@ -152,6 +152,20 @@ pub struct Import {
     pub strict: bool,
     /// Which normals mesh files' triangles get (`normals`; the command line's `--normals`).
     pub normals: MeshNormals,
+    /// Draw the mesh files' vertex colours (OBJ `v x y z r g b`, PLY `red green blue`) as
+    /// the per-vertex ambient and diffuse reflectance in place of the material's
+    /// (`vertex_colors`, default true); false drops them when the file is loaded.
+    pub vertex_colors: bool,
+}
+
+impl Default for Import {
+    fn default() -> Self {
+        Import {
+            strict: false,
+            normals: MeshNormals::default(),
+            vertex_colors: true,
+        }
+    }
 }
 
 /// Which normals a mesh file's triangles get (`[import] normals`).

@@ -101,6 +101,9 @@ pub(crate) struct VertexInput {
     /// `i_texcoord0` (location 2); (0, 0) for a mesh without texcoords, where the GL
     /// renderer leaves the attribute array disabled and GL reads its current value.
     pub texcoord: DVec2,
+    /// `i_color` (location 3, read by USE_VERTEX_COLOR variants, which only meshes with
+    /// colours get); white for a mesh without colours.
+    pub color: DVec3,
 }
 
 impl VertexInput {
@@ -115,6 +118,11 @@ impl VertexInput {
                 .as_ref()
                 .and_then(|t| t.get(i))
                 .map_or(DVec2::ZERO, |t| t.as_dvec2()),
+            color: mesh
+                .colors
+                .as_ref()
+                .and_then(|c| c.get(i))
+                .map_or(DVec3::ONE, |c| c.as_dvec3()),
         }
     }
 }

@@ -2,7 +2,7 @@
 //! mains of shader.vert and shader.frag, function by function and in the same order, so
 //! that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
 //!
-//! The `#define`s of the variant (SHADING_*, USE_TEXTURE, LIGHT_COUNT) are the fields of
+//! The `#define`s of the variant (SHADING_*, USE_TEXTURE, USE_VERTEX_COLOR, LIGHT_COUNT) are the fields of
 //! [`Defines`] (LIGHT_COUNT is the length of [`Program::lights`]); the uniforms are the
 //! fields of [`Program`], named after them, with the f32 values the GL renderer sends.
 //!
@@ -33,6 +33,8 @@ pub(crate) struct Defines {
     pub shading: ShadingModel,
     /// USE_TEXTURE: the texcoord attribute and `u_diffuseTexture` are used.
     pub use_texture: bool,
+    /// USE_VERTEX_COLOR: `i_color` is both faces' ambient and diffuse reflectance.
+    pub use_vertex_color: bool,
 }
 
 /// Light `i`'s uniforms: element `i` of each uniform array.
@@ -126,6 +128,8 @@ mod slot {
     pub(crate) const BACK_FACING: usize = 0;
     // USE_TEXTURE: `v_texcoord`.
     pub(crate) const V_TEXCOORD: usize = 6;
+    // SHADING_PHONG with USE_VERTEX_COLOR: `v_color`.
+    pub(crate) const V_COLOR: usize = 8;
 }
 
 /// The program of the fixed-function variant `key` with the uniforms the GL renderer sets for
@@ -146,6 +150,7 @@ pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -
         defines: Defines {
             shading: key.shading,
             use_texture: key.textured,
+            use_vertex_color: key.colored,
         },
         model_view: DMat4::from_cols_array(&m.modelview.map(f64::from)),
         mvp: DMat4::from_cols_array(&m.mvp.map(f64::from)),
@@ -262,8 +267,17 @@ impl Program {
     }
 
     /// GLSL: `lightVertex`.
-    fn light_vertex(&self, eye_position: DVec3, n: DVec3) -> Colours {
-        let (f, b) = (&self.front, &self.back);
+    fn light_vertex(&self, eye_position: DVec3, n: DVec3, color: DVec3) -> Colours {
+        let with_color = |m: &Material| Material {
+            ambient_reflectance: color,
+            diffuse_reflectance: color,
+            ..*m
+        };
+        let (f, b) = if self.defines.use_vertex_color {
+            (&with_color(&self.front), &with_color(&self.back))
+        } else {
+            (&self.front, &self.back)
+        };
         let mut front = (
             f.emission + self.global_ambient * f.ambient_reflectance,
             DVec3::ZERO,
@@ -353,14 +367,23 @@ impl Shader for Program {
         let position = input.position.extend(1.0);
         let eye_position = (self.model_view * position).truncate();
         let normal = self.eye_normal(input.normal);
+        let color = if self.defines.use_vertex_color {
+            input.color
+        } else {
+            DVec3::ONE
+        };
         let mut out = ClipVertex::at(self.mvp * position);
         match self.defines.shading {
             ShadingModel::Phong => {
                 put3(&mut out.smooth, slot::V_EYE_POSITION, eye_position);
                 put3(&mut out.smooth, slot::V_NORMAL, normal);
+                if self.defines.use_vertex_color {
+                    put3(&mut out.smooth, slot::V_COLOR, color);
+                }
             }
             shading => {
-                let (front0, front1, back0, back1) = self.light_vertex(eye_position, normal);
+                let (front0, front1, back0, back1) =
+                    self.light_vertex(eye_position, normal, color);
                 let (front, back) = if shading == ShadingModel::Flat {
                     (&mut out.flat[..], &mut out.smooth[..])
                 } else {
@@ -394,7 +417,13 @@ impl Shader for Program {
             ShadingModel::Phong => {
                 let eye_position = get3(smooth, slot::V_EYE_POSITION);
                 let normal = normalize_rsq(get3(smooth, slot::V_NORMAL));
-                let (front0, front1, back0, back1) = self.light_vertex(eye_position, normal);
+                let color = if self.defines.use_vertex_color {
+                    get3(smooth, slot::V_COLOR)
+                } else {
+                    DVec3::ONE
+                };
+                let (front0, front1, back0, back1) =
+                    self.light_vertex(eye_position, normal, color);
                 let back = self.two_sided && flat[slot::BACK_FACING] != 0.0;
                 if back {
                     (back0, back1)

@@ -40,6 +40,9 @@ pub(crate) struct Key {
     pub lights: LightCount,
     /// USE_TEXTURE.
     pub textured: bool,
+    /// USE_VERTEX_COLOR: the mesh's colours are both faces' ambient and diffuse
+    /// reflectance (`GL_COLOR_MATERIAL`, `GL_AMBIENT_AND_DIFFUSE`), the material's unused.
+    pub colored: bool,
 }
 
 impl Key {
@@ -53,6 +56,7 @@ impl Key {
             shading: options.shading,
             lights: LightCount::new(lights.len())?,
             textured: object.texture.is_some(),
+            colored: object.mesh.colors.is_some(),
         })
     }
 
@@ -62,6 +66,7 @@ impl Key {
             super::shading_define(self.shading),
             Define::Int("LIGHT_COUNT", self.lights.get() as u32),
             Define::Bool("USE_TEXTURE", self.textured),
+            Define::Bool("USE_VERTEX_COLOR", self.colored),
         ]
     }
 
@@ -76,10 +81,14 @@ impl Key {
         if self.textured {
             n += "-tex";
         }
+        if self.colored {
+            n += "-col";
+        }
         n
     }
 
-    /// Three shading models x 1 and 8 lights x untextured and textured.
+    /// Three shading models x 1 and 8 lights x untextured and textured x without and with
+    /// vertex colours.
     pub(crate) fn all() -> impl Iterator<Item = Key> {
         [
             ShadingModel::Flat,
@@ -91,21 +100,33 @@ impl Key {
             [LightCount::ONE, LightCount::MAX]
                 .into_iter()
                 .flat_map(move |lights| {
-                    [false, true].into_iter().map(move |textured| Key {
-                        shading,
-                        lights,
-                        textured,
+                    [false, true].into_iter().flat_map(move |textured| {
+                        [false, true].into_iter().map(move |colored| Key {
+                            shading,
+                            lights,
+                            textured,
+                            colored,
+                        })
                     })
                 })
         })
     }
 
     /// Every uniform with whether this key's program uses it: all but the texture where
-    /// untextured.
+    /// untextured, and but both faces' ambient and diffuse reflectance with vertex colours.
     pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
+        use Uniform as U;
+        let material = [U::MatAmbient, U::MatDiffuse, U::BackMatAmbient, U::BackMatDiffuse];
         Uniform::ALL
             .iter()
-            .map(|&u| (u, u != Uniform::DiffuseTexture || self.textured))
+            .map(|&u| {
+                let used = match u {
+                    U::DiffuseTexture => self.textured,
+                    _ if material.contains(&u) => !self.colored,
+                    _ => true,
+                };
+                (u, used)
+            })
             .collect()
     }
 }

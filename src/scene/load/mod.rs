@@ -80,7 +80,11 @@ impl LoadedScene {
             }
             budget -= parts.iter().map(|p| p.mesh.triangle_count()).sum::<usize>();
             let model = object.model_matrix_f64();
-            for part in parts {
+            for mut part in parts {
+                // `[import] vertex_colors = false`: the material's colours, on every backend.
+                if !scene.import.vertex_colors {
+                    part.mesh.colors = None;
+                }
                 let material = object.material.resolve(part.material.as_ref());
                 material::check_material(&part.name, &material)?;
                 let texture = match &material.texture {

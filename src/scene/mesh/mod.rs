@@ -84,8 +84,9 @@ pub(crate) struct Mesh {
     pub normals: Vec<Vec3>,
     /// One texcoord per vertex, or `None` when the mesh has none.
     pub texcoords: Option<Vec<Vec2>>,
-    /// One linear RGB colour per vertex (`v x y z r g b`), or `None`. Read and kept by
-    /// every mesh operation; no backend draws it yet.
+    /// One linear RGB colour per vertex (`v x y z r g b`), or `None`. Kept by every mesh
+    /// operation; drawn as the ambient and diffuse reflectance (see the scene format's
+    /// "Vertex colours").
     pub colors: Option<Vec<Vec3>>,
     /// Three indices per triangle, into the vertex arrays.
     pub indices: Vec<u32>,

@@ -10,6 +10,7 @@
 
 use crate::tests::common;
 
+mod colors;
 mod context;
 mod differences;
 mod parity;

@@ -12,7 +12,7 @@ fn every_fixed_function_variant_compiles_with_its_uniforms() {
         .into_iter()
         .filter(|v| v.set() == ShaderSet::FixedFunction)
         .collect();
-    assert_eq!(variants.len(), 12);
+    assert_eq!(variants.len(), 24);
     let mut failures = Vec::new();
     for v in &variants {
         assert!(!v.uses_geometry_shader() && !v.needs_face_normals());
@@ -57,8 +57,21 @@ fn every_fixed_function_variant_compiles_with_its_uniforms() {
         if v.textured() {
             want.push("u_diffuseTexture");
         }
+        // USE_VERTEX_COLOR: the colour is both faces' ambient and diffuse reflectance.
+        let material = [
+            "u_matAmbientReflectance",
+            "u_matDiffuseReflectance",
+            "u_backMatAmbientReflectance",
+            "u_backMatDiffuseReflectance",
+        ];
+        let colored = v.name().ends_with("-col");
+        if colored {
+            want.retain(|u| !material.contains(u));
+        }
+        let unwanted = (!v.textured() && p.has_uniform("u_diffuseTexture"))
+            || (colored && material.iter().any(|u| p.has_uniform(u)));
         let missing: Vec<&str> = want.into_iter().filter(|u| !p.has_uniform(u)).collect();
-        if !missing.is_empty() || (!v.textured() && p.has_uniform("u_diffuseTexture")) {
+        if !missing.is_empty() || unwanted {
             failures.push(format!(
                 "{}: missing {missing:?}; active {:?}",
                 v.name(),
