@@ -382,8 +382,7 @@ impl Shader for Program {
                 }
             }
             shading => {
-                let (front0, front1, back0, back1) =
-                    self.light_vertex(eye_position, normal, color);
+                let (front0, front1, back0, back1) = self.light_vertex(eye_position, normal, color);
                 let (front, back) = if shading == ShadingModel::Flat {
                     (&mut out.flat[..], &mut out.smooth[..])
                 } else {
@@ -422,8 +421,7 @@ impl Shader for Program {
                 } else {
                     DVec3::ONE
                 };
-                let (front0, front1, back0, back1) =
-                    self.light_vertex(eye_position, normal, color);
+                let (front0, front1, back0, back1) = self.light_vertex(eye_position, normal, color);
                 let back = self.two_sided && flat[slot::BACK_FACING] != 0.0;
                 if back {
                     (back0, back1)

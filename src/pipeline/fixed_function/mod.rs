@@ -116,7 +116,12 @@ impl Key {
     /// untextured, and but both faces' ambient and diffuse reflectance with vertex colours.
     pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         use Uniform as U;
-        let material = [U::MatAmbient, U::MatDiffuse, U::BackMatAmbient, U::BackMatDiffuse];
+        let material = [
+            U::MatAmbient,
+            U::MatDiffuse,
+            U::BackMatAmbient,
+            U::BackMatDiffuse,
+        ];
         Uniform::ALL
             .iter()
             .map(|&u| {

@@ -93,12 +93,12 @@ fn vertex_colours_are_the_ambient_and_diffuse_reflectance_on_every_backend() {
 #[test]
 fn import_vertex_colors_false_draws_the_material() {
     // 0.2 * ambient + 0.1 * ambient + 0.5 * diffuse, the material's.
-    let material = |_x: f64| {
-        0.3 * DVec3::new(0.1, 0.2, 0.9) + 0.5 * DVec3::new(0.3, 0.6, 0.2)
-    };
+    let material = |_x: f64| 0.3 * DVec3::new(0.1, 0.2, 0.9) + 0.5 * DVec3::new(0.3, 0.6, 0.2);
     let toml = quad_scene("gouraud", "[import]\nvertex_colors = false\n");
     let scene = load(&toml);
-    let image = common::renderer().render(&scene).expect("fixed-function set");
+    let image = common::renderer()
+        .render(&scene)
+        .expect("fixed-function set");
     check_quad("gl, colours off", &image, &toml, material);
     let image = reference::render(&scene).expect("reference");
     check_quad("reference, colours off", &image, &toml, material);
@@ -113,9 +113,16 @@ fn bumpy_grid() -> String {
     let mut text = String::new();
     for j in 0..=n {
         for i in 0..=n {
-            let (x, y) = (-1.5 + 3.0 * i as f64 / n as f64, -1.5 + 3.0 * j as f64 / n as f64);
+            let (x, y) = (
+                -1.5 + 3.0 * i as f64 / n as f64,
+                -1.5 + 3.0 * j as f64 / n as f64,
+            );
             let z = 0.25 * (2.0 * x).sin() * (2.0 * y).cos();
-            let (r, g, b) = ((x + 1.5) / 3.0, (y + 1.5) / 3.0, 0.5 + 0.5 * (3.0 * x).sin());
+            let (r, g, b) = (
+                (x + 1.5) / 3.0,
+                (y + 1.5) / 3.0,
+                0.5 + 0.5 * (3.0 * x).sin(),
+            );
             text += &format!("v {x} {y} {z} {r} {g} {b}\n");
         }
     }
@@ -142,7 +149,10 @@ fn coloured_mesh_matches_the_legacy_pipeline_and_the_reference() {
     for (shading, lighting) in [
         ("gouraud", ""),
         ("flat", ""),
-        ("gouraud", "[lighting]\ntwo_sided = true\nlocal_viewer = true\n"),
+        (
+            "gouraud",
+            "[lighting]\ntwo_sided = true\nlocal_viewer = true\n",
+        ),
         ("phong", ""),
     ] {
         let toml = format!(
@@ -154,10 +164,20 @@ fn coloured_mesh_matches_the_legacy_pipeline_and_the_reference() {
             path.display().to_string()
         );
         let scene = load(&toml);
-        assert!(scene.objects[0].mesh.colors.is_some(), "the colours are read");
+        assert!(
+            scene.objects[0].mesh.colors.is_some(),
+            "the colours are read"
+        );
         let got = gl.render(&scene).expect("fixed-function set");
         let reference = reference::render(&scene).expect("reference");
-        let name = format!("colors-{shading}{}", if lighting.is_empty() { "" } else { "-two-sided" });
+        let name = format!(
+            "colors-{shading}{}",
+            if lighting.is_empty() {
+                ""
+            } else {
+                "-two-sided"
+            }
+        );
         let mut pairs = vec![("reference-vs-gl", &got, &reference)];
         let want;
         if shading != "phong" {
@@ -167,10 +187,16 @@ fn coloured_mesh_matches_the_legacy_pipeline_and_the_reference() {
         }
         for (what, a, b) in pairs {
             let m = metrics(a, b);
-            eprintln!("{name} {what}: max {} LSB, coverage {}", m.max_abs_lsb, m.coverage_mismatches);
+            eprintln!(
+                "{name} {what}: max {} LSB, coverage {}",
+                m.max_abs_lsb, m.coverage_mismatches
+            );
             if !within_bounds(&m) || m.max_abs_lsb > 1 {
                 let dir = save(&format!("{name}-{what}"), a, b);
-                failures.push(format!("{name} {what}: {m:?} (images in {})", dir.display()));
+                failures.push(format!(
+                    "{name} {what}: {m:?} (images in {})",
+                    dir.display()
+                ));
             }
         }
         // The colours are drawn: the left and right of the grid differ in red.
