@@ -94,10 +94,10 @@ fn test_every_shader_variant_compiles_and_links() {
     // Phong) x 2 reflection models, times the tutorial's point/directional (2) and the
     // corrected set's light counts {1, 8} x untextured/textured x point/directional x
     // with/without specular (16): 16 + 128; then the fixed-function set's 3 shading
-    // models x {1, 8} lights x untextured/textured: 12.
+    // models x {1, 8} lights x untextured/textured x without/with vertex colours: 24.
     let names: HashSet<String> = all.iter().map(Variant::name).collect();
     assert_eq!(names.len(), all.len(), "variant names are not unique");
-    assert_eq!(all.len(), 144 + 12, "{names:?}");
+    assert_eq!(all.len(), 144 + 24, "{names:?}");
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (shading, method) in [
             (ShadingModel::Flat, FlatMethod::Duplicate),
