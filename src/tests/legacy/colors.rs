@@ -26,10 +26,24 @@ fn write_mesh(name: &str, text: &str) -> PathBuf {
 const QUAD: &str = "v -4 -4 0 1 0 0\nv 4 -4 0 0 1 0\nv 4 4 0 0 1 0\nv -4 4 0 1 0 0\n\
     vn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n";
 
+/// The same quad as an ASCII PLY with 8-bit `red green blue` (255 is 1.0).
+const QUAD_PLY: &str = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n\
+    property float y\nproperty float z\nproperty float nx\nproperty float ny\n\
+    property float nz\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n\
+    element face 1\nproperty list uchar int vertex_indices\nend_header\n\
+    -4 -4 0 0 0 1 255 0 0\n4 -4 0 0 0 1 0 255 0\n4 4 0 0 0 1 0 255 0\n-4 4 0 0 0 1 255 0 0\n\
+    4 0 1 2 3\n";
+
 /// The quad seen head-on under one directional light along -z (ambient 0.1, diffuse 0.5,
 /// no specular), with a material whose ambient and diffuse differ from the colours.
-fn quad_scene(shading: &str, import: &str) -> String {
-    let path = write_mesh("quad.obj", QUAD);
+/// `file` is the quad's file (one per test: the tests run at once).
+fn quad_scene(file: &str, shading: &str, import: &str) -> String {
+    let text = if file.ends_with(".ply") {
+        QUAD_PLY
+    } else {
+        QUAD
+    };
+    let path = write_mesh(file, text);
     format!(
         "[output]\nwidth = 48\nheight = 32\n[camera]\neye = [0.0, 0.0, 3.0]\n\
          target = [0.0, 0.0, 0.0]\nfovy_deg = 60.0\n\
@@ -75,17 +89,26 @@ fn coloured(x: f64) -> DVec3 {
 fn vertex_colours_are_the_ambient_and_diffuse_reflectance_on_every_backend() {
     let mut gl = common::renderer();
     let legacy = legacy();
-    for shading in ["gouraud", "phong"] {
-        let toml = quad_scene(shading, "");
+    for (file, shading) in [
+        ("quad.obj", "gouraud"),
+        ("quad.obj", "phong"),
+        ("quad.ply", "gouraud"),
+    ] {
+        let toml = quad_scene(file, shading, "");
         let scene = load(&toml);
         let image = gl.render(&scene).expect("fixed-function set");
-        check_quad(&format!("gl {shading}"), &image, &toml, coloured);
+        check_quad(&format!("gl {file} {shading}"), &image, &toml, coloured);
         let image = reference::render(&scene).expect("reference");
-        check_quad(&format!("reference {shading}"), &image, &toml, coloured);
+        check_quad(
+            &format!("reference {file} {shading}"),
+            &image,
+            &toml,
+            coloured,
+        );
         // OpenGL's fixed-function pipeline has no per-fragment lighting.
         if shading == "gouraud" {
             let image = legacy.render(&scene).expect("legacy backend");
-            check_quad("legacy gouraud", &image, &toml, coloured);
+            check_quad(&format!("legacy {file}"), &image, &toml, coloured);
         }
     }
 }
@@ -94,7 +117,11 @@ fn vertex_colours_are_the_ambient_and_diffuse_reflectance_on_every_backend() {
 fn import_vertex_colors_false_draws_the_material() {
     // 0.2 * ambient + 0.1 * ambient + 0.5 * diffuse, the material's.
     let material = |_x: f64| 0.3 * DVec3::new(0.1, 0.2, 0.9) + 0.5 * DVec3::new(0.3, 0.6, 0.2);
-    let toml = quad_scene("gouraud", "[import]\nvertex_colors = false\n");
+    let toml = quad_scene(
+        "quad-off.obj",
+        "gouraud",
+        "[import]\nvertex_colors = false\n",
+    );
     let scene = load(&toml);
     let image = common::renderer()
         .render(&scene)
