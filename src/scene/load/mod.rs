@@ -111,6 +111,14 @@ impl LoadedScene {
             budget -= triangles;
             let model = object.model_matrix_f64();
             for part in parts.iter() {
+                // `[import] vertex_colors = false`: the material's colours, on every backend.
+                let drawn = match &part.mesh.colors {
+                    Some(_) if !scene.import.vertex_colors => Arc::new(Mesh {
+                        colors: None,
+                        ..(*part.mesh).clone()
+                    }),
+                    _ => part.mesh.clone(),
+                };
                 let material = object.material.resolve(part.material.as_ref());
                 material::check_material(&part.name, &material)?;
                 let texture = match (&material.texture, cache) {
@@ -121,7 +129,7 @@ impl LoadedScene {
                 objects.push(LoadedObject {
                     label: part.name.clone(),
                     source,
-                    mesh: part.mesh.clone(),
+                    mesh: drawn,
                     material,
                     texture,
                     // The part's positions are relative to its file's local origin.
