@@ -10,6 +10,7 @@ mod legacy_report;
 mod render;
 mod shaders;
 mod stress;
+mod tutorial;
 mod values;
 mod view;
 
@@ -76,6 +77,8 @@ enum Command {
     Grid(grid::GridArgs),
     /// Write every shader variant's complete source (for glslangValidator).
     Shaders(shaders::ShadersArgs),
+    /// Follow the tutorial: its shaders as printed and how each error is corrected.
+    Tutorial(tutorial::TutorialArgs),
 }
 
 /// The flags that override a scene's settings (shared by every command that renders).
@@ -189,6 +192,7 @@ fn run(cli: &Cli) -> Result<ExitCode> {
         Command::Grid(args) => done(grid::run(args, device)),
         Command::Info => done(info::run(device)),
         Command::Shaders(args) => done(shaders::run(args)),
+        Command::Tutorial(args) => tutorial::run(args, device),
     }
 }
 

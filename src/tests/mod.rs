@@ -20,3 +20,4 @@ mod scenes;
 mod skips;
 mod snapshots;
 mod stress;
+mod tutorial;

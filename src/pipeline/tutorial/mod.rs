@@ -2,6 +2,7 @@
 //! what the text says. One light, always sampled, always specular.
 
 pub(crate) mod cpu;
+pub(crate) mod verbatim;
 
 use super::defines::Define;
 use super::{Family, ObjectUniforms, Shading};

@@ -1,0 +1,3 @@
+//! Following the tutorial: its printed shaders on the driver.
+
+mod verbatim;
