@@ -122,6 +122,16 @@ pub enum Refusal {
         /// The refusing set.
         set: ShaderSet,
     },
+    /// `render.terms` other than `all` on a set other than the tutorial's.
+    #[error(
+        "the {set} shader set lights all three terms; render.terms = \"{terms}\" is the tutorial set's (shaders = \"tutorial\", --shaders tutorial)"
+    )]
+    Terms {
+        /// The refusing set.
+        set: ShaderSet,
+        /// The terms asked for.
+        terms: crate::scene::lighting::Terms,
+    },
     /// `lighting.separate_specular = true` on the tutorial set.
     #[error("{}", unsupported(.set, "textures the specular term too (GL_SINGLE_COLOR)"))]
     SeparateSpecular {

@@ -65,7 +65,7 @@ pub use gl::live_objects as live_gl_objects;
 pub use gl::{ColorFormat, DEVICE_ENV, DeviceSelector, GlInfo, ShaderError, UniformMismatch};
 pub use lab::compare::{CompareOptions, Metrics, compare, difference_map};
 pub use output::write_png;
-pub use scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+pub use scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel, Terms};
 pub use scene::load::LoadedScene;
 pub use scene::{
     BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, DEFAULT_SCENE_TOML, Light, LightSource, Lighting,

@@ -11,6 +11,8 @@
 //      incident direction, the text's `reflect(L, N)` would reflect the wrong way.
 //  T4  A directional light (LIGHT_DIRECTIONAL) passes the direction *to* the light in
 //      u_lightPosition; the tutorial has point lights only.
+// NO_DIFFUSE and NO_SPECULAR switch those terms off, to follow the tutorial's sections one
+// at a time (`render.terms`, `blinn-phong tutorial step N`); without them all three are lit.
 // Kept as the tutorial does it: world-space lighting, L and V normalized per vertex and
 // interpolated, the texture multiplying all three terms, pow(0, 0) left to the driver.
 
@@ -38,14 +40,21 @@ vec3 ambientLighting()
 // returns intensity of diffuse reflection
 vec3 diffuseLighting(in vec3 N, in vec3 L)
 {
+#if defined(NO_DIFFUSE)
+    return vec3(0);
+#else
     // calculation as for Lambertian reflection
     float diffuseTerm = clamp(dot(N, L), 0, 1);
     return u_matDiffuseReflectance * u_lightDiffuseIntensity * diffuseTerm;
+#endif
 }
 
 // returns intensity of specular reflection
 vec3 specularLighting(in vec3 N, in vec3 L, in vec3 V)
 {
+#if defined(NO_SPECULAR)
+    return vec3(0);
+#else
     float specularTerm = 0;
 
     // calculate specular reflection only if
@@ -63,6 +72,7 @@ vec3 specularLighting(in vec3 N, in vec3 L, in vec3 V)
 #endif
     }
     return u_matSpecularReflectance * u_lightSpecularIntensity * specularTerm;
+#endif
 }
 
 // direction from a world-space point to the light, normalized

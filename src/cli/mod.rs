@@ -21,7 +21,7 @@ use std::process::ExitCode;
 use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use crate::gl::{DEVICE_ENV, DeviceSelector};
-use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel, Terms};
 use crate::scene::{Object, Scene, Shape};
 use crate::{Error, Result};
 
@@ -100,6 +100,9 @@ struct OverrideArgs {
     /// from the world origin) or the world origin (the tutorial's way).
     #[arg(long, value_enum)]
     origin: Option<Origin>,
+    /// Which terms are lit (the tutorial set's steps: ambient, ambient-diffuse, all).
+    #[arg(long, value_enum)]
+    terms: Option<Terms>,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", value_parser = values::size)]
     size: Option<(u32, u32)>,
@@ -126,6 +129,7 @@ impl OverrideArgs {
         set(&mut render.shaders, self.shaders);
         set(&mut render.flat_method, self.flat_method);
         set(&mut render.origin, self.origin);
+        set(&mut render.terms, self.terms);
         if let Some((width, height)) = self.size {
             scene.output.width = width;
             scene.output.height = height;

@@ -16,7 +16,7 @@ use std::sync::Arc;
 use crate::error::{Error, Refusal, Result};
 use crate::gl::{Program, ShaderSource, Stage};
 use crate::scene::frame::{FrameUniforms, mat3_f32, mat4_f32, normal_matrix};
-use crate::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+use crate::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel, Terms};
 use crate::scene::load::{LoadedObject, LoadedScene};
 use crate::scene::skip::Skips;
 use crate::scene::{MAX_LIGHTS, NormalMode, RenderOptions, Scene};
@@ -479,6 +479,13 @@ pub(crate) fn check(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
 /// so that the message names the file; [`check`] calls it again on what is drawn.
 pub(crate) fn check_scene(scene: &Scene, set: ShaderSet) -> Result<()> {
     LightCount::new(scene.lights.len())?;
+    let terms = scene.render.terms;
+    if terms != Terms::All && set != ShaderSet::Tutorial {
+        return Err(Error::refused(
+            "render.terms",
+            Refusal::Terms { set, terms },
+        ));
+    }
     match set {
         ShaderSet::Tutorial => tutorial::check(scene),
         ShaderSet::Corrected => corrected::check(scene),

@@ -67,6 +67,33 @@ pub enum Origin {
     World,
 }
 
+/// Which components of the Blinn-Phong sum are lit (`render.terms`), to follow the
+/// tutorial's sections one at a time: the ambient term alone, ambient plus diffuse, or all
+/// three. Only the tutorial set draws anything but [`Terms::All`] (its `NO_DIFFUSE` and
+/// `NO_SPECULAR` defines); the other sets refuse it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Terms {
+    /// `K_amb M_amb I_amb` alone.
+    Ambient,
+    /// The ambient and diffuse terms.
+    AmbientDiffuse,
+    /// Ambient, diffuse and specular (the default).
+    All,
+}
+
+impl Terms {
+    /// Whether the diffuse term is lit.
+    pub fn diffuse(self) -> bool {
+        self != Terms::Ambient
+    }
+
+    /// Whether the specular term is lit.
+    pub fn specular(self) -> bool {
+        self == Terms::All
+    }
+}
+
 macro_rules! display_as_kebab {
     ($($t:ty),*) => {$(
         impl std::fmt::Display for $t {
@@ -77,4 +104,11 @@ macro_rules! display_as_kebab {
         }
     )*};
 }
-display_as_kebab!(ShadingModel, ReflectionModel, ShaderSet, FlatMethod, Origin);
+display_as_kebab!(
+    ShadingModel,
+    ReflectionModel,
+    ShaderSet,
+    FlatMethod,
+    Origin,
+    Terms
+);

@@ -326,6 +326,7 @@ minor_radius = 0.5
                 shaders: ShaderSet::Corrected,
                 flat_method: FlatMethod::Geometry,
                 origin: Origin::Camera,
+                terms: crate::scene::lighting::Terms::All,
             }
         );
         assert_eq!(

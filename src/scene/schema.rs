@@ -8,7 +8,7 @@ use glam::{DMat4, DVec3, Mat4, Vec3};
 use serde::Deserialize;
 
 use crate::error::Result;
-use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel, Terms};
 
 /// A complete, validated scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -155,6 +155,8 @@ pub struct RenderOptions {
     pub flat_method: FlatMethod,
     /// What the coordinates sent to the shaders are relative to (`origin`).
     pub origin: Origin,
+    /// Which components of the sum are lit (`terms`; the tutorial set's steps).
+    pub terms: Terms,
 }
 
 impl Default for RenderOptions {
@@ -165,6 +167,7 @@ impl Default for RenderOptions {
             shaders: ShaderSet::Corrected,
             flat_method: FlatMethod::Duplicate,
             origin: Origin::Camera,
+            terms: Terms::All,
         }
     }
 }

@@ -3,7 +3,7 @@
 //! so that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
 //!
 //! The `#define`s of the variant (SHADING_*, REFLECTION_*, FLAT_GEOMETRY,
-//! LIGHT_DIRECTIONAL) are the fields of [`Defines`]; the uniforms are the fields of
+//! LIGHT_DIRECTIONAL, NO_DIFFUSE, NO_SPECULAR) are the fields of [`Defines`]; the uniforms are the fields of
 //! [`Program`], named after them.
 
 use glam::DVec3;
@@ -32,6 +32,10 @@ pub(crate) struct Defines {
     pub flat_geometry: bool,
     /// LIGHT_DIRECTIONAL: `u_lightPosition` is the direction to the light.
     pub light_directional: bool,
+    /// Not NO_DIFFUSE: the diffuse term is lit.
+    pub diffuse: bool,
+    /// Not NO_SPECULAR: the specular term is lit.
+    pub specular: bool,
 }
 
 /// One program of the tutorial set with its uniforms set.
@@ -108,6 +112,9 @@ impl Program {
 
     /// GLSL: `diffuseLighting`.
     fn diffuse_lighting(&self, n: DVec3, l: DVec3) -> DVec3 {
+        if !self.defines.diffuse {
+            return DVec3::ZERO;
+        }
         // calculation as for Lambertian reflection
         let diffuse_term = n.dot(l).clamp(0.0, 1.0);
         self.mat_diffuse_reflectance * self.light_diffuse_intensity * diffuse_term
@@ -115,6 +122,9 @@ impl Program {
 
     /// GLSL: `specularLighting`.
     fn specular_lighting(&self, n: DVec3, l: DVec3, v: DVec3) -> DVec3 {
+        if !self.defines.specular {
+            return DVec3::ZERO;
+        }
         let mut specular_term = 0.0;
         // calculate specular reflection only if the surface is oriented to the light source
         if n.dot(l) > 0.0 {
@@ -261,6 +271,8 @@ pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -
             reflection: key.reflection,
             flat_geometry: key.shading == Shading::Flat(FlatMethod::Geometry),
             light_directional: key.directional,
+            diffuse: key.terms.diffuse(),
+            specular: key.terms.specular(),
         },
         matrices: matrices(frame, object, p),
         // The GL renderer sends the xyz of the position (or of the direction, w = 0).
@@ -289,6 +301,8 @@ mod tests {
                 reflection,
                 flat_geometry: false,
                 light_directional: false,
+                diffuse: true,
+                specular: true,
             },
             matrices: Matrices {
                 model: glam::DMat4::IDENTITY,

@@ -9,7 +9,7 @@ use super::{Family, ObjectUniforms, Shading};
 use crate::error::{Error, Refusal, Result};
 use crate::gl::Program;
 use crate::scene::frame::{FrameUniforms, mat4_f32, vec3_f32};
-use crate::scene::lighting::{ReflectionModel, ShaderSet};
+use crate::scene::lighting::{ReflectionModel, ShaderSet, Terms};
 use crate::scene::{Light, RenderOptions, Scene};
 
 pub(super) const FAMILY: Family = Family {
@@ -30,6 +30,9 @@ pub(crate) struct Key {
     /// `LIGHT_DIRECTIONAL`: the light is directional (a correctness define: the position
     /// is a direction).
     pub directional: bool,
+    /// Which terms are lit: `NO_DIFFUSE` (ambient only) and `NO_SPECULAR` switch the
+    /// others off, for the tutorial's sections one at a time.
+    pub terms: Terms,
 }
 
 impl Key {
@@ -40,6 +43,7 @@ impl Key {
             shading: Shading::new(options.shading, options.flat_method),
             reflection: options.reflection,
             directional: !lights.is_empty() && lights.iter().all(Light::is_directional),
+            terms: options.terms,
         }
     }
 
@@ -47,6 +51,8 @@ impl Key {
     pub(crate) fn defines(&self) -> Vec<Define> {
         let mut d = self.shading.defines(self.reflection);
         d.push(Define::Bool("LIGHT_DIRECTIONAL", self.directional));
+        d.push(Define::Bool("NO_DIFFUSE", !self.terms.diffuse()));
+        d.push(Define::Bool("NO_SPECULAR", !self.terms.specular()));
         d
     }
 
@@ -56,21 +62,48 @@ impl Key {
         if self.directional {
             n += "-directional";
         }
+        if self.terms != Terms::All {
+            n += &format!("-{}", self.terms);
+        }
         n
     }
 
-    /// The keys of `shading` and `reflection`: point and directional.
+    /// The keys of `shading` and `reflection`: point and directional, each with every
+    /// choice of terms.
     pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
-        [false, true].into_iter().map(move |directional| Key {
-            shading,
-            reflection,
-            directional,
+        [false, true].into_iter().flat_map(move |directional| {
+            [Terms::All, Terms::AmbientDiffuse, Terms::Ambient]
+                .into_iter()
+                .map(move |terms| Key {
+                    shading,
+                    reflection,
+                    directional,
+                    terms,
+                })
         })
     }
 
-    /// Every uniform with whether this key's program uses it: all of them.
+    /// Every uniform with whether this key's program uses it: all of them with every term;
+    /// without the diffuse term, not its inputs, nor the light's position and the normal
+    /// matrix (only the ambient term is left); without the specular term, not its inputs
+    /// nor the camera position (the view vector serves only the specular term).
     pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
-        Uniform::ALL.iter().map(|&u| (u, true)).collect()
+        use Uniform as U;
+        let (diffuse, specular) = (self.terms.diffuse(), self.terms.specular());
+        Uniform::ALL
+            .iter()
+            .map(|&u| {
+                let used = match u {
+                    U::LightDiffuse | U::MatDiffuse => diffuse,
+                    U::LightSpecular | U::MatSpecular | U::MatShininess | U::CameraPosition => {
+                        specular
+                    }
+                    U::LightPosition | U::NormalMat => diffuse || specular,
+                    _ => true,
+                };
+                (u, used)
+            })
+            .collect()
     }
 }
 

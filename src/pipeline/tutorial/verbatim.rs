@@ -126,6 +126,7 @@ pub(crate) const CORRECTIONS: &[Correction] = &[
 ];
 
 /// The correction with this id.
+#[cfg(test)]
 pub(crate) fn correction(id: &str) -> Option<&'static Correction> {
     CORRECTIONS.iter().find(|c| c.id == id)
 }

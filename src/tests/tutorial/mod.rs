@@ -1,3 +1,5 @@
-//! Following the tutorial: its printed shaders on the driver.
+//! Following the tutorial: its printed shaders on the driver, and its sections one step at
+//! a time (assets/scenes/tutorial/).
 
+mod steps;
 mod verbatim;
