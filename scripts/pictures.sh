@@ -15,10 +15,4 @@ done
 "$bin" grid --size 320x240 -o docs/six-combinations.png
 "$bin" grid --size 320x240 --shaders tutorial -o docs/six-combinations-tutorial.png
 
-# The tutorial's "rotate the mesh and you will notice flickering": a turntable of the
-# coarse sphere, Gouraud beside Phong shading.
-for shading in gouraud phong; do
-    "$bin" render assets/scenes/coarse-sphere-gouraud.toml --shading "$shading" \
-        --size 200x150 --frames 36 -o "docs/turntable-$shading.gif"
-done
 echo "wrote docs/*.png docs/*.gif"

@@ -1,13 +1,19 @@
 //! `blinn-phong tutorial verbatim`: the tutorial's shaders as printed, compiled on the
 //! driver, corrected one error at a time until they link.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
 
-use crate::Result;
+use crate::backend::opengl::Renderer;
 use crate::gl::{DeviceSelector, HeadlessContext};
+use crate::lab::flicker;
 use crate::pipeline::tutorial::verbatim::{self, CORRECTIONS};
+use crate::scene::Scene;
+use crate::scene::lighting::ShadingModel;
+use crate::scene::load::LoadedScene;
+use crate::{Error, Result};
 
 #[derive(Args)]
 pub(crate) struct TutorialArgs {
@@ -21,12 +27,60 @@ enum TutorialCommand {
     /// driver's log, apply the correction that answers each error until the program links,
     /// and print the diff. Exit code 1 when it does not link.
     Verbatim,
+    /// Measure the flicker of a turntable: the peak of the highlight in each frame, under
+    /// Gouraud and Phong shading, as a Markdown table.
+    Flicker(FlickerArgs),
+}
+
+#[derive(Args)]
+struct FlickerArgs {
+    /// The scenes (default: assets/scenes/tutorial/flicker-coarse.toml and
+    /// flicker-fine.toml).
+    scenes: Vec<PathBuf>,
+    /// Frames per turn.
+    #[arg(long, default_value_t = 36)]
+    frames: usize,
 }
 
 pub(crate) fn run(args: &TutorialArgs, device: &DeviceSelector) -> Result<ExitCode> {
-    match args.command {
+    match &args.command {
         TutorialCommand::Verbatim => run_verbatim(device),
+        TutorialCommand::Flicker(f) => run_flicker(f, device).map(|()| ExitCode::SUCCESS),
     }
+}
+
+/// The flicker scenes of `assets/scenes/tutorial/`.
+pub(crate) const FLICKER_SCENES: [&str; 2] = [
+    "assets/scenes/tutorial/flicker-coarse.toml",
+    "assets/scenes/tutorial/flicker-fine.toml",
+];
+
+fn run_flicker(args: &FlickerArgs, device: &DeviceSelector) -> Result<()> {
+    if args.frames == 0 {
+        return Err(Error::invalid("--frames", "must be at least 1"));
+    }
+    let scenes: Vec<PathBuf> = if args.scenes.is_empty() {
+        FLICKER_SCENES.iter().map(PathBuf::from).collect()
+    } else {
+        args.scenes.clone()
+    };
+    let mut renderer = Renderer::new(device)?;
+    let mut rows = Vec::new();
+    for path in &scenes {
+        let scene = Scene::load(path)?;
+        for shading in [ShadingModel::Gouraud, ShadingModel::Phong] {
+            let mut s = scene.clone();
+            s.render.shading = shading;
+            let loaded = LoadedScene::load(s).map_err(|e| e.in_file(path))?;
+            rows.push(flicker::Row {
+                scene: path.display().to_string(),
+                shading,
+                peaks: flicker::peaks(&mut renderer, &loaded, args.frames)?,
+            });
+        }
+    }
+    print!("{}", flicker::table(&rows));
+    Ok(())
 }
 
 fn run_verbatim(device: &DeviceSelector) -> Result<ExitCode> {

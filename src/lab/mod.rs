@@ -4,6 +4,7 @@
 pub(crate) mod accuracy;
 pub(crate) mod bench;
 pub(crate) mod compare;
+pub(crate) mod flicker;
 pub(crate) mod legacy_report;
 pub(crate) mod markdown;
 pub(crate) mod stress;

@@ -1,5 +1,6 @@
 //! Following the tutorial: its printed shaders on the driver, and its sections one step at
 //! a time (assets/scenes/tutorial/).
 
+mod flicker;
 mod steps;
 mod verbatim;
