@@ -2,5 +2,6 @@
 //! a time (assets/scenes/tutorial/).
 
 mod flicker;
+mod large_triangle;
 mod steps;
 mod verbatim;
