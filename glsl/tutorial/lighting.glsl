@@ -12,7 +12,7 @@
 //  T4  A directional light (LIGHT_DIRECTIONAL) passes the direction *to* the light in
 //      u_lightPosition; the tutorial has point lights only.
 // NO_DIFFUSE and NO_SPECULAR switch those terms off, to follow the tutorial's sections one
-// at a time (`render.terms`, `blinn-phong tutorial step N`); without them all three are lit.
+// at a time (`render.terms`; the steps of assets/scenes/tutorial/); without them all three are lit.
 // Kept as the tutorial does it: world-space lighting, L and V normalized per vertex and
 // interpolated, the texture multiplying all three terms, pow(0, 0) left to the driver.
 

@@ -56,6 +56,7 @@ pub(crate) mod corrected;
 pub(crate) mod cpu;
 pub(crate) mod defines;
 pub(crate) mod fixed_function;
+pub(crate) mod preprocess;
 pub(crate) mod tutorial;
 
 /// Where lighting is evaluated, with the flat method where shading is flat (the tutorial
@@ -299,6 +300,28 @@ impl Variant {
         }
     }
 
+    /// The key's fields, as Rust writes them: which options select this variant.
+    pub(crate) fn options(&self) -> String {
+        match self {
+            Variant::Tutorial(k) => format!("{k:?}"),
+            Variant::Corrected(k) => format!("{k:?}"),
+            Variant::FixedFunction(k) => format!("{k:?}"),
+        }
+    }
+
+    /// [`Variant::sources`] with every `#if` resolved ([`preprocess`]).
+    pub(crate) fn preprocessed_sources(&self) -> Result<Vec<ShaderSource>> {
+        self.sources()
+            .into_iter()
+            .map(|s| {
+                let source = preprocess::preprocess(&s.source).map_err(|e| {
+                    Error::Gl(format!("preprocessing {} of {}: {e}", s.file, self.name()))
+                })?;
+                Ok(ShaderSource { source, ..s })
+            })
+            .collect()
+    }
+
     /// The complete source of every stage, ready for the driver or `glslangValidator`.
     pub(crate) fn sources(&self) -> Vec<ShaderSource> {
         let family = match self {
@@ -340,7 +363,16 @@ impl Variant {
     /// Compiles and links the program, and checks that its active uniforms are exactly those
     /// the set declares for this variant (an [`Error::Uniforms`] otherwise).
     pub(crate) fn build(&self, gl: &Arc<glow::Context>) -> Result<Program> {
-        let mut program = Program::new(gl, &self.sources())?;
+        self.build_from(gl, &self.sources())
+    }
+
+    /// [`Variant::build`] from these sources (the variant's own, or them preprocessed).
+    pub(crate) fn build_from(
+        &self,
+        gl: &Arc<glow::Context>,
+        sources: &[ShaderSource],
+    ) -> Result<Program> {
+        let mut program = Program::new(gl, sources)?;
         match self {
             Variant::Tutorial(k) => program.resolve(&k.uniform_table())?,
             Variant::Corrected(k) => program.resolve(&k.uniform_table())?,

@@ -133,6 +133,17 @@ impl Renderer {
         }
     }
 
+    /// Builds every program from its variant's preprocessed sources instead (the test of
+    /// `shaders --preprocessed`: the same images).
+    #[cfg(test)]
+    pub(crate) fn use_preprocessed(&mut self, variants: &[Variant]) -> Result<()> {
+        for v in variants {
+            let program = v.build_from(&self.gl, &v.preprocessed_sources()?)?;
+            self.programs.insert(*v, program);
+        }
+        Ok(())
+    }
+
     /// Renders `scene` to an 8-bit image, top row first.
     pub fn render(&mut self, scene: &LoadedScene) -> Result<image::RgbaImage> {
         let gpu = self.upload(scene, ColorFormat::Rgba8)?;

@@ -3,5 +3,6 @@
 
 mod flicker;
 mod large_triangle;
+mod preprocessed;
 mod steps;
 mod verbatim;
