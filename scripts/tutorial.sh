@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Regenerates every picture and command output of TUTORIAL.md with the project's own
+# commands: one picture per tutorial step (assets/scenes/tutorial/), the flicker
+# turntables and their figures, the large-triangle comparison of the tutorial and
+# corrected sets, and the driver's output on the tutorial's printed shaders. The outputs
+# are spliced into TUTORIAL.md between its `<!-- BEGIN name -->` / `<!-- END name -->`
+# markers.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet
+bin=target/release/blinn-phong
+out=docs/tutorial
+mkdir -p "$out"
+
+for scene in assets/scenes/tutorial/[0-9]*.toml; do
+    "$bin" render "$scene" -o "$out/$(basename "$scene" .toml).png"
+done
+
+for mesh in coarse fine; do
+    for shading in gouraud phong; do
+        "$bin" render "assets/scenes/tutorial/flicker-$mesh.toml" --shading "$shading" \
+            --frames 36 -o "$out/flicker-$mesh-$shading.gif" 2>/dev/null
+    done
+done
+"$bin" tutorial flicker >"$out/flicker.md"
+
+for set in tutorial corrected; do
+    "$bin" render assets/scenes/large-triangle.toml --shaders "$set" --size 320x240 \
+        -o "$out/large-triangle-$set.png"
+done
+"$bin" compare "$out/large-triangle-tutorial.png" "$out/large-triangle-corrected.png" \
+    --diff "$out/large-triangle-diff.png" >"$out/large-triangle-compare.txt"
+
+"$bin" tutorial verbatim >"$out/verbatim.txt"
+
+python3 - "$out" <<'PY'
+import pathlib, re, sys
+out = pathlib.Path(sys.argv[1])
+doc = pathlib.Path("TUTORIAL.md")
+text = doc.read_text()
+for name, fence in [("verbatim", "text"), ("flicker", None), ("large-triangle-compare", "text")]:
+    ext = "md" if fence is None else "txt"
+    body = (out / f"{name}.{ext}").read_text().rstrip("\n")
+    if fence:
+        body = f"```{fence}\n{body}\n```"
+    pattern = re.compile(rf"(<!-- BEGIN {name} -->\n)(?:.*?\n)?(<!-- END {name} -->)", re.S)
+    if not pattern.search(text):
+        sys.exit(f"TUTORIAL.md has no {name} markers")
+    text = pattern.sub(lambda m: m.group(1) + body + "\n" + m.group(2), text)
+doc.write_text(text)
+PY
+echo "wrote $out/ and TUTORIAL.md"
