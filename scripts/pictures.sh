@@ -13,6 +13,5 @@ for reflection in phong blinn-phong; do
     done
 done
 "$bin" grid --size 320x240 -o docs/six-combinations.png
-"$bin" grid --size 320x240 --shaders tutorial -o docs/six-combinations-tutorial.png
 
 echo "wrote docs/*.png docs/*.gif"

@@ -24,6 +24,7 @@
 //! shaders = "corrected"             # tutorial | corrected | fixed-function
 //! flat_method = "duplicate"         # duplicate | geometry
 //! origin = "camera"                 # camera | world: what the shaders' coordinates are relative to
+//! terms = "all"                     # ambient | ambient-diffuse | all (the tutorial set's steps)
 //!
 //! [lighting]                        # the fixed-function light model (see below)
 //! two_sided = false                 # GL_LIGHT_MODEL_TWO_SIDE
