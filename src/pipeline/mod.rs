@@ -245,13 +245,24 @@ impl Variant {
         !matches!(self, Variant::Tutorial(_)) && self.samples_texture()
     }
 
-    /// Whether the program has a specular term (false only for the corrected set's
-    /// NO_SPECULAR).
+    /// Whether the program has a specular term (false only for NO_SPECULAR: the corrected
+    /// set's specialisation, the tutorial set's steps).
     #[cfg(test)]
     pub(crate) fn specular(&self) -> bool {
         match self {
             Variant::Corrected(k) => k.specular,
-            Variant::Tutorial(_) | Variant::FixedFunction(_) => true,
+            Variant::Tutorial(k) => k.terms.specular(),
+            Variant::FixedFunction(_) => true,
+        }
+    }
+
+    /// Whether the program has a diffuse term (false only for the tutorial set's
+    /// NO_DIFFUSE).
+    #[cfg(test)]
+    pub(crate) fn diffuse(&self) -> bool {
+        match self {
+            Variant::Tutorial(k) => k.terms.diffuse(),
+            Variant::Corrected(_) | Variant::FixedFunction(_) => true,
         }
     }
 
@@ -602,7 +613,8 @@ mod tests {
         let all = Variant::all();
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
-        assert_eq!(all.len(), 156);
+        // Tutorial: 4 shadings x 2 reflections x point/directional x 3 terms = 48.
+        assert_eq!(all.len(), 188);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

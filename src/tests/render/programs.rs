@@ -63,6 +63,23 @@ fn test_every_shader_variant_compiles_and_links() {
                             .map(|_| "(specular uniforms should be inactive)"),
                     );
                 }
+                // NO_DIFFUSE (with NO_SPECULAR): the ambient term alone, so neither the
+                // diffuse inputs nor the light's position and the normal matrix.
+                let undiffuse = [
+                    "u_lightDiffuseIntensity",
+                    "u_matDiffuseReflectance",
+                    "u_lightPosition",
+                    "u_normalMat",
+                ];
+                if !v.diffuse() {
+                    want.retain(|u| !undiffuse.contains(u));
+                    missing.extend(
+                        undiffuse
+                            .iter()
+                            .filter(|u| p.has_uniform(u))
+                            .map(|_| "(diffuse uniforms should be inactive)"),
+                    );
+                }
                 for u in want {
                     if !p.has_uniform(u) {
                         missing.push(u);
@@ -91,13 +108,13 @@ fn test_every_shader_variant_compiles_and_links() {
     );
 
     // The list covers what it claims: 2 sets x (flat duplicate, flat geometry, Gouraud,
-    // Phong) x 2 reflection models, times the tutorial's point/directional (2) and the
-    // corrected set's light counts {1, 8} x untextured/textured x point/directional x
-    // with/without specular (16): 16 + 128; then the fixed-function set's 3 shading
-    // models x {1, 8} lights x untextured/textured: 12.
+    // Phong) x 2 reflection models, times the tutorial's point/directional x 3 terms (6)
+    // and the corrected set's light counts {1, 8} x untextured/textured x
+    // point/directional x with/without specular (16): 48 + 128; then the fixed-function
+    // set's 3 shading models x {1, 8} lights x untextured/textured: 12.
     let names: HashSet<String> = all.iter().map(Variant::name).collect();
     assert_eq!(names.len(), all.len(), "variant names are not unique");
-    assert_eq!(all.len(), 144 + 12, "{names:?}");
+    assert_eq!(all.len(), 176 + 12, "{names:?}");
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (shading, method) in [
             (ShadingModel::Flat, FlatMethod::Duplicate),
@@ -115,7 +132,7 @@ fn test_every_shader_variant_compiles_and_links() {
                             && (shading != ShadingModel::Flat || v.flat_method() == Some(method))
                     })
                     .count();
-                let want = if set == ShaderSet::Tutorial { 2 } else { 16 };
+                let want = if set == ShaderSet::Tutorial { 6 } else { 16 };
                 assert_eq!(n, want, "{set:?} {shading:?} {method:?} {reflection:?}");
             }
         }

@@ -62,7 +62,7 @@ fn ambient_alone_is_one_colour_and_diffuse_has_no_highlight() {
     let specular = gl.render(&step("04-blinn-phong", (64, 48))).unwrap();
     let pairs = || diffuse.pixels().zip(specular.pixels());
     assert!(pairs().all(|(d, s)| d[0] <= s[0] && d[1] <= s[1] && d[2] <= s[2]));
-    assert!(pairs().any(|(d, s)| s[2] > d[2] + 8));
+    assert!(pairs().any(|(d, s)| s[2].saturating_sub(d[2]) > 8));
 }
 
 #[test]
