@@ -13,6 +13,7 @@ mod render;
 mod render_batch;
 mod shaders;
 mod stress;
+mod tutorial;
 mod values;
 mod view;
 
@@ -23,7 +24,7 @@ use std::process::ExitCode;
 use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use crate::gl::{DEVICE_ENV, DeviceSelector};
-use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel, Terms};
 use crate::scene::{MeshNormals, Object, Scene, Shape, View};
 use crate::{Error, Result};
 
@@ -91,6 +92,8 @@ enum Command {
     /// Framed: pixels other than the background cover 10% to 80% of the image and none is
     /// on its border. Exit code 0 when every image is framed, 1 when one is not.
     Framing(framing::FramingArgs),
+    /// Follow the tutorial: its shaders as printed and how each error is corrected.
+    Tutorial(tutorial::TutorialArgs),
 }
 
 /// The flags that override a scene's settings (shared by every command that renders).
@@ -112,6 +115,9 @@ struct OverrideArgs {
     /// from the world origin) or the world origin (the tutorial's way).
     #[arg(long, value_enum)]
     origin: Option<Origin>,
+    /// Which terms are lit (the tutorial set's steps: ambient, ambient-diffuse, all).
+    #[arg(long, value_enum)]
+    terms: Option<Terms>,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", value_parser = values::size)]
     size: Option<(u32, u32)>,
@@ -155,6 +161,7 @@ impl OverrideArgs {
         set(&mut render.origin, self.origin);
         scene.import.strict |= self.strict;
         set(&mut scene.import.normals, self.normals);
+        set(&mut render.terms, self.terms);
         if let Some((width, height)) = self.size {
             scene.output.width = width;
             scene.output.height = height;
@@ -233,6 +240,7 @@ fn run(cli: &Cli) -> Result<ExitCode> {
         Command::Shaders(args) => done(shaders::run(args)),
         Command::Check(args) => check::run(args, device),
         Command::Framing(args) => framing::run(args).map(status),
+        Command::Tutorial(args) => tutorial::run(args, device),
     }
 }
 

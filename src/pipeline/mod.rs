@@ -16,7 +16,7 @@ use std::sync::Arc;
 use crate::error::{Error, Refusal, Result};
 use crate::gl::{Program, ShaderSource, Stage};
 use crate::scene::frame::{FrameUniforms, mat3_f32, mat4_f32, normal_matrix};
-use crate::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel};
+use crate::scene::lighting::{FlatMethod, ReflectionModel, ShaderSet, ShadingModel, Terms};
 use crate::scene::load::{LoadedObject, LoadedScene};
 use crate::scene::skip::Skips;
 use crate::scene::{MAX_LIGHTS, NormalMode, RenderOptions, Scene};
@@ -56,6 +56,7 @@ pub(crate) mod corrected;
 pub(crate) mod cpu;
 pub(crate) mod defines;
 pub(crate) mod fixed_function;
+pub(crate) mod preprocess;
 pub(crate) mod tutorial;
 
 /// Where lighting is evaluated, with the flat method where shading is flat (the tutorial
@@ -244,13 +245,24 @@ impl Variant {
         !matches!(self, Variant::Tutorial(_)) && self.samples_texture()
     }
 
-    /// Whether the program has a specular term (false only for the corrected set's
-    /// NO_SPECULAR).
+    /// Whether the program has a specular term (false only for NO_SPECULAR: the corrected
+    /// set's specialisation, the tutorial set's steps).
     #[cfg(test)]
     pub(crate) fn specular(&self) -> bool {
         match self {
             Variant::Corrected(k) => k.specular,
-            Variant::Tutorial(_) | Variant::FixedFunction(_) => true,
+            Variant::Tutorial(k) => k.terms.specular(),
+            Variant::FixedFunction(_) => true,
+        }
+    }
+
+    /// Whether the program has a diffuse term (false only for the tutorial set's
+    /// NO_DIFFUSE).
+    #[cfg(test)]
+    pub(crate) fn diffuse(&self) -> bool {
+        match self {
+            Variant::Tutorial(k) => k.terms.diffuse(),
+            Variant::Corrected(_) | Variant::FixedFunction(_) => true,
         }
     }
 
@@ -299,6 +311,28 @@ impl Variant {
         }
     }
 
+    /// The key's fields, as Rust writes them: which options select this variant.
+    pub(crate) fn options(&self) -> String {
+        match self {
+            Variant::Tutorial(k) => format!("{k:?}"),
+            Variant::Corrected(k) => format!("{k:?}"),
+            Variant::FixedFunction(k) => format!("{k:?}"),
+        }
+    }
+
+    /// [`Variant::sources`] with every `#if` resolved ([`preprocess`]).
+    pub(crate) fn preprocessed_sources(&self) -> Result<Vec<ShaderSource>> {
+        self.sources()
+            .into_iter()
+            .map(|s| {
+                let source = preprocess::preprocess(&s.source).map_err(|e| {
+                    Error::Gl(format!("preprocessing {} of {}: {e}", s.file, self.name()))
+                })?;
+                Ok(ShaderSource { source, ..s })
+            })
+            .collect()
+    }
+
     /// The complete source of every stage, ready for the driver or `glslangValidator`.
     pub(crate) fn sources(&self) -> Vec<ShaderSource> {
         let family = match self {
@@ -340,7 +374,16 @@ impl Variant {
     /// Compiles and links the program, and checks that its active uniforms are exactly those
     /// the set declares for this variant (an [`Error::Uniforms`] otherwise).
     pub(crate) fn build(&self, gl: &Arc<glow::Context>) -> Result<Program> {
-        let mut program = Program::new(gl, &self.sources())?;
+        self.build_from(gl, &self.sources())
+    }
+
+    /// [`Variant::build`] from these sources (the variant's own, or them preprocessed).
+    pub(crate) fn build_from(
+        &self,
+        gl: &Arc<glow::Context>,
+        sources: &[ShaderSource],
+    ) -> Result<Program> {
+        let mut program = Program::new(gl, sources)?;
         match self {
             Variant::Tutorial(k) => program.resolve(&k.uniform_table())?,
             Variant::Corrected(k) => program.resolve(&k.uniform_table())?,
@@ -479,6 +522,13 @@ pub(crate) fn check(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
 /// so that the message names the file; [`check`] calls it again on what is drawn.
 pub(crate) fn check_scene(scene: &Scene, set: ShaderSet) -> Result<()> {
     LightCount::new(scene.lights.len())?;
+    let terms = scene.render.terms;
+    if terms != Terms::All && set != ShaderSet::Tutorial {
+        return Err(Error::refused(
+            "render.terms",
+            Refusal::Terms { set, terms },
+        ));
+    }
     match set {
         ShaderSet::Tutorial => tutorial::check(scene),
         ShaderSet::Corrected => corrected::check(scene),
@@ -563,7 +613,9 @@ mod tests {
         let all = Variant::all();
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
-        assert_eq!(all.len(), 168);
+        // Tutorial 48 (4 shadings x 2 reflections x point/directional x 3 terms), corrected
+        // 128, fixed-function 24.
+        assert_eq!(all.len(), 200);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

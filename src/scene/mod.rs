@@ -26,6 +26,7 @@
 //! shaders = "corrected"             # tutorial | corrected | fixed-function
 //! flat_method = "duplicate"         # duplicate | geometry
 //! origin = "camera"                 # camera | world: what the shaders' coordinates are relative to
+//! terms = "all"                     # ambient | ambient-diffuse | all (the tutorial set's steps)
 //!
 //! [lighting]                        # the fixed-function light model (see below)
 //! two_sided = false                 # GL_LIGHT_MODEL_TWO_SIDE
@@ -359,6 +360,7 @@ minor_radius = 0.5
                 shaders: ShaderSet::Corrected,
                 flat_method: FlatMethod::Geometry,
                 origin: Origin::Camera,
+                terms: crate::scene::lighting::Terms::All,
             }
         );
         assert_eq!(

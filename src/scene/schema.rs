@@ -9,7 +9,7 @@ use serde::Deserialize;
 
 use crate::error::Result;
 use crate::scene::fit::View;
-use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel};
+use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel, Terms};
 
 /// A complete, validated scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -230,6 +230,8 @@ pub struct RenderOptions {
     pub flat_method: FlatMethod,
     /// What the coordinates sent to the shaders are relative to (`origin`).
     pub origin: Origin,
+    /// Which components of the sum are lit (`terms`; the tutorial set's steps).
+    pub terms: Terms,
 }
 
 impl Default for RenderOptions {
@@ -240,6 +242,7 @@ impl Default for RenderOptions {
             shaders: ShaderSet::Corrected,
             flat_method: FlatMethod::Duplicate,
             origin: Origin::Camera,
+            terms: Terms::All,
         }
     }
 }

@@ -24,3 +24,4 @@ mod scenes;
 mod skips;
 mod snapshots;
 mod stress;
+mod tutorial;
