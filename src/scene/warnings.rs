@@ -37,6 +37,8 @@ pub enum WarningKind {
     /// A face with an index out of range, a repeated index or fewer than 3 vertices:
     /// skipped.
     InvalidFace,
+    /// A face reference with empty fields after the vertex (`1/`, `1//`): the vertex alone.
+    EmptyReferenceFields,
     /// A part in which some corners have normals or texcoords and others do not: smooth
     /// normals for the whole part, texcoord (0, 0) where one is missing.
     PartialAttributes,
@@ -72,6 +74,9 @@ impl WarningKind {
             WarningKind::MissingTexture => "texture not found; the material is drawn untextured",
             WarningKind::LinesAndPoints => "lines and points are not drawn; skipped",
             WarningKind::InvalidFace => "invalid faces skipped",
+            WarningKind::EmptyReferenceFields => {
+                "face references with empty fields (`1/`) read as the vertex alone"
+            }
             WarningKind::PartialAttributes => {
                 "some corners lack normals or texcoords; smooth normals / texcoord (0, 0) used"
             }

@@ -87,7 +87,7 @@ fn obj_bad_inputs_are_clear_errors() {
         &format!("{TRI}f 1 2 99999999999999999999\n"),
         "not an integer",
     );
-    obj_error(&format!("{TRI}f 1/ 2 3\n"), "is not v, v/vt");
+    obj_error(&format!("{TRI}f 1/2/ 2 3\n"), "is not v, v/vt");
     // Non-finite numbers: NaN, infinity, 1e308 (infinite in f32), w = 0.
     obj_error("v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "not finite");
     obj_error("v 1e308 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "not finite");

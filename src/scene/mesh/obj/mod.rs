@@ -391,6 +391,18 @@ impl Parser<'_> {
         let mut corners = Vec::new();
         let mut skip = None;
         for r in rest.split_whitespace() {
+            // `1/` and `1//` (some exporters write them): the vertex alone.
+            let bare = r.trim_end_matches('/');
+            if bare.len() < r.len() && !bare.is_empty() && !bare.contains('/') {
+                let kind = WarningKind::EmptyReferenceFields;
+                self.warnings
+                    .add(self.label, kind, Some(line), || format!("{r:?}"));
+            }
+            let r = if bare.contains('/') || bare.is_empty() {
+                r
+            } else {
+                bare
+            };
             match self.corner(r) {
                 Ok(c) => corners.push(c),
                 Err(Err(message)) => return Err(line_error(self.label, line, message)),

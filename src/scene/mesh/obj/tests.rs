@@ -145,7 +145,8 @@ fn out_of_range_and_malformed_indices_are_errors() {
     for (face, needle) in [
         ("f 1 2 x", "not an integer"),
         ("f 1/1/1/1 2 3", "not v, v/vt"),
-        ("f 1/ 2/ 3/", "not v, v/vt"),
+        ("f 1/2/ 2 3", "not v, v/vt"),
+        ("f / 2 3", "not v, v/vt"),
     ] {
         let msg = str_err(&format!("{v}{face}\n"));
         assert!(
@@ -153,6 +154,18 @@ fn out_of_range_and_malformed_indices_are_errors() {
             "{face}: {msg}"
         );
     }
+}
+
+#[test]
+fn empty_reference_fields_read_as_the_vertex_alone_with_a_warning() {
+    // Cura's meshes (hms_platform.obj) write `f 1/ 2/ 3/`.
+    let v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n";
+    let plain = one(&format!("{v}f 1 2 3\nf 2 4 3\n"));
+    let text = format!("{v}f 1/ 2/ 3/\nf 2// 4// 3//\n");
+    assert_eq!(one(&text).indices, plain.indices);
+    let w = warnings_of(&text);
+    let w = warning(&w, WarningKind::EmptyReferenceFields);
+    assert_eq!((w.count, w.first_line), (6, Some(5)));
 }
 
 #[test]
