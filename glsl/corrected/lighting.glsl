@@ -13,6 +13,9 @@
 //      top: C = K_amb M_amb I_amb + K_dif M_dif I_dif + K_spec M_spec I_spec per light.
 //  C5  Several lights (LIGHT_COUNT of them), point (w = 1) or directional (w = 0, xyz the
 //      direction to the light) in u_lightPosition[i].
+//  C6  USE_VERTEX_COLOR: the mesh's vertex colour replaces the material's ambient and
+//      diffuse reflectance (GL_COLOR_MATERIAL with GL_AMBIENT_AND_DIFFUSE); the callers
+//      pass it as `color` (white without the define, where it is not read).
 //
 // Specialisations that change no result (src/skip.rs): NO_SPECULAR where the specular
 // reflectance or every light's specular intensity is zero (the term is zero anyway);
@@ -51,17 +54,37 @@ float specularPower(float x, float shininess)
     return shininess == 0.0 ? 1.0 : pow(x, shininess);
 }
 
-// returns intensity of reflected ambient lighting of light i
-vec3 ambientLighting(int i)
+// the ambient reflectance: the material's, or the vertex colour (C6)
+vec3 ambientReflectance(vec3 color)
 {
-    return u_matAmbientReflectance * u_lightAmbientIntensity[i];
+#if defined(USE_VERTEX_COLOR)
+    return color;
+#else
+    return u_matAmbientReflectance;
+#endif
+}
+
+// the diffuse reflectance: the material's, or the vertex colour (C6)
+vec3 diffuseReflectance(vec3 color)
+{
+#if defined(USE_VERTEX_COLOR)
+    return color;
+#else
+    return u_matDiffuseReflectance;
+#endif
+}
+
+// returns intensity of reflected ambient lighting of light i
+vec3 ambientLighting(int i, vec3 color)
+{
+    return ambientReflectance(color) * u_lightAmbientIntensity[i];
 }
 
 // returns intensity of diffuse reflection of light i
-vec3 diffuseLighting(int i, vec3 N, vec3 L)
+vec3 diffuseLighting(int i, vec3 N, vec3 L, vec3 color)
 {
     float diffuseTerm = clamp(dot(N, L), 0.0, 1.0);
-    return u_matDiffuseReflectance * u_lightDiffuseIntensity[i] * diffuseTerm;
+    return diffuseReflectance(color) * u_lightDiffuseIntensity[i] * diffuseTerm;
 }
 
 // returns intensity of specular reflection of light i; only where N . L > 0
@@ -92,8 +115,9 @@ vec3 directionToLight(int i, vec3 worldPosition)
 }
 
 // the lighting of one point, split into the part the texture modulates (ambient +
-// diffuse) and the part added on top (specular)
-void lightingAt(vec3 worldPosition, vec3 normal, out vec3 ambientDiffuse, out vec3 specular)
+// diffuse) and the part added on top (specular); `color` is the vertex colour (C6)
+void lightingAt(vec3 worldPosition, vec3 normal, vec3 color, out vec3 ambientDiffuse,
+                out vec3 specular)
 {
     vec3 N = safeNormalize(normal);
     vec3 V = safeNormalize(u_cameraPosition - worldPosition);
@@ -102,7 +126,7 @@ void lightingAt(vec3 worldPosition, vec3 normal, out vec3 ambientDiffuse, out ve
     for (int i = 0; i < LIGHT_COUNT; ++i)
     {
         vec3 L = directionToLight(i, worldPosition);
-        ambientDiffuse += ambientLighting(i) + diffuseLighting(i, N, L);
+        ambientDiffuse += ambientLighting(i, color) + diffuseLighting(i, N, L, color);
 #if !defined(NO_SPECULAR)
         specular += specularLighting(i, N, L, V);
 #endif

@@ -5,6 +5,9 @@
 #if defined(SHADING_PHONG)
 in vec3 v_worldPosition;
 in vec3 v_normal;
+#if defined(USE_VERTEX_COLOR)
+in vec3 v_color;
+#endif
 #elif defined(SHADING_GOURAUD)
 in vec3 v_ambientDiffuse;
 in vec3 v_specular;
@@ -25,7 +28,12 @@ void main(void)
 #if defined(SHADING_PHONG)
     vec3 ambientDiffuse;
     vec3 specular;
-    lightingAt(v_worldPosition, v_normal, ambientDiffuse, specular);
+#if defined(USE_VERTEX_COLOR)
+    vec3 color = v_color;
+#else
+    vec3 color = vec3(1.0);
+#endif
+    lightingAt(v_worldPosition, v_normal, color, ambientDiffuse, specular);
 #else
     vec3 ambientDiffuse = v_ambientDiffuse;
     vec3 specular = v_specular;

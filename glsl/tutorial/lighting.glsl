@@ -13,6 +13,9 @@
 //      u_lightPosition; the tutorial has point lights only.
 // NO_DIFFUSE and NO_SPECULAR switch those terms off, to follow the tutorial's sections one
 // at a time (`render.terms`; the steps of assets/scenes/tutorial/); without them all three are lit.
+// USE_VERTEX_COLOR (not in the tutorial): the mesh's vertex colour replaces the material's
+// ambient and diffuse reflectance (GL_COLOR_MATERIAL with GL_AMBIENT_AND_DIFFUSE); the
+// callers pass it as `color` (white without the define, where it is not read).
 // Kept as the tutorial does it: world-space lighting, L and V normalized per vertex and
 // interpolated, the texture multiplying all three terms, pow(0, 0) left to the driver.
 
@@ -31,21 +34,41 @@ uniform vec3 u_matDiffuseReflectance;
 uniform vec3 u_matSpecularReflectance;
 uniform float u_matShininess;
 
-// returns intensity of reflected ambient lighting
-vec3 ambientLighting()
+// the ambient reflectance: the material's, or the vertex colour (USE_VERTEX_COLOR)
+vec3 ambientReflectance(in vec3 color)
 {
-    return u_matAmbientReflectance * u_lightAmbientIntensity;
+#if defined(USE_VERTEX_COLOR)
+    return color;
+#else
+    return u_matAmbientReflectance;
+#endif
+}
+
+// the diffuse reflectance: the material's, or the vertex colour (USE_VERTEX_COLOR)
+vec3 diffuseReflectance(in vec3 color)
+{
+#if defined(USE_VERTEX_COLOR)
+    return color;
+#else
+    return u_matDiffuseReflectance;
+#endif
+}
+
+// returns intensity of reflected ambient lighting
+vec3 ambientLighting(in vec3 color)
+{
+    return ambientReflectance(color) * u_lightAmbientIntensity;
 }
 
 // returns intensity of diffuse reflection
-vec3 diffuseLighting(in vec3 N, in vec3 L)
+vec3 diffuseLighting(in vec3 N, in vec3 L, in vec3 color)
 {
 #if defined(NO_DIFFUSE)
     return vec3(0);
 #else
     // calculation as for Lambertian reflection
     float diffuseTerm = clamp(dot(N, L), 0, 1);
-    return u_matDiffuseReflectance * u_lightDiffuseIntensity * diffuseTerm;
+    return diffuseReflectance(color) * u_lightDiffuseIntensity * diffuseTerm;
 #endif
 }
 
@@ -87,10 +110,10 @@ vec3 directionToLight(in vec3 worldPosition)
 
 // the sum Iamb + Idif + Ispe of the tutorial's main(), evaluated at one point; used where
 // the lighting is computed per vertex (Gouraud) or per triangle (flat)
-vec3 lightingAt(in vec3 worldPosition, in vec3 normal)
+vec3 lightingAt(in vec3 worldPosition, in vec3 normal, in vec3 color)
 {
     vec3 L = directionToLight(worldPosition);
     vec3 V = normalize(u_cameraPosition - worldPosition);
     vec3 N = normalize(normal);
-    return ambientLighting() + diffuseLighting(N, L) + specularLighting(N, L, V);
+    return ambientLighting(color) + diffuseLighting(N, L, color) + specularLighting(N, L, V);
 }

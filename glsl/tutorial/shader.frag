@@ -11,6 +11,9 @@
 in vec3 o_normal;
 in vec3 o_toLight;
 in vec3 o_toCamera;
+#if defined(USE_VERTEX_COLOR)
+in vec3 o_color;
+#endif
 #elif defined(SHADING_GOURAUD)
 in vec3 o_lighting;
 #else
@@ -32,9 +35,16 @@ void main(void)
     vec3 V = normalize(o_toCamera);
     vec3 N = normalize(o_normal);
 
+    // vertex colour (USE_VERTEX_COLOR)
+#if defined(USE_VERTEX_COLOR)
+    vec3 color = o_color;
+#else
+    vec3 color = vec3(1);
+#endif
+
     // get Blinn-Phong reflectance components
-    vec3 Iamb = ambientLighting();
-    vec3 Idif = diffuseLighting(N, L);
+    vec3 Iamb = ambientLighting(color);
+    vec3 Idif = diffuseLighting(N, L, color);
     vec3 Ispe = specularLighting(N, L, V);
     vec3 lighting = Iamb + Idif + Ispe;
 #else

@@ -9,6 +9,9 @@
 layout(location = 0) in vec3 i_position; // xyz - position
 layout(location = 1) in vec3 i_normal; // xyz - normal
 layout(location = 2) in vec2 i_texcoord0; // xy - texture coords
+#if defined(USE_VERTEX_COLOR)
+layout(location = 3) in vec3 i_color; // rgb - vertex colour
+#endif
 
 // matrices
 uniform mat4 u_modelMat;
@@ -33,11 +36,23 @@ out vec2 g_texcoords;
 flat out vec3 o_lighting;
 out vec2 o_texcoords;
 #endif
+#if defined(USE_VERTEX_COLOR) && defined(SHADING_PHONG)
+out vec3 o_color;
+#elif defined(USE_VERTEX_COLOR) && defined(FLAT_GEOMETRY)
+out vec3 g_color;
+#endif
 
 void main(void)
 {
     // position in world space
     vec4 worldPosition = u_modelMat * vec4(i_position, 1);
+
+    // vertex colour (USE_VERTEX_COLOR)
+#if defined(USE_VERTEX_COLOR)
+    vec3 color = i_color;
+#else
+    vec3 color = vec3(1);
+#endif
 
 #if defined(SHADING_PHONG)
     // normal in world space
@@ -51,12 +66,18 @@ void main(void)
 
     // texture coordinates to fragment shader
     o_texcoords = i_texcoord0;
+#if defined(USE_VERTEX_COLOR)
+    o_color = color;
+#endif
 #elif defined(FLAT_GEOMETRY)
     g_worldPosition = worldPosition.xyz;
     g_objectPosition = i_position;
     g_texcoords = i_texcoord0;
+#if defined(USE_VERTEX_COLOR)
+    g_color = color;
+#endif
 #else
-    o_lighting = lightingAt(worldPosition.xyz, u_normalMat * i_normal);
+    o_lighting = lightingAt(worldPosition.xyz, u_normalMat * i_normal, color);
     o_texcoords = i_texcoord0;
 #endif
 

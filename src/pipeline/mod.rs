@@ -199,7 +199,9 @@ impl Variant {
     ) -> Result<Variant> {
         let lights = &scene.scene.lights;
         Ok(match options.shaders {
-            ShaderSet::Tutorial => Variant::Tutorial(tutorial::Key::for_object(options, lights)),
+            ShaderSet::Tutorial => {
+                Variant::Tutorial(tutorial::Key::for_object(options, lights, object))
+            }
             ShaderSet::Corrected => {
                 Variant::Corrected(corrected::Key::for_object(options, lights, object, skips)?)
             }
@@ -263,6 +265,16 @@ impl Variant {
         match self {
             Variant::Tutorial(k) => k.terms.diffuse(),
             Variant::Corrected(_) | Variant::FixedFunction(_) => true,
+        }
+    }
+
+    /// Whether the program reads the vertex colours (USE_VERTEX_COLOR).
+    #[cfg(test)]
+    pub(crate) fn colored(&self) -> bool {
+        match self {
+            Variant::Tutorial(k) => k.colored,
+            Variant::Corrected(k) => k.colored,
+            Variant::FixedFunction(k) => k.colored,
         }
     }
 
@@ -613,9 +625,9 @@ mod tests {
         let all = Variant::all();
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
-        // Tutorial 48 (4 shadings x 2 reflections x point/directional x 3 terms), corrected
-        // 128, fixed-function 24.
-        assert_eq!(all.len(), 200);
+        // Tutorial 96 (4 shadings x 2 reflections x point/directional x 3 terms x without
+        // and with vertex colours), corrected 136 (8 x 16, and 8 coloured), fixed-function 24.
+        assert_eq!(all.len(), 256);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

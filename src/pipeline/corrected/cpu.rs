@@ -3,7 +3,7 @@
 //! so that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
 //!
 //! The `#define`s of the variant (SHADING_*, REFLECTION_*, FLAT_GEOMETRY, USE_TEXTURE,
-//! LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
+//! USE_VERTEX_COLOR, LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
 //! [`Program::lights`]); the uniforms are the fields of [`Program`], named after them.
 
 use glam::{DVec2, DVec3, DVec4};
@@ -32,6 +32,8 @@ pub(crate) struct Defines {
     pub flat_geometry: bool,
     /// USE_TEXTURE: the texcoord attribute and `u_diffuseTexture` are used.
     pub use_texture: bool,
+    /// USE_VERTEX_COLOR: `i_color` is the ambient and diffuse reflectance.
+    pub use_vertex_color: bool,
 }
 
 /// Light `i`'s uniforms: element `i` of each uniform array.
@@ -84,6 +86,9 @@ mod slot {
     pub(crate) const G_WORLD_POSITION: usize = 0;
     pub(crate) const G_OBJECT_POSITION: usize = 3;
     pub(crate) const G_TEXCOORD: usize = 6;
+    // USE_VERTEX_COLOR: `v_color` (SHADING_PHONG), `g_color` (FLAT_GEOMETRY).
+    pub(crate) const V_COLOR: usize = 8;
+    pub(crate) const G_COLOR: usize = 8;
 }
 
 /// GLSL `reflect(I, N)`: `I - 2 dot(N, I) N`.
@@ -115,15 +120,33 @@ fn specular_power(x: f64, shininess: f64) -> f64 {
 }
 
 impl Program {
+    /// GLSL: `ambientReflectance`.
+    fn ambient_reflectance(&self, color: DVec3) -> DVec3 {
+        if self.defines.use_vertex_color {
+            color
+        } else {
+            self.mat_ambient_reflectance
+        }
+    }
+
+    /// GLSL: `diffuseReflectance`.
+    fn diffuse_reflectance(&self, color: DVec3) -> DVec3 {
+        if self.defines.use_vertex_color {
+            color
+        } else {
+            self.mat_diffuse_reflectance
+        }
+    }
+
     /// GLSL: `ambientLighting`.
-    fn ambient_lighting(&self, i: usize) -> DVec3 {
-        self.mat_ambient_reflectance * self.lights[i].ambient_intensity
+    fn ambient_lighting(&self, i: usize, color: DVec3) -> DVec3 {
+        self.ambient_reflectance(color) * self.lights[i].ambient_intensity
     }
 
     /// GLSL: `diffuseLighting`.
-    fn diffuse_lighting(&self, i: usize, n: DVec3, l: DVec3) -> DVec3 {
+    fn diffuse_lighting(&self, i: usize, n: DVec3, l: DVec3, color: DVec3) -> DVec3 {
         let diffuse_term = n.dot(l).clamp(0.0, 1.0);
-        self.mat_diffuse_reflectance * self.lights[i].diffuse_intensity * diffuse_term
+        self.diffuse_reflectance(color) * self.lights[i].diffuse_intensity * diffuse_term
     }
 
     /// GLSL: `specularLighting`.
@@ -157,14 +180,15 @@ impl Program {
     }
 
     /// GLSL: `lightingAt`; returns `(ambientDiffuse, specular)`.
-    fn lighting_at(&self, world_position: DVec3, normal: DVec3) -> (DVec3, DVec3) {
+    fn lighting_at(&self, world_position: DVec3, normal: DVec3, color: DVec3) -> (DVec3, DVec3) {
         let n = safe_normalize(normal);
         let v = safe_normalize(self.camera_position - world_position);
         let mut ambient_diffuse = DVec3::ZERO;
         let mut specular = DVec3::ZERO;
         for i in 0..self.lights.len() {
             let l = self.direction_to_light(i, world_position);
-            ambient_diffuse += self.ambient_lighting(i) + self.diffuse_lighting(i, n, l);
+            ambient_diffuse +=
+                self.ambient_lighting(i, color) + self.diffuse_lighting(i, n, l, color);
             specular += self.specular_lighting(i, n, l, v);
         }
         (ambient_diffuse, specular)
@@ -180,24 +204,36 @@ impl Shader for Program {
         let world_position = m.model * input.position.extend(1.0);
         let world = world_position.truncate();
         let normal = safe_normalize(m.normal * input.normal);
+        let color = if self.defines.use_vertex_color {
+            input.color
+        } else {
+            DVec3::ONE
+        };
         let mut out = ClipVertex::at(m.proj * m.view * world_position);
         let flat_geometry = self.defines.flat_geometry;
+        let use_vertex_color = self.defines.use_vertex_color;
         match self.defines.shading {
             ShadingModel::Phong => {
                 put3(&mut out.smooth, slot::V_WORLD_POSITION, world);
                 put3(&mut out.smooth, slot::V_NORMAL, normal);
+                if use_vertex_color {
+                    put3(&mut out.smooth, slot::V_COLOR, color);
+                }
             }
             ShadingModel::Flat if flat_geometry => {
                 put3(&mut out.smooth, slot::G_WORLD_POSITION, world);
                 put3(&mut out.smooth, slot::G_OBJECT_POSITION, input.position);
+                if use_vertex_color {
+                    put3(&mut out.smooth, slot::G_COLOR, color);
+                }
             }
             ShadingModel::Gouraud => {
-                let (ambient_diffuse, specular) = self.lighting_at(world, normal);
+                let (ambient_diffuse, specular) = self.lighting_at(world, normal, color);
                 put3(&mut out.smooth, slot::V_AMBIENT_DIFFUSE, ambient_diffuse);
                 put3(&mut out.smooth, slot::V_SPECULAR, specular);
             }
             ShadingModel::Flat => {
-                let (ambient_diffuse, specular) = self.lighting_at(world, normal);
+                let (ambient_diffuse, specular) = self.lighting_at(world, normal, color);
                 put3(&mut out.flat, slot::V_AMBIENT_DIFFUSE, ambient_diffuse);
                 put3(&mut out.flat, slot::V_SPECULAR, specular);
             }
@@ -223,7 +259,12 @@ impl Shader for Program {
         let face_normal =
             self.matrices.normal * (object(1) - object(0)).cross(object(2) - object(0));
         let world = get3(&input[2].smooth, slot::G_WORLD_POSITION);
-        let (ambient_diffuse, specular) = self.lighting_at(world, face_normal);
+        let color = if self.defines.use_vertex_color {
+            get3(&input[2].smooth, slot::G_COLOR)
+        } else {
+            DVec3::ONE
+        };
+        let (ambient_diffuse, specular) = self.lighting_at(world, face_normal, color);
         std::array::from_fn(|i| {
             let mut out = ClipVertex::at(input[i].position);
             put3(&mut out.flat, slot::V_AMBIENT_DIFFUSE, ambient_diffuse);
@@ -243,6 +284,11 @@ impl Shader for Program {
                 FragmentInput::Phong {
                     world_position: get3(smooth, slot::V_WORLD_POSITION),
                     normal: get3(smooth, slot::V_NORMAL),
+                    color: if self.defines.use_vertex_color {
+                        get3(smooth, slot::V_COLOR)
+                    } else {
+                        DVec3::ONE
+                    },
                 },
                 slot::V_TEXCOORD,
             ),
@@ -267,12 +313,14 @@ impl Shader for Program {
 
 /// shader.frag's inputs but `v_texcoord`: by `#if defined(SHADING_PHONG)`.
 pub(crate) enum FragmentInput {
-    /// SHADING_PHONG: `v_worldPosition`, `v_normal`.
+    /// SHADING_PHONG: `v_worldPosition`, `v_normal`, `v_color`.
     Phong {
         /// `v_worldPosition`.
         world_position: DVec3,
         /// `v_normal`.
         normal: DVec3,
+        /// `v_color` with USE_VERTEX_COLOR; white (unread) without.
+        color: DVec3,
     },
     /// Gouraud and flat shading: `v_ambientDiffuse`, `v_specular`.
     Lit {
@@ -290,7 +338,8 @@ impl Program {
             FragmentInput::Phong {
                 world_position,
                 normal,
-            } => self.lighting_at(world_position, normal),
+                color,
+            } => self.lighting_at(world_position, normal, color),
             FragmentInput::Lit {
                 ambient_diffuse,
                 specular,
@@ -320,6 +369,7 @@ pub(crate) fn program(
             reflection: key.reflection,
             flat_geometry: key.shading == Shading::Flat(FlatMethod::Geometry),
             use_texture: key.textured,
+            use_vertex_color: key.colored,
         },
         matrices: matrices(frame, object, p),
         lights: frame

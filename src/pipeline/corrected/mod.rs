@@ -38,6 +38,10 @@ pub(crate) struct Key {
     pub directional: bool,
     /// With specular code; false gives NO_SPECULAR, for objects whose specular term is zero.
     pub specular: bool,
+    /// USE_VERTEX_COLOR: the mesh's colours are the ambient and diffuse reflectance, the
+    /// material's unused. Only the general variant (8 lights, textured, point lights, with
+    /// specular) has a coloured twin, so that colours add one program per shading.
+    pub colored: bool,
 }
 
 impl Key {
@@ -52,6 +56,10 @@ impl Key {
         let all_directional = !lights.is_empty() && lights.iter().all(Light::is_directional);
         let no_specular =
             object.material.specular == [0.0; 3] || lights.iter().all(|l| l.specular == [0.0; 3]);
+        if object.mesh.colors.is_some() {
+            let shading = Shading::new(options.shading, options.flat_method);
+            return Ok(Key::colored(shading, options.reflection));
+        }
         Ok(Key {
             shading: Shading::new(options.shading, options.flat_method),
             reflection: options.reflection,
@@ -63,7 +71,22 @@ impl Key {
             textured: object.texture.is_some() || !skips.specialise_texture,
             directional: all_directional && skips.specialise_directional,
             specular: !(skips.specialise_specular && no_specular),
+            colored: false,
         })
+    }
+
+    /// The key of a mesh with vertex colours: the unspecialised one (which every object
+    /// could be drawn with) with USE_VERTEX_COLOR.
+    fn colored(shading: Shading, reflection: ReflectionModel) -> Key {
+        Key {
+            shading,
+            reflection,
+            lights: LightCount::MAX,
+            textured: true,
+            directional: false,
+            specular: true,
+            colored: true,
+        }
     }
 
     /// The key's defines, in order.
@@ -74,6 +97,7 @@ impl Key {
             Define::Bool("USE_TEXTURE", self.textured),
             Define::Bool("LIGHTS_DIRECTIONAL", self.directional),
             Define::Bool("NO_SPECULAR", !self.specular),
+            Define::Bool("USE_VERTEX_COLOR", self.colored),
         ]);
         d
     }
@@ -91,11 +115,15 @@ impl Key {
         if !self.specular {
             n += "-nospec";
         }
+        if self.colored {
+            n += "-col";
+        }
         n
     }
 
     /// The keys of `shading` and `reflection`: 1 and [`MAX_LIGHTS`] lights x untextured and
-    /// textured x point and directional x with and without specular.
+    /// textured x point and directional x with and without specular; then the general key
+    /// with vertex colours.
     pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
         [LightCount::ONE, LightCount::MAX]
             .into_iter()
@@ -109,15 +137,18 @@ impl Key {
                             textured,
                             directional,
                             specular,
+                            colored: false,
                         })
                     })
                 })
             })
+            .chain(std::iter::once(Key::colored(shading, reflection)))
     }
 
     /// Every uniform with whether this key's program uses it: the texture only with
     /// USE_TEXTURE; under NO_SPECULAR neither the specular inputs nor the camera position
-    /// (the view vector serves only the specular term).
+    /// (the view vector serves only the specular term); with vertex colours not the
+    /// material's ambient and diffuse reflectance.
     pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         use Uniform as U;
         Uniform::ALL
@@ -125,6 +156,7 @@ impl Key {
             .map(|&u| {
                 let used = match u {
                     U::DiffuseTexture => self.textured,
+                    U::MatAmbient | U::MatDiffuse => !self.colored,
                     U::CameraPosition | U::LightSpecular | U::MatSpecular | U::MatShininess => {
                         self.specular
                     }

@@ -21,7 +21,7 @@ use texture::Texture;
 
 /// Smooth (interpolated) varyings of one vertex: each shader set packs its `out` variables
 /// into these slots (see the `slot` constants of tutorial.rs and corrected.rs).
-pub(crate) const VARYINGS: usize = 12;
+pub(crate) const VARYINGS: usize = 14;
 /// The smooth varyings of a vertex.
 pub(crate) type Varyings = [f64; VARYINGS];
 /// `flat` varyings: taken from the provoking vertex, never interpolated.
@@ -254,6 +254,7 @@ impl ExactShader {
             textured: object.texture.is_some(),
             directional: false,
             specular: true,
+            colored: false,
         };
         ExactShader {
             program: corrected::cpu::program(&key, frame, object, Precision::Exact),
@@ -267,6 +268,7 @@ impl ExactShader {
         let input = corrected::cpu::FragmentInput::Phong {
             world_position,
             normal,
+            color: DVec3::ONE,
         };
         self.program.fragment_main(input, texcoord)
     }
@@ -316,6 +318,7 @@ mod tests {
             let input = corrected::cpu::FragmentInput::Phong {
                 world_position: p,
                 normal: n,
+                color: DVec3::ONE,
             };
             let a = exact.shade(p, n, DVec2::ZERO);
             let b = gl.fragment_main(input, DVec2::ZERO);

@@ -3,7 +3,7 @@
 //! so that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
 //!
 //! The `#define`s of the variant (SHADING_*, REFLECTION_*, FLAT_GEOMETRY,
-//! LIGHT_DIRECTIONAL, NO_DIFFUSE, NO_SPECULAR) are the fields of [`Defines`]; the uniforms are the fields of
+//! LIGHT_DIRECTIONAL, NO_DIFFUSE, NO_SPECULAR, USE_VERTEX_COLOR) are the fields of [`Defines`]; the uniforms are the fields of
 //! [`Program`], named after them.
 
 use glam::DVec3;
@@ -36,6 +36,8 @@ pub(crate) struct Defines {
     pub diffuse: bool,
     /// Not NO_SPECULAR: the specular term is lit.
     pub specular: bool,
+    /// USE_VERTEX_COLOR: `i_color` is the ambient and diffuse reflectance.
+    pub use_vertex_color: bool,
 }
 
 /// One program of the tutorial set with its uniforms set.
@@ -83,6 +85,9 @@ mod slot {
     pub(crate) const G_WORLD_POSITION: usize = 0;
     pub(crate) const G_OBJECT_POSITION: usize = 3;
     pub(crate) const G_TEXCOORDS: usize = 6;
+    // USE_VERTEX_COLOR: `o_color` (SHADING_PHONG), `g_color` (FLAT_GEOMETRY).
+    pub(crate) const O_COLOR: usize = 11;
+    pub(crate) const G_COLOR: usize = 8;
 }
 
 /// GLSL `normalize(v)`: `v / length(v)` (NaN for a zero vector, as in GLSL).
@@ -105,19 +110,37 @@ fn pow(x: f64, y: f64) -> f64 {
 // ---- lighting.glsl ----
 
 impl Program {
+    /// GLSL: `ambientReflectance`.
+    fn ambient_reflectance(&self, color: DVec3) -> DVec3 {
+        if self.defines.use_vertex_color {
+            color
+        } else {
+            self.mat_ambient_reflectance
+        }
+    }
+
+    /// GLSL: `diffuseReflectance`.
+    fn diffuse_reflectance(&self, color: DVec3) -> DVec3 {
+        if self.defines.use_vertex_color {
+            color
+        } else {
+            self.mat_diffuse_reflectance
+        }
+    }
+
     /// GLSL: `ambientLighting`.
-    fn ambient_lighting(&self) -> DVec3 {
-        self.mat_ambient_reflectance * self.light_ambient_intensity
+    fn ambient_lighting(&self, color: DVec3) -> DVec3 {
+        self.ambient_reflectance(color) * self.light_ambient_intensity
     }
 
     /// GLSL: `diffuseLighting`.
-    fn diffuse_lighting(&self, n: DVec3, l: DVec3) -> DVec3 {
+    fn diffuse_lighting(&self, n: DVec3, l: DVec3, color: DVec3) -> DVec3 {
         if !self.defines.diffuse {
             return DVec3::ZERO;
         }
         // calculation as for Lambertian reflection
         let diffuse_term = n.dot(l).clamp(0.0, 1.0);
-        self.mat_diffuse_reflectance * self.light_diffuse_intensity * diffuse_term
+        self.diffuse_reflectance(color) * self.light_diffuse_intensity * diffuse_term
     }
 
     /// GLSL: `specularLighting`.
@@ -154,11 +177,13 @@ impl Program {
     }
 
     /// GLSL: `lightingAt`.
-    fn lighting_at(&self, world_position: DVec3, normal: DVec3) -> DVec3 {
+    fn lighting_at(&self, world_position: DVec3, normal: DVec3, color: DVec3) -> DVec3 {
         let l = self.direction_to_light(world_position);
         let v = normalize(self.camera_position - world_position);
         let n = normalize(normal);
-        self.ambient_lighting() + self.diffuse_lighting(n, l) + self.specular_lighting(n, l, v)
+        self.ambient_lighting(color)
+            + self.diffuse_lighting(n, l, color)
+            + self.specular_lighting(n, l, v)
     }
 }
 
@@ -171,6 +196,13 @@ impl Shader for Program {
         // position in world space
         let world_position = m.model * input.position.extend(1.0);
         let world = world_position.truncate();
+        // vertex colour (USE_VERTEX_COLOR)
+        let use_vertex_color = self.defines.use_vertex_color;
+        let color = if use_vertex_color {
+            input.color
+        } else {
+            DVec3::ONE
+        };
         // screen space coordinates of the vertex
         let mut out = ClipVertex::at(m.proj * m.view * world_position);
         let s = &mut out.smooth;
@@ -188,19 +220,25 @@ impl Shader for Program {
                 );
                 // texture coordinates to fragment shader
                 put2(s, slot::O_TEXCOORDS_PHONG, input.texcoord);
+                if use_vertex_color {
+                    put3(s, slot::O_COLOR, color);
+                }
             }
             ShadingModel::Flat if self.defines.flat_geometry => {
                 put3(s, slot::G_WORLD_POSITION, world);
                 put3(s, slot::G_OBJECT_POSITION, input.position);
                 put2(s, slot::G_TEXCOORDS, input.texcoord);
+                if use_vertex_color {
+                    put3(s, slot::G_COLOR, color);
+                }
             }
             ShadingModel::Gouraud => {
-                let lighting = self.lighting_at(world, m.normal * input.normal);
+                let lighting = self.lighting_at(world, m.normal * input.normal, color);
                 put3(s, slot::O_LIGHTING_GOURAUD, lighting);
                 put2(s, slot::O_TEXCOORDS_GOURAUD, input.texcoord);
             }
             ShadingModel::Flat => {
-                let lighting = self.lighting_at(world, m.normal * input.normal);
+                let lighting = self.lighting_at(world, m.normal * input.normal, color);
                 put3(&mut out.flat, slot::O_LIGHTING_FLAT, lighting);
                 put2(&mut out.smooth, slot::O_TEXCOORDS_FLAT, input.texcoord);
             }
@@ -217,8 +255,13 @@ impl Shader for Program {
         let object = |k: usize| get3(&input[k].smooth, slot::G_OBJECT_POSITION);
         let face_normal =
             self.matrices.normal * (object(1) - object(0)).cross(object(2) - object(0));
-        let lighting =
-            self.lighting_at(get3(&input[2].smooth, slot::G_WORLD_POSITION), face_normal);
+        let color = if self.defines.use_vertex_color {
+            get3(&input[2].smooth, slot::G_COLOR)
+        } else {
+            DVec3::ONE
+        };
+        let world = get3(&input[2].smooth, slot::G_WORLD_POSITION);
+        let lighting = self.lighting_at(world, face_normal, color);
         std::array::from_fn(|i| {
             let mut out = ClipVertex::at(input[i].position);
             put3(&mut out.flat, slot::O_LIGHTING_FLAT, lighting);
@@ -236,9 +279,15 @@ impl Shader for Program {
                 let l = normalize(get3(smooth, slot::O_TO_LIGHT));
                 let v = normalize(get3(smooth, slot::O_TO_CAMERA));
                 let n = normalize(get3(smooth, slot::O_NORMAL));
+                // vertex colour (USE_VERTEX_COLOR)
+                let color = if self.defines.use_vertex_color {
+                    get3(smooth, slot::O_COLOR)
+                } else {
+                    DVec3::ONE
+                };
                 // get Blinn-Phong reflectance components
-                let iamb = self.ambient_lighting();
-                let idif = self.diffuse_lighting(n, l);
+                let iamb = self.ambient_lighting(color);
+                let idif = self.diffuse_lighting(n, l, color);
                 let ispe = self.specular_lighting(n, l, v);
                 (iamb + idif + ispe, get2(smooth, slot::O_TEXCOORDS_PHONG))
             }
@@ -273,6 +322,7 @@ pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -
             light_directional: key.directional,
             diffuse: key.terms.diffuse(),
             specular: key.terms.specular(),
+            use_vertex_color: key.colored,
         },
         matrices: matrices(frame, object, p),
         // The GL renderer sends the xyz of the position (or of the direction, w = 0).
@@ -303,6 +353,7 @@ mod tests {
                 light_directional: false,
                 diffuse: true,
                 specular: true,
+                use_vertex_color: false,
             },
             matrices: Matrices {
                 model: glam::DMat4::IDENTITY,
@@ -327,7 +378,7 @@ mod tests {
     fn head_on_light_gives_every_term_in_full() {
         for r in [ReflectionModel::Phong, ReflectionModel::BlinnPhong] {
             let p = program(r);
-            let c = p.lighting_at(DVec3::ZERO, DVec3::Z * 3.0);
+            let c = p.lighting_at(DVec3::ZERO, DVec3::Z * 3.0, DVec3::ONE);
             assert!((c - DVec3::splat(0.1 + 0.5 + 0.25)).abs().max_element() < 1e-15);
         }
     }
@@ -337,7 +388,10 @@ mod tests {
         let p = program(ReflectionModel::BlinnPhong);
         let s = p.specular_lighting(DVec3::NEG_Z, DVec3::Z, DVec3::Z);
         assert_eq!(s, DVec3::ZERO);
-        assert_eq!(p.diffuse_lighting(DVec3::NEG_Z, DVec3::Z), DVec3::ZERO);
+        assert_eq!(
+            p.diffuse_lighting(DVec3::NEG_Z, DVec3::Z, DVec3::ONE),
+            DVec3::ZERO
+        );
     }
 
     #[test]

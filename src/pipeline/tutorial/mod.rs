@@ -10,6 +10,7 @@ use crate::error::{Error, Refusal, Result};
 use crate::gl::Program;
 use crate::scene::frame::{FrameUniforms, mat4_f32, vec3_f32};
 use crate::scene::lighting::{ReflectionModel, ShaderSet, Terms};
+use crate::scene::load::LoadedObject;
 use crate::scene::{Light, RenderOptions, Scene};
 
 pub(super) const FAMILY: Family = Family {
@@ -33,17 +34,25 @@ pub(crate) struct Key {
     /// Which terms are lit: `NO_DIFFUSE` (ambient only) and `NO_SPECULAR` switch the
     /// others off, for the tutorial's sections one at a time.
     pub terms: Terms,
+    /// USE_VERTEX_COLOR: the mesh's colours are the ambient and diffuse reflectance, the
+    /// material's unused.
+    pub colored: bool,
 }
 
 impl Key {
-    /// The key that draws under `options` with `lights` (the tutorial has no
+    /// The key that draws `object` under `options` with `lights` (the tutorial has no
     /// specialisations to skip).
-    pub(crate) fn for_object(options: &RenderOptions, lights: &[Light]) -> Key {
+    pub(crate) fn for_object(
+        options: &RenderOptions,
+        lights: &[Light],
+        object: &LoadedObject,
+    ) -> Key {
         Key {
             shading: Shading::new(options.shading, options.flat_method),
             reflection: options.reflection,
             directional: !lights.is_empty() && lights.iter().all(Light::is_directional),
             terms: options.terms,
+            colored: object.mesh.colors.is_some(),
         }
     }
 
@@ -53,6 +62,7 @@ impl Key {
         d.push(Define::Bool("LIGHT_DIRECTIONAL", self.directional));
         d.push(Define::Bool("NO_DIFFUSE", !self.terms.diffuse()));
         d.push(Define::Bool("NO_SPECULAR", !self.terms.specular()));
+        d.push(Define::Bool("USE_VERTEX_COLOR", self.colored));
         d
     }
 
@@ -65,20 +75,26 @@ impl Key {
         if self.terms != Terms::All {
             n += &format!("-{}", self.terms);
         }
+        if self.colored {
+            n += "-col";
+        }
         n
     }
 
     /// The keys of `shading` and `reflection`: point and directional, each with every
-    /// choice of terms.
+    /// choice of terms, without and with vertex colours.
     pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
         [false, true].into_iter().flat_map(move |directional| {
             [Terms::All, Terms::AmbientDiffuse, Terms::Ambient]
                 .into_iter()
-                .map(move |terms| Key {
-                    shading,
-                    reflection,
-                    directional,
-                    terms,
+                .flat_map(move |terms| {
+                    [false, true].into_iter().map(move |colored| Key {
+                        shading,
+                        reflection,
+                        directional,
+                        terms,
+                        colored,
+                    })
                 })
         })
     }
@@ -86,7 +102,8 @@ impl Key {
     /// Every uniform with whether this key's program uses it: all of them with every term;
     /// without the diffuse term, not its inputs, nor the light's position and the normal
     /// matrix (only the ambient term is left); without the specular term, not its inputs
-    /// nor the camera position (the view vector serves only the specular term).
+    /// nor the camera position (the view vector serves only the specular term); with
+    /// vertex colours, not the material's ambient and diffuse reflectance.
     pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         use Uniform as U;
         let (diffuse, specular) = (self.terms.diffuse(), self.terms.specular());
@@ -94,7 +111,9 @@ impl Key {
             .iter()
             .map(|&u| {
                 let used = match u {
-                    U::LightDiffuse | U::MatDiffuse => diffuse,
+                    U::MatAmbient => !self.colored,
+                    U::MatDiffuse => diffuse && !self.colored,
+                    U::LightDiffuse => diffuse,
                     U::LightSpecular | U::MatSpecular | U::MatShininess | U::CameraPosition => {
                         specular
                     }

@@ -80,6 +80,18 @@ fn test_every_shader_variant_compiles_and_links() {
                             .map(|_| "(diffuse uniforms should be inactive)"),
                     );
                 }
+                // USE_VERTEX_COLOR: the colours replace the material's ambient and diffuse
+                // reflectance.
+                let uncolored = ["u_matAmbientReflectance", "u_matDiffuseReflectance"];
+                if v.colored() {
+                    want.retain(|u| !uncolored.contains(u));
+                    missing.extend(
+                        uncolored
+                            .iter()
+                            .filter(|u| p.has_uniform(u))
+                            .map(|_| "(material ambient/diffuse uniforms should be inactive)"),
+                    );
+                }
                 for u in want {
                     if !p.has_uniform(u) {
                         missing.push(u);
@@ -108,14 +120,14 @@ fn test_every_shader_variant_compiles_and_links() {
     );
 
     // The list covers what it claims: 2 sets x (flat duplicate, flat geometry, Gouraud,
-    // Phong) x 2 reflection models, times the tutorial's point/directional x 3 terms (6)
-    // and the corrected set's light counts {1, 8} x untextured/textured x
-    // point/directional x with/without specular (16): 48 + 128; then the fixed-function
-    // set's 3 shading models x {1, 8} lights x untextured/textured x without/with vertex
-    // colours: 24.
+    // Phong) x 2 reflection models, times the tutorial's point/directional x 3 terms x
+    // without/with vertex colours (12) and the corrected set's light counts {1, 8} x
+    // untextured/textured x point/directional x with/without specular (16) and its one
+    // coloured (general) variant: 96 + 136; then the fixed-function set's 3 shading models
+    // x {1, 8} lights x untextured/textured x without/with vertex colours: 24.
     let names: HashSet<String> = all.iter().map(Variant::name).collect();
     assert_eq!(names.len(), all.len(), "variant names are not unique");
-    assert_eq!(all.len(), 176 + 24, "{names:?}");
+    assert_eq!(all.len(), 232 + 24, "{names:?}");
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (shading, method) in [
             (ShadingModel::Flat, FlatMethod::Duplicate),
@@ -133,7 +145,7 @@ fn test_every_shader_variant_compiles_and_links() {
                             && (shading != ShadingModel::Flat || v.flat_method() == Some(method))
                     })
                     .count();
-                let want = if set == ShaderSet::Tutorial { 6 } else { 16 };
+                let want = if set == ShaderSet::Tutorial { 12 } else { 17 };
                 assert_eq!(n, want, "{set:?} {shading:?} {method:?} {reflection:?}");
             }
         }
