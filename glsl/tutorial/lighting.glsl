@@ -11,11 +11,12 @@
 //      incident direction, the text's `reflect(L, N)` would reflect the wrong way.
 //  T4  A directional light (LIGHT_DIRECTIONAL) passes the direction *to* the light in
 //      u_lightPosition; the tutorial has point lights only.
+//  T7  USE_VERTEX_COLOR (not in the tutorial): the mesh's vertex colour replaces the
+//      material's ambient and diffuse reflectance (GL_COLOR_MATERIAL with
+//      GL_AMBIENT_AND_DIFFUSE); the callers pass it as `color` (white without the define,
+//      where it is not read).
 // NO_DIFFUSE and NO_SPECULAR switch those terms off, to follow the tutorial's sections one
 // at a time (`render.terms`; the steps of assets/scenes/tutorial/); without them all three are lit.
-// USE_VERTEX_COLOR (not in the tutorial): the mesh's vertex colour replaces the material's
-// ambient and diffuse reflectance (GL_COLOR_MATERIAL with GL_AMBIENT_AND_DIFFUSE); the
-// callers pass it as `color` (white without the define, where it is not read).
 // Kept as the tutorial does it: world-space lighting, L and V normalized per vertex and
 // interpolated, the texture multiplying all three terms, pow(0, 0) left to the driver.
 

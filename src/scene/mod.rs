@@ -85,10 +85,10 @@
 //! per-vertex ambient and diffuse reflectance, in place of the material's `ambient` and
 //! `diffuse` (specular, shininess, emission and the texture stay the material's): what
 //! `glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)` does, on both faces. The
-//! `fixed-function` shader set and the legacy backend draw them (the reference backend
-//! through the set's twin); the tutorial and corrected sets do not yet, and draw the
-//! material's colours. `[import] vertex_colors = false` drops the colours when the file is
-//! loaded, so that every backend draws the material's colours.
+//! `tutorial`, `corrected` and `fixed-function` shader sets and the legacy backend draw them
+//! (the reference backend through each set's twin; flat shading takes the provoking, last,
+//! vertex's colour, by both methods). `[import] vertex_colors = false` drops the colours
+//! when the file is loaded, so that every backend draws the material's colours.
 //!
 //! # Fixed-function state
 //!

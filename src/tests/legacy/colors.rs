@@ -1,5 +1,5 @@
 //! Vertex colours as the ambient and diffuse reflectance (`GL_COLOR_MATERIAL`,
-//! `GL_AMBIENT_AND_DIFFUSE`) on the fixed-function set (GL and reference) and on OpenGL's own
+//! `GL_AMBIENT_AND_DIFFUSE`) on every shader set (GL and reference) and on OpenGL's own
 //! pipeline (the legacy backend); `[import] vertex_colors = false` gives the material back.
 //! The meshes are OBJ files written here, with `v x y z r g b` lines.
 
@@ -36,8 +36,8 @@ const QUAD_PLY: &str = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float 
 
 /// The quad seen head-on under one directional light along -z (ambient 0.1, diffuse 0.5,
 /// no specular), with a material whose ambient and diffuse differ from the colours.
-/// `file` is the quad's file (one per test: the tests run at once).
-fn quad_scene(file: &str, shading: &str, import: &str) -> String {
+/// `file` is the quad's file (one per test: the tests run at once); `shaders` the set.
+fn quad_scene(file: &str, shaders: &str, shading: &str, import: &str) -> String {
     let text = if file.ends_with(".ply") {
         QUAD_PLY
     } else {
@@ -47,7 +47,7 @@ fn quad_scene(file: &str, shading: &str, import: &str) -> String {
     format!(
         "[output]\nwidth = 48\nheight = 32\n[camera]\neye = [0.0, 0.0, 3.0]\n\
          target = [0.0, 0.0, 0.0]\nfovy_deg = 60.0\n\
-         [render]\nshaders = \"fixed-function\"\nshading = \"{shading}\"\n{import}\
+         [render]\nshaders = \"{shaders}\"\nshading = \"{shading}\"\n{import}\
          [[light]]\ntype = \"directional\"\ndirection = [0.0, 0.0, -1.0]\n\
          ambient = [0.1, 0.1, 0.1]\ndiffuse = [0.5, 0.5, 0.5]\nspecular = [0.0, 0.0, 0.0]\n\
          [[object]]\nmesh = {:?}\n[object.material]\nambient = [0.1, 0.2, 0.9]\n\
@@ -94,7 +94,7 @@ fn vertex_colours_are_the_ambient_and_diffuse_reflectance_on_every_backend() {
         ("quad.obj", "phong"),
         ("quad.ply", "gouraud"),
     ] {
-        let toml = quad_scene(file, shading, "");
+        let toml = quad_scene(file, "fixed-function", shading, "");
         let scene = load(&toml);
         let image = gl.render(&scene).expect("fixed-function set");
         check_quad(&format!("gl {file} {shading}"), &image, &toml, coloured);
@@ -113,12 +113,49 @@ fn vertex_colours_are_the_ambient_and_diffuse_reflectance_on_every_backend() {
     }
 }
 
+/// The tutorial and corrected sets: no global ambient (they refuse one), so
+/// `0.1 a + 0.5 d` with a = d the vertex colour; the tutorial's ambient-only step
+/// (`terms = "ambient"`, NO_DIFFUSE and NO_SPECULAR) gives `0.1 a`.
+#[test]
+fn vertex_colours_are_the_ambient_and_diffuse_reflectance_in_the_tutorial_and_corrected_sets() {
+    let colour = |x: f64| {
+        let t = (x + 4.0) / 8.0;
+        (1.0 - t) * DVec3::X + t * DVec3::Y
+    };
+    let mut gl = common::renderer();
+    for shaders in ["tutorial", "corrected"] {
+        for (file, shading, terms) in [
+            ("quad-sets.obj", "gouraud", ""),
+            ("quad-sets.obj", "phong", ""),
+            ("quad-sets.ply", "phong", ""),
+            ("quad-sets.obj", "phong", "terms = \"ambient\"\n"),
+        ] {
+            if shaders == "corrected" && !terms.is_empty() {
+                continue;
+            }
+            let toml = quad_scene(file, shaders, shading, "").replace(
+                &format!("shading = \"{shading}\"\n"),
+                &format!("shading = \"{shading}\"\n{terms}"),
+            );
+            let scene = load(&toml);
+            let k = if terms.is_empty() { 0.6 } else { 0.1 };
+            let expected = |x: f64| k * colour(x);
+            let name = format!("{shaders} {file} {shading} {terms}");
+            let image = gl.render(&scene).expect("the set draws the quad");
+            check_quad(&format!("gl {name}"), &image, &toml, expected);
+            let image = reference::render(&scene).expect("reference");
+            check_quad(&format!("reference {name}"), &image, &toml, expected);
+        }
+    }
+}
+
 #[test]
 fn import_vertex_colors_false_draws_the_material() {
     // 0.2 * ambient + 0.1 * ambient + 0.5 * diffuse, the material's.
     let material = |_x: f64| 0.3 * DVec3::new(0.1, 0.2, 0.9) + 0.5 * DVec3::new(0.3, 0.6, 0.2);
     let toml = quad_scene(
         "quad-off.obj",
+        "fixed-function",
         "gouraud",
         "[import]\nvertex_colors = false\n",
     );
@@ -234,6 +271,59 @@ fn coloured_mesh_matches_the_legacy_pipeline_and_the_reference() {
             red(56),
             red(200)
         );
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The coloured grid under a point light with a highlight in the tutorial and corrected
+/// sets, by every shading (flat by both methods): GL against the reference within 1 LSB,
+/// and the colours drawn (red rises across the grid).
+#[test]
+fn coloured_mesh_in_the_tutorial_and_corrected_sets_matches_the_reference() {
+    let path = write_mesh("grid-sets.obj", &bumpy_grid());
+    let mut gl = common::renderer();
+    let mut failures = Vec::new();
+    for shaders in ["tutorial", "corrected"] {
+        for (shading, method) in [
+            ("gouraud", "duplicate"),
+            ("phong", "duplicate"),
+            ("flat", "duplicate"),
+            ("flat", "geometry"),
+        ] {
+            let toml = format!(
+                "{OUTPUT}[camera]\neye = [0.0, -2.5, 3.0]\ntarget = [0.0, 0.0, 0.0]\n\
+                 [render]\nshaders = \"{shaders}\"\nshading = \"{shading}\"\n\
+                 flat_method = \"{method}\"\n\
+                 [[light]]\nposition = [1.5, -1.0, 2.5]\nambient = [0.1, 0.1, 0.1]\n\
+                 [[object]]\nmesh = {:?}\n[object.material]\nspecular = [0.6, 0.6, 0.6]\n\
+                 shininess = 24.0\n",
+                path.display().to_string()
+            );
+            let scene = load(&toml);
+            assert!(
+                scene.objects[0].mesh.colors.is_some(),
+                "the colours are read"
+            );
+            let got = gl.render(&scene).expect("the set draws the grid");
+            let reference = reference::render(&scene).expect("reference");
+            let name = format!("colors-{shaders}-{shading}-{method}");
+            let m = metrics(&got, &reference);
+            eprintln!(
+                "{name} reference-vs-gl: max {} LSB, coverage {}",
+                m.max_abs_lsb, m.coverage_mismatches
+            );
+            if !within_bounds(&m) || m.max_abs_lsb > 1 {
+                let dir = save(&format!("{name}-reference-vs-gl"), &got, &reference);
+                failures.push(format!("{name}: {m:?} (images in {})", dir.display()));
+            }
+            let red = |x: u32| rgb(&got, x, 128)[0];
+            assert!(
+                rgb(&got, 128, 128) != BACKGROUND && red(200) > red(56).saturating_add(40),
+                "{name}: red at x = 56 and 200: {} and {}",
+                red(56),
+                red(200)
+            );
+        }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
