@@ -200,6 +200,47 @@ fn bumpy_grid() -> String {
     text
 }
 
+/// The coloured grid at `path` under a point light with a highlight, drawn by `shaders`
+/// with the extra `[render]` lines `render` and the sections `lighting`.
+fn grid_scene(path: &std::path::Path, shaders: &str, render: &str, lighting: &str) -> String {
+    format!(
+        "{OUTPUT}[camera]\neye = [0.0, -2.5, 3.0]\ntarget = [0.0, 0.0, 0.0]\n\
+         [render]\nshaders = \"{shaders}\"\n{render}{lighting}\
+         [[light]]\nposition = [1.5, -1.0, 2.5]\nambient = [0.1, 0.1, 0.1]\n\
+         [[object]]\nmesh = {:?}\n[object.material]\nspecular = [0.6, 0.6, 0.6]\n\
+         shininess = 24.0\n",
+        path.display().to_string()
+    )
+}
+
+/// `a` against `b` within the legacy parity bounds and 1 LSB; prints the figures and
+/// records a failure (saving both images).
+fn compare(name: &str, what: &str, a: &RgbaImage, b: &RgbaImage, failures: &mut Vec<String>) {
+    let m = metrics(a, b);
+    eprintln!(
+        "{name} {what}: max {} LSB, coverage {}",
+        m.max_abs_lsb, m.coverage_mismatches
+    );
+    if !within_bounds(&m) || m.max_abs_lsb > 1 {
+        let dir = save(&format!("{name}-{what}"), a, b);
+        failures.push(format!(
+            "{name} {what}: {m:?} (images in {})",
+            dir.display()
+        ));
+    }
+}
+
+/// The colours are drawn: the grid's right has more red than its left (x = 200 and 56).
+fn assert_colours_drawn(name: &str, image: &RgbaImage) {
+    let red = |x: u32| rgb(image, x, 128)[0];
+    assert!(
+        rgb(image, 128, 128) != BACKGROUND && red(200) > red(56).saturating_add(40),
+        "{name}: red at x = 56 and 200: {} and {}",
+        red(56),
+        red(200)
+    );
+}
+
 /// The coloured grid under a point light with a highlight, two-sided lighting on and off,
 /// by every shading: the fixed-function set on GL and on the reference against the legacy
 /// backend within the parity bounds (Phong, which the legacy backend refuses: GL against
@@ -219,14 +260,8 @@ fn coloured_mesh_matches_the_legacy_pipeline_and_the_reference() {
         ),
         ("phong", ""),
     ] {
-        let toml = format!(
-            "{OUTPUT}[camera]\neye = [0.0, -2.5, 3.0]\ntarget = [0.0, 0.0, 0.0]\n\
-             [render]\nshaders = \"fixed-function\"\nshading = \"{shading}\"\n{lighting}\
-             [[light]]\nposition = [1.5, -1.0, 2.5]\nambient = [0.1, 0.1, 0.1]\n\
-             [[object]]\nmesh = {:?}\n[object.material]\nspecular = [0.6, 0.6, 0.6]\n\
-             shininess = 24.0\n",
-            path.display().to_string()
-        );
+        let render = format!("shading = \"{shading}\"\n");
+        let toml = grid_scene(&path, "fixed-function", &render, lighting);
         let scene = load(&toml);
         assert!(
             scene.objects[0].mesh.colors.is_some(),
@@ -250,27 +285,9 @@ fn coloured_mesh_matches_the_legacy_pipeline_and_the_reference() {
             pairs.push(("reference-vs-legacy", &want, &reference));
         }
         for (what, a, b) in pairs {
-            let m = metrics(a, b);
-            eprintln!(
-                "{name} {what}: max {} LSB, coverage {}",
-                m.max_abs_lsb, m.coverage_mismatches
-            );
-            if !within_bounds(&m) || m.max_abs_lsb > 1 {
-                let dir = save(&format!("{name}-{what}"), a, b);
-                failures.push(format!(
-                    "{name} {what}: {m:?} (images in {})",
-                    dir.display()
-                ));
-            }
+            compare(&name, what, a, b, &mut failures);
         }
-        // The colours are drawn: the left and right of the grid differ in red.
-        let red = |x: u32| rgb(&got, x, 128)[0];
-        assert!(
-            rgb(&got, 128, 128) != BACKGROUND && red(200) > red(56).saturating_add(40),
-            "{name}: red at x = 56 and 200: {} and {}",
-            red(56),
-            red(200)
-        );
+        assert_colours_drawn(&name, &got);
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -290,15 +307,8 @@ fn coloured_mesh_in_the_tutorial_and_corrected_sets_matches_the_reference() {
             ("flat", "duplicate"),
             ("flat", "geometry"),
         ] {
-            let toml = format!(
-                "{OUTPUT}[camera]\neye = [0.0, -2.5, 3.0]\ntarget = [0.0, 0.0, 0.0]\n\
-                 [render]\nshaders = \"{shaders}\"\nshading = \"{shading}\"\n\
-                 flat_method = \"{method}\"\n\
-                 [[light]]\nposition = [1.5, -1.0, 2.5]\nambient = [0.1, 0.1, 0.1]\n\
-                 [[object]]\nmesh = {:?}\n[object.material]\nspecular = [0.6, 0.6, 0.6]\n\
-                 shininess = 24.0\n",
-                path.display().to_string()
-            );
+            let render = format!("shading = \"{shading}\"\nflat_method = \"{method}\"\n");
+            let toml = grid_scene(&path, shaders, &render, "");
             let scene = load(&toml);
             assert!(
                 scene.objects[0].mesh.colors.is_some(),
@@ -307,22 +317,8 @@ fn coloured_mesh_in_the_tutorial_and_corrected_sets_matches_the_reference() {
             let got = gl.render(&scene).expect("the set draws the grid");
             let reference = reference::render(&scene).expect("reference");
             let name = format!("colors-{shaders}-{shading}-{method}");
-            let m = metrics(&got, &reference);
-            eprintln!(
-                "{name} reference-vs-gl: max {} LSB, coverage {}",
-                m.max_abs_lsb, m.coverage_mismatches
-            );
-            if !within_bounds(&m) || m.max_abs_lsb > 1 {
-                let dir = save(&format!("{name}-reference-vs-gl"), &got, &reference);
-                failures.push(format!("{name}: {m:?} (images in {})", dir.display()));
-            }
-            let red = |x: u32| rgb(&got, x, 128)[0];
-            assert!(
-                rgb(&got, 128, 128) != BACKGROUND && red(200) > red(56).saturating_add(40),
-                "{name}: red at x = 56 and 200: {} and {}",
-                red(56),
-                red(200)
-            );
+            compare(&name, "reference-vs-gl", &got, &reference, &mut failures);
+            assert_colours_drawn(&name, &got);
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
