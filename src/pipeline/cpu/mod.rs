@@ -268,6 +268,8 @@ impl ExactShader {
         let input = corrected::cpu::FragmentInput::Phong {
             world_position,
             normal,
+            // The key has no USE_VERTEX_COLOR: the analytic backend's primitives have no
+            // vertex colours.
             color: DVec3::ONE,
         };
         self.program.fragment_main(input, texcoord)
