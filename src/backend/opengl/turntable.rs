@@ -4,8 +4,8 @@
 //! one lossless animated PNG (`spin.apng`).
 //!
 //! A GIF has one palette for the whole animation ([`Palette`]), learnt once from frames
-//! spread over the turn (up to 4, drawn first and counted in the turntable's time), each
-//! frame mapped to it by a table lookup on the encoder threads.
+//! spread over the turn (up to 4, drawn first and counted in the turntable's time, then
+//! encoded as they are instead of being drawn again), each frame mapped to it by a table lookup on the encoder threads.
 //!
 //! The pipelined loop keeps the renderer busy: each frame's pixels are copied into a pixel
 //! buffer object (2 or 3 in flight) and picked up a few frames later, and encoding (PNG, or
@@ -380,15 +380,17 @@ pub(crate) fn run(
         }
     };
     let start = Instant::now();
+    // The frames the palette is learnt from are drawn first and kept: the loops below
+    // take them from here instead of drawing them again.
+    let mut drawn = BTreeMap::new();
     let palette = match sink {
         Sink::Gif(_) => {
-            let mut samples = Vec::new();
             for i in palette_frames(frames) {
                 place(&mut gpu, i);
                 renderer.draw(&gpu)?;
-                samples.push(gpu.framebuffer()?.read_rgba8()?);
+                drawn.insert(i, gpu.framebuffer()?.read_rgba8()?);
             }
-            Some(Palette::learn(&samples.iter().collect::<Vec<_>>()))
+            Some(Palette::learn(&drawn.values().collect::<Vec<_>>()))
         }
         Sink::Pngs(_) | Sink::Apng(_) => None,
     };
@@ -396,9 +398,14 @@ pub(crate) fn run(
     if !turntable.pipelined {
         let mut finisher = Finisher::new(encoding, size, frames)?;
         for i in 0..frames {
-            place(&mut gpu, i);
-            renderer.draw(&gpu)?;
-            let image = gpu.framebuffer()?.read_rgba8()?;
+            let image = match drawn.remove(&i) {
+                Some(image) => image,
+                None => {
+                    place(&mut gpu, i);
+                    renderer.draw(&gpu)?;
+                    gpu.framebuffer()?.read_rgba8()?
+                }
+            };
             finisher.add(i, encode(encoding, i, image)?)?;
         }
         finisher.finish()?;
@@ -449,6 +456,11 @@ pub(crate) fn run(
         let mut in_flight = std::collections::VecDeque::new();
         let mut render = || -> Result<()> {
             for i in 0..frames {
+                if let Some(image) = drawn.remove(&i) {
+                    jobs.send((i, image))
+                        .map_err(|_| Error::Gl("the encoders stopped".into()))?;
+                    continue;
+                }
                 place(&mut gpu, i);
                 renderer.draw(&gpu)?;
                 if in_flight.len() == pbos.len() {

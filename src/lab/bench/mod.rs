@@ -4,6 +4,7 @@
 //! measurements of each skip, scaling, and the report files.
 
 pub(crate) mod cold;
+mod fixed;
 pub(crate) mod frontier;
 pub(crate) mod plot;
 pub(crate) mod report;
@@ -499,7 +500,7 @@ pub(crate) fn targets_suite(
     bar.finish_and_clear();
     let exe = std::env::current_exe().map_err(|e| crate::Error::io("the running program", e))?;
     rows.push(throughput::batch_target(&exe, quick)?);
-    rows.push(fixed_function_target(size, quick)?);
+    rows.push(fixed::target(renderer, size, quick)?);
     let mut t = String::from("| target | measured | |\n|---|---|---|\n");
     for (target, measured, verdict) in &rows {
         t.push_str(&format!("| {target} | {measured} | {verdict} |\n"));
@@ -586,58 +587,6 @@ fn turntable_target(renderer: &mut Renderer, size: (u32, u32), quick: bool) -> R
         format!("{piped:.1} against {plain:.1} frames/s: {ratio:.2}x"),
         if ratio >= 1.5 { "met" } else { "missed" }.to_owned(),
     ))
-}
-
-/// Gouraud with the fixed-function shader set against Mesa's fixed-function pipeline,
-/// where both exist in this build: no slower.
-fn fixed_function_target(size: (u32, u32), quick: bool) -> Result<TargetRow> {
-    use clap::ValueEnum;
-    let legacy = crate::backend::Backend::value_variants()
-        .iter()
-        .copied()
-        .find(|b| b.to_string() == "legacy");
-    let ff_set = crate::scene::lighting::ShaderSet::value_variants()
-        .iter()
-        .copied()
-        .find(|s| s.to_string() == "fixed-function");
-    match (legacy, ff_set) {
-        (Some(legacy), Some(set)) => {
-            let mut scene = crate::scene::Scene::bundled_default();
-            scene.render.shading = ShadingModel::Gouraud;
-            scene.render.shaders = set;
-            scene.output.width = size.0;
-            scene.output.height = size.1;
-            let loaded = LoadedScene::load(scene)?;
-            let mut backends = crate::backend::Backends::new(crate::gl::DeviceSelector::Auto);
-            let (mut ours, mut mesa) = (Vec::new(), Vec::new());
-            for _ in 0..(if quick { 2 } else { 15 }) {
-                let t = Instant::now();
-                backends.render(crate::backend::Backend::Gl, &loaded)?;
-                ours.push(t.elapsed());
-                let t = Instant::now();
-                backends.render(legacy, &loaded)?;
-                mesa.push(t.elapsed());
-            }
-            let (a, b) = (FrameStats::from_times(ours).median, FrameStats::from_times(mesa).median);
-            let ratio = a.as_secs_f64() / b.as_secs_f64();
-            Ok((
-                "Gouraud with the fixed-function shader set: no slower than Mesa's fixed-function pipeline (ratio <= 1)".into(),
-                format!(
-                    "{:.2} ms against {:.2} ms (upload + draw + readback each, bunny {}x{}): ratio {ratio:.2}",
-                    ms(a),
-                    ms(b),
-                    size.0,
-                    size.1
-                ),
-                if ratio <= 1.0 { "met" } else { "missed" }.to_owned(),
-            ))
-        }
-        _ => Ok((
-            "Gouraud with the fixed-function shader set: no slower than Mesa's fixed-function pipeline (ratio <= 1)".into(),
-            "not measured: this build has no legacy (fixed-function) backend and shader set yet".into(),
-            "not measured".into(),
-        )),
-    }
 }
 
 #[cfg(test)]
