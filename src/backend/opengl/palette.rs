@@ -51,31 +51,41 @@ impl Palette {
         &self.rgb
     }
 
-    /// The palette index of each pixel of `rgba` (RGBA8; alpha is ignored).
+    /// The palette index of each pixel of `rgba` (RGBA8; alpha is ignored). A pixel equal
+    /// to the one before it (the background, flat regions) reuses its index.
     pub(crate) fn map(&self, rgba: &[u8]) -> Vec<u8> {
-        let shift = 8 - KEY_BITS;
-        rgba.chunks_exact(4)
-            .map(|px| {
-                let key = (usize::from(px[0] >> shift) << (2 * KEY_BITS))
-                    | (usize::from(px[1] >> shift) << KEY_BITS)
-                    | usize::from(px[2] >> shift);
-                let slot = &self.table[key];
-                match slot.load(Ordering::Relaxed) {
-                    EMPTY => {
-                        // The middle of the key's cell; two threads may both fill it, alike.
-                        let centre = |c: u8| (c >> shift << shift) | (1 << (shift - 1));
-                        let index = self.quant.index_of(&[
-                            centre(px[0]),
-                            centre(px[1]),
-                            centre(px[2]),
-                            255,
-                        ]);
-                        slot.store(index as u16, Ordering::Relaxed);
-                        index as u8
-                    }
-                    index => index as u8,
+        let mut out = vec![0u8; rgba.len() / 4];
+        let mut last: Option<([u8; 3], u8)> = None;
+        for (index, px) in out.iter_mut().zip(rgba.chunks_exact(4)) {
+            let rgb = [px[0], px[1], px[2]];
+            *index = match last {
+                Some((seen, i)) if seen == rgb => i,
+                _ => {
+                    let i = self.lookup(rgb);
+                    last = Some((rgb, i));
+                    i
                 }
-            })
-            .collect()
+            };
+        }
+        out
+    }
+
+    /// The palette index of one colour, through the table.
+    fn lookup(&self, [r, g, b]: [u8; 3]) -> u8 {
+        let shift = 8 - KEY_BITS;
+        let key = (usize::from(r >> shift) << (2 * KEY_BITS))
+            | (usize::from(g >> shift) << KEY_BITS)
+            | usize::from(b >> shift);
+        let slot = &self.table[key];
+        match slot.load(Ordering::Relaxed) {
+            EMPTY => {
+                // The middle of the key's cell; two threads may both fill it, alike.
+                let centre = |c: u8| (c >> shift << shift) | (1 << (shift - 1));
+                let index = self.quant.index_of(&[centre(r), centre(g), centre(b), 255]);
+                slot.store(index as u16, Ordering::Relaxed);
+                index as u8
+            }
+            index => index as u8,
+        }
     }
 }
