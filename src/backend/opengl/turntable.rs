@@ -360,6 +360,27 @@ fn palette_frames(frames: usize) -> Vec<usize> {
     picked
 }
 
+/// For a GIF, draws the frames its palette is learnt from, keeps them in `drawn` and
+/// learns it; no palette for the other sinks.
+fn learn_palette(
+    sink: &Sink,
+    renderer: &mut Renderer,
+    gpu: &mut crate::backend::opengl::GpuScene,
+    place: &dyn Fn(&mut crate::backend::opengl::GpuScene, usize),
+    frames: usize,
+    drawn: &mut BTreeMap<usize, image::RgbaImage>,
+) -> Result<Option<Palette>> {
+    if !matches!(sink, Sink::Gif(_)) {
+        return Ok(None);
+    }
+    for i in palette_frames(frames) {
+        place(gpu, i);
+        renderer.draw(gpu)?;
+        drawn.insert(i, gpu.framebuffer()?.read_rgba8()?);
+    }
+    Ok(Some(Palette::learn(&drawn.values().collect::<Vec<_>>())))
+}
+
 /// Draws the turntable of `scene` into `sink`.
 pub(crate) fn run(
     renderer: &mut Renderer,
@@ -383,17 +404,7 @@ pub(crate) fn run(
     // The frames the palette is learnt from are drawn first and kept: the loops below
     // take them from here instead of drawing them again.
     let mut drawn = BTreeMap::new();
-    let palette = match sink {
-        Sink::Gif(_) => {
-            for i in palette_frames(frames) {
-                place(&mut gpu, i);
-                renderer.draw(&gpu)?;
-                drawn.insert(i, gpu.framebuffer()?.read_rgba8()?);
-            }
-            Some(Palette::learn(&drawn.values().collect::<Vec<_>>()))
-        }
-        Sink::Pngs(_) | Sink::Apng(_) => None,
-    };
+    let palette = learn_palette(sink, renderer, &mut gpu, &place, frames, &mut drawn)?;
     let encoding = &Encoding { sink, palette };
     if !turntable.pipelined {
         let mut finisher = Finisher::new(encoding, size, frames)?;
