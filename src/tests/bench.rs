@@ -1,5 +1,5 @@
-//! Turntables: the pipelined and the plain one write the same frames (the commands' end to
-//! end tests are in `tests/bench.rs`).
+//! Turntables: the pipelined and the plain one write the same frames; the fixed-function
+//! target row times both sides (the commands' end to end tests are in `tests/bench.rs`).
 
 use std::path::PathBuf;
 
@@ -142,4 +142,15 @@ fn an_apng_turntable_decodes_to_exactly_the_frames() {
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_fixed_function_row_times_every_round_on_both_sides() {
+    let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
+    let m = crate::lab::bench::fixed::measure(&mut r, (64, 48), 3, 2).unwrap();
+    assert_eq!(m.ratios.len(), 3, "one ratio a round");
+    assert!(m.ratios.windows(2).all(|w| w[0] <= w[1]), "sorted");
+    assert!(m.ratios.iter().all(|x| x.is_finite() && *x > 0.0));
+    assert!(m.ours > std::time::Duration::ZERO && m.mesa > std::time::Duration::ZERO);
+    assert_eq!(m.ratio(), m.ratios[1], "the median round");
 }

@@ -4,7 +4,7 @@
 //! measurements of each skip, scaling, and the report files.
 
 pub(crate) mod cold;
-mod fixed;
+pub(crate) mod fixed;
 pub(crate) mod frontier;
 pub(crate) mod plot;
 pub(crate) mod report;
