@@ -416,6 +416,22 @@ fn quirky_obj_renders_with_one_warning_line_per_kind() {
     assert_eq!(lines.len(), 5, "{what}");
     assert!(lines.iter().all(|l| l.starts_with("warning: ")), "{what}");
     assert!(stderr.contains("2 times, first at line 10"), "{what}");
+    // The other commands that load the mesh print the same lines, once (grid loads once
+    // for its six pictures).
+    for args in [
+        &["grid", "--mesh", "q.obj", "--size", "16x16", "-o", "g.png"][..],
+        &["compare", "--mesh", "q.obj", "--size", "16x16"][..],
+    ] {
+        let out = run_in(d.path(), args);
+        let what = describe(args, &out);
+        assert!(out.status.success(), "{what}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let warnings = stderr
+            .lines()
+            .filter(|l| l.starts_with("warning: "))
+            .count();
+        assert_eq!(warnings, 5, "{what}");
+    }
     // Strict: one error line, no output.
     check_render_fails(
         &d,

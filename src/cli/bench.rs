@@ -8,10 +8,9 @@ use clap::Args;
 use crate::backend::opengl::Renderer;
 use crate::gl::DeviceSelector;
 use crate::lab::bench::{self as lab, six_combinations, time_frames};
-use crate::scene::load::LoadedScene;
 use crate::{Error, Result};
 
-use super::{OverrideArgs, load_scene};
+use super::{OverrideArgs, load_objects, load_scene};
 
 #[derive(Args)]
 pub(crate) struct BenchArgs {
@@ -111,11 +110,13 @@ fn six(args: &BenchArgs, renderer: &mut Renderer) -> Result<()> {
     );
     println!("| shading | reflection | shaders | median ms | p10 ms | p90 ms |");
     println!("|---|---|---|---:|---:|---:|");
+    // Loaded (and fitted) once: the six differ in render options only.
+    let objects = load_objects(base)?;
     for (shading, reflection) in six_combinations() {
-        let mut scene = base.clone();
+        let mut scene = objects.scene.clone();
         scene.render.shading = shading;
         scene.render.reflection = reflection;
-        let loaded = LoadedScene::load(scene)?;
+        let loaded = objects.with_scene(scene);
         let s = time_frames(renderer, &loaded, args.warmup, args.frames)?;
         let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
         println!(

@@ -10,7 +10,7 @@ use crate::lab::compare::{CompareOptions, difference_map};
 use crate::scene::load::LoadedScene;
 use crate::{Error, Result, output};
 
-use super::{OverrideArgs, load_scene, values};
+use super::{OverrideArgs, load_objects, load_scene, values};
 
 #[derive(Args)]
 pub(crate) struct CompareArgs {
@@ -103,7 +103,7 @@ fn two_backends(args: &CompareArgs, scene: Option<&Path>, device: &DeviceSelecto
         .output
         .background
         .map(crate::backend::reference::to_unorm8);
-    let loaded = LoadedScene::load(scene)?;
+    let loaded = load_objects(scene)?;
     let mask = if args.mask_silhouette {
         Some(silhouette_mask(&loaded)?)
     } else {

@@ -197,6 +197,14 @@ fn set<T>(field: &mut T, value: Option<T>) {
     }
 }
 
+/// Loads `scene`'s meshes and textures, printing what the mesh loaders skipped or guessed
+/// to stderr (one line per kind; under `--strict` the first is the error instead).
+fn load_objects(scene: Scene) -> Result<crate::scene::load::LoadedScene> {
+    let loaded = crate::scene::load::LoadedScene::load(scene)?;
+    eprint!("{}", loaded.warnings);
+    Ok(loaded)
+}
+
 /// The scene file at `path` (the bundled default when `None`) with the overrides applied;
 /// an override the scene refuses names the file.
 fn load_scene(path: Option<&Path>, overrides: &OverrideArgs) -> Result<Scene> {

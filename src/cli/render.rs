@@ -14,7 +14,7 @@ use crate::scene::load::LoadedScene;
 use crate::scene::{Scene, fit};
 use crate::{Error, Result, output};
 
-use super::{OverrideArgs, load_scene};
+use super::{OverrideArgs, load_objects, load_scene};
 
 #[derive(Args)]
 pub(crate) struct RenderArgs {
@@ -89,9 +89,7 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
         return timings(args, scene, frontier.as_ref(), device);
     }
     let scene = prepare(scene, args, frontier.as_ref())?;
-    let loaded = LoadedScene::load(scene)?;
-    // What the mesh loaders skipped or guessed: one line per kind.
-    eprint!("{}", loaded.warnings);
+    let loaded = load_objects(scene)?;
     if args.verbose && loaded.fitted {
         eprint!(
             "# the fitted camera, as a scene file's tables\n{}",
