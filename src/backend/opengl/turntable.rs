@@ -184,12 +184,46 @@ fn encode(encoding: &Encoding, index: usize, image: image::RgbaImage) -> Result<
     }
 }
 
+/// Frames that arrive out of order, handed on in index order as soon as each is next.
+struct InOrder<T> {
+    pending: BTreeMap<usize, T>,
+    next: usize,
+}
+
+impl<T> Default for InOrder<T> {
+    fn default() -> Self {
+        InOrder {
+            pending: BTreeMap::new(),
+            next: 0,
+        }
+    }
+}
+
+impl<T> InOrder<T> {
+    /// Keeps frame `index`, then passes every frame that is now next to `write`.
+    fn add(&mut self, index: usize, item: T, mut write: impl FnMut(T) -> Result<()>) -> Result<()> {
+        self.pending.insert(index, item);
+        while let Some(item) = self.pending.remove(&self.next) {
+            write(item)?;
+            self.next += 1;
+        }
+        Ok(())
+    }
+}
+
+/// An encoder's error while writing the animation at `path`.
+fn image_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Image {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
 /// Writes a GIF's frames in order as they arrive (out of order) and the file at the end.
 struct GifWriter {
     path: PathBuf,
     encoder: gif::Encoder<Vec<u8>>,
-    pending: BTreeMap<usize, gif::Frame<'static>>,
-    next: usize,
+    order: InOrder<gif::Frame<'static>>,
 }
 
 impl GifWriter {
@@ -210,30 +244,24 @@ impl GifWriter {
         Ok(GifWriter {
             path: path.into(),
             encoder,
-            pending: BTreeMap::new(),
-            next: 0,
+            order: InOrder::default(),
         })
     }
 
     fn add(&mut self, index: usize, frame: gif::Frame<'static>) -> Result<()> {
-        self.pending.insert(index, frame);
-        while let Some(frame) = self.pending.remove(&self.next) {
-            self.encoder
-                .write_lzw_pre_encoded_frame(&frame)
-                .map_err(|e| Error::Image {
-                    path: self.path.clone(),
-                    message: e.to_string(),
-                })?;
-            self.next += 1;
-        }
-        Ok(())
+        let (encoder, path) = (&mut self.encoder, &self.path);
+        self.order.add(index, frame, |f| {
+            encoder
+                .write_lzw_pre_encoded_frame(&f)
+                .map_err(|e| image_error(path, e))
+        })
     }
 
     fn finish(self) -> Result<()> {
-        let bytes = self.encoder.into_inner().map_err(|e| Error::Image {
-            path: self.path.clone(),
-            message: e.to_string(),
-        })?;
+        let bytes = self
+            .encoder
+            .into_inner()
+            .map_err(|e| image_error(&self.path, e))?;
         crate::output::write_atomically(&self.path, &bytes)
     }
 }
@@ -262,8 +290,7 @@ struct ApngWriter {
     path: PathBuf,
     bytes: Bytes,
     writer: png::Writer<Bytes>,
-    pending: BTreeMap<usize, Vec<u8>>,
-    next: usize,
+    order: InOrder<Vec<u8>>,
 }
 
 impl ApngWriter {
@@ -284,30 +311,23 @@ impl ApngWriter {
             path: path.into(),
             bytes,
             writer: encoder.write_header().map_err(err)?,
-            pending: BTreeMap::new(),
-            next: 0,
+            order: InOrder::default(),
         })
     }
 
     fn add(&mut self, index: usize, rgb: Vec<u8>) -> Result<()> {
-        self.pending.insert(index, rgb);
-        while let Some(rgb) = self.pending.remove(&self.next) {
-            self.writer
+        let (writer, path) = (&mut self.writer, &self.path);
+        self.order.add(index, rgb, |rgb| {
+            writer
                 .write_image_data(&rgb)
-                .map_err(|e| Error::Image {
-                    path: self.path.clone(),
-                    message: e.to_string(),
-                })?;
-            self.next += 1;
-        }
-        Ok(())
+                .map_err(|e| image_error(path, e))
+        })
     }
 
     fn finish(self) -> Result<()> {
-        self.writer.finish().map_err(|e| Error::Image {
-            path: self.path.clone(),
-            message: e.to_string(),
-        })?;
+        self.writer
+            .finish()
+            .map_err(|e| image_error(&self.path, e))?;
         let bytes = std::mem::take(
             &mut *self
                 .bytes

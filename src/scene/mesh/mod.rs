@@ -59,6 +59,31 @@ pub(crate) struct MeshFile {
     /// What the loader skipped or guessed.
     pub warnings: crate::scene::warnings::Warnings,
 }
+
+impl MeshFile {
+    /// A file of one part, no material, named after the file's stem (`fallback` when the
+    /// path has none): what STL and PLY files give.
+    pub(crate) fn single(
+        path: &std::path::Path,
+        fallback: &str,
+        mesh: Mesh,
+        origin: glam::DVec3,
+        warnings: crate::scene::warnings::Warnings,
+    ) -> Self {
+        let name = path
+            .file_stem()
+            .map_or_else(|| fallback.to_owned(), |s| s.to_string_lossy().into_owned());
+        MeshFile {
+            parts: vec![MeshPart {
+                name,
+                mesh,
+                material: None,
+                origin,
+            }],
+            warnings,
+        }
+    }
+}
 pub(crate) use primitives::{cube, sphere};
 #[cfg(test)]
 pub(crate) use primitives::{plane, torus};

@@ -15,7 +15,7 @@ use glam::{DVec3, Vec2, Vec3};
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{Property, PropertyAccess};
 
-use super::obj::{MeshPart, local_origin};
+use super::obj::local_origin;
 use super::{Mesh, MeshFile, polygon};
 use crate::error::{Error, Result};
 use crate::scene::warnings::{WarningKind, Warnings};
@@ -278,16 +278,5 @@ fn build(
         mesh.compute_smooth_normals();
     }
     mesh.validate(path)?;
-    let name = path
-        .file_stem()
-        .map_or_else(|| "ply".to_owned(), |s| s.to_string_lossy().into_owned());
-    Ok(MeshFile {
-        parts: vec![MeshPart {
-            name,
-            mesh,
-            material: None,
-            origin,
-        }],
-        warnings,
-    })
+    Ok(MeshFile::single(path, "ply", mesh, origin, warnings))
 }

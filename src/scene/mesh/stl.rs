@@ -14,7 +14,7 @@ use stl_io::Triangle;
 
 #[cfg(doc)]
 use super::MeshNormals;
-use super::obj::{MeshPart, local_origin};
+use super::obj::local_origin;
 use super::{Mesh, MeshFile};
 use crate::error::{Error, Result};
 use crate::scene::warnings::{WarningKind, Warnings};
@@ -136,18 +136,7 @@ pub(crate) fn load_stl(path: &Path, mut bytes: Vec<u8>, max_triangles: usize) ->
         mesh.normals.extend([n; 3]);
     }
     mesh.validate(path)?;
-    let name = path
-        .file_stem()
-        .map_or_else(|| "stl".to_owned(), |s| s.to_string_lossy().into_owned());
-    Ok(MeshFile {
-        parts: vec![MeshPart {
-            name,
-            mesh,
-            material: None,
-            origin,
-        }],
-        warnings,
-    })
+    Ok(MeshFile::single(path, "stl", mesh, origin, warnings))
 }
 
 /// `normalize((p1 - p0) x (p2 - p0))` of a triangle (zero when degenerate).
