@@ -14,14 +14,8 @@ bare=target/release/examples/bare_context
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-wall() {
-    local start end
-    start=$(date +%s%N)
-    "$@" >/dev/null 2>&1
-    end=$(date +%s%N)
-    echo $(( (end - start) / 1000 ))
-}
-median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+# shellcheck source=scripts/timing.sh
+source scripts/timing.sh
 
 "$bare" >/dev/null; "$bin" render -o "$tmp/warm.png" # page cache, shader disk cache
 a=(); b=()

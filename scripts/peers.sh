@@ -38,15 +38,8 @@ xvfb=$!
 trap 'kill "$xvfb" 2>/dev/null; rm -rf "$tmp"' EXIT
 sleep 2
 
-# Wall time in microseconds of the command given.
-wall() {
-    local start end
-    start=$(date +%s%N)
-    "$@" >/dev/null 2>&1
-    end=$(date +%s%N)
-    echo $(( (end - start) / 1000 ))
-}
-median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+# shellcheck source=scripts/timing.sh
+source scripts/timing.sh
 
 ours() { "$bin" render --mesh "$obj" --size "$size" -o "$tmp/ours.png"; }
 f3d_run() { DISPLAY=$display f3d --output="$tmp/f3d.png" --resolution="$w,$h" "$obj"; }
