@@ -8,6 +8,17 @@ use crate::scene::Camera;
 /// the look-at basis would flip).
 const MAX_PITCH: f32 = 89.0 * std::f32::consts::PI / 180.0;
 
+/// How far zoom goes from the scene's distance, in and out (a factor of 20 each way).
+const ZOOM_RANGE: f32 = 20.0;
+
+/// The scene's eye distance and clip planes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Planes {
+    distance: f32,
+    near: f32,
+    far: f32,
+}
+
 /// An eye orbiting a fixed target on a sphere, measured in the scene camera's frame.
 ///
 /// Yaw turns about the camera's `up` (0 is where the scene puts the eye), pitch is the
@@ -26,6 +37,8 @@ pub(crate) struct Orbit {
     distance: f32,
     min_distance: f32,
     max_distance: f32,
+    /// The scene's distance and clip planes, which the planes follow as the eye zooms.
+    start: Planes,
     /// The scene's own eye, returned exactly until the orbit first moves (so the first frame
     /// is the image `blinn-phong render` makes).
     initial_eye: Option<DVec3>,
@@ -46,8 +59,8 @@ impl Orbit {
             .try_normalize()
             .unwrap_or_else(|| up.any_orthonormal_vector());
         let side = up.cross(forward);
-        let min_distance = (camera.near * 2.0).min(distance);
-        let max_distance = (camera.far * 0.5).max(distance);
+        let min_distance = distance / ZOOM_RANGE;
+        let max_distance = distance * ZOOM_RANGE;
         Orbit {
             target,
             up,
@@ -58,6 +71,11 @@ impl Orbit {
             distance,
             min_distance,
             max_distance,
+            start: Planes {
+                distance,
+                near: camera.near,
+                far: camera.far,
+            },
             initial_eye: Some(eye),
         }
     }
@@ -106,7 +124,7 @@ impl Orbit {
     }
 
     /// Moves the eye `steps` wheel notches closer (positive) or farther (negative), 10% each,
-    /// between twice the near plane and half the far plane.
+    /// up to 20 times closer or farther than the scene's eye.
     pub(crate) fn zoom(&mut self, steps: f32) {
         if steps == 0.0 || !steps.is_finite() {
             return;
@@ -116,9 +134,24 @@ impl Orbit {
             (self.distance * 0.9f32.powf(steps)).clamp(self.min_distance, self.max_distance);
     }
 
-    /// `camera` with the eye on the orbit.
+    /// `camera` with the eye on the orbit, and the clip planes moved with the eye: what lay
+    /// between them still does, so a fitted camera's tight planes do not clip the model when
+    /// the eye zooms. Where the near plane would come closer than 1% of the distance (the eye
+    /// inside what was drawn), it stays there, or at the scene's own near plane if that is
+    /// closer.
     pub(crate) fn apply(&self, camera: &mut Camera) {
         camera.eye = self.eye().to_array();
+        if self.initial_eye.is_some() {
+            return;
+        }
+        let Planes {
+            distance,
+            near,
+            far,
+        } = self.start;
+        let shift = self.distance - distance;
+        camera.near = (near + shift).max((self.distance / 100.0).min(near));
+        camera.far = far + shift;
     }
 }
 
@@ -175,14 +208,47 @@ mod tests {
     }
 
     #[test]
-    fn zoom_scales_the_distance_within_the_clip_range() {
+    fn zoom_scales_the_distance_up_to_twenty_times_either_way() {
         let mut orbit = Orbit::from_camera(&camera([0.0, 0.0, 3.0]));
         orbit.zoom(1.0);
         assert!((orbit.distance() - 2.7).abs() < 1e-5);
         orbit.zoom(1000.0);
-        assert!((orbit.distance() - 0.2).abs() < 1e-5, "twice near = 0.2");
+        assert!((orbit.distance() - 0.15).abs() < 1e-5, "3 / 20");
         orbit.zoom(-1000.0);
-        assert!((orbit.distance() - 50.0).abs() < 1e-3, "half far = 50");
-        assert!(close(orbit.eye(), DVec3::new(0.0, 0.0, 50.0)));
+        assert!((orbit.distance() - 60.0).abs() < 1e-3, "3 x 20");
+        assert!(close(orbit.eye(), DVec3::new(0.0, 0.0, 60.0)));
+    }
+
+    /// A fitted camera: a unit sphere at the origin seen from 3 with planes tight about it.
+    fn fitted() -> Camera {
+        Camera {
+            eye: [0.0, 0.0, 3.0],
+            near: 1.9,
+            far: 4.1,
+            ..Camera::default()
+        }
+    }
+
+    #[test]
+    fn a_fitted_camera_zooms_and_its_planes_follow_the_eye() {
+        let base = fitted();
+        let mut orbit = Orbit::from_camera(&base);
+        let mut cam = base.clone();
+        orbit.apply(&mut cam);
+        assert_eq!(cam, base, "unmoved, the scene's camera exactly");
+        for steps in [3.0, -10.0, -20.0] {
+            orbit.zoom(steps);
+            let mut cam = base.clone();
+            orbit.apply(&mut cam);
+            let d = orbit.distance();
+            assert!((d - 3.0).abs() > 0.5, "zoom moved the eye: {d}");
+            // The sphere, from d - 1 to d + 1 along the view, stays between the planes.
+            assert!(cam.near > 0.0 && cam.near <= d - 1.0, "{} at {d}", cam.near);
+            assert!(cam.far >= d + 1.0, "{} at {d}", cam.far);
+        }
+        orbit.zoom(1000.0);
+        let mut cam = base.clone();
+        orbit.apply(&mut cam);
+        assert!(cam.near > 0.0 && cam.near < orbit.distance() && cam.far > cam.near);
     }
 }
