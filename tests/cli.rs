@@ -432,6 +432,32 @@ fn quirky_obj_renders_with_one_warning_line_per_kind() {
             .count();
         assert_eq!(warnings, 5, "{what}");
     }
+    // A batch prints each scene's warnings (the mesh is loaded once, its warnings belong to
+    // both scenes).
+    scene(&d, "a.toml", &mesh_scene("q.obj"));
+    scene(&d, "b.toml", &mesh_scene("q.obj"));
+    for jobs in ["1", "2"] {
+        let args = [
+            "render",
+            "a.toml",
+            "b.toml",
+            "--size",
+            "16x16",
+            "--out-dir",
+            "out",
+            "--jobs",
+            jobs,
+        ];
+        let out = run_in(d.path(), &args);
+        let what = describe(&args, &out);
+        assert!(out.status.success(), "{what}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let warnings = stderr
+            .lines()
+            .filter(|l| l.starts_with("warning: "))
+            .count();
+        assert_eq!(warnings, 10, "{what}");
+    }
     // Strict: one error line, no output.
     check_render_fails(
         &d,

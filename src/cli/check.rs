@@ -266,6 +266,7 @@ fn render_scenes(scenes: &[PathBuf], device: &DeviceSelector) -> Result<Vec<(Ren
     let mut out = Vec::with_capacity(scenes.len());
     let mut last = Instant::now();
     batch::render_scenes(scenes, device, &options, prepare, |r| {
+        eprint!("{}", r.warnings);
         let rendered = r.image.map(|image| {
             let background = lock(&backgrounds).get(&r.path).copied().unwrap_or([0; 3]);
             (image, background)

@@ -56,7 +56,15 @@ pub(super) fn run(args: &RenderArgs, dir: &Path, device: &DeviceSelector) -> Res
         *failures.lock().unwrap_or_else(PoisonError::into_inner) += 1;
     };
     let write = |rendered: Rendered| {
-        let Rendered { index, path, image } = rendered;
+        let Rendered {
+            index,
+            path,
+            image,
+            warnings,
+        } = rendered;
+        if !warnings.is_empty() {
+            progress.suspend(|| eprint!("{warnings}"));
+        }
         if let Err(e) = image.and_then(|image| output::write_png(&outputs[index], &image)) {
             fail(&path, &e);
         }

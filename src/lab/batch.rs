@@ -17,6 +17,7 @@ use crate::error::{Error, Result};
 use crate::gl::DeviceSelector;
 use crate::scene::Scene;
 use crate::scene::load::{LoadCache, LoadedScene};
+use crate::scene::warnings::Warnings;
 
 /// How a batch renders.
 #[derive(Clone, Debug)]
@@ -37,6 +38,9 @@ pub(crate) struct Rendered {
     pub path: PathBuf,
     /// The image, or why there is none.
     pub image: Result<image::RgbaImage>,
+    /// What the loaders skipped or guessed in this scene's files (empty when it failed to
+    /// load): the caller prints them, as `render` does for one scene.
+    pub warnings: Warnings,
 }
 
 /// Renders the scene files `paths` with `options`, calling `each` on this thread once per
@@ -65,11 +69,16 @@ where
     let cache = LoadCache::default();
     let load = |path: &Path| LoadedScene::load_cached(prepare(path)?, &cache);
     let mut draw = |index: usize, loaded: Result<LoadedScene>| {
+        let warnings = loaded
+            .as_ref()
+            .map(|l| l.warnings.clone())
+            .unwrap_or_default();
         let image = loaded.and_then(|l| backends.render(options.backend, &l));
         each(Rendered {
             index,
             path: paths[index].clone(),
             image,
+            warnings,
         });
     };
     if options.jobs <= 1 || paths.len() <= 1 {

@@ -123,6 +123,7 @@ fn choose_display() -> Result<DisplayChoice> {
 pub(crate) fn run(opts: ViewOptions) -> Result<()> {
     let display = choose_display()?;
     let loaded = LoadedScene::load(opts.scene)?;
+    eprint!("{}", loaded.warnings);
     let dir = opts.screenshot_dir.unwrap_or_else(screenshot_dir_from_env);
     let mut builder = EventLoop::builder();
     if let Some(why) = &display.force_x11 {
