@@ -24,6 +24,23 @@ pub(crate) use obj::{MeshPart, ObjMaterial, load_obj_str};
 
 pub(crate) use crate::scene::MeshNormals;
 
+/// An error in the mesh file at `path`.
+pub(crate) fn file_error(path: &Path, message: impl Into<String>) -> Error {
+    Error::Mesh {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// A mesh file over the triangle budget: `count` says how many it has ("1200 triangles",
+/// "more than 1000 triangles"), `limit` is what `[limits] max_triangles` leaves for it.
+pub(crate) fn over_budget(path: &Path, count: impl std::fmt::Display, limit: usize) -> Error {
+    file_error(
+        path,
+        format!("{count} exceed the limit of {limit} ([limits] max_triangles)"),
+    )
+}
+
 /// Loads a mesh file, its format chosen by content: PLY by its `ply` magic line, a binary
 /// STL by its size (84 + 50 bytes a triangle), an ASCII STL by `solid` and `facet`, and
 /// anything else as OBJ text. `normals` says which normals the meshes get (see

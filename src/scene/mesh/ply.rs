@@ -16,8 +16,8 @@ use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{Property, PropertyAccess};
 
 use super::obj::local_origin;
-use super::{Mesh, MeshFile, polygon};
-use crate::error::{Error, Result};
+use super::{Mesh, MeshFile, file_error, over_budget, polygon};
+use crate::error::Result;
 use crate::scene::warnings::{WarningKind, Warnings};
 
 /// Whether `bytes` start with PLY's magic line.
@@ -120,13 +120,6 @@ impl PropertyAccess for Element {
     }
 }
 
-fn ply_error(path: &Path, message: impl Into<String>) -> Error {
-    Error::Mesh {
-        path: path.to_path_buf(),
-        message: message.into(),
-    }
-}
-
 /// Loads the PLY in `bytes` (read from `path`) as one part named after the file.
 ///
 /// Faces of any size are triangulated as OBJ polygons are (fan or ear clipping); a face
@@ -141,7 +134,7 @@ pub(crate) fn load_ply(path: &Path, bytes: &[u8], max_triangles: usize) -> Resul
     let mut reader = BufReader::new(Cursor::new(bytes));
     let header = parser
         .read_header(&mut reader)
-        .map_err(|e| ply_error(path, format!("invalid PLY header: {e}")))?;
+        .map_err(|e| file_error(path, format!("invalid PLY header: {e}")))?;
     let mut warnings = Warnings::default();
     let mut vertices = Vec::new();
     let mut faces = Vec::new();
@@ -158,17 +151,15 @@ pub(crate) fn load_ply(path: &Path, bytes: &[u8], max_triangles: usize) -> Resul
             }
         }
         if name == "face" && def.count > max_triangles {
-            return Err(ply_error(
+            return Err(over_budget(
                 path,
-                format!(
-                    "{} faces exceed the limit of {max_triangles} triangles",
-                    def.count
-                ),
+                format_args!("{} faces", def.count),
+                max_triangles,
             ));
         }
         let elements = parser
             .read_payload_for_element(&mut reader, def, &header)
-            .map_err(|e| ply_error(path, format!("invalid PLY {name} data: {e}")))?;
+            .map_err(|e| file_error(path, format!("invalid PLY {name} data: {e}")))?;
         match name.as_str() {
             "vertex" => vertices = elements,
             "face" => faces = elements,
@@ -189,11 +180,11 @@ fn build(
     let mut points = Vec::with_capacity(vertices.len());
     for (k, v) in vertices.iter().enumerate() {
         let [Some(x), Some(y), Some(z)] = v.xyz else {
-            return Err(ply_error(path, format!("vertex {k} has no x y z")));
+            return Err(file_error(path, format!("vertex {k} has no x y z")));
         };
         let p = DVec3::new(x, y, z);
         if !p.as_vec3().is_finite() {
-            return Err(ply_error(
+            return Err(file_error(
                 path,
                 format!("vertex {k}: a coordinate is not finite"),
             ));
@@ -246,9 +237,10 @@ fn build(
         }
         triangles = triangles.saturating_add(corners.len() - 2);
         if triangles > max_triangles {
-            return Err(ply_error(
+            return Err(over_budget(
                 path,
-                format!("more than {max_triangles} triangles exceed the limit of {max_triangles}"),
+                format_args!("more than {max_triangles} triangles"),
+                max_triangles,
             ));
         }
         let pts: Vec<Vec3> = corners.iter().map(|&i| positions[i as usize]).collect();
@@ -262,7 +254,7 @@ fn build(
         }
     }
     if indices.is_empty() {
-        return Err(ply_error(
+        return Err(file_error(
             path,
             "no triangles (no face with 3 or more valid corners)",
         ));

@@ -15,8 +15,8 @@ use stl_io::Triangle;
 #[cfg(doc)]
 use super::MeshNormals;
 use super::obj::local_origin;
-use super::{Mesh, MeshFile};
-use crate::error::{Error, Result};
+use super::{Mesh, MeshFile, file_error, over_budget};
+use crate::error::Result;
 use crate::scene::warnings::{WarningKind, Warnings};
 
 /// Whether `bytes` are a binary STL: at least the 84-byte header, and exactly the size
@@ -36,13 +36,6 @@ pub(crate) fn is_ascii(bytes: &[u8]) -> bool {
     text.trim_start().starts_with("solid") && (text.contains("facet") || text.contains("endsolid"))
 }
 
-fn stl_error(path: &Path, message: impl Into<String>) -> Error {
-    Error::Mesh {
-        path: path.to_path_buf(),
-        message: message.into(),
-    }
-}
-
 /// Loads the STL in `bytes` (read from `path`) as one part named after the file.
 ///
 /// Each triangle has its own three corners, which carry its facet normal (a zero or
@@ -55,9 +48,10 @@ pub(crate) fn load_stl(path: &Path, mut bytes: Vec<u8>, max_triangles: usize) ->
     if binary {
         let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
         if n > max_triangles {
-            return Err(stl_error(
+            return Err(over_budget(
                 path,
-                format!("{n} triangles exceed the limit of {max_triangles}"),
+                format_args!("{n} triangles"),
+                max_triangles,
             ));
         }
         // A binary header may say `solid` too: `stl_io` would read the file as ASCII.
@@ -73,32 +67,33 @@ pub(crate) fn load_stl(path: &Path, mut bytes: Vec<u8>, max_triangles: usize) ->
             bytes.insert(5, b' ');
         }
     } else {
-        return Err(stl_error(
+        return Err(file_error(
             path,
             "not an STL file (neither a binary STL of 84 + 50 n bytes nor text starting with `solid`)",
         ));
     }
     let mut cursor = Cursor::new(bytes);
     let reader = stl_io::create_stl_reader(&mut cursor)
-        .map_err(|e| stl_error(path, format!("invalid STL: {e}")))?;
+        .map_err(|e| file_error(path, format!("invalid STL: {e}")))?;
     let mut triangles: Vec<Triangle> = Vec::new();
     for t in reader {
         let t = t.map_err(|e| {
-            stl_error(
+            file_error(
                 path,
                 format!("invalid STL (triangle {}): {e}", triangles.len() + 1),
             )
         })?;
         if triangles.len() == max_triangles {
-            return Err(stl_error(
+            return Err(over_budget(
                 path,
-                format!("more than {max_triangles} triangles exceed the limit of {max_triangles}"),
+                format_args!("more than {max_triangles} triangles"),
+                max_triangles,
             ));
         }
         triangles.push(t);
     }
     if triangles.is_empty() {
-        return Err(stl_error(path, "no triangles"));
+        return Err(file_error(path, "no triangles"));
     }
     let mut warnings = Warnings::default();
     let corners: Vec<DVec3> = triangles
@@ -109,7 +104,7 @@ pub(crate) fn load_stl(path: &Path, mut bytes: Vec<u8>, max_triangles: usize) ->
         })
         .collect();
     if let Some(k) = corners.iter().position(|p| !p.is_finite()) {
-        return Err(stl_error(
+        return Err(file_error(
             path,
             format!("triangle {}: a vertex coordinate is not finite", k / 3 + 1),
         ));

@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 use glam::{DVec3, Vec2, Vec3};
 
 use super::polygon;
-use super::{Mesh, MeshFile};
+use super::{Mesh, MeshFile, file_error, over_budget};
 use crate::error::{Error, Result};
 use crate::scene::warnings::{WarningKind, Warnings};
 
@@ -117,15 +117,8 @@ pub(crate) fn load_obj_str(label: &str, text: &str, max_triangles: usize) -> Res
     )
 }
 
-fn mesh_error(path: &Path, message: impl Into<String>) -> Error {
-    Error::Mesh {
-        path: path.to_path_buf(),
-        message: message.into(),
-    }
-}
-
 fn line_error(path: &Path, line: usize, message: impl std::fmt::Display) -> Error {
-    mesh_error(path, format!("line {line}: {message}"))
+    file_error(path, format!("line {line}: {message}"))
 }
 
 /// A line without its comment, split into its keyword and the (trimmed) rest.
@@ -489,12 +482,10 @@ impl Parser<'_> {
             self.done.push(last);
         }
         if self.triangles > self.max_triangles {
-            return Err(mesh_error(
+            return Err(over_budget(
                 self.label,
-                format!(
-                    "{} triangles exceed the limit of {}",
-                    self.triangles, self.max_triangles
-                ),
+                format_args!("{} triangles", self.triangles),
+                self.max_triangles,
             ));
         }
         if self.done.is_empty() {
@@ -519,7 +510,7 @@ impl Parser<'_> {
             } else {
                 "no triangles (the file has no faces)".to_owned()
             };
-            return Err(mesh_error(self.label, message));
+            return Err(file_error(self.label, message));
         }
         let groups = std::mem::take(&mut self.done);
         let mut parts = Vec::with_capacity(groups.len());
