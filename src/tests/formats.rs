@@ -225,8 +225,16 @@ fn stl_and_ply_refusals_name_the_file_and_the_budget() {
     let dir = TempDir::new("refusals");
     let tris = triangles();
     for (name, bytes, needle) in [
-        ("big.stl", stl_binary(&tris), "exceed the limit of 10"),
-        ("big.ply", ply(&tris, "ascii"), "exceed the limit of 10"),
+        (
+            "big.stl",
+            stl_binary(&tris),
+            "exceed the limit of 10 ([limits] max_triangles)",
+        ),
+        (
+            "big.ply",
+            ply(&tris, "ascii"),
+            "exceed the limit of 10 ([limits] max_triangles)",
+        ),
         (
             "cut.ply",
             ply(&tris, "binary_little_endian")[..900].to_vec(),

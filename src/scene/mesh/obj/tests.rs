@@ -304,7 +304,7 @@ fn triangle_limit_is_enforced() {
     );
     let msg = mesh_err(load_obj_str("t", text, 4), Path::new("t"));
     assert!(
-        msg.contains("5 triangles") && msg.contains("limit of 4"),
+        msg.contains("5 triangles") && msg.contains("limit of 4 ([limits] max_triangles)"),
         "{msg}"
     );
     assert!(load_obj_str("t", text, 0).is_err());
