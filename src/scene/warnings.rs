@@ -34,6 +34,9 @@ pub enum WarningKind {
     MissingTexture,
     /// Lines (`l`) and points (`p`): not drawn.
     LinesAndPoints,
+    /// Free-form geometry (`curv`, `surf`, `cstype`, `vp`...): curves and surfaces are not
+    /// tessellated, so not drawn.
+    FreeFormGeometry,
     /// A face with an index out of range, a repeated index or fewer than 3 vertices:
     /// skipped.
     InvalidFace,
@@ -73,6 +76,7 @@ impl WarningKind {
             WarningKind::TexturePathGuessed => "texture not found as written; found as",
             WarningKind::MissingTexture => "texture not found; the material is drawn untextured",
             WarningKind::LinesAndPoints => "lines and points are not drawn; skipped",
+            WarningKind::FreeFormGeometry => "free-form curves and surfaces are not drawn; skipped",
             WarningKind::InvalidFace => "invalid faces skipped",
             WarningKind::EmptyReferenceFields => {
                 "face references with empty fields (`1/`) read as the vertex alone"

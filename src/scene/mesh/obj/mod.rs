@@ -219,7 +219,8 @@ struct Parser<'a> {
     current: Group,
     triangles: usize,
     max_triangles: usize,
-    lines_and_points: usize,
+    /// `l`, `p` and free-form statements: geometry that is not drawn.
+    not_drawn: usize,
     libraries: mtl::Libraries,
 }
 
@@ -248,7 +249,7 @@ fn parse(
         },
         triangles: 0,
         max_triangles,
-        lines_and_points: 0,
+        not_drawn: 0,
         libraries: mtl::Libraries::default(),
     };
     for (n, raw) in text.lines().enumerate() {
@@ -293,12 +294,21 @@ impl Parser<'_> {
                 Ok(())
             }
             "l" | "p" => {
-                self.lines_and_points += 1;
+                self.not_drawn += 1;
                 let kind = WarningKind::LinesAndPoints;
                 self.warnings.add(self.label, kind, Some(line), String::new);
                 Ok(())
             }
-            // Comments, blank lines, `s`, `vp`, curves...: ignored.
+            "vp" | "cstype" | "deg" | "bmat" | "step" | "curv" | "curv2" | "surf" | "parm"
+            | "trim" | "hole" | "scrv" | "sp" | "end" | "con" => {
+                self.not_drawn += 1;
+                let kind = WarningKind::FreeFormGeometry;
+                self.warnings
+                    .add(self.label, kind, Some(line), || kw.to_owned());
+                Ok(())
+            }
+            // Comments, blank lines, smoothing and merging groups, display attributes:
+            // ignored.
             _ => Ok(()),
         }
     }
@@ -489,11 +499,11 @@ impl Parser<'_> {
             ));
         }
         if self.done.is_empty() {
-            let message = if self.lines_and_points > 0 {
+            let message = if self.not_drawn > 0 {
                 format!(
-                    "no triangles: the file has only lines and points ({} l/p statements), \
-                     which are not drawn",
-                    self.lines_and_points
+                    "no triangles: the file has only lines and points or free-form curves and \
+                     surfaces ({} statements), which are not drawn",
+                    self.not_drawn
                 )
             } else if let Some(w) = self
                 .warnings

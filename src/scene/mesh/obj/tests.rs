@@ -169,6 +169,20 @@ fn empty_reference_fields_read_as_the_vertex_alone_with_a_warning() {
 }
 
 #[test]
+fn free_form_geometry_is_skipped_with_a_warning_and_alone_is_refused() {
+    // A Bezier patch as the OBJ specification writes one, beside a triangle.
+    let v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n";
+    let patch = "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm u 0 1\nparm v 0 1\nend\n";
+    let text = format!("{v}f 1 2 3\n{patch}");
+    assert_eq!(one(&text).indices, one(&format!("{v}f 1 2 3\n")).indices);
+    let w = warnings_of(&text);
+    let w = warning(&w, WarningKind::FreeFormGeometry);
+    assert_eq!((w.count, w.first_line, &*w.detail), (6, Some(6), "cstype"));
+    let e = str_err(&format!("{v}{patch}"));
+    assert!(e.contains("no triangles") && e.contains("free-form"), "{e}");
+}
+
+#[test]
 fn faces_referencing_nothing_are_skipped_with_a_warning() {
     let v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1 2 3\n";
     for (face, needle) in [
