@@ -2,7 +2,7 @@
 //! touches an existing one; a reader sees the old file or the whole new one.
 //!
 //! On Linux the bytes go to an anonymous file (`O_TMPFILE`) in the destination's
-//! directory, which is fsynced and only then given a name, with `linkat` from
+//! directory, which is only given a name once complete, with `linkat` from
 //! `/proc/self/fd/N`: straight to the destination when none exists (`linkat` never
 //! replaces a file), otherwise to a temporary `.NAME.PID.N.tmp` that is then renamed onto
 //! the destination. A process killed while writing (a big image takes a while) leaves
@@ -12,8 +12,13 @@
 //!
 //! Where `O_TMPFILE` is unsupported (some filesystems, kernels before 3.11, other systems)
 //! or `/proc` is not mounted, the bytes are written to the named temporary file itself
-//! and renamed, so a kill during the write leaves that file. Either way the directory is
-//! fsynced after the rename, so that the new name is durable too.
+//! and renamed, so a kill during the write leaves that file.
+//!
+//! Nothing is fsynced: the outputs are atomic for readers and against a process that
+//! dies, not durable against a crash of the whole system (as a compiler's or `convert`'s
+//! outputs are not). Every output here can be made again by running the command again,
+//! and an fsync per file waits for the disk: on a busy one it was the slowest step of a
+//! cold `render` (see BENCHMARKS.md, cold start).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -115,26 +120,19 @@ fn write_through(
     bytes: &[u8],
     anonymous: bool,
 ) -> Result<Method> {
-    let method =
-        if anonymous && write_anonymous(dir, path, tmp, bytes).map_err(|e| Error::io(path, e))? {
-            Method::Anonymous
-        } else {
-            write_named(path, tmp, bytes).map_err(|e| Error::io(path, e))?;
-            Method::Named
-        };
-    // The rename is done; a directory that cannot be fsynced changes nothing for the caller.
-    if let Ok(d) = std::fs::File::open(dir) {
-        let _ = d.sync_all();
+    if anonymous && write_anonymous(dir, path, tmp, bytes).map_err(|e| Error::io(path, e))? {
+        Ok(Method::Anonymous)
+    } else {
+        write_named(path, tmp, bytes).map_err(|e| Error::io(path, e))?;
+        Ok(Method::Named)
     }
-    Ok(method)
 }
 
-/// Writes `bytes` to `tmp`, fsyncs and renames it to `path`; removes `tmp` on failure.
+/// Writes `bytes` to `tmp` and renames it to `path`; removes `tmp` on failure.
 fn write_named(path: &Path, tmp: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let result = (|| {
         let mut f = std::fs::File::create(tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
         std::fs::rename(tmp, path)
     })();
     if result.is_err() {
@@ -143,7 +141,7 @@ fn write_named(path: &Path, tmp: &Path, bytes: &[u8]) -> std::io::Result<()> {
     result
 }
 
-/// Writes `bytes` to an anonymous file in `dir`, fsyncs it, and names it `path` (through
+/// Writes `bytes` to an anonymous file in `dir` and names it `path` (through
 /// `tmp` and a rename when `path` exists). `Ok(false)`: anonymous files cannot be made or
 /// named here, nothing was left, use [`write_named`]. On failure nothing is left either.
 #[cfg(any(target_os = "linux", target_os = "android"))]
@@ -165,7 +163,6 @@ fn write_anonymous(dir: &Path, path: &Path, tmp: &Path, bytes: &[u8]) -> std::io
     };
     let mut file = std::fs::File::from(fd);
     file.write_all(bytes)?;
-    file.sync_all()?;
     let link = format!("/proc/self/fd/{}", file.as_raw_fd());
     let name = |to: &Path| rustix::fs::linkat(CWD, link.as_str(), CWD, to, AtFlags::SYMLINK_FOLLOW);
     match name(path) {

@@ -1,6 +1,6 @@
 //! `blinn-phong render A.toml B.toml ... --out-dir DIR` end to end: a bad scene among good
 //! ones, shards that together give the whole set, and outputs byte for byte those of one
-//! `render` per scene.
+//! `render` per scene; `render --timings`, and a cold start's shader cache.
 
 mod common;
 
@@ -202,4 +202,37 @@ fn timings_name_every_phase_of_one_render() {
         image::open(&png).unwrap().into_rgb8().dimensions(),
         (32, 24)
     );
+}
+
+/// A successful command ends with `_exit` (src/main.rs), without the C exit handlers, so
+/// it must not cost the next cold start Mesa's shader cache: a render with an empty cache
+/// directory fills it, and a second render finds everything it needs there (a shader whose
+/// entry the first run's exit lost would be compiled and written again). The default size,
+/// so that encoding the PNG leaves the cache's writer thread its usual time.
+#[test]
+fn the_shader_cache_filled_by_one_render_serves_the_next() {
+    let dir = TempDir::new("shader-cache");
+    let cache = dir.join("mesa");
+    let png = dir.join("c.png");
+    let render = || {
+        let out = Command::new(BIN)
+            .args(["render", "-o", png.to_str().unwrap()])
+            .env("MESA_SHADER_CACHE_DIR", &cache)
+            .env_remove("MESA_SHADER_CACHE_DISABLE")
+            .env_remove("MESA_DISK_CACHE_SINGLE_FILE")
+            .output()
+            .expect("run blinn-phong");
+        assert!(out.status.success(), "{}", stderr(&out));
+        // The entries (Mesa keeps them in subdirectories, beside its index file).
+        let entries: Vec<String> = dir
+            .listing()
+            .into_iter()
+            .filter(|f| f.starts_with("mesa/") && !f.ends_with("/index") && dir.join(f).is_file())
+            .collect();
+        entries
+    };
+    let first = render();
+    assert!(!first.is_empty(), "the render left no shader cache entry");
+    let second = render();
+    assert_eq!(first, second, "the second render compiled shaders again");
 }

@@ -88,20 +88,37 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
     if args.timings {
         return timings(args, scene, frontier.as_ref(), device);
     }
-    let scene = prepare(scene, args, frontier.as_ref())?;
-    let loaded = load_objects(scene)?;
+    let load = || load_objects(prepare(scene, args, frontier.as_ref())?);
+    if args.backend != Backend::Gl {
+        let loaded = load()?;
+        print_fitted(args, &loaded);
+        if args.frames.is_some() {
+            return Err(Error::invalid(
+                "--frames",
+                "a turntable is drawn by --backend gl",
+            ));
+        }
+        let image = Backends::new(device.clone()).render(args.backend, &loaded)?;
+        return output::write_png(&args.output, &image);
+    }
+    // The scene loads while EGL loads the driver and makes the context.
+    let (mut renderer, loaded) = Renderer::new_alongside(device, load)?;
+    print_fitted(args, &loaded);
+    if let Some(frames) = args.frames {
+        return spin(args, frames, &loaded, &mut renderer);
+    }
+    let image = renderer.render(&loaded)?;
+    output::write_png(&args.output, &image)
+}
+
+/// `--verbose`: the fitted camera, as a scene file's tables.
+fn print_fitted(args: &RenderArgs, loaded: &LoadedScene) {
     if args.verbose && loaded.fitted {
         eprint!(
             "# the fitted camera, as a scene file's tables\n{}",
             fit::camera_toml(&loaded.scene)
         );
     }
-    if let Some(frames) = args.frames {
-        return spin(args, frames, &loaded, device);
-    }
-    let mut backends = Backends::new(device.clone());
-    let image = backends.render(args.backend, &loaded)?;
-    output::write_png(&args.output, &image)
 }
 
 /// `render --timings`: one GL render, each phase's time on stderr.
@@ -116,11 +133,13 @@ fn timings(
     }
     let load = || LoadedScene::load(prepare(scene, args, frontier)?);
     let phases = crate::lab::bench::cold::timed_render(device, load, &args.output)?;
-    let total: f64 = phases.iter().map(|(_, d)| d.as_secs_f64()).sum();
-    for (name, d) in &phases {
-        eprintln!("{:>8.2} ms  {name}", d.as_secs_f64() * 1e3);
+    let mut total = 0.0;
+    for phase in &phases {
+        let ms = phase.time.as_secs_f64() * 1e3;
+        total += if phase.alongside { 0.0 } else { ms };
+        eprintln!("{ms:>8.2} ms  {}", phase.name);
     }
-    eprintln!("{:>8.2} ms  in all", total * 1e3);
+    eprintln!("{total:>8.2} ms  in all (the phases on the way to the output)");
     Ok(())
 }
 
@@ -129,21 +148,15 @@ fn spin(
     args: &RenderArgs,
     frames: usize,
     loaded: &LoadedScene,
-    device: &DeviceSelector,
+    renderer: &mut Renderer,
 ) -> Result<()> {
-    if args.backend != Backend::Gl {
-        return Err(Error::invalid(
-            "--frames",
-            "a turntable is drawn by --backend gl",
-        ));
-    }
     let sink = Sink::for_output(&args.output)?;
     let table = if args.plain {
         Turntable::plain(frames)
     } else {
         Turntable::pipelined(frames)
     };
-    let stats = turntable::run(&mut Renderer::new(device)?, loaded, &sink, &table)?;
+    let stats = turntable::run(renderer, loaded, &sink, &table)?;
     eprintln!(
         "{} frames in {:.2} s ({:.1} frames/s)",
         stats.frames,

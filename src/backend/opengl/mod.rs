@@ -78,6 +78,26 @@ impl Renderer {
         Ok(renderer)
     }
 
+    /// Creates a context on the selected device on this thread while `work` (loading the
+    /// scene: it needs no context) runs on another, as a cold start would otherwise wait
+    /// for the one after the other: EGL spends its time loading and initialising the
+    /// driver. `work`'s error is returned first, as if it had run before the context.
+    pub fn new_alongside<T: Send>(
+        device: &DeviceSelector,
+        work: impl FnOnce() -> Result<T> + Send,
+    ) -> Result<(Self, T)> {
+        let (renderer, done) = std::thread::scope(|s| {
+            let worker = s.spawn(work);
+            let renderer = Self::new(device);
+            let done = worker
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            (renderer, done)
+        });
+        let done = done?;
+        Ok((renderer?, done))
+    }
+
     /// A renderer on a context someone else made current (a window's, for the viewer).
     pub(crate) fn from_gl(gl: Arc<glow::Context>) -> Result<Self> {
         let white = Texture::white(&gl)?;

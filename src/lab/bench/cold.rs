@@ -11,26 +11,46 @@ use crate::error::{Error, Result};
 use crate::gl::{ColorFormat, DeviceSelector};
 use crate::scene::load::LoadedScene;
 
-/// Renders the scene `load` gives into the PNG `output`, timing each phase in order:
-/// context creation (device enumeration included), scene and mesh loading, shader
-/// compilation (only the variants the scene uses), upload, drawing (to `glFinish`),
-/// readback, PNG encoding, writing.
+/// One phase of [`timed_render`].
+pub(crate) struct Phase {
+    pub name: &'static str,
+    pub time: Duration,
+    /// Ran on another thread during an earlier phase: not on the way to the output, so
+    /// not counted in the total.
+    pub alongside: bool,
+}
+
+/// Renders the scene `load` gives into the PNG `output` as `render` does, timing each
+/// phase in order: context creation (device enumeration included) with the scene and mesh
+/// loading on another thread meanwhile (timed there, apart), shader compilation (only the
+/// variants the scene uses), upload, drawing (to `glFinish`), readback, PNG encoding,
+/// writing.
 pub(crate) fn timed_render(
     device: &DeviceSelector,
-    load: impl FnOnce() -> Result<LoadedScene>,
+    load: impl FnOnce() -> Result<LoadedScene> + Send,
     output: &Path,
-) -> Result<Vec<(&'static str, Duration)>> {
+) -> Result<Vec<Phase>> {
     let mut phases = Vec::new();
     let mut clock = Instant::now();
-    let mut lap = |name: &'static str, phases: &mut Vec<(&'static str, Duration)>| {
+    let mut lap = |name: &'static str, phases: &mut Vec<Phase>| {
         let now = Instant::now();
-        phases.push((name, now - clock));
+        phases.push(Phase {
+            name,
+            time: now - clock,
+            alongside: false,
+        });
         clock = now;
     };
-    let mut renderer = Renderer::new(device)?;
+    let (mut renderer, (scene, loading)) = Renderer::new_alongside(device, || {
+        let start = Instant::now();
+        load().map(|scene| (scene, start.elapsed()))
+    })?;
     lap("context creation", &mut phases);
-    let scene = load()?;
-    lap("scene and mesh loading", &mut phases);
+    phases.push(Phase {
+        name: "scene and mesh loading (on another thread, during context creation)",
+        time: loading,
+        alongside: true,
+    });
     renderer.build_programs(&scene)?;
     lap("shader compilation", &mut phases);
     let gpu = renderer.upload(&scene, ColorFormat::Rgba8)?;
@@ -47,6 +67,6 @@ pub(crate) fn timed_render(
     })?;
     lap("PNG encoding", &mut phases);
     crate::output::write_atomically(output, &bytes)?;
-    lap("writing (atomic, fsync)", &mut phases);
+    lap("writing (atomic rename)", &mut phases);
     Ok(phases)
 }
