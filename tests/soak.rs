@@ -251,7 +251,7 @@ fn writing_in(pid: u32, dir: &Path) -> bool {
 ///
 /// Each round watches the render's open files in /proc and, once it holds a file open in
 /// the output directory, kills it after one of several delays, so that kills land at
-/// several points of the write and fsync (or after them). At least one kill must land
+/// several points of the write (or after it). At least one kill must land
 /// while that file was still open, or the test proves nothing.
 #[test]
 fn killed_while_writing_leaves_no_partial_output_nor_temporary_file() {

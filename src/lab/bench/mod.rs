@@ -371,7 +371,7 @@ pub(crate) fn turntable_suite(
         t.push_str(&format!(
             "\nPer frame (PNG), each measured alone: render {render_ms:.2} ms (turn + draw + \
              glFinish), read {read_ms:.2} ms (glReadPixels into memory), encode + write \
-             {encode_ms:.2} ms (RGB conversion, PNG encoding, write, fsync, rename). Plain loop \
+             {encode_ms:.2} ms (RGB conversion, PNG encoding, write, rename). Plain loop \
              bound: {:.1} frames/s (1 / (render + read + encode)). Pipelined bounds on {cores} \
              cores: {ideal:.1} frames/s if rendering left the cores to the encoders \
              (1 / max(render + read, encode / cores)), {busy:.1} frames/s if rendering kept \
@@ -395,12 +395,10 @@ pub(crate) fn turntable_suite(
          {} worker threads, writing each PNG (or quantizing each GIF frame, the GIF being \
          written in order by another thread) while the next frames render. Measured by \
          `blinn-phong bench --suite turntable`, both loops alternating in one run (median \
-         of 5 runs each for PNGs). Each PNG is written as `render` writes it: to a temporary \
-         file, fsync, rename. The plain loop waits for that fsync every frame and the \
-         pipelined loop overlaps it with rendering, so the speed-up grows with the disk's \
-         fsync latency at the time (other work writing to the disk makes it larger); with \
-         the disk idle the bound is the CPU: llvmpipe renders on both cores, so on 2 cores \
-         the pipelined loop can at best share them between rendering and encoding.\n\n{table}",
+         of 5 runs each for PNGs). Each PNG is written as `render` writes it: to an anonymous \
+         file, then named (an atomic rename, no fsync). The bound is the CPU: llvmpipe \
+         renders on both cores, so on 2 cores the pipelined loop can at best share them \
+         between rendering and encoding.\n\n{table}",
         size.0,
         size.1,
         crate::backend::opengl::turntable::Turntable::pipelined(frames).encoders,
@@ -509,8 +507,7 @@ pub(crate) fn targets_suite(
          when it keeps both busy the pipelined loop can only add the encoders' work to the \
          same cores, at best cores x (render + read + encode) / (cores x (render + read) + \
          encode), about 1.4x with this scene's times (see Batch throughput); the measured \
-         speed-up is higher where llvmpipe leaves a core idle (vertex processing, setup) and \
-         where the fsync of each PNG waits on the disk. More cores raise the ratio; a \
+         speed-up is higher where llvmpipe leaves a core idle (vertex processing, setup). More cores raise the ratio; a \
          cheaper encoder speeds up both loops and lowers it. The pipeline already overlaps \
          every stage (readback, encoding, writing).\n";
     write_file(out, "targets-note.md", note)?;
