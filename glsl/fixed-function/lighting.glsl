@@ -2,7 +2,12 @@
 // eye space, written after Mesa's fixed-function vertex program (src/mesa/main/
 // ffvertex_prog.c), which the legacy backend runs. The loader puts this file after
 // `#version` and the variant's #defines (LIGHT_COUNT, SHADING_*, USE_TEXTURE,
-// USE_VERTEX_COLOR).
+// USE_VERTEX_COLOR, and the state the scene enables: USE_SPOT, USE_ATTENUATION,
+// LOCAL_VIEWER, TWO_SIDED, SEPARATE_SPECULAR, NORMALIZE, RESCALE_NORMAL).
+// As Mesa generates its program for the enabled state only, a variant holds the code of
+// what its scene uses: without USE_SPOT every light's cutoff is 180 (no cone), without
+// USE_ATTENUATION every positional light's attenuation is (1, 0, 0), and the code each
+// of them skips would multiply by 1.
 // src/reference/ mirrors these functions name by name, in this order.
 //
 //     c = e_cm + a_cm * a_cs
@@ -43,19 +48,17 @@ uniform vec3 u_lightHalfVector[LIGHT_COUNT];
 uniform vec3 u_lightAmbientIntensity[LIGHT_COUNT];
 uniform vec3 u_lightDiffuseIntensity[LIGHT_COUNT];
 uniform vec3 u_lightSpecularIntensity[LIGHT_COUNT];
-// k_c, k_l, k_q
+// k_c, k_l, k_q (USE_ATTENUATION only)
 uniform vec3 u_lightAttenuation[LIGHT_COUNT];
 // unit eye-space spot direction, exponent, cutoff in degrees (180: no cone), cos(cutoff)
+// (USE_SPOT only)
 uniform vec3 u_lightSpotDirection[LIGHT_COUNT];
 uniform float u_lightSpotExponent[LIGHT_COUNT];
 uniform float u_lightSpotCutoff[LIGHT_COUNT];
 uniform float u_lightSpotCosCutoff[LIGHT_COUNT];
 
-// the light model
+// the light model (the rest of it is LOCAL_VIEWER, TWO_SIDED and SEPARATE_SPECULAR)
 uniform vec3 u_globalAmbient;
-uniform bool u_localViewer;
-uniform bool u_twoSided;
-uniform bool u_separateSpecular;
 
 // the front material
 uniform vec3 u_matEmission;
@@ -64,17 +67,16 @@ uniform vec3 u_matDiffuseReflectance;
 uniform vec3 u_matSpecularReflectance;
 uniform float u_matShininess;
 
-// the back material (two-sided lighting)
+// the back material (TWO_SIDED only)
 uniform vec3 u_backMatEmission;
 uniform vec3 u_backMatAmbientReflectance;
 uniform vec3 u_backMatDiffuseReflectance;
 uniform vec3 u_backMatSpecularReflectance;
 uniform float u_backMatShininess;
 
-// normals: the inverse-transpose of the modelview's upper 3x3; 0 = used as transformed,
-// 1 = GL_RESCALE_NORMAL (times u_normalScale), 2 = GL_NORMALIZE
+// normals: the inverse-transpose of the modelview's upper 3x3, then used as transformed,
+// or GL_RESCALE_NORMAL (RESCALE_NORMAL: times u_normalScale), or GL_NORMALIZE (NORMALIZE)
 uniform mat3 u_normalMat;
-uniform int u_normalMode;
 uniform float u_normalScale;
 
 // v / |v| as Mesa computes it: v * rsq(v . v)
@@ -87,11 +89,13 @@ vec3 normalizeRsq(vec3 v)
 vec3 eyeNormal(vec3 normal)
 {
     vec3 n = u_normalMat * normal;
-    if (u_normalMode == 2)
-        return normalizeRsq(n);
-    if (u_normalMode == 1)
-        return n * u_normalScale;
+#if defined(NORMALIZE)
+    return normalizeRsq(n);
+#elif defined(RESCALE_NORMAL)
+    return n * u_normalScale;
+#else
     return n;
+#endif
 }
 
 // Mesa's LIT: the factors of the ambient, diffuse and specular terms of one light
@@ -107,16 +111,20 @@ vec3 lit(float NdotL, float NdotH, float shininess)
 float attenuation(int i, vec3 VP, float invDistance)
 {
     float att = 1.0;
+#if defined(USE_SPOT)
     if (u_lightSpotCutoff[i] != 180.0)
     {
         float spot = dot(-VP, u_lightSpotDirection[i]);
         att = u_lightSpotCosCutoff[i] < spot ? pow(spot, u_lightSpotExponent[i]) : 0.0;
     }
+#endif
+#if defined(USE_ATTENUATION)
     if (u_lightPosition[i].w != 0.0 && u_lightAttenuation[i] != vec3(1.0, 0.0, 0.0))
     {
         float d = 1.0 / invDistance;
         att = (1.0 / dot(vec3(1.0, d, d * d), u_lightAttenuation[i])) * att;
     }
+#endif
     return att;
 }
 
@@ -128,16 +136,17 @@ void lightSide(int i, float NdotL, float NdotH, float att, vec3 ambient, vec3 di
     primary += l.x * (u_lightAmbientIntensity[i] * ambient);
     primary += l.y * (u_lightDiffuseIntensity[i] * diffuse);
     vec3 s = l.z * (u_lightSpecularIntensity[i] * specular);
-    if (u_separateSpecular)
-        secondary += s;
-    else
-        primary += s;
+#if defined(SEPARATE_SPECULAR)
+    secondary += s;
+#else
+    primary += s;
+#endif
 }
 
 // the lit colours of one vertex at eyePosition with the eye-space normal N and the vertex
 // colour (read under USE_VERTEX_COLOR only), clamped: front and back, primary (alpha: the
-// diffuse alpha, 1) and secondary (zero under GL_SINGLE_COLOR); the back colours are zero
-// unless two-sided lighting is on
+// diffuse alpha, 1) and secondary (zero unless SEPARATE_SPECULAR); the back colours are
+// zero unless TWO_SIDED
 void lightVertex(vec3 eyePosition, vec3 N, vec3 color, out vec4 frontPrimary,
                  out vec3 frontSecondary, out vec4 backPrimary, out vec3 backSecondary)
 {
@@ -149,9 +158,14 @@ void lightVertex(vec3 eyePosition, vec3 N, vec3 color, out vec4 frontPrimary,
 #endif
     vec3 front0 = u_matEmission + u_globalAmbient * ambient;
     vec3 front1 = vec3(0.0);
-    vec3 back0 = u_backMatEmission + u_globalAmbient * backAmbient;
+    vec3 back0 = vec3(0.0);
     vec3 back1 = vec3(0.0);
+#if defined(TWO_SIDED)
+    back0 = u_backMatEmission + u_globalAmbient * backAmbient;
+#endif
+#if defined(LOCAL_VIEWER)
     vec3 eyeHat = normalizeRsq(eyePosition);
+#endif
     for (int i = 0; i < LIGHT_COUNT; ++i)
     {
         vec4 P = u_lightPosition[i];
@@ -164,20 +178,23 @@ void lightVertex(vec3 eyePosition, vec3 N, vec3 color, out vec4 frontPrimary,
             VP *= invDistance;
         }
         float att = attenuation(i, VP, invDistance);
+#if defined(LOCAL_VIEWER)
+        vec3 H = normalizeRsq(VP - eyeHat);
+#else
         vec3 H;
-        if (u_localViewer)
-            H = normalizeRsq(VP - eyeHat);
-        else if (P.w == 0.0)
+        if (P.w == 0.0)
             H = u_lightHalfVector[i];
         else
             H = normalizeRsq(VP + vec3(0.0, 0.0, 1.0));
+#endif
         float NdotL = dot(N, VP);
         float NdotH = dot(N, H);
         lightSide(i, NdotL, NdotH, att, ambient, diffuse, u_matSpecularReflectance,
                   u_matShininess, front0, front1);
-        if (u_twoSided)
-            lightSide(i, -NdotL, -NdotH, att, backAmbient, backDiffuse,
-                      u_backMatSpecularReflectance, u_backMatShininess, back0, back1);
+#if defined(TWO_SIDED)
+        lightSide(i, -NdotL, -NdotH, att, backAmbient, backDiffuse,
+                  u_backMatSpecularReflectance, u_backMatShininess, back0, back1);
+#endif
     }
     frontPrimary = vec4(clamp(front0, 0.0, 1.0), 1.0);
     frontSecondary = clamp(front1, 0.0, 1.0);

@@ -1,7 +1,8 @@
 // Fixed-function fragment shader: the texture environment GL_MODULATE (the texture
-// multiplies the primary colour), then the secondary colour added on top (zero under
-// GL_SINGLE_COLOR, so that there the texture multiplies the specular term too). Under
-// two-sided lighting back faces take the back colours. SHADING_PHONG evaluates the same
+// multiplies the primary colour), then the secondary colour added on top
+// (SEPARATE_SPECULAR only: under GL_SINGLE_COLOR the primary colour holds the specular
+// term, so that the texture multiplies it too). Under two-sided lighting (TWO_SIDED) back
+// faces take the back colours. SHADING_PHONG evaluates the same
 // equation per fragment from the interpolated eye position and renormalized normal (no
 // fixed-function pipeline does that; the legacy backend refuses it).
 
@@ -18,10 +19,16 @@ in vec3 v_normal;
 in vec3 v_color;
 #endif
 #else
-SHADED in vec4 v_frontPrimary;
+SHADED in vec3 v_frontPrimary;
+#if defined(SEPARATE_SPECULAR)
 SHADED in vec3 v_frontSecondary;
-SHADED in vec4 v_backPrimary;
+#endif
+#if defined(TWO_SIDED)
+SHADED in vec3 v_backPrimary;
+#if defined(SEPARATE_SPECULAR)
 SHADED in vec3 v_backSecondary;
+#endif
+#endif
 #endif
 
 #if defined(USE_TEXTURE)
@@ -46,13 +53,26 @@ void main(void)
     lightVertex(v_eyePosition, normalizeRsq(v_normal), vertexColor, frontPrimary, frontSecondary,
                 backPrimary, backSecondary);
 #else
-    vec4 frontPrimary = v_frontPrimary;
-    vec3 frontSecondary = v_frontSecondary;
-    vec4 backPrimary = v_backPrimary;
-    vec3 backSecondary = v_backSecondary;
+    vec4 frontPrimary = vec4(v_frontPrimary, 1.0);
+    vec3 frontSecondary = vec3(0.0);
+    vec4 backPrimary = vec4(0.0);
+    vec3 backSecondary = vec3(0.0);
+#if defined(SEPARATE_SPECULAR)
+    frontSecondary = v_frontSecondary;
+#endif
+#if defined(TWO_SIDED)
+    backPrimary = vec4(v_backPrimary, 1.0);
+#if defined(SEPARATE_SPECULAR)
+    backSecondary = v_backSecondary;
+#endif
+#endif
 #endif
 
-    bool back = u_twoSided && !gl_FrontFacing;
+#if defined(TWO_SIDED)
+    bool back = !gl_FrontFacing;
+#else
+    bool back = false;
+#endif
     vec4 primary = back ? backPrimary : frontPrimary;
     vec3 secondary = back ? backSecondary : frontSecondary;
 
@@ -61,6 +81,8 @@ void main(void)
 #else
     vec4 color = primary;
 #endif
+#if defined(SEPARATE_SPECULAR)
     color.rgb += secondary;
+#endif
     resultingColor = color;
 }

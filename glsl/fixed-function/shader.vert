@@ -3,7 +3,9 @@
 // product, normal by n M^-1) and lights the vertex (SHADING_GOURAUD, SHADING_FLAT: the
 // `flat` varyings take the provoking, i.e. last, vertex's colours, which is what
 // glShadeModel(GL_FLAT) does); SHADING_PHONG passes eye position and normal (and the
-// USE_VERTEX_COLOR colour) on instead.
+// USE_VERTEX_COLOR colour) on instead. Only the colours the fragment shader can use are
+// passed on: the secondary ones under SEPARATE_SPECULAR, the back ones under TWO_SIDED;
+// the primary colours' alpha is always 1, so they travel as RGB.
 
 #if defined(SHADING_FLAT)
 #define SHADED flat
@@ -31,10 +33,16 @@ out vec3 v_normal;
 out vec3 v_color;
 #endif
 #else
-SHADED out vec4 v_frontPrimary;
+SHADED out vec3 v_frontPrimary;
+#if defined(SEPARATE_SPECULAR)
 SHADED out vec3 v_frontSecondary;
-SHADED out vec4 v_backPrimary;
+#endif
+#if defined(TWO_SIDED)
+SHADED out vec3 v_backPrimary;
+#if defined(SEPARATE_SPECULAR)
 SHADED out vec3 v_backSecondary;
+#endif
+#endif
 #endif
 
 void main(void)
@@ -54,8 +62,20 @@ void main(void)
     v_color = vertexColor;
 #endif
 #else
-    lightVertex(eyePosition.xyz, normal, vertexColor, v_frontPrimary, v_frontSecondary,
-                v_backPrimary, v_backSecondary);
+    vec4 frontPrimary, backPrimary;
+    vec3 frontSecondary, backSecondary;
+    lightVertex(eyePosition.xyz, normal, vertexColor, frontPrimary, frontSecondary,
+                backPrimary, backSecondary);
+    v_frontPrimary = frontPrimary.rgb;
+#if defined(SEPARATE_SPECULAR)
+    v_frontSecondary = frontSecondary;
+#endif
+#if defined(TWO_SIDED)
+    v_backPrimary = backPrimary.rgb;
+#if defined(SEPARATE_SPECULAR)
+    v_backSecondary = backSecondary;
+#endif
+#endif
 #endif
 
 #if defined(USE_TEXTURE)

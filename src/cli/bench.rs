@@ -55,6 +55,8 @@ enum Suite {
     Turntable,
     /// The targets, each measured.
     Targets,
+    /// Only the targets' fixed-function row: the shader set against Mesa's pipeline.
+    FixedFunction,
 }
 
 pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
@@ -76,6 +78,7 @@ pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
         Suite::Sweep => return sweep(args, r),
         Suite::Skips => print!("{}", lab::skips_suite(r, quick, out)?),
         Suite::Targets => print!("{}", lab::targets_suite(r, quick, out)?),
+        Suite::FixedFunction => print!("{}", lab::fixed_function_suite(r, quick)?),
         Suite::Turntable => print!("{}", lab::turntable_suite(r, quick, out)?),
         Suite::Scaling => print!("{}", lab::scaling_suite(r, quick, out)?),
     }

@@ -205,9 +205,12 @@ impl Variant {
             ShaderSet::Corrected => {
                 Variant::Corrected(corrected::Key::for_object(options, lights, object, skips)?)
             }
-            ShaderSet::FixedFunction => {
-                Variant::FixedFunction(fixed_function::Key::for_object(options, lights, object)?)
-            }
+            ShaderSet::FixedFunction => Variant::FixedFunction(fixed_function::Key::for_object(
+                options,
+                lights,
+                &scene.scene.lighting,
+                object,
+            )?),
         })
     }
 
@@ -426,7 +429,8 @@ impl Variant {
     /// Every variant the renderer can build: the tutorial and corrected sets with three
     /// shading models (flat by both methods), both reflection models and each set's own
     /// options; then the fixed-function set's three shading models with 1 and 8 lights,
-    /// untextured and textured.
+    /// untextured and textured, without and with vertex colours, each with OpenGL's
+    /// default state and with every feature on.
     pub(crate) fn all() -> Vec<Variant> {
         let mut out = Vec::new();
         for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
@@ -626,8 +630,9 @@ mod tests {
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
         // Tutorial 96 (4 shadings x 2 reflections x point/directional x 3 terms x without
-        // and with vertex colours), corrected 136 (8 x 16, and 8 coloured), fixed-function 24.
-        assert_eq!(all.len(), 256);
+        // and with vertex colours), corrected 136 (8 x 16, and 8 coloured), fixed-function 48
+        // (24, each with OpenGL's default state and with every feature on).
+        assert_eq!(all.len(), 280);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

@@ -501,10 +501,7 @@ pub(crate) fn targets_suite(
     let exe = std::env::current_exe().map_err(|e| crate::Error::io("the running program", e))?;
     rows.push(throughput::batch_target(&exe, quick)?);
     rows.push(fixed::target(renderer, size, quick)?);
-    let mut t = String::from("| target | measured | |\n|---|---|---|\n");
-    for (target, measured, verdict) in &rows {
-        t.push_str(&format!("| {target} | {measured} | {verdict} |\n"));
-    }
+    let t = target_table(&rows);
     let note = "The turntable's speed-up is bounded on 2 cores: llvmpipe renders on both, so \
          when it keeps both busy the pipelined loop can only add the encoders' work to the \
          same cores, at best cores x (render + read + encode) / (cores x (render + read) + \
@@ -516,6 +513,21 @@ pub(crate) fn targets_suite(
     write_file(out, "targets-note.md", note)?;
     write_file(out, "targets.md", &t)?;
     Ok(t)
+}
+
+/// `bench --suite fixed-function`: the targets' fixed-function row alone, at the same size.
+pub(crate) fn fixed_function_suite(renderer: &mut Renderer, quick: bool) -> Result<String> {
+    let size = if quick { (256, 192) } else { (1024, 768) };
+    Ok(target_table(&[fixed::target(renderer, size, quick)?]))
+}
+
+/// The Markdown table of target rows.
+fn target_table(rows: &[TargetRow]) -> String {
+    let mut t = String::from("| target | measured | |\n|---|---|---|\n");
+    for (target, measured, verdict) in rows {
+        t.push_str(&format!("| {target} | {measured} | {verdict} |\n"));
+    }
+    t
 }
 
 /// Phong shading with both reflection models on the bunny at `size`: 60 frames/s.

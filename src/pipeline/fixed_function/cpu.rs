@@ -2,9 +2,11 @@
 //! mains of shader.vert and shader.frag, function by function and in the same order, so
 //! that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
 //!
-//! The `#define`s of the variant (SHADING_*, USE_TEXTURE, USE_VERTEX_COLOR, LIGHT_COUNT) are the fields of
-//! [`Defines`] (LIGHT_COUNT is the length of [`Program::lights`]); the uniforms are the
-//! fields of [`Program`], named after them, with the f32 values the GL renderer sends.
+//! The `#define`s of the variant (SHADING_*, USE_TEXTURE, USE_VERTEX_COLOR, USE_SPOT,
+//! USE_ATTENUATION, LOCAL_VIEWER, TWO_SIDED, SEPARATE_SPECULAR, NORMALIZE, RESCALE_NORMAL,
+//! LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
+//! [`Program::lights`]); the uniforms are the fields of [`Program`], named after them, with
+//! the f32 values the GL renderer sends.
 //!
 //! Two-sided lighting: the GLSL picks the back colours in the fragment shader by
 //! `gl_FrontFacing`; the reference rasterizer's fragment stage has no facing, so this
@@ -22,6 +24,7 @@ use crate::pipeline::cpu::{Shader, VertexInput, get2, get3, put2, put3};
 use crate::pipeline::fixed_function::{
     FixedFunctionLight, FixedFunctionMatrices, FixedFunctionModel, Key,
 };
+use crate::scene::NormalMode;
 use crate::scene::frame::FrameUniforms;
 use crate::scene::lighting::ShadingModel;
 use crate::scene::load::LoadedObject;
@@ -35,6 +38,18 @@ pub(crate) struct Defines {
     pub use_texture: bool,
     /// USE_VERTEX_COLOR: `i_color` is both faces' ambient and diffuse reflectance.
     pub use_vertex_color: bool,
+    /// USE_SPOT: the spot test.
+    pub use_spot: bool,
+    /// USE_ATTENUATION: distance attenuation.
+    pub use_attenuation: bool,
+    /// LOCAL_VIEWER.
+    pub local_viewer: bool,
+    /// TWO_SIDED.
+    pub two_sided: bool,
+    /// SEPARATE_SPECULAR.
+    pub separate_specular: bool,
+    /// NORMALIZE (`NormalMode::Normalize`), RESCALE_NORMAL (`NormalMode::Rescale`).
+    pub normals: NormalMode,
 }
 
 /// Light `i`'s uniforms: element `i` of each uniform array.
@@ -87,20 +102,12 @@ pub(crate) struct Program {
     pub mvp: DMat4,
     /// `u_normalMat`.
     pub normal: DMat3,
-    /// `u_normalMode`.
-    pub normal_mode: i32,
     /// `u_normalScale`.
     pub normal_scale: f64,
     /// The light arrays; LIGHT_COUNT is their length.
     pub lights: Vec<Light>,
     /// `u_globalAmbient`.
     pub global_ambient: DVec3,
-    /// `u_localViewer`.
-    pub local_viewer: bool,
-    /// `u_twoSided`.
-    pub two_sided: bool,
-    /// `u_separateSpecular`.
-    pub separate_specular: bool,
     /// The front material.
     pub front: Material,
     /// The back material.
@@ -151,11 +158,16 @@ pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -
             shading: key.shading,
             use_texture: key.textured,
             use_vertex_color: key.colored,
+            use_spot: key.spot,
+            use_attenuation: key.attenuation,
+            local_viewer: key.local_viewer,
+            two_sided: key.two_sided,
+            separate_specular: key.separate_specular,
+            normals: key.normals,
         },
         model_view: DMat4::from_cols_array(&m.modelview.map(f64::from)),
         mvp: DMat4::from_cols_array(&m.mvp.map(f64::from)),
         normal: DMat3::from_cols_array(&m.normal.map(f64::from)),
-        normal_mode: model.normal_mode(),
         normal_scale: f64::from(m.normal_scale),
         lights: FixedFunctionLight::all(frame)
             .iter()
@@ -174,9 +186,6 @@ pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -
             })
             .collect(),
         global_ambient: f(model.global_ambient),
-        local_viewer: model.local_viewer,
-        two_sided: model.two_sided,
-        separate_specular: model.separate_specular,
         front: side(&material),
         back: side(&object.material.back),
         diffuse_texture: crate::pipeline::cpu::diffuse_texture(object),
@@ -203,10 +212,10 @@ impl Program {
     /// GLSL: `eyeNormal`.
     fn eye_normal(&self, normal: DVec3) -> DVec3 {
         let n = self.normal * normal;
-        match self.normal_mode {
-            2 => normalize_rsq(n),
-            1 => n * self.normal_scale,
-            _ => n,
+        match self.defines.normals {
+            NormalMode::Normalize => normalize_rsq(n),
+            NormalMode::Rescale => n * self.normal_scale,
+            NormalMode::None => n,
         }
     }
 }
@@ -229,7 +238,7 @@ impl Program {
     fn attenuation(&self, i: usize, vp: DVec3, inv_distance: f64) -> f64 {
         let l = &self.lights[i];
         let mut att = 1.0;
-        if l.spot_cutoff != 180.0 {
+        if self.defines.use_spot && l.spot_cutoff != 180.0 {
             let spot = (-vp).dot(l.spot_direction);
             att = if l.spot_cos_cutoff < spot {
                 spot.powf(l.spot_exponent)
@@ -237,7 +246,10 @@ impl Program {
                 0.0
             };
         }
-        if l.position.w != 0.0 && l.attenuation != DVec3::new(1.0, 0.0, 0.0) {
+        if self.defines.use_attenuation
+            && l.position.w != 0.0
+            && l.attenuation != DVec3::new(1.0, 0.0, 0.0)
+        {
             let d = 1.0 / inv_distance;
             att *= 1.0 / DVec3::new(1.0, d, d * d).dot(l.attenuation);
         }
@@ -259,7 +271,7 @@ impl Program {
         colours.0 += l.x * (light.ambient_intensity * material.ambient_reflectance);
         colours.0 += l.y * (light.diffuse_intensity * material.diffuse_reflectance);
         let s = l.z * (light.specular_intensity * material.specular_reflectance);
-        if self.separate_specular {
+        if self.defines.separate_specular {
             colours.1 += s;
         } else {
             colours.0 += s;
@@ -282,10 +294,11 @@ impl Program {
             f.emission + self.global_ambient * f.ambient_reflectance,
             DVec3::ZERO,
         );
-        let mut back = (
-            b.emission + self.global_ambient * b.ambient_reflectance,
-            DVec3::ZERO,
-        );
+        let mut back = (DVec3::ZERO, DVec3::ZERO);
+        if self.defines.two_sided {
+            back.0 = b.emission + self.global_ambient * b.ambient_reflectance;
+        }
+        // Read under LOCAL_VIEWER only.
         let eye_hat = normalize_rsq(eye_position);
         for i in 0..self.lights.len() {
             let p = self.lights[i].position;
@@ -297,7 +310,7 @@ impl Program {
                 vp *= inv_distance;
             }
             let att = self.attenuation(i, vp, inv_distance);
-            let h = if self.local_viewer {
+            let h = if self.defines.local_viewer {
                 normalize_rsq(vp - eye_hat)
             } else if p.w == 0.0 {
                 self.lights[i].half_vector
@@ -307,7 +320,7 @@ impl Program {
             let n_dot_l = n.dot(vp);
             let n_dot_h = n.dot(h);
             self.light_side(i, n_dot_l, n_dot_h, att, f, &mut front);
-            if self.two_sided {
+            if self.defines.two_sided {
                 self.light_side(i, -n_dot_l, -n_dot_h, att, b, &mut back);
             }
         }
@@ -390,7 +403,7 @@ impl Shader for Program {
                 };
                 put3(front, slot::V_FRONT_PRIMARY, front0);
                 put3(front, slot::V_FRONT_SECONDARY, front1);
-                if self.two_sided {
+                if self.defines.two_sided {
                     put3(back, slot::V_BACK_PRIMARY, back0);
                     put3(back, slot::V_BACK_SECONDARY, back1);
                 }
@@ -403,7 +416,7 @@ impl Shader for Program {
     }
 
     fn has_geometry_shader(&self) -> bool {
-        self.two_sided
+        self.defines.two_sided
     }
 
     fn geometry(&self, input: &[ClipVertex; 3]) -> [ClipVertex; 3] {
@@ -422,7 +435,7 @@ impl Shader for Program {
                     DVec3::ONE
                 };
                 let (front0, front1, back0, back1) = self.light_vertex(eye_position, normal, color);
-                let back = self.two_sided && flat[slot::BACK_FACING] != 0.0;
+                let back = self.defines.two_sided && flat[slot::BACK_FACING] != 0.0;
                 if back {
                     (back0, back1)
                 } else {
@@ -443,7 +456,11 @@ impl Shader for Program {
         } else {
             primary
         };
-        color + secondary
+        if self.defines.separate_specular {
+            color + secondary
+        } else {
+            color
+        }
     }
 }
 

@@ -31,7 +31,10 @@ pub(super) const FAMILY: Family = Family {
 };
 
 /// What selects a fixed-function-set program. Blinn-Phong is the pipeline's only specular
-/// term, and flat shading is the provoking vertex's colour (no flat method).
+/// term, and flat shading is the provoking vertex's colour (no flat method). As Mesa
+/// generates its fixed-function vertex program for the state that is enabled, the key
+/// holds the light model and which light features the scene uses, so that a program
+/// carries no code its scene cannot reach.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(crate) struct Key {
     /// SHADING_*.
@@ -43,20 +46,43 @@ pub(crate) struct Key {
     /// USE_VERTEX_COLOR: the mesh's colours are both faces' ambient and diffuse
     /// reflectance (`GL_COLOR_MATERIAL`, `GL_AMBIENT_AND_DIFFUSE`), the material's unused.
     pub colored: bool,
+    /// USE_SPOT: some light has a cone (a cutoff other than 180 degrees).
+    pub spot: bool,
+    /// USE_ATTENUATION: some positional light's attenuation is other than `(1, 0, 0)`.
+    pub attenuation: bool,
+    /// LOCAL_VIEWER: `GL_LIGHT_MODEL_LOCAL_VIEWER`.
+    pub local_viewer: bool,
+    /// TWO_SIDED: `GL_LIGHT_MODEL_TWO_SIDE`, the back material on back faces.
+    pub two_sided: bool,
+    /// SEPARATE_SPECULAR: `GL_SEPARATE_SPECULAR_COLOR`, the secondary colours.
+    pub separate_specular: bool,
+    /// NORMALIZE or RESCALE_NORMAL (neither for [`NormalMode::None`]).
+    pub normals: NormalMode,
 }
 
 impl Key {
-    /// The key that draws `object` under `options` with `lights`.
+    /// The key that draws `object` under `options` with `lights` and the light model of
+    /// `lighting`.
     pub(crate) fn for_object(
         options: &RenderOptions,
         lights: &[Light],
+        lighting: &Lighting,
         object: &LoadedObject,
     ) -> Result<Key> {
+        let model = FixedFunctionModel::new(lighting);
         Ok(Key {
             shading: options.shading,
             lights: LightCount::new(lights.len())?,
             textured: object.texture.is_some(),
             colored: object.mesh.colors.is_some(),
+            spot: lights.iter().any(Light::is_spot),
+            attenuation: lights
+                .iter()
+                .any(|l| !l.is_directional() && l.is_attenuated()),
+            local_viewer: model.local_viewer,
+            two_sided: model.two_sided,
+            separate_specular: model.separate_specular,
+            normals: model.normals,
         })
     }
 
@@ -67,6 +93,13 @@ impl Key {
             Define::Int("LIGHT_COUNT", self.lights.get() as u32),
             Define::Bool("USE_TEXTURE", self.textured),
             Define::Bool("USE_VERTEX_COLOR", self.colored),
+            Define::Bool("USE_SPOT", self.spot),
+            Define::Bool("USE_ATTENUATION", self.attenuation),
+            Define::Bool("LOCAL_VIEWER", self.local_viewer),
+            Define::Bool("TWO_SIDED", self.two_sided),
+            Define::Bool("SEPARATE_SPECULAR", self.separate_specular),
+            Define::Bool("NORMALIZE", self.normals == NormalMode::Normalize),
+            Define::Bool("RESCALE_NORMAL", self.normals == NormalMode::Rescale),
         ]
     }
 
@@ -84,12 +117,49 @@ impl Key {
         if self.colored {
             n += "-col";
         }
+        for (on, tag) in [
+            (self.spot, "-spot"),
+            (self.attenuation, "-att"),
+            (self.local_viewer, "-local"),
+            (self.two_sided, "-2side"),
+            (self.separate_specular, "-sep"),
+            (self.normals == NormalMode::Normalize, "-normalize"),
+            (self.normals == NormalMode::Rescale, "-rescale"),
+        ] {
+            if on {
+                n += tag;
+            }
+        }
         n
     }
 
     /// Three shading models x 1 and 8 lights x untextured and textured x without and with
-    /// vertex colours.
+    /// vertex colours, each with the state of OpenGL's defaults (no spot, no attenuation,
+    /// infinite viewer, one side, single colour, normals as transformed) and with every
+    /// feature on (normalized with 8 lights, rescaled with 1), so that both sides of every
+    /// `#if` compile in each combination.
     pub(crate) fn all() -> impl Iterator<Item = Key> {
+        Self::bases().flat_map(|base| {
+            let normals = if base.lights == LightCount::MAX {
+                NormalMode::Normalize
+            } else {
+                NormalMode::Rescale
+            };
+            let general = Key {
+                spot: true,
+                attenuation: true,
+                local_viewer: true,
+                two_sided: true,
+                separate_specular: true,
+                normals,
+                ..base
+            };
+            [base, general]
+        })
+    }
+
+    /// [`Key::all`]'s combinations with OpenGL's default state.
+    fn bases() -> impl Iterator<Item = Key> {
         [
             ShadingModel::Flat,
             ShadingModel::Gouraud,
@@ -106,28 +176,40 @@ impl Key {
                             lights,
                             textured,
                             colored,
+                            spot: false,
+                            attenuation: false,
+                            local_viewer: false,
+                            two_sided: false,
+                            separate_specular: false,
+                            normals: NormalMode::None,
                         })
                     })
                 })
         })
     }
 
-    /// Every uniform with whether this key's program uses it: all but the texture where
-    /// untextured, and but both faces' ambient and diffuse reflectance with vertex colours.
+    /// Every uniform with whether this key's program uses it: the texture only where
+    /// textured; with vertex colours not the materials' ambient and diffuse reflectance;
+    /// the back material only two-sided; the spot's values only with USE_SPOT, the
+    /// attenuation only with USE_ATTENUATION; the directional half vector only under an
+    /// infinite viewer; the normal scale only with RESCALE_NORMAL.
     pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         use Uniform as U;
-        let material = [
-            U::MatAmbient,
-            U::MatDiffuse,
-            U::BackMatAmbient,
-            U::BackMatDiffuse,
-        ];
         Uniform::ALL
             .iter()
             .map(|&u| {
                 let used = match u {
                     U::DiffuseTexture => self.textured,
-                    _ if material.contains(&u) => !self.colored,
+                    U::MatAmbient | U::MatDiffuse => !self.colored,
+                    U::BackMatAmbient | U::BackMatDiffuse => self.two_sided && !self.colored,
+                    U::BackMatEmission | U::BackMatSpecular | U::BackMatShininess => self.two_sided,
+                    U::LightSpotDirection
+                    | U::LightSpotExponent
+                    | U::LightSpotCutoff
+                    | U::LightSpotCosCutoff => self.spot,
+                    U::LightAttenuation => self.attenuation,
+                    U::LightHalfVector => !self.local_viewer,
+                    U::NormalScale => self.normals == NormalMode::Rescale,
                     _ => true,
                 };
                 (u, used)
@@ -208,9 +290,7 @@ uniform_table! {
         MvpMat => "u_mvpMat",
         /// `u_normalMat` (of the modelview).
         NormalMat => "u_normalMat",
-        /// `u_normalMode`.
-        NormalMode => "u_normalMode",
-        /// `u_normalScale`.
+        /// `u_normalScale` (RESCALE_NORMAL only).
         NormalScale => "u_normalScale",
         /// `u_lightPosition[]`, eye space.
         LightPosition => "u_lightPosition",
@@ -234,12 +314,6 @@ uniform_table! {
         LightSpotCosCutoff => "u_lightSpotCosCutoff",
         /// `u_globalAmbient`.
         GlobalAmbient => "u_globalAmbient",
-        /// `u_localViewer`.
-        LocalViewer => "u_localViewer",
-        /// `u_twoSided`.
-        TwoSided => "u_twoSided",
-        /// `u_separateSpecular`.
-        SeparateSpecular => "u_separateSpecular",
         /// `u_matEmission`.
         MatEmission => "u_matEmission",
         /// `u_matAmbientReflectance`.
@@ -331,10 +405,6 @@ pub(super) fn set_frame_uniforms(program: &Program, frame: &FrameLights) {
     program.set_f32_array(U::LightSpotCosCutoff, &each1(|l| l.spot_cos_cutoff));
     let model = &frame.model;
     program.set_vec3(U::GlobalAmbient, model.global_ambient);
-    program.set_i32(U::LocalViewer, i32::from(model.local_viewer));
-    program.set_i32(U::TwoSided, i32::from(model.two_sided));
-    program.set_i32(U::SeparateSpecular, i32::from(model.separate_specular));
-    program.set_i32(U::NormalMode, model.normal_mode());
     program.set_i32(U::DiffuseTexture, 0);
 }
 
@@ -519,13 +589,13 @@ pub(crate) fn mesa_matmul4(a: &[f32; 16], b: &[f32; 16]) -> [f32; 16] {
 pub(crate) struct FixedFunctionModel {
     /// `u_globalAmbient`.
     pub global_ambient: [f32; 3],
-    /// `u_localViewer`.
+    /// `GL_LIGHT_MODEL_LOCAL_VIEWER` (LOCAL_VIEWER).
     pub local_viewer: bool,
-    /// `u_twoSided`.
+    /// `GL_LIGHT_MODEL_TWO_SIDE` (TWO_SIDED).
     pub two_sided: bool,
-    /// `u_separateSpecular`.
+    /// `GL_SEPARATE_SPECULAR_COLOR` (SEPARATE_SPECULAR).
     pub separate_specular: bool,
-    /// `u_normalMode`: 0 none, 1 `GL_RESCALE_NORMAL`, 2 `GL_NORMALIZE`.
+    /// `GL_NORMALIZE` (NORMALIZE), `GL_RESCALE_NORMAL` (RESCALE_NORMAL) or neither.
     pub normals: NormalMode,
 }
 
@@ -538,15 +608,6 @@ impl FixedFunctionModel {
             two_sided: lighting.two_sided,
             separate_specular: lighting.fixed_separate_specular(),
             normals: lighting.fixed_normals(),
-        }
-    }
-
-    /// `u_normalMode`'s value.
-    pub(crate) fn normal_mode(&self) -> i32 {
-        match self.normals {
-            NormalMode::None => 0,
-            NormalMode::Rescale => 1,
-            NormalMode::Normalize => 2,
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Every variant of the fixed-function set compiles, with its uniforms.
 
 use crate::pipeline::Variant;
+use crate::scene::NormalMode;
 use crate::scene::lighting::ShaderSet;
 
 use super::common;
@@ -12,10 +13,15 @@ fn every_fixed_function_variant_compiles_with_its_uniforms() {
         .into_iter()
         .filter(|v| v.set() == ShaderSet::FixedFunction)
         .collect();
-    assert_eq!(variants.len(), 24);
+    // 3 shading models x 1 and 8 lights x texture x vertex colours, each with OpenGL's
+    // default state and with every feature on.
+    assert_eq!(variants.len(), 48);
     let mut failures = Vec::new();
     for v in &variants {
         assert!(!v.uses_geometry_shader() && !v.needs_face_normals());
+        let Variant::FixedFunction(key) = v else {
+            unreachable!("filtered to the fixed-function set")
+        };
         let p = match gl.program(*v) {
             Ok(p) => p,
             Err(e) => {
@@ -23,40 +29,52 @@ fn every_fixed_function_variant_compiles_with_its_uniforms() {
                 continue;
             }
         };
-        let mut want = vec![
-            "u_modelViewMat",
-            "u_mvpMat",
-            "u_normalMat",
-            "u_normalMode",
-            "u_normalScale",
-            "u_lightPosition",
-            "u_lightHalfVector",
-            "u_lightAmbientIntensity",
-            "u_lightDiffuseIntensity",
-            "u_lightSpecularIntensity",
-            "u_lightAttenuation",
-            "u_lightSpotDirection",
-            "u_lightSpotExponent",
-            "u_lightSpotCutoff",
-            "u_lightSpotCosCutoff",
-            "u_globalAmbient",
-            "u_localViewer",
-            "u_twoSided",
-            "u_separateSpecular",
-            "u_matEmission",
-            "u_matAmbientReflectance",
-            "u_matDiffuseReflectance",
-            "u_matSpecularReflectance",
-            "u_matShininess",
+        // Each uniform with whether the variant's state needs it.
+        let back = [
             "u_backMatEmission",
             "u_backMatAmbientReflectance",
             "u_backMatDiffuseReflectance",
             "u_backMatSpecularReflectance",
             "u_backMatShininess",
         ];
-        if v.textured() {
-            want.push("u_diffuseTexture");
-        }
+        let spot = [
+            "u_lightSpotDirection",
+            "u_lightSpotExponent",
+            "u_lightSpotCutoff",
+            "u_lightSpotCosCutoff",
+        ];
+        let mut table: Vec<(&str, bool)> = [
+            "u_modelViewMat",
+            "u_mvpMat",
+            "u_normalMat",
+            "u_lightPosition",
+            "u_lightAmbientIntensity",
+            "u_lightDiffuseIntensity",
+            "u_lightSpecularIntensity",
+            "u_globalAmbient",
+            "u_matEmission",
+            "u_matAmbientReflectance",
+            "u_matDiffuseReflectance",
+            "u_matSpecularReflectance",
+            "u_matShininess",
+        ]
+        .into_iter()
+        .map(|u| (u, true))
+        .chain(back.map(|u| (u, key.two_sided)))
+        .chain(spot.map(|u| (u, key.spot)))
+        .chain([
+            ("u_lightAttenuation", key.attenuation),
+            // Directional lights' half vector: an infinite viewer's only.
+            ("u_lightHalfVector", !key.local_viewer),
+            ("u_normalScale", key.normals == NormalMode::Rescale),
+            ("u_diffuseTexture", v.textured()),
+            // The light model and normal mode are defines, not uniforms.
+            ("u_localViewer", false),
+            ("u_twoSided", false),
+            ("u_separateSpecular", false),
+            ("u_normalMode", false),
+        ])
+        .collect();
         // USE_VERTEX_COLOR: the colour is both faces' ambient and diffuse reflectance.
         let material = [
             "u_matAmbientReflectance",
@@ -64,13 +82,19 @@ fn every_fixed_function_variant_compiles_with_its_uniforms() {
             "u_backMatAmbientReflectance",
             "u_backMatDiffuseReflectance",
         ];
-        let colored = v.name().ends_with("-col");
-        if colored {
-            want.retain(|u| !material.contains(u));
+        if key.colored {
+            for (u, used) in &mut table {
+                if material.contains(u) {
+                    *used = false;
+                }
+            }
         }
-        let unwanted = (!v.textured() && p.has_uniform("u_diffuseTexture"))
-            || (colored && material.iter().any(|u| p.has_uniform(u)));
-        let missing: Vec<&str> = want.into_iter().filter(|u| !p.has_uniform(u)).collect();
+        let missing: Vec<&str> = table
+            .iter()
+            .filter(|(u, used)| *used && !p.has_uniform(u))
+            .map(|(u, _)| *u)
+            .collect();
+        let unwanted = table.iter().any(|(u, used)| !used && p.has_uniform(u));
         if !missing.is_empty() || unwanted {
             failures.push(format!(
                 "{}: missing {missing:?}; active {:?}",

@@ -124,10 +124,11 @@ fn test_every_shader_variant_compiles_and_links() {
     // without/with vertex colours (12) and the corrected set's light counts {1, 8} x
     // untextured/textured x point/directional x with/without specular (16) and its one
     // coloured (general) variant: 96 + 136; then the fixed-function set's 3 shading models
-    // x {1, 8} lights x untextured/textured x without/with vertex colours: 24.
+    // x {1, 8} lights x untextured/textured x without/with vertex colours, each with
+    // OpenGL's default state and with every feature on: 48.
     let names: HashSet<String> = all.iter().map(Variant::name).collect();
     assert_eq!(names.len(), all.len(), "variant names are not unique");
-    assert_eq!(all.len(), 232 + 24, "{names:?}");
+    assert_eq!(all.len(), 232 + 48, "{names:?}");
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (shading, method) in [
             (ShadingModel::Flat, FlatMethod::Duplicate),
