@@ -153,4 +153,10 @@ fn the_fixed_function_row_times_every_round_on_both_sides() {
     assert!(m.ratios.iter().all(|x| x.is_finite() && *x > 0.0));
     assert!(m.ours > std::time::Duration::ZERO && m.mesa > std::time::Duration::ZERO);
     assert_eq!(m.ratio(), m.ratios[1], "the median round");
+    // Each side's frames take CPU time on some thread of the process.
+    assert_eq!(m.cpu_ratios.len(), 3, "one CPU time ratio a round");
+    assert!(m.cpu_ratios.windows(2).all(|w| w[0] <= w[1]), "sorted");
+    assert!(m.cpu_ratios.iter().all(|x| x.is_finite() && *x > 0.0));
+    assert!(m.ours_cpu > std::time::Duration::ZERO && m.mesa_cpu > std::time::Duration::ZERO);
+    assert_eq!(m.cpu_ratio(), m.cpu_ratios[1], "the median round");
 }
