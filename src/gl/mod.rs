@@ -8,6 +8,7 @@ mod context;
 mod framebuffer;
 mod geometry;
 mod legacy;
+mod occlusion;
 mod program;
 mod readback;
 mod state;
@@ -24,6 +25,7 @@ pub(crate) use geometry::GpuMesh;
 pub(crate) use legacy::{
     Colour, CompatContext, Face, LegacyMesh, MatrixMode, NormalHandling, ShadeModel,
 };
+pub(crate) use occlusion::{ProxyBoxes, set_pass};
 pub(crate) use program::{Program, ShaderSource, Stage, Uniform};
 pub use program::{ShaderError, UniformMismatch};
 pub(crate) use readback::PixelBuffers;

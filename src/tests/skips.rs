@@ -89,6 +89,8 @@ fn every_scene_renders_the_same_with_and_without_skips() {
     .map(|n| (n.to_string(), file(n, 160)))
     .collect();
     scenes.push(("crowd".into(), load(CROWD)));
+    scenes.push(("wall".into(), load(WALL)));
+    scenes.push(("shells".into(), load(SHELLS)));
     for (name, s) in &scenes {
         let all = render(&mut r, s, Skips::ALL);
         let none = render(&mut r, s, Skips::NONE);
@@ -153,5 +155,155 @@ fn reference_takes_the_renderers_culling_decisions() {
             .count();
         assert_eq!(gpu.culled_count(), culled_visible, "{skips:?}");
     }
+    r.set_skips(Skips::ALL);
+}
+
+/// A wall (a flat box) at z = 1 in front of a sphere of 2304 triangles at the origin (hidden)
+/// and of one at x = 2 (in view beside the wall), camera at z = 6; and a light cube
+/// (12 triangles, never queried) behind the wall. By the geometry: the wall covers about
+/// 30% of the image (an occluder), the two heavy spheres are queried, the one behind the
+/// wall is left out.
+const WALL: &str = r#"
+[output]
+width = 160
+height = 120
+[camera]
+eye = [0.0, 0.0, 6.0]
+[[light]]
+position = [2.0, 2.0, 8.0]
+[[object]]
+primitive = "sphere"
+segments = 48
+rings = 24
+scale = [0.2, 0.2, 0.2]
+[[object]]
+primitive = "sphere"
+segments = 48
+rings = 24
+translate = [2.0, 0.0, 0.0]
+scale = [0.3, 0.3, 0.3]
+[[object]]
+primitive = "cube"
+translate = [0.0, 0.0, 1.0]
+scale = [1.0, 1.0, 0.05]
+[[object]]
+primitive = "cube"
+translate = [0.3, 0.2, -1.0]
+scale = [0.1, 0.1, 0.1]
+"#;
+
+/// Eight spheres of radius 0.5 to 1.2 about one centre, the smallest first, filling most
+/// of the image: the estimated overdraw (summed disc areas over the rectangle of the
+/// largest, pi / 4 times the summed squared radii over the largest's) is about 3.4, over
+/// the pre-pass rule's 3.
+const SHELLS: &str = r#"
+[output]
+width = 160
+height = 120
+[camera]
+eye = [0.0, 0.0, 4.0]
+[[light]]
+position = [2.0, 2.0, 4.0]
+[[object]]
+primitive = "sphere"
+scale = [0.5, 0.5, 0.5]
+[[object]]
+primitive = "sphere"
+scale = [0.6, 0.6, 0.6]
+[[object]]
+primitive = "sphere"
+scale = [0.7, 0.7, 0.7]
+[[object]]
+primitive = "sphere"
+scale = [0.8, 0.8, 0.8]
+[[object]]
+primitive = "sphere"
+scale = [0.9, 0.9, 0.9]
+[[object]]
+primitive = "sphere"
+scale = [1.0, 1.0, 1.0]
+[[object]]
+primitive = "sphere"
+scale = [1.1, 1.1, 1.1]
+[[object]]
+primitive = "sphere"
+scale = [1.2, 1.2, 1.2]
+"#;
+
+#[test]
+fn occlusion_queries_leave_out_only_hidden_objects_and_change_no_image() {
+    let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
+    let wall = load(WALL);
+    let on = Skips {
+        occlusion_queries: true,
+        ..Skips::ALL
+    };
+    let off = Skips {
+        occlusion_queries: false,
+        ..Skips::ALL
+    };
+    r.set_skips(on);
+    let gpu = r.upload(&wall, ColorFormat::Rgba8).unwrap();
+    assert_eq!(
+        gpu.queried_and_prepass(),
+        (2, false),
+        "the two heavy spheres"
+    );
+    r.draw(&gpu).unwrap();
+    assert_eq!(r.occluded_count(), 1, "the sphere behind the wall");
+    let with = gpu.read_rgba8().unwrap();
+    // A second frame, the tracker remembering: the same again.
+    r.draw(&gpu).unwrap();
+    assert_eq!(max_diff(&with, &gpu.read_rgba8().unwrap()), 0);
+    let without = render(&mut r, &wall, off);
+    assert_eq!(max_diff(&with, &without), 0, "queries change the image");
+    // Without the wall nothing is an occluder: nothing is queried.
+    let mut open = wall.clone();
+    open.objects.remove(2);
+    r.set_skips(on);
+    let gpu = r.upload(&open, ColorFormat::Rgba8).unwrap();
+    assert_eq!(gpu.queried_and_prepass().0, 0);
+    // The reference draws in the renderer's order: queried objects last.
+    let frame = crate::scene::frame::FrameUniforms::new(&wall.scene);
+    let order = crate::scene::skip::draw_order(&wall, &on, &frame);
+    assert_eq!(&order[2..], &[0, 1], "{order:?}");
+    r.set_skips(Skips::ALL);
+}
+
+#[test]
+fn depth_prepass_where_objects_overlap_changes_no_image() {
+    let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
+    let shells = load(SHELLS);
+    // Queries off: the inner shells are hidden, and would be queried.
+    let set = |on: bool| Skips {
+        depth_prepass: on,
+        occlusion_queries: false,
+        ..Skips::ALL
+    };
+    r.set_skips(set(true));
+    let gpu = r.upload(&shells, ColorFormat::Rgba8).unwrap();
+    assert_eq!(gpu.queried_and_prepass(), (0, true));
+    r.draw(&gpu).unwrap();
+    let with = gpu.read_rgba8().unwrap();
+    r.draw(&gpu).unwrap();
+    assert_eq!(
+        max_diff(&with, &gpu.read_rgba8().unwrap()),
+        0,
+        "second frame"
+    );
+    let without = render(&mut r, &shells, set(false));
+    assert_eq!(
+        max_diff(&with, &without),
+        0,
+        "the pre-pass changes the image"
+    );
+    // The largest shell in view: the image is not just the background.
+    assert!(with.pixels().any(|p| p.0 != with.get_pixel(0, 0).0));
+    // One sphere alone covers at most the image once: no pre-pass.
+    let mut one = shells.clone();
+    one.objects.truncate(1);
+    r.set_skips(set(true));
+    let gpu = r.upload(&one, ColorFormat::Rgba8).unwrap();
+    assert_eq!(gpu.queried_and_prepass(), (0, false));
     r.set_skips(Skips::ALL);
 }

@@ -10,17 +10,17 @@ use std::collections::hash_map::Entry;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Weak};
 
-use glam::DMat4;
+use glam::{DMat4, DVec3};
 
 use crate::error::{Error, Result};
 use crate::gl::{
     ColorFormat, DeviceSelector, FrameState, Framebuffer, GlInfo, GpuMesh, HeadlessContext,
-    Program, Texture,
+    Program, ProxyBoxes, Texture,
 };
 use crate::pipeline::{ObjectUniforms, SceneUniforms, Variant};
 use crate::scene::frame::FrameUniforms;
 use crate::scene::load::LoadedScene;
-use crate::scene::skip::{BoundingSphere, Frustum, Skips};
+use crate::scene::skip::{BoundingSphere, Coverage, Frustum, Skips};
 use tracker::Tracker;
 
 mod tracker;
@@ -33,6 +33,10 @@ pub struct Renderer {
     tracker: Tracker,
     /// Whether a mesh is closed, by mesh (checked once per mesh).
     closed: HashMap<usize, (Weak<crate::scene::mesh::Mesh>, bool)>,
+    /// The occlusion queries' boxes, made on the first frame that queries.
+    proxies: Option<ProxyBoxes>,
+    /// Objects the last frame left out because their query failed.
+    occluded: usize,
     gl: Arc<glow::Context>,
     // Dropped last: the GL objects above belong to it.
     headless: Option<HeadlessContext>,
@@ -41,8 +45,14 @@ pub struct Renderer {
 /// A scene on the GPU, ready to draw repeatedly (benchmarks, turntables).
 pub struct GpuScene {
     objects: Vec<GpuObject>,
-    /// Draw order (nearest first with `front_to_back`).
+    /// Draw order (nearest first with `front_to_back`; queried objects last).
     order: Vec<usize>,
+    /// Where the queried objects start in `order` (its length: none).
+    queried_from: usize,
+    /// The queried objects' boxes in clip space, 8 corners each, in draw order.
+    boxes: Vec<[f32; 4]>,
+    /// Draw depth first ([`crate::scene::skip::depth_prepass`]).
+    prepass: bool,
     /// Identifies the upload, for the state tracker.
     id: u64,
     skips: Skips,
@@ -63,7 +73,12 @@ struct GpuObject {
     generation: u64,
     closed: bool,
     bounds: BoundingSphere,
-    /// Set by `place`: the world bounding sphere, culling, frustum test.
+    /// The mesh's bounding box (object space) and triangle count, for occlusion queries.
+    aabb: (DVec3, DVec3),
+    triangles: usize,
+    /// Set by `place`: the model matrix relative to the frame's origin, the world
+    /// bounding sphere, culling, frustum test.
+    model: DMat4,
     world: BoundingSphere,
     cull: bool,
     visible: bool,
@@ -87,6 +102,8 @@ impl Renderer {
             skips: Skips::default(),
             tracker: Tracker::default(),
             closed: HashMap::new(),
+            proxies: None,
+            occluded: 0,
             gl,
             headless: None,
         })
@@ -202,6 +219,7 @@ impl Renderer {
             self.program(variant)?;
             let model = frame.model(&object.model);
             let bounds = BoundingSphere::of_mesh(&object.mesh);
+            let (lo, hi) = object.mesh.bounds();
             objects.push(GpuObject {
                 mesh,
                 texture,
@@ -210,6 +228,9 @@ impl Renderer {
                 generation: 0,
                 closed,
                 bounds,
+                aabb: (lo.as_dvec3(), hi.as_dvec3()),
+                triangles: object.mesh.triangle_count(),
+                model,
                 world: bounds,
                 cull: false,
                 visible: true,
@@ -222,6 +243,9 @@ impl Renderer {
         static UPLOADS: AtomicU64 = AtomicU64::new(1);
         let mut gpu = GpuScene {
             order: (0..objects.len()).collect(),
+            queried_from: objects.len(),
+            boxes: Vec::new(),
+            prepass: false,
             objects,
             id: UPLOADS.fetch_add(1, Ordering::Relaxed),
             skips,
@@ -248,6 +272,7 @@ impl Renderer {
         }
         let track = gpu.skips.redundant_state;
         self.tracker.begin(gpu.id, track);
+        self.occluded = 0;
         if !track {
             gpu.state.begin(&gl);
         } else {
@@ -256,42 +281,89 @@ impl Renderer {
             }
             crate::gl::clear(&gl);
         }
-        for &i in &gpu.order {
-            let object = &gpu.objects[i];
-            if !object.visible {
-                continue;
+        if gpu.prepass {
+            // Depth first; then colour where the depth is the nearest, in reverse order,
+            // so that of the objects tied at the nearest depth the first in `order` is
+            // drawn last and stays, as with one pass under LESS.
+            crate::gl::set_pass(&gl, false, true, false);
+            for &i in &gpu.order {
+                self.draw_object(gpu, i)?;
             }
-            if self.tracker.cull(object.cull) {
-                crate::gl::set_back_face_culling(&gl, object.cull);
+            crate::gl::set_pass(&gl, true, false, true);
+            for &i in gpu.order.iter().rev() {
+                self.draw_object(gpu, i)?;
             }
-            let bind = self.tracker.program(object.variant);
-            let frame_uniforms = self.tracker.frame_uniforms(object.variant, 0);
-            let object_uniforms =
-                self.tracker
-                    .object_uniforms(object.variant, i, object.generation);
-            // The tutorial's fragment shader always samples (white where untextured).
-            let texture = object.variant.samples_texture()
-                && self
-                    .tracker
-                    .texture(object.texture.as_ref().map_or(usize::MAX, |_| i));
-            let program = self.program(object.variant)?;
-            if bind {
-                program.bind();
+            crate::gl::set_pass(&gl, true, true, false);
+        } else {
+            let (drawn, queried) = gpu.order.split_at(gpu.queried_from);
+            for &i in drawn {
+                self.draw_object(gpu, i)?;
             }
-            if frame_uniforms {
-                object.variant.set_frame_uniforms(program, &gpu.uniforms);
+            if !queried.is_empty() {
+                let proxies = match &mut self.proxies {
+                    Some(p) => p,
+                    None => self.proxies.insert(ProxyBoxes::new(&gl)?),
+                };
+                proxies.set(&gpu.boxes)?;
+                proxies.query();
+                // All results after all queries: the first waits, the rest are ready.
+                let passed: Vec<bool> = (0..queried.len()).map(|k| proxies.passed(k)).collect();
+                self.tracker.forget_bindings();
+                self.occluded = passed.iter().filter(|p| !**p).count();
+                for (&i, passed) in queried.iter().zip(passed) {
+                    if passed {
+                        self.draw_object(gpu, i)?;
+                    }
+                }
             }
-            if object_uniforms {
-                object
-                    .variant
-                    .set_object_uniforms(program, &object.uniforms);
-            }
-            if texture {
-                object.texture.as_ref().unwrap_or(&self.white).bind(0);
-            }
-            object.mesh.draw();
         }
         crate::gl::check_error(&gl, "drawing the scene")
+    }
+
+    /// Draws object `i` of `gpu` (nothing when it is out of view), setting what the
+    /// tracker says has changed.
+    fn draw_object(&mut self, gpu: &GpuScene, i: usize) -> Result<()> {
+        let gl = self.gl.clone();
+        let object = &gpu.objects[i];
+        if !object.visible {
+            return Ok(());
+        }
+        if self.tracker.cull(object.cull) {
+            crate::gl::set_back_face_culling(&gl, object.cull);
+        }
+        let bind = self.tracker.program(object.variant);
+        let frame_uniforms = self.tracker.frame_uniforms(object.variant, 0);
+        let object_uniforms = self
+            .tracker
+            .object_uniforms(object.variant, i, object.generation);
+        // The tutorial's fragment shader always samples (white where untextured).
+        let texture = object.variant.samples_texture()
+            && self
+                .tracker
+                .texture(object.texture.as_ref().map_or(usize::MAX, |_| i));
+        let program = self.program(object.variant)?;
+        if bind {
+            program.bind();
+        }
+        if frame_uniforms {
+            object.variant.set_frame_uniforms(program, &gpu.uniforms);
+        }
+        if object_uniforms {
+            object
+                .variant
+                .set_object_uniforms(program, &object.uniforms);
+        }
+        if texture {
+            object.texture.as_ref().unwrap_or(&self.white).bind(0);
+        }
+        object.mesh.draw();
+        Ok(())
+    }
+
+    /// Objects the last frame left out because their occlusion query failed.
+    #[cfg(test)]
+    pub(crate) fn occluded_count(&self) -> usize {
+        self.occluded
     }
 
     /// Waits for the GPU (`glFinish`).
@@ -337,6 +409,19 @@ impl GpuScene {
         self.objects.iter().filter(|o| o.visible).count()
     }
 
+    /// Draws depth first from now on, whatever the rule says (until the next move): what
+    /// the benchmarks measure where the rule declines.
+    pub(crate) fn force_prepass(&mut self) {
+        self.prepass = true;
+    }
+
+    /// Objects drawn only where their occlusion query passes, and whether the frame draws
+    /// depth first.
+    #[cfg(test)]
+    pub(crate) fn queried_and_prepass(&self) -> (usize, bool) {
+        (self.order.len() - self.queried_from, self.prepass)
+    }
+
     /// Objects drawn with back faces culled.
     #[cfg(test)]
     pub(crate) fn culled_count(&self) -> usize {
@@ -363,6 +448,7 @@ impl GpuScene {
         let skips = self.skips;
         let frustum = self.frustum;
         let o = &mut self.objects[index];
+        o.model = *model;
         o.world = o.bounds.transformed(model);
         // The one decision the reference takes too (not mirrored, beyond the near plane).
         o.cull = crate::scene::skip::culls_back_faces(&skips, o.closed, model, &o.bounds, &frustum);
@@ -370,14 +456,48 @@ impl GpuScene {
     }
 
     /// With `front_to_back`, orders the objects by the view depth of their centres,
-    /// nearest first, so that early depth rejection skips what they hide.
+    /// nearest first, so that early depth rejection skips what they hide; with
+    /// `occlusion_queries`, moves the queried objects last and computes their boxes; and
+    /// decides the depth pre-pass (the decisions of [`crate::scene::skip`], as
+    /// [`crate::scene::skip::draw_order`] takes them for the other backends).
     fn sort(&mut self) {
-        if self.skips.front_to_back && self.objects.len() > 1 {
-            let view = self.uniforms.frame.view;
+        let skips = self.skips;
+        let frame = &self.uniforms.frame;
+        let view = frame.view;
+        // From scene order every time, as `draw_order` does (the sort is stable).
+        self.order = (0..self.objects.len()).collect();
+        if skips.front_to_back && self.objects.len() > 1 {
             let objects = &self.objects;
             crate::scene::skip::sort_front_to_back(&mut self.order, |i| {
                 crate::scene::skip::view_depth(&view, &objects[i].world)
             });
         }
+        let coverage: Vec<Coverage> = self
+            .objects
+            .iter()
+            .map(|o| {
+                Coverage::new(
+                    &skips,
+                    &self.frustum,
+                    &view,
+                    &frame.proj,
+                    &o.world,
+                    o.triangles,
+                )
+            })
+            .collect();
+        let queried = crate::scene::skip::queried_objects(&skips, &coverage);
+        crate::scene::skip::queried_last(&mut self.order, &queried);
+        self.prepass = crate::scene::skip::depth_prepass(&skips, &coverage, &self.order);
+        self.queried_from = self.order.iter().take_while(|&&i| !queried[i]).count();
+        let view_proj = frame.proj * view;
+        self.boxes = self.order[self.queried_from..]
+            .iter()
+            .flat_map(|&i| {
+                let o = &self.objects[i];
+                crate::scene::skip::box_corners(o.aabb.0, o.aabb.1, &o.model, &view_proj)
+                    .map(|c| c.as_vec4().to_array())
+            })
+            .collect();
     }
 }

@@ -26,6 +26,13 @@ impl Tracker {
         *self = Tracker::default();
     }
 
+    /// Forgets the culling state and the bound program (the occlusion queries change
+    /// both).
+    pub(crate) fn forget_bindings(&mut self) {
+        self.cull = None;
+        self.program = None;
+    }
+
     /// Starts a frame of scene `id`; with `enabled` false, every question below answers
     /// "set it" (every uniform and state on every draw).
     pub(crate) fn begin(&mut self, id: u64, enabled: bool) {

@@ -279,7 +279,13 @@ pub(crate) fn skips_suite(
          (so that a change in the machine's load falls on both); each cell is the median \
          frame time (clear + draw + glFinish) over every round. \"image diff\" is the \
          largest channel difference between the before and after images: every skip \
-         leaves the image as it was.\n\n{table}",
+         leaves the image as it was. Occlusion queries and the depth pre-pass apply where \
+         a rule says (`src/scene/skip/occlusion.rs`); each is measured where its rule \
+         applies and where it does not, or where it would lose. On llvmpipe, a tiled \
+         software rasteriser that bins a whole frame before it draws, the queries' results \
+         are read once per frame, after every query: one flush of the frame so far. The \
+         machine is shared with other builds while the suite runs: the control row gives \
+         the noise floor of the run.\n\n{table}",
         if quick { " --quick" } else { "" }
     );
     write_file(out, "skips.md", &md)?;

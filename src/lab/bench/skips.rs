@@ -47,6 +47,19 @@ enum Mode {
     Skips(Skips, Skips),
     /// Before: each frame is also read back; after: not.
     Readback,
+    /// The default skips both ways; after: the depth pre-pass forced, where its rule
+    /// declines (what the rule saves).
+    ForcedPrepass,
+}
+
+/// What a side of an experiment adds to its frames.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Extra {
+    None,
+    /// Each frame read back.
+    Readback,
+    /// The depth pre-pass, whatever its rule says.
+    Prepass,
 }
 
 struct Experiment {
@@ -56,10 +69,19 @@ struct Experiment {
     mode: Mode,
 }
 
+/// The renderer's default skips before with `off` applied, and the default after.
 fn with(off: impl Fn(&mut Skips)) -> Mode {
-    let mut before = Skips::ALL;
+    let mut before = Skips::default();
     off(&mut before);
-    Mode::Skips(before, Skips::ALL)
+    Mode::Skips(before, Skips::default())
+}
+
+/// The default skips with one skip set off (before) and on (after), whatever its default.
+fn toggle(set: impl Fn(&mut Skips, bool)) -> Mode {
+    let (mut before, mut after) = (Skips::default(), Skips::default());
+    set(&mut before, false);
+    set(&mut after, true);
+    Mode::Skips(before, after)
 }
 
 fn parse(text: &str, label: &str) -> Result<Scene> {
@@ -144,6 +166,7 @@ fn experiments(quick: bool) -> Result<Vec<Experiment>> {
     let mut out = Vec::new();
     specialisation_experiments(&mut out, big)?;
     culling_experiments(&mut out, big, quick)?;
+    hidden_experiments(&mut out, big, quick)?;
     state_experiments(&mut out, big, quick)?;
     Ok(out)
 }
@@ -178,7 +201,7 @@ fn specialisation_experiments(out: &mut Vec<Experiment>, big: (u32, u32)) -> Res
         "none (control: the same before and after, the noise floor)",
         format!("bunny, phong, {size_label}"),
         LoadedScene::load(bunny(ShadingModel::Phong, big))?,
-        Mode::Skips(Skips::ALL, Skips::ALL),
+        Mode::Skips(Skips::default(), Skips::default()),
     );
     for shading in [ShadingModel::Phong, ShadingModel::Gouraud] {
         push(
@@ -276,6 +299,129 @@ fn culling_experiments(out: &mut Vec<Experiment>, big: (u32, u32), quick: bool) 
     Ok(())
 }
 
+/// Heavy spheres (`segments` around) on a `cols x rows` grid at z = 0 and a wall (a flat
+/// box) covering the view at `wall_z`: in front of them (z > 0: all hidden) or behind
+/// them (nothing hidden). Camera at z = 6.
+fn wall_scene(
+    (cols, rows): (usize, usize),
+    segments: u32,
+    wall_z: f64,
+    size: (u32, u32),
+) -> String {
+    let mut t = grid_scene(
+        &format!(
+            "primitive = \"sphere\"\nsegments = {segments}\nrings = {}",
+            segments / 2
+        ),
+        (cols, rows),
+        0.5,
+        0.2,
+        6.0,
+        size,
+        ShadingModel::Phong,
+    );
+    let _ = write!(
+        t,
+        "[[object]]\nprimitive = \"cube\"\ntranslate = [0.0, 0.0, {wall_z}]\nscale = [4.0, 3.0, 0.05]\n"
+    );
+    t
+}
+
+/// Spheres of radius 0.5, 0.6, ... about one centre, the smallest listed first
+/// (`inside_out`: the centres tie, so the front-to-back order keeps the worst order and
+/// each larger shell is shaded over the smaller ones) or last (the best order).
+fn nested_shells(count: usize, inside_out: bool, size: (u32, u32)) -> String {
+    let mut t = format!(
+        "[output]\nwidth = {}\nheight = {}\n[camera]\neye = [0.0, 0.0, 4.0]\n\
+         [render]\nshading = \"phong\"\n[[light]]\nposition = [2.0, 2.0, 4.0]\n",
+        size.0, size.1
+    );
+    for k in 0..count {
+        let r = 0.5 + 0.1 * if inside_out { k } else { count - 1 - k } as f64;
+        let _ = write!(
+            t,
+            "[[object]]\nprimitive = \"sphere\"\nsegments = 64\nrings = 32\nscale = [{r:.2}, {r:.2}, {r:.2}]\n"
+        );
+    }
+    t
+}
+
+/// Occlusion queries (objects behind a wall, and the same with nothing hidden) and the
+/// depth pre-pass (nested shells, and the depth stack that front-to-back order already
+/// fixes).
+fn hidden_experiments(out: &mut Vec<Experiment>, big: (u32, u32), quick: bool) -> Result<()> {
+    let size_label = format!("{}x{}", big.0, big.1);
+    let (grid, segments) = if quick { ((3, 2), 64) } else { ((6, 4), 128) };
+    let count = grid.0 * grid.1;
+    let queries = |s: &mut Skips, on: bool| s.occlusion_queries = on;
+    for (wall_z, what) in [
+        (1.0, "all hidden behind a wall"),
+        (-1.0, "a wall behind them, none hidden"),
+    ] {
+        push(
+            out,
+            "occlusion queries",
+            format!("{count} spheres of {segments} segments, {what}, phong, {size_label}"),
+            LoadedScene::load(parse(&wall_scene(grid, segments, wall_z, big), "wall")?)?,
+            toggle(queries),
+        );
+    }
+    let prepass = |s: &mut Skips, on: bool| s.depth_prepass = on;
+    let shells = if quick { 3 } else { 8 };
+    let stack = if quick { 3 } else { 6 };
+    let scenes = [
+        (
+            nested_shells(shells, true, big),
+            format!("{shells} nested spheres listed inside out"),
+        ),
+        (
+            nested_shells(shells, false, big),
+            format!("{shells} nested spheres listed outside in"),
+        ),
+        (
+            depth_stack(stack, big),
+            format!("{stack} overlapping spheres, drawn near to far"),
+        ),
+    ];
+    for (text, what) in scenes {
+        let scene = LoadedScene::load(parse(&text, "pre-pass")?)?;
+        let (rule, applies) = prepass_rule(&scene);
+        // Where the rule declines, what the pre-pass would cost there.
+        let (skip, mode) = if applies {
+            ("depth pre-pass", toggle(prepass))
+        } else {
+            (
+                "depth pre-pass, forced where its rule declines",
+                Mode::ForcedPrepass,
+            )
+        };
+        push(
+            out,
+            skip,
+            format!("{what} ({rule}), phong, {size_label}"),
+            scene,
+            mode,
+        );
+    }
+    Ok(())
+}
+
+/// What the pre-pass rule ([`crate::scene::skip::depth_prepass`]) says of `scene` under
+/// the default skips: its estimated overdraw and verdict, and whether it applies.
+fn prepass_rule(scene: &LoadedScene) -> (String, bool) {
+    let frame = crate::scene::frame::FrameUniforms::new(&scene.scene);
+    let skips = Skips::default();
+    let coverage = crate::scene::skip::scene_coverage(scene, &skips, &frame);
+    let order = crate::scene::skip::draw_order(scene, &skips, &frame);
+    let applies = crate::scene::skip::depth_prepass(&skips, &coverage, &order);
+    let text = format!(
+        "estimated overdraw {:.1}, rule: {}",
+        crate::scene::skip::overdraw(&coverage),
+        if applies { "pre-pass" } else { "none" }
+    );
+    (text, applies)
+}
+
 /// State changes made only when needed, and no readback.
 fn state_experiments(out: &mut Vec<Experiment>, big: (u32, u32), quick: bool) -> Result<()> {
     let size_label = format!("{}x{}", big.0, big.1);
@@ -315,20 +461,24 @@ fn state_experiments(out: &mut Vec<Experiment>, big: (u32, u32), quick: bool) ->
     Ok(())
 }
 
-/// Times `frames` frames of `scene` under `skips` (`readback`: each frame read back too),
-/// after `warmup`; returns the times and the image.
+/// Times `frames` frames of `scene` under `skips` with `extra`, after `warmup`; returns
+/// the times and the image.
 fn frames(
     renderer: &mut Renderer,
     scene: &LoadedScene,
     skips: Skips,
-    readback: bool,
+    extra: Extra,
     warmup: usize,
     frames: usize,
 ) -> Result<(Vec<Duration>, image::RgbaImage)> {
     renderer.set_skips(skips);
     let gpu = renderer.upload(scene, ColorFormat::Rgba8);
-    renderer.set_skips(Skips::ALL);
-    let gpu = gpu?;
+    renderer.set_skips(Skips::default());
+    let mut gpu = gpu?;
+    if extra == Extra::Prepass {
+        gpu.force_prepass();
+    }
+    let readback = extra == Extra::Readback;
     for _ in 0..warmup {
         renderer.draw(&gpu)?;
         renderer.finish();
@@ -381,16 +531,18 @@ fn run_matching(
     let total = list.len();
     let mut out = Vec::with_capacity(total);
     for e in list {
-        let (before, after, readback) = match e.mode {
-            Mode::Skips(b, a) => (b, a, false),
-            Mode::Readback => (Skips::ALL, Skips::ALL, true),
+        let d = Skips::default();
+        let (before, after, extra_before, extra_after) = match e.mode {
+            Mode::Skips(b, a) => (b, a, Extra::None, Extra::None),
+            Mode::Readback => (d, d, Extra::Readback, Extra::None),
+            Mode::ForcedPrepass => (d, d, Extra::None, Extra::Prepass),
         };
         let (mut tb, mut ta) = (Vec::new(), Vec::new());
         let mut max_diff = 0;
         for _ in 0..rounds {
-            let (t, img_b) = frames(renderer, &e.loaded, before, readback, 2, per_round)?;
+            let (t, img_b) = frames(renderer, &e.loaded, before, extra_before, 2, per_round)?;
             tb.extend(t);
-            let (t, img_a) = frames(renderer, &e.loaded, after, false, 2, per_round)?;
+            let (t, img_a) = frames(renderer, &e.loaded, after, extra_after, 2, per_round)?;
             ta.extend(t);
             max_diff = img_a
                 .as_raw()

@@ -13,16 +13,22 @@
 //! - frustum culling of objects whose bounding sphere is outside the view ([`Frustum`]);
 //! - front-to-back order, so that early depth rejection skips hidden fragments;
 //! - uniforms and state set only when they change (the GL renderer's state tracker,
-//!   `crate::backend::opengl`).
+//!   `crate::backend::opengl`);
+//! - occlusion queries: small heavy objects behind an occluder are drawn last, each only
+//!   where a query on its box passes ([`queried_objects`]);
+//! - a depth pre-pass where objects overlap a lot and the draw order cannot put the near
+//!   ones first ([`depth_prepass`]).
 //!
 //! Measured and not taken: the normal matrix of a rotation times a uniform scale without
 //! an inverse ([`uniform_scale`]).
 //!
 //! This module holds the flags and the decisions every backend shares; the tests they
 //! rest on are in `topology.rs` (closed meshes), `bounds.rs` (bounding spheres, the view
-//! frustum) and `order.rs` (draw order), re-exported here.
+//! frustum), `order.rs` (draw order) and `occlusion.rs` (image coverage: occlusion
+//! queries and the pre-pass), re-exported here.
 
 mod bounds;
+mod occlusion;
 mod order;
 mod topology;
 
@@ -32,6 +38,9 @@ use std::sync::Arc;
 use glam::{DMat3, DMat4};
 
 pub(crate) use bounds::{BoundingSphere, Frustum, uniform_scale};
+pub(crate) use occlusion::{
+    Coverage, box_corners, depth_prepass, overdraw, queried_last, queried_objects, scene_coverage,
+};
 pub(crate) use order::{draw_order, sort_front_to_back, view_depth};
 pub(crate) use topology::{closed_objects, is_closed};
 
@@ -64,6 +73,11 @@ pub(crate) struct Skips {
     pub front_to_back: bool,
     /// Set uniforms and state only when they change.
     pub redundant_state: bool,
+    /// Draw small heavy objects behind an occluder only where an occlusion query on their
+    /// box passes ([`queried_objects`]).
+    pub occlusion_queries: bool,
+    /// Draw depth first where the objects overlap a lot ([`depth_prepass`]).
+    pub depth_prepass: bool,
 }
 
 impl Default for Skips {
@@ -83,6 +97,8 @@ impl Skips {
         frustum_cull: true,
         front_to_back: true,
         redundant_state: true,
+        occlusion_queries: true,
+        depth_prepass: true,
     };
 
     /// No skip at all.
@@ -95,6 +111,8 @@ impl Skips {
         frustum_cull: false,
         front_to_back: false,
         redundant_state: false,
+        occlusion_queries: false,
+        depth_prepass: false,
     };
 }
 
