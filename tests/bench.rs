@@ -122,6 +122,17 @@ fn quick_skips_and_scaling_suites_run() {
         md.contains("back-face culling") && md.contains("frustum culling"),
         "{md}"
     );
+    // The new skips, each with its rule's verdict; no skip changes the image.
+    assert!(
+        md.contains("| occlusion queries |") && md.contains("rule: pre-pass"),
+        "{md}"
+    );
+    for row in md
+        .lines()
+        .filter(|l| l.contains("occlusion") || l.contains("pre-pass"))
+    {
+        assert!(row.ends_with("| 0 |"), "{row}");
+    }
     let out = run(&["bench", "--suite", "scaling", "--quick", "--out", d]);
     ok(&out);
     assert!(dir.join("scaling.png").is_file());

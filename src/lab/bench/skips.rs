@@ -367,7 +367,7 @@ fn hidden_experiments(out: &mut Vec<Experiment>, big: (u32, u32), quick: bool) -
         );
     }
     let prepass = |s: &mut Skips, on: bool| s.depth_prepass = on;
-    let shells = if quick { 3 } else { 8 };
+    let shells = 8;
     let stack = if quick { 3 } else { 6 };
     let scenes = [
         (
