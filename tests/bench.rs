@@ -129,7 +129,7 @@ fn quick_skips_and_scaling_suites_run() {
     );
     for row in md
         .lines()
-        .filter(|l| l.contains("occlusion") || l.contains("pre-pass"))
+        .filter(|l| l.starts_with("| ") && (l.contains("occlusion") || l.contains("pre-pass")))
     {
         assert!(row.ends_with("| 0 |"), "{row}");
     }

@@ -90,7 +90,7 @@ fn every_scene_renders_the_same_with_and_without_skips() {
     .collect();
     scenes.push(("crowd".into(), load(CROWD)));
     scenes.push(("wall".into(), load(WALL)));
-    scenes.push(("shells".into(), load(SHELLS)));
+    scenes.push(("shells".into(), shells()));
     for (name, s) in &scenes {
         let all = render(&mut r, s, Skips::ALL);
         let none = render(&mut r, s, Skips::NONE);
@@ -196,39 +196,17 @@ scale = [0.1, 0.1, 0.1]
 /// of the image: the estimated overdraw (summed disc areas over the rectangle of the
 /// largest, pi / 4 times the summed squared radii over the largest's) is about 3.4, over
 /// the pre-pass rule's 3.
-const SHELLS: &str = r#"
-[output]
-width = 160
-height = 120
-[camera]
-eye = [0.0, 0.0, 4.0]
-[[light]]
-position = [2.0, 2.0, 4.0]
-[[object]]
-primitive = "sphere"
-scale = [0.5, 0.5, 0.5]
-[[object]]
-primitive = "sphere"
-scale = [0.6, 0.6, 0.6]
-[[object]]
-primitive = "sphere"
-scale = [0.7, 0.7, 0.7]
-[[object]]
-primitive = "sphere"
-scale = [0.8, 0.8, 0.8]
-[[object]]
-primitive = "sphere"
-scale = [0.9, 0.9, 0.9]
-[[object]]
-primitive = "sphere"
-scale = [1.0, 1.0, 1.0]
-[[object]]
-primitive = "sphere"
-scale = [1.1, 1.1, 1.1]
-[[object]]
-primitive = "sphere"
-scale = [1.2, 1.2, 1.2]
-"#;
+fn shells() -> LoadedScene {
+    let mut t = String::from(
+        "[output]\nwidth = 160\nheight = 120\n[camera]\neye = [0.0, 0.0, 4.0]\n\
+         [[light]]\nposition = [2.0, 2.0, 4.0]\n",
+    );
+    for k in 0..8 {
+        let r = 0.5 + 0.1 * f64::from(k);
+        t += &format!("[[object]]\nprimitive = \"sphere\"\nscale = [{r:.1}, {r:.1}, {r:.1}]\n");
+    }
+    load(&t)
+}
 
 #[test]
 fn occlusion_queries_leave_out_only_hidden_objects_and_change_no_image() {
@@ -273,7 +251,7 @@ fn occlusion_queries_leave_out_only_hidden_objects_and_change_no_image() {
 #[test]
 fn depth_prepass_where_objects_overlap_changes_no_image() {
     let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
-    let shells = load(SHELLS);
+    let shells = shells();
     // Queries off: the inner shells are hidden, and would be queried.
     let set = |on: bool| Skips {
         depth_prepass: on,
