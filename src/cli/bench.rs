@@ -8,6 +8,7 @@ use clap::Args;
 use crate::backend::opengl::Renderer;
 use crate::gl::DeviceSelector;
 use crate::lab::bench::{self as lab, six_combinations, time_frames};
+use crate::lab::quality;
 use crate::{Error, Result};
 
 use super::{OverrideArgs, load_objects, load_scene};
@@ -55,6 +56,8 @@ enum Suite {
     Turntable,
     /// The targets, each measured.
     Targets,
+    /// How often `render --max-rmse` keeps its budget on scenes it has not seen.
+    Quality,
 }
 
 pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
@@ -78,6 +81,7 @@ pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
         Suite::Targets => print!("{}", lab::targets_suite(r, quick, out)?),
         Suite::Turntable => print!("{}", lab::turntable_suite(r, quick, out)?),
         Suite::Scaling => print!("{}", lab::scaling_suite(r, quick, out)?),
+        Suite::Quality => print!("{}", quality::unseen::quality_suite(r, quick, out)?),
     }
     Ok(())
 }

@@ -1,5 +1,6 @@
 //! `blinn-phong render`: one image, or a turntable of frames, of a scene.
 
+use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -10,6 +11,7 @@ use crate::backend::{Backend, Backends};
 use crate::gl::DeviceSelector;
 use crate::lab::batch::Shard;
 use crate::lab::bench::frontier::Frontier;
+use crate::lab::quality;
 use crate::scene::load::LoadedScene;
 use crate::scene::{Scene, fit};
 use crate::{Error, Result, output};
@@ -57,11 +59,14 @@ pub(crate) struct RenderArgs {
     #[arg(long, conflicts_with_all = ["frames", "out_dir"])]
     timings: bool,
     /// Pick the shading model and the spheres' and tori's tessellation: the cheapest
-    /// configuration whose measured RMSE against the exact surface is within X LSB.
+    /// configuration whose RMSE against the exact image, measured on the scene (at a
+    /// reduced size, with a margin), is within X LSB; predicted from the frontier for a
+    /// scene the exact renderer cannot draw (meshes, shader sets other than corrected).
     #[arg(long, value_name = "X")]
     pub(super) max_rmse: Option<f64>,
-    /// With --max-rmse: the measured frontier to pick from (written by `bench`); the one
-    /// built in (assets/frontier.toml) when omitted.
+    /// With --max-rmse: the measured frontier (written by `bench`) whose frame times order
+    /// the candidates, and whose errors predict where the scene cannot be measured; the
+    /// one built in (assets/frontier.toml) when omitted.
     #[arg(long, value_name = "FILE", requires = "max_rmse")]
     frontier: Option<PathBuf>,
     /// Print the fitted camera (with --mesh, --view or `[camera] fit`) on stderr, as
@@ -88,7 +93,7 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
     if args.timings {
         return timings(args, scene, frontier.as_ref(), device);
     }
-    let scene = prepare(scene, args, frontier.as_ref())?;
+    let scene = prepare(scene, args, frontier.as_ref(), device)?;
     let loaded = load_objects(scene)?;
     if args.verbose && loaded.fitted {
         eprint!(
@@ -99,8 +104,7 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
     if let Some(frames) = args.frames {
         return spin(args, frames, &loaded, device);
     }
-    let mut backends = Backends::new(device.clone());
-    let image = backends.render(args.backend, &loaded)?;
+    let image = with_backends(device, |b| b.render(args.backend, &loaded))?;
     output::write_png(&args.output, &image)
 }
 
@@ -114,7 +118,7 @@ fn timings(
     if args.backend != Backend::Gl {
         return Err(Error::invalid("--timings", "times --backend gl"));
     }
-    let load = || LoadedScene::load(prepare(scene, args, frontier)?);
+    let load = || LoadedScene::load(prepare(scene, args, frontier, device)?);
     let phases = crate::lab::bench::cold::timed_render(device, load, &args.output)?;
     let total: f64 = phases.iter().map(|(_, d)| d.as_secs_f64()).sum();
     for (name, d) in &phases {
@@ -154,15 +158,16 @@ fn spin(
 }
 
 /// The scene at `path` (the bundled one when `None`) with the overrides and `--max-rmse`
-/// (picking from `frontier`) applied.
+/// (measured on `device`, candidates ordered by `frontier`) applied.
 pub(super) fn prepare(
     path: Option<&Path>,
     args: &RenderArgs,
     frontier: Option<&(Frontier, String)>,
+    device: &DeviceSelector,
 ) -> Result<Scene> {
     let mut scene = load_scene(path, &args.overrides)?;
     if let (Some(max), Some(frontier)) = (args.max_rmse, frontier) {
-        choose_quality(&mut scene, max, args, frontier)?;
+        choose_quality(&mut scene, max, args, frontier, device)?;
     }
     Ok(scene)
 }
@@ -175,12 +180,26 @@ pub(super) fn frontier(args: &RenderArgs) -> Result<(Frontier, String)> {
     })
 }
 
-/// `render --max-rmse`: the shading model and tessellation from the measured frontier.
+/// This thread's backends: `--max-rmse`'s probes and the image of a single render share
+/// one context (in a batch, each loading thread probes with its own).
+fn with_backends<T>(
+    device: &DeviceSelector,
+    f: impl FnOnce(&mut Backends) -> Result<T>,
+) -> Result<T> {
+    thread_local! {
+        static BACKENDS: RefCell<Option<Backends>> = const { RefCell::new(None) };
+    }
+    BACKENDS.with_borrow_mut(|b| f(b.get_or_insert_with(|| Backends::new(device.clone()))))
+}
+
+/// `render --max-rmse`: the shading model and tessellation, measured on the scene
+/// ([`quality::pick`]).
 fn choose_quality(
     scene: &mut Scene,
     max: f64,
     args: &RenderArgs,
     (frontier, source): &(Frontier, String),
+    device: &DeviceSelector,
 ) -> Result<()> {
     if !(max.is_finite() && max >= 0.0) {
         return Err(Error::invalid(
@@ -194,31 +213,44 @@ fn choose_quality(
             "picks the shading model itself; leave out --shading",
         ));
     }
-    match frontier.apply(scene, max) {
-        Some(c) => {
-            let segments: Vec<String> = c
-                .segments
-                .iter()
-                .map(|(i, s)| format!("object {i}: {s} segments"))
-                .collect();
-            eprintln!(
-                "--max-rmse {max}: {} shading, {} (predicted RMSE {:.2} LSB{}, from {source})",
-                c.shading,
-                segments.join(", "),
-                c.predicted_rmse,
-                if c.within_budget {
-                    ""
-                } else {
-                    "; nothing measured meets the budget, so the most accurate"
-                }
-            );
-            scene.validate()
+    let options = quality::PickOptions::default();
+    let pick = with_backends(device, |b| {
+        quality::pick(b.gl()?, scene, max, frontier, &options)
+    })?;
+    let Some(p) = pick else {
+        eprintln!(
+            "--max-rmse {max}: {source} has nothing for this scene (it applies to spheres and tori); the scene is left as it is"
+        );
+        return Ok(());
+    };
+    let segments: Vec<String> = p
+        .segments
+        .iter()
+        .map(|(i, s)| format!("object {i}: {s} segments"))
+        .collect();
+    let how = match &p.how {
+        quality::How::Measured {
+            probe: (w, h),
+            threshold,
+            tries,
+        } => format!(
+            "RMSE {:.2} LSB against the exact image at {w}x{h}, at most {threshold:.2}; {tries} candidates drawn, cheapest first by {source}",
+            p.rmse
+        ),
+        quality::How::Predicted { why } => format!(
+            "predicted RMSE {:.2} LSB from {source}, not measured: {why}",
+            p.rmse
+        ),
+    };
+    eprintln!(
+        "--max-rmse {max}: {} shading, {} ({how}{})",
+        p.shading,
+        segments.join(", "),
+        if p.within_budget {
+            ""
+        } else {
+            "; nothing meets the budget, so the most accurate"
         }
-        None => {
-            eprintln!(
-                "--max-rmse {max}: {source} has nothing for this scene (it applies to spheres and tori); the scene is left as it is"
-            );
-            Ok(())
-        }
-    }
+    );
+    scene.validate()
 }

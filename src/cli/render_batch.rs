@@ -63,7 +63,7 @@ pub(super) fn run(args: &RenderArgs, dir: &Path, device: &DeviceSelector) -> Res
         progress.inc(1);
     };
     let start = Instant::now();
-    let prepare = |path: &Path| prepare(Some(path), args, frontier.as_ref());
+    let prepare = |path: &Path| prepare(Some(path), args, frontier.as_ref(), device);
     if jobs <= 1 {
         batch::render_scenes(&paths, device, &options, prepare, write)?;
     } else {

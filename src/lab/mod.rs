@@ -10,4 +10,5 @@ pub(crate) mod flicker;
 pub(crate) mod framing;
 pub(crate) mod legacy_report;
 pub(crate) mod markdown;
+pub(crate) mod quality;
 pub(crate) mod stress;

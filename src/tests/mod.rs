@@ -18,6 +18,7 @@ mod fuzz_loaders;
 mod legacy;
 mod loaders;
 mod pipeline;
+mod quality;
 mod reference;
 mod render;
 mod scenes;

@@ -1,0 +1,367 @@
+//! `render --max-rmse X`: the cheapest shading model and sphere and torus tessellation
+//! whose error against the exact image, measured on the scene itself, is within X.
+//!
+//! The frontier (`assets/frontier.toml`) was measured on one scene: its errors do not carry
+//! over to another light, material or size (its picks went over budget on 13 of 72 unseen
+//! scenes, `bench --suite quality`). What does carry over is its cost: how much longer
+//! each shading model and tessellation takes to draw. So the frontier only orders the
+//! candidates, cheapest first, and each is drawn by OpenGL and compared with the exact
+//! image (the analytic backend: exact surfaces and normals, lit per pixel, silhouettes
+//! masked, as the sweep measures) at a reduced size; the first within budget is taken.
+//! The reduced size ([`PROBE_PIXELS`]) keeps the exact image cheap; a probe smaller than
+//! the scene must meet [`MARGIN`] times the budget, because the error at the full size
+//! can differ from the probe's ([`unseen`] measures by how much).
+//!
+//! A scene the exact renderer cannot draw (a mesh, a shader set other than the corrected
+//! one) falls back to the frontier's prediction, and the pick says it was not measured.
+
+pub(crate) mod unseen;
+
+use crate::backend::analytic;
+use crate::backend::opengl::Renderer;
+use crate::error::Result;
+use crate::lab::bench::frontier::{Frontier, Group};
+use crate::lab::bench::sweep::{Model, rings_for};
+use crate::lab::compare::{CompareOptions, compare};
+use crate::scene::lighting::{ShaderSet, ShadingModel};
+use crate::scene::load::LoadedScene;
+use crate::scene::{Scene, Shape};
+
+/// The most pixels a probe has: scenes larger than this are measured at a reduced size of
+/// the same aspect ratio.
+pub(crate) const PROBE_PIXELS: u64 = 128 * 128;
+
+/// The share of the budget a reduced probe must meet. Measured by `bench --suite quality`
+/// (BENCHMARKS.md): over its scenes the full-size RMSE was at most 1.12 times the
+/// probe's, so 1 / 1.25 leaves room beyond the worst measured.
+pub(crate) const MARGIN: f64 = 0.8;
+
+/// How the picker measures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct PickOptions {
+    /// The most pixels of a probe.
+    pub probe_pixels: u64,
+    /// The share of the budget a probe smaller than the scene must meet.
+    pub margin: f64,
+}
+
+impl Default for PickOptions {
+    fn default() -> Self {
+        PickOptions {
+            probe_pixels: PROBE_PIXELS,
+            margin: MARGIN,
+        }
+    }
+}
+
+/// How a pick was made.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum How {
+    /// Measured on the scene at `probe` (width, height) against `threshold` LSB, after
+    /// drawing `tries` candidates.
+    Measured {
+        probe: (u32, u32),
+        threshold: f64,
+        tries: usize,
+    },
+    /// Predicted from the frontier, because the scene cannot be measured (`why`).
+    Predicted { why: String },
+}
+
+/// What `render --max-rmse` changed in a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Pick {
+    /// The shading model chosen for the scene.
+    pub shading: ShadingModel,
+    /// (object index, segments) for each sphere or torus retessellated.
+    pub segments: Vec<(usize, u32)>,
+    /// The RMSE of the pick, LSB: measured on the probe, or the frontier's prediction.
+    pub rmse: f64,
+    /// Whether the pick met the budget (else the most accurate candidate was taken).
+    pub within_budget: bool,
+    /// Measured or predicted.
+    pub how: How,
+}
+
+/// One candidate: a shading model for the scene, one tessellation for its spheres and tori,
+/// and its cost from the frontier (the sum of its objects' frame times, ms).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Candidate {
+    shading: ShadingModel,
+    segments: u32,
+    cost: f64,
+}
+
+/// The scene's spheres and tori that the frontier has a group for: (object, model, group).
+fn tessellated<'f>(scene: &Scene, frontier: &'f Frontier) -> Vec<(usize, Model, &'f Group)> {
+    let size = (scene.output.width, scene.output.height);
+    scene
+        .objects
+        .iter()
+        .enumerate()
+        .filter_map(|(i, o)| {
+            let model = match o.shape {
+                Shape::Sphere { .. } => Model::Sphere,
+                Shape::Torus { .. } => Model::Torus,
+                _ => return None,
+            };
+            Some((
+                i,
+                model,
+                frontier.group(model.name(), scene.render.reflection, size)?,
+            ))
+        })
+        .collect()
+}
+
+/// Why the exact renderer cannot measure `scene`, or `None` when it can.
+fn unmeasurable(scene: &Scene) -> Option<String> {
+    if scene.render.shaders != ShaderSet::Corrected {
+        return Some(format!(
+            "the exact image is the corrected set's, and the scene uses the {} set",
+            scene.render.shaders
+        ));
+    }
+    scene
+        .objects
+        .iter()
+        .find(|o| matches!(o.shape, Shape::Mesh(_) | Shape::Bunny))
+        .map(|o| {
+            format!(
+                "the exact renderer draws primitives only, and the scene has a {}",
+                o.shape.describe()
+            )
+        })
+}
+
+/// The probe's size: `(w, h)` scaled to at most `pixels` pixels, the aspect ratio kept.
+pub(crate) fn probe_size((w, h): (u32, u32), pixels: u64) -> (u32, u32) {
+    let area = u64::from(w) * u64::from(h);
+    if area <= pixels {
+        return (w, h);
+    }
+    let k = (pixels as f64 / area as f64).sqrt();
+    let side = |s: u32| ((f64::from(s) * k).floor() as u32).max(8);
+    (side(w), side(h))
+}
+
+/// Sets the scene's shading model and the tessellation of `objects` (segments, and the
+/// sweep's rings for them).
+fn set(scene: &mut Scene, objects: &[(usize, Model)], shading: ShadingModel, segments: u32) {
+    scene.render.shading = shading;
+    for &(i, model) in objects {
+        if let Shape::Sphere {
+            segments: s,
+            rings: r,
+        }
+        | Shape::Torus {
+            segments: s,
+            rings: r,
+            ..
+        } = &mut scene.objects[i].shape
+        {
+            *s = segments;
+            *r = rings_for(model, segments);
+        }
+    }
+}
+
+/// The exact image of a scene at one size, its silhouette mask and background.
+pub(crate) struct Exact {
+    image: image::RgbaImage,
+    mask: Vec<bool>,
+    background: [u8; 3],
+}
+
+impl Exact {
+    /// The analytic image of `scene` at `size` (its tessellation does not matter).
+    pub(crate) fn new(scene: &Scene, (w, h): (u32, u32)) -> Result<Exact> {
+        let mut scene = scene.clone();
+        scene.output.width = w;
+        scene.output.height = h;
+        // The analytic backend ignores tessellation: load the cheapest.
+        for o in &mut scene.objects {
+            if let Shape::Sphere { segments, rings }
+            | Shape::Torus {
+                segments, rings, ..
+            } = &mut o.shape
+            {
+                (*segments, *rings) = (8, 4);
+            }
+        }
+        scene.validate()?;
+        let background = scene
+            .output
+            .background
+            .map(crate::backend::reference::to_unorm8);
+        let loaded = LoadedScene::load(scene)?;
+        analytic::check(&loaded)?;
+        let hits = analytic::trace(&loaded)?;
+        let mask = analytic::silhouette_mask(&hits, w as usize, h as usize);
+        let image = analytic::shade(&loaded, &hits)?;
+        Ok(Exact {
+            image,
+            mask,
+            background,
+        })
+    }
+
+    /// The RMSE (LSB) of `image` against the exact image, silhouettes masked.
+    pub(crate) fn rmse(&self, image: &image::RgbaImage) -> Result<f64> {
+        let opts = CompareOptions {
+            background: Some(self.background),
+            mask: Some(&self.mask),
+        };
+        Ok(compare(image, &self.image, &opts)?.rmse_lsb)
+    }
+}
+
+/// Draws `scene` (validated) with OpenGL.
+pub(crate) fn draw(renderer: &mut Renderer, scene: Scene) -> Result<image::RgbaImage> {
+    scene.validate()?;
+    renderer.render(&LoadedScene::load(scene)?)
+}
+
+/// Every (shading, segments) that the frontier has a point for on every object, with its
+/// cost, cheapest first.
+fn candidates(objects: &[(usize, Model, &Group)]) -> Vec<Candidate> {
+    let mut out: Vec<Candidate> = Vec::new();
+    let Some((_, _, first)) = objects.first() else {
+        return out;
+    };
+    for p in &first.points {
+        let cost: Option<f64> = objects
+            .iter()
+            .map(|(_, _, g)| {
+                g.points
+                    .iter()
+                    .find(|q| q.shading == p.shading && q.segments == p.segments)
+                    .map(|q| q.ms)
+            })
+            .sum();
+        let known = out
+            .iter()
+            .any(|c| (c.shading, c.segments) == (p.shading, p.segments));
+        if let (Some(cost), false) = (cost, known) {
+            out.push(Candidate {
+                shading: p.shading,
+                segments: p.segments,
+                cost,
+            });
+        }
+    }
+    out.sort_by(|a, b| a.cost.total_cmp(&b.cost).then(a.segments.cmp(&b.segments)));
+    out
+}
+
+/// Picks the shading model and one tessellation for the spheres and tori of `scene` that
+/// the frontier has points for, and applies them: the cheapest candidate (by the
+/// frontier's frame times) whose RMSE against the exact image, measured on `scene` at the
+/// probe size, is within `max_rmse` (times the margin when the probe is smaller than the
+/// scene). Candidates are tried cheapest first; a failed one rules out the same shading
+/// with fewer segments. When none is within budget, the most accurate one measured is
+/// taken and `within_budget` is false. A scene the exact renderer cannot draw gets the
+/// frontier's prediction ([`How::Predicted`]). `None` when the scene has no sphere or
+/// torus the frontier knows.
+pub(crate) fn pick(
+    renderer: &mut Renderer,
+    scene: &mut Scene,
+    max_rmse: f64,
+    frontier: &Frontier,
+    opts: &PickOptions,
+) -> Result<Option<Pick>> {
+    let groups = tessellated(scene, frontier);
+    if groups.is_empty() {
+        return Ok(None);
+    }
+    if let Some(why) = unmeasurable(scene) {
+        return Ok(frontier.apply(scene, max_rmse).map(|c| Pick {
+            shading: c.shading,
+            segments: c.segments,
+            rmse: c.predicted_rmse,
+            within_budget: c.within_budget,
+            how: How::Predicted { why },
+        }));
+    }
+    let full = (scene.output.width, scene.output.height);
+    let probe = probe_size(full, opts.probe_pixels);
+    let threshold = if probe == full {
+        max_rmse
+    } else {
+        max_rmse * opts.margin
+    };
+    let exact = Exact::new(scene, probe)?;
+    let objects: Vec<(usize, Model)> = groups.iter().map(|&(i, m, _)| (i, m)).collect();
+    // The most segments that failed, per shading model.
+    let mut failed: Vec<(ShadingModel, u32)> = Vec::new();
+    let mut best: Option<(f64, Candidate)> = None;
+    let mut tries = 0;
+    let mut found = None;
+    for c in candidates(&groups) {
+        if failed
+            .iter()
+            .any(|&(s, n)| s == c.shading && c.segments <= n)
+        {
+            continue;
+        }
+        let mut trial = scene.clone();
+        set(&mut trial, &objects, c.shading, c.segments);
+        (trial.output.width, trial.output.height) = probe;
+        let rmse = exact.rmse(&draw(renderer, trial)?)?;
+        tries += 1;
+        if best.is_none_or(|(e, _)| rmse < e) {
+            best = Some((rmse, c));
+        }
+        if rmse <= threshold {
+            found = Some((rmse, c));
+            break;
+        }
+        failed.push((c.shading, c.segments));
+    }
+    let within_budget = found.is_some();
+    let Some((rmse, c)) = found.or(best) else {
+        return Ok(None);
+    };
+    set(scene, &objects, c.shading, c.segments);
+    Ok(Some(Pick {
+        shading: c.shading,
+        segments: objects.iter().map(|&(i, _)| (i, c.segments)).collect(),
+        rmse,
+        within_budget,
+        how: How::Measured {
+            probe,
+            threshold,
+            tries,
+        },
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_probe_keeps_the_aspect_ratio_and_small_scenes_whole() {
+        assert_eq!(probe_size((100, 80), 128 * 128), (100, 80));
+        assert_eq!(probe_size((1024, 768), 128 * 128), (147, 110));
+        assert_eq!(probe_size((4000, 10), 100), (200, 8));
+    }
+
+    #[test]
+    fn candidates_are_ordered_by_the_summed_cost() {
+        let f = Frontier::builtin();
+        let mut scene = crate::lab::accuracy::sphere_scene(8, ShadingModel::Flat, 256).unwrap();
+        scene.objects.push(scene.objects[0].clone());
+        let groups = tessellated(&scene, &f);
+        assert_eq!(groups.len(), 2);
+        let c = candidates(&groups);
+        assert_eq!(c.len(), 24, "3 shadings x 8 tessellations");
+        assert!(c.windows(2).all(|w| w[0].cost <= w[1].cost));
+        let one = &groups[0].2.points[0];
+        let first = c
+            .iter()
+            .find(|c| (c.shading, c.segments) == (one.shading, one.segments))
+            .unwrap();
+        assert_eq!(first.cost, 2.0 * one.ms, "two spheres: twice one's time");
+    }
+}
