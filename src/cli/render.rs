@@ -231,10 +231,11 @@ fn choose_quality(
     let how = match &p.how {
         quality::How::Measured {
             probe: (w, h),
-            threshold,
             tries,
+            full_tries,
+            ..
         } => format!(
-            "RMSE {:.2} LSB against the exact image at {w}x{h}, at most {threshold:.2}; {tries} candidates drawn, cheapest first by {source}",
+            "RMSE {:.2} LSB against the exact image; {tries} candidates drawn at {w}x{h}, cheapest first by {source}, {full_tries} at the full size",
             p.rmse
         ),
         quality::How::Predicted { why } => format!(

@@ -13,7 +13,7 @@ use crate::gl::DeviceSelector;
 use crate::lab::bench::frontier::Frontier;
 use crate::lab::compare::{CompareOptions, compare};
 use crate::lab::quality::unseen::{Unseen, unseen_scenes};
-use crate::lab::quality::{PROBE_PIXELS, PickOptions, pick};
+use crate::lab::quality::{How, PickOptions, pick};
 use crate::scene::Scene;
 use crate::scene::load::LoadedScene;
 
@@ -38,13 +38,20 @@ fn full_size_rmse(renderer: &mut Renderer, scene: &Scene) -> f64 {
     compare(&image, &exact, &opts).unwrap().rmse_lsb
 }
 
-/// Eight unseen scenes, 180 to 260 pixels wide: every one larger than the probe.
+/// A probe of at most 40x40 pixels: a third to a sixth of the scenes' width, as the
+/// default probe is of scenes of 400 to 800 pixels, where its error carries over least.
+const PROBE: PickOptions = PickOptions {
+    probe_pixels: 40 * 40,
+    margin: crate::lab::quality::MARGIN,
+};
+
+/// Eight unseen scenes, 120 to 240 pixels wide: every one larger than the probe.
 fn scenes() -> Vec<Unseen> {
-    let scenes = unseen_scenes(0x7E57_0014, 8, (180, 260)).unwrap();
+    let scenes = unseen_scenes(0x7E57_0014, 8, (120, 240)).unwrap();
     for u in &scenes {
         let pixels = u64::from(u.scene.output.width) * u64::from(u.scene.output.height);
         assert!(
-            pixels > PROBE_PIXELS,
+            pixels > PROBE.probe_pixels,
             "every scene is measured at a reduced size"
         );
     }
@@ -73,11 +80,11 @@ fn measured_picks_keep_their_budget_on_unseen_scenes() {
     let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
     let frontier = Frontier::builtin();
     let results = outcomes(&mut r, |r, scene, budget| {
-        let p = pick(r, scene, budget, &frontier, &PickOptions::default())
+        let p = pick(r, scene, budget, &frontier, &PROBE)
             .unwrap()
             .expect("every unseen scene has a sphere or torus");
         assert!(p.within_budget, "a candidate meets {budget:.2} LSB: {p:?}");
-        assert!(matches!(p.how, crate::lab::quality::How::Measured { .. }));
+        assert!(matches!(p.how, How::Measured { .. }));
     });
     let over: Vec<_> = results.iter().filter(|o| !o.2).collect();
     assert!(

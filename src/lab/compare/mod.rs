@@ -142,6 +142,27 @@ fn check_mask(image: &RgbaImage, mask: Option<&[bool]>) -> Result<()> {
 ///
 /// Fails when the sizes differ or the mask's length is not the pixel count.
 pub fn compare(a: &RgbaImage, b: &RgbaImage, opts: &CompareOptions) -> Result<Metrics> {
+    let (mut metrics, classes) = compare_pixels(a, b, opts)?;
+    if metrics.compared_pixels > 0 {
+        let map = flip_map(a, b)?;
+        metrics.flip_mean = flip::mean(
+            map.iter()
+                .zip(&classes)
+                .filter(|(_, class)| **class == PixelClass::Compared)
+                .map(|(&e, _)| e),
+        );
+    }
+    Ok(metrics)
+}
+
+/// [`compare`] without FLIP (`flip_mean` is 0), and each pixel's class: the per-pixel
+/// metrics alone, for a caller that compares many images and reads the RMSE only (FLIP's
+/// filters cost more than the rest together).
+pub(crate) fn compare_pixels(
+    a: &RgbaImage,
+    b: &RgbaImage,
+    opts: &CompareOptions,
+) -> Result<(Metrics, Vec<PixelClass>)> {
     check_sizes(a, b)?;
     check_mask(a, opts.mask)?;
     let mut classes = Vec::with_capacity(a.width() as usize * a.height() as usize);
@@ -185,18 +206,7 @@ pub fn compare(a: &RgbaImage, b: &RgbaImage, opts: &CompareOptions) -> Result<Me
     } else {
         20.0 * (255.0 / rmse).log10()
     };
-    let flip_mean = if compared == 0 {
-        0.0
-    } else {
-        let map = flip_map(a, b)?;
-        flip::mean(
-            map.iter()
-                .zip(&classes)
-                .filter(|(_, class)| **class == PixelClass::Compared)
-                .map(|(&e, _)| e),
-        )
-    };
-    Ok(Metrics {
+    let metrics = Metrics {
         max_abs_lsb: max,
         rmse_lsb: rmse,
         psnr_db: psnr,
@@ -205,8 +215,9 @@ pub fn compare(a: &RgbaImage, b: &RgbaImage, opts: &CompareOptions) -> Result<Me
         coverage_mismatches: mismatches,
         compared_pixels: compared,
         masked_pixels: masked,
-        flip_mean,
-    })
+        flip_mean: 0.0,
+    };
+    Ok((metrics, classes))
 }
 
 /// A JSON number for `v`, or `null` when it is not finite (JSON has no infinity or NaN).

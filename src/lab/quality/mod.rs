@@ -2,15 +2,18 @@
 //! whose error against the exact image, measured on the scene itself, is within X.
 //!
 //! The frontier (`assets/frontier.toml`) was measured on one scene: its errors do not carry
-//! over to another light, material or size (its picks went over budget on 13 of 72 unseen
-//! scenes, `bench --suite quality`). What does carry over is its cost: how much longer
-//! each shading model and tessellation takes to draw. So the frontier only orders the
-//! candidates, cheapest first, and each is drawn by OpenGL and compared with the exact
-//! image (the analytic backend: exact surfaces and normals, lit per pixel, silhouettes
-//! masked, as the sweep measures) at a reduced size; the first within budget is taken.
-//! The reduced size ([`PROBE_PIXELS`]) keeps the exact image cheap; a probe smaller than
-//! the scene must meet [`MARGIN`] times the budget, because the error at the full size
-//! can differ from the probe's ([`unseen`] measures by how much).
+//! over to another light, material or size (`bench --suite quality`: its predictions went
+//! over budget on 13 of 72 unseen scenes, BENCHMARKS.md). What does carry over is its
+//! cost: how much longer each shading model and tessellation takes to draw. So the
+//! frontier only orders the candidates, cheapest first, and each is drawn by OpenGL and
+//! compared with the exact image (the analytic backend: exact surfaces and normals, lit
+//! per pixel, silhouettes masked, as the sweep measures). The search runs on a probe of
+//! at most [`PROBE_PIXELS`] pixels, where the exact image and each candidate are cheap;
+//! a probe's error does not carry over to the full size either (a coarse polygon's
+//! silhouette moves by a fixed share of the object, more pixels at a larger size, and
+//! the probe masks them), so the probe's pick is drawn and compared again at the full
+//! size, and the search goes on there when it is over budget. The promise holds because
+//! the pick is measured at the size it is drawn at.
 //!
 //! A scene the exact renderer cannot draw (a mesh, a shader set other than the corrected
 //! one) falls back to the frontier's prediction, and the pick says it was not measured.
@@ -22,7 +25,7 @@ use crate::backend::opengl::Renderer;
 use crate::error::Result;
 use crate::lab::bench::frontier::{Frontier, Group};
 use crate::lab::bench::sweep::{Model, rings_for};
-use crate::lab::compare::{CompareOptions, compare};
+use crate::lab::compare::{CompareOptions, compare_pixels};
 use crate::scene::lighting::{ShaderSet, ShadingModel};
 use crate::scene::load::LoadedScene;
 use crate::scene::{Scene, Shape};
@@ -31,9 +34,9 @@ use crate::scene::{Scene, Shape};
 /// the same aspect ratio.
 pub(crate) const PROBE_PIXELS: u64 = 128 * 128;
 
-/// The share of the budget a reduced probe must meet. Measured by `bench --suite quality`
-/// (BENCHMARKS.md): over its scenes the full-size RMSE was at most 1.12 times the
-/// probe's, so 1 / 1.25 leaves room beyond the worst measured.
+/// The share of the budget a probe smaller than the scene must meet: a little room for the
+/// full size's larger error, so that its check passes more often at the first try. It
+/// costs time only; the promise is kept by the full-size check.
 pub(crate) const MARGIN: f64 = 0.8;
 
 /// How the picker measures.
@@ -57,12 +60,14 @@ impl Default for PickOptions {
 /// How a pick was made.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum How {
-    /// Measured on the scene at `probe` (width, height) against `threshold` LSB, after
-    /// drawing `tries` candidates.
+    /// Measured on the scene: searched at `probe` (width, height) against `threshold`
+    /// LSB, drawing `tries` candidates there, then `full_tries` at the full size (none
+    /// when the probe is the full size).
     Measured {
         probe: (u32, u32),
         threshold: f64,
         tries: usize,
+        full_tries: usize,
     },
     /// Predicted from the frontier, because the scene cannot be measured (`why`).
     Predicted { why: String },
@@ -75,7 +80,8 @@ pub(crate) struct Pick {
     pub shading: ShadingModel,
     /// (object index, segments) for each sphere or torus retessellated.
     pub segments: Vec<(usize, u32)>,
-    /// The RMSE of the pick, LSB: measured on the probe, or the frontier's prediction.
+    /// The RMSE of the pick, LSB: measured at the scene's full size, or the frontier's
+    /// prediction.
     pub rmse: f64,
     /// Whether the pick met the budget (else the most accurate candidate was taken).
     pub within_budget: bool,
@@ -212,7 +218,18 @@ impl Exact {
             background: Some(self.background),
             mask: Some(&self.mask),
         };
-        Ok(compare(image, &self.image, &opts)?.rmse_lsb)
+        Ok(compare_pixels(image, &self.image, &opts)?.0.rmse_lsb)
+    }
+}
+
+/// Flat < Gouraud < Phong: at one tessellation, a shading model is at most as accurate as
+/// the ones ranked above it (the frontier's and ACCURACY.md's measurements), so a failed
+/// candidate rules out the models ranked at or below it with as few segments or fewer.
+fn accuracy_rank(shading: ShadingModel) -> u8 {
+    match shading {
+        ShadingModel::Flat => 0,
+        ShadingModel::Gouraud => 1,
+        ShadingModel::Phong => 2,
     }
 }
 
@@ -254,12 +271,60 @@ fn candidates(objects: &[(usize, Model, &Group)]) -> Vec<Candidate> {
     out
 }
 
+/// The candidates tried so far at one size: those that failed, and the most accurate.
+#[derive(Default)]
+struct Search {
+    /// (shading, segments) of each failed candidate.
+    failed: Vec<(ShadingModel, u32)>,
+    /// The most accurate candidate measured, with its RMSE.
+    best: Option<(f64, Candidate)>,
+    /// Candidates drawn.
+    tries: usize,
+}
+
+impl Search {
+    /// The first of `candidates` (cheapest first) whose `measure` is within `threshold`,
+    /// with its RMSE; a failed one rules out those no more accurate ([`accuracy_rank`])
+    /// with no more segments, which would cost time, never the promise (only a measured
+    /// candidate is taken).
+    fn first_within(
+        &mut self,
+        candidates: &[Candidate],
+        threshold: f64,
+        mut measure: impl FnMut(&Candidate) -> Result<f64>,
+    ) -> Result<Option<(f64, Candidate)>> {
+        for c in candidates {
+            let ruled_out = self
+                .failed
+                .iter()
+                .any(|&(s, n)| accuracy_rank(c.shading) <= accuracy_rank(s) && c.segments <= n);
+            if ruled_out {
+                continue;
+            }
+            let rmse = measure(c)?;
+            self.tries += 1;
+            if self.best.is_none_or(|(e, _)| rmse < e) {
+                self.best = Some((rmse, *c));
+            }
+            if rmse <= threshold {
+                return Ok(Some((rmse, *c)));
+            }
+            self.failed.push((c.shading, c.segments));
+        }
+        Ok(None)
+    }
+}
+
 /// Picks the shading model and one tessellation for the spheres and tori of `scene` that
 /// the frontier has points for, and applies them: the cheapest candidate (by the
-/// frontier's frame times) whose RMSE against the exact image, measured on `scene` at the
-/// probe size, is within `max_rmse` (times the margin when the probe is smaller than the
-/// scene). Candidates are tried cheapest first; a failed one rules out the same shading
-/// with fewer segments. When none is within budget, the most accurate one measured is
+/// frontier's frame times) whose RMSE against the exact image of `scene`, at its full
+/// size, is within `max_rmse`. The search runs on a probe of at most
+/// [`PickOptions::probe_pixels`] pixels, against `margin` times the budget when the probe
+/// is smaller than the scene; its pick is then drawn at the full size and compared with
+/// the full-size exact image, and if it is over budget there (the probe's masked
+/// silhouettes hide what a coarse polygon shows at a larger size), the search goes on
+/// from it at the full size. So the pick is always measured where it is used. When
+/// nothing is within budget, the most accurate candidate measured at the full size is
 /// taken and `within_budget` is false. A scene the exact renderer cannot draw gets the
 /// frontier's prediction ([`How::Predicted`]). `None` when the scene has no sphere or
 /// torus the frontier knows.
@@ -283,42 +348,43 @@ pub(crate) fn pick(
             how: How::Predicted { why },
         }));
     }
+    let objects: Vec<(usize, Model)> = groups.iter().map(|&(i, m, _)| (i, m)).collect();
+    let candidates = candidates(&groups);
     let full = (scene.output.width, scene.output.height);
     let probe = probe_size(full, opts.probe_pixels);
+    let mut measure_at = |exact: &Exact, size: (u32, u32), c: &Candidate| -> Result<f64> {
+        let mut trial = scene.clone();
+        set(&mut trial, &objects, c.shading, c.segments);
+        (trial.output.width, trial.output.height) = size;
+        exact.rmse(&draw(renderer, trial)?)
+    };
+    // On the probe.
+    let mut at_probe = Search::default();
     let threshold = if probe == full {
         max_rmse
     } else {
         max_rmse * opts.margin
     };
     let exact = Exact::new(scene, probe)?;
-    let objects: Vec<(usize, Model)> = groups.iter().map(|&(i, m, _)| (i, m)).collect();
-    // The most segments that failed, per shading model.
-    let mut failed: Vec<(ShadingModel, u32)> = Vec::new();
-    let mut best: Option<(f64, Candidate)> = None;
-    let mut tries = 0;
-    let mut found = None;
-    for c in candidates(&groups) {
-        if failed
-            .iter()
-            .any(|&(s, n)| s == c.shading && c.segments <= n)
-        {
-            continue;
-        }
-        let mut trial = scene.clone();
-        set(&mut trial, &objects, c.shading, c.segments);
-        (trial.output.width, trial.output.height) = probe;
-        let rmse = exact.rmse(&draw(renderer, trial)?)?;
-        tries += 1;
-        if best.is_none_or(|(e, _)| rmse < e) {
-            best = Some((rmse, c));
-        }
-        if rmse <= threshold {
-            found = Some((rmse, c));
-            break;
-        }
-        failed.push((c.shading, c.segments));
+    let mut found =
+        at_probe.first_within(&candidates, threshold, |c| measure_at(&exact, probe, c))?;
+    let mut at_full = Search::default();
+    if probe != full {
+        // At the full size, from the probe's pick on (from the start when it found none).
+        let exact = Exact::new(scene, full)?;
+        let from = found.map_or(0, |(_, c)| {
+            candidates.iter().position(|&d| d == c).unwrap_or(0)
+        });
+        found = at_full.first_within(&candidates[from..], max_rmse, |c| {
+            measure_at(&exact, full, c)
+        })?;
     }
     let within_budget = found.is_some();
+    let best = if probe == full {
+        at_probe.best
+    } else {
+        at_full.best
+    };
     let Some((rmse, c)) = found.or(best) else {
         return Ok(None);
     };
@@ -331,7 +397,8 @@ pub(crate) fn pick(
         how: How::Measured {
             probe,
             threshold,
-            tries,
+            tries: at_probe.tries,
+            full_tries: at_full.tries,
         },
     }))
 }

@@ -165,6 +165,8 @@ pub(crate) struct Outcome {
     pub pick_ms: f64,
     /// The frontier's frame time of the picked settings at the scene's size (its cost), ms.
     pub cost_ms: f64,
+    /// Candidates drawn at the full size (the measured picker; 0 for the prediction).
+    pub full_tries: usize,
 }
 
 /// The frontier's prediction and the measured pick on every scene: (predicted, measured).
@@ -192,6 +194,7 @@ pub(crate) fn hit_rate(
             claimed: c.within_budget,
             pick_ms,
             cost_ms: cost(frontier, &scene),
+            full_tries: 0,
         });
         // Measured on the scene.
         let mut scene = u.scene.clone();
@@ -206,6 +209,10 @@ pub(crate) fn hit_rate(
             claimed: p.within_budget,
             pick_ms,
             cost_ms: cost(frontier, &scene),
+            full_tries: match p.how {
+                super::How::Measured { full_tries, .. } => full_tries,
+                super::How::Predicted { .. } => 0,
+            },
         });
         progress();
     }
@@ -247,6 +254,7 @@ pub(crate) fn table(rows: &[(&str, &[Outcome])]) -> Table {
         ("claimed within, over", Right),
         ("worst RMSE / budget", Right),
         ("worst full / expected", Right),
+        ("probe's pick over", Right),
         ("median pick ms", Right),
         ("max pick ms", Right),
         ("mean frame ms", Right),
@@ -266,6 +274,11 @@ pub(crate) fn table(rows: &[(&str, &[Outcome])]) -> Table {
                 .to_string(),
             format!("{:.2}", worst(|o| o.rmse / o.budget)),
             format!("{:.2}", worst(|o| o.rmse / o.expected.max(1e-9))),
+            outcomes
+                .iter()
+                .filter(|o| o.full_tries > 1)
+                .count()
+                .to_string(),
             format!(
                 "{:.1}",
                 median(outcomes.iter().map(|o| o.pick_ms).collect())
@@ -327,13 +340,16 @@ pub(crate) fn quality_suite(
          one scene), and measured on the scene itself (`render --max-rmse`: candidates \
          cheapest first by the frontier's frame times, each drawn at a probe of at most {} \
          pixels (here up to {pw}x{ph}) and compared with the exact image, within {} of the \
-         budget when the probe is smaller than the scene). Then the scene is drawn with the \
-         pick at its full size and compared with the exact image (`--backend analytic`, \
-         silhouettes masked, as the sweep measures). \"claimed within, over\": picks that \
-         said they met the budget and did not; \"worst full / expected\": the full-size RMSE \
-         over the prediction or the probe's measurement; \"pick ms\": the time to pick \
-         (for the measured picker: the exact probe and every candidate drawn); \"mean \
-         frame ms\": the frontier's frame time of the picks, a mean over the scenes.\n\n{table}",
+         budget when the probe is smaller than the scene; then the probe's pick drawn and \
+         compared again at the full size, the search going on there when it is over). Then \
+         the scene is drawn with the pick at its full size and compared with the exact image \
+         (`--backend analytic`, silhouettes masked, as the sweep measures), apart from the \
+         picker. \"claimed within, over\": picks that said they met the budget and did not; \
+         \"worst full / expected\": the full-size RMSE over the prediction or the picker's \
+         measurement; \"probe's pick over\": scenes where the probe's pick was over budget \
+         at the full size and the search went on there; \"pick ms\": the time to pick (for \
+         the measured picker: both exact images and every candidate drawn); \"mean frame \
+         ms\": the frontier's frame time of the picks, a mean over the scenes.\n\n{table}",
         if quick { " --quick" } else { "" },
         sides.0,
         sides.1,
