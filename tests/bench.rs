@@ -129,6 +129,48 @@ fn quick_skips_and_scaling_suites_run() {
 }
 
 #[test]
+fn quality_suite_keeps_the_budget_and_render_says_how_it_picked() {
+    let dir = temp_dir("quality");
+    let d = dir.to_str().unwrap();
+    let out = run(&["bench", "--suite", "quality", "--quick", "--out", d]);
+    ok(&out);
+    let table = String::from_utf8_lossy(&out.stdout);
+    let cells = |name: &str| -> Vec<String> {
+        let row = table.lines().find(|l| l.starts_with(&format!("| {name}")));
+        let row = row.unwrap_or_else(|| panic!("no {name} row: {table}"));
+        row.split('|').map(|c| c.trim().to_owned()).collect()
+    };
+    assert_eq!(cells("frontier (predicted)")[2], "6", "{table}");
+    let measured = cells("measured on the scene");
+    assert_eq!(
+        (measured[2].as_str(), measured[3].as_str()),
+        ("6", "0"),
+        "{table}"
+    );
+    assert!(dir.join("quality.md").is_file());
+    // render --max-rmse says what it measured.
+    let png = dir.join("torus.png");
+    let out = run(&[
+        "render",
+        "assets/scenes/torus.toml",
+        "--size",
+        "200x150",
+        "--max-rmse",
+        "3",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("against the exact image") && err.contains("at the full size"),
+        "{err}"
+    );
+    assert!(png.is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn turntable_cli_writes_numbered_pngs_and_a_gif() {
     let dir = temp_dir("turntable");
     let png = dir.join("out.png");
