@@ -305,7 +305,7 @@ pub(crate) fn largest_probe(scenes: &[Unseen], opts: &PickOptions) -> (u32, u32)
 }
 
 /// The seed of the report's unseen scenes.
-pub(crate) const SEED: u64 = 0x5EED_14F;
+pub(crate) const SEED: u64 = 0x05EE_D14F;
 
 /// The quality suite: the hit rate of both pickers on unseen scenes (72 of 200 to 640
 /// pixels wide; `quick`: 6 of 96 to 160), against the frontier built into the binary.
