@@ -35,6 +35,8 @@ echo "benchmarks: targets" >&2
 "$bin" bench --suite targets --out "$out" >/dev/null
 echo "benchmarks: sweep (about two minutes)" >&2
 "$bin" bench --suite sweep --out "$out" --frontier assets/frontier.toml >/dev/null
+echo "benchmarks: quality picker on unseen scenes (about twenty minutes)" >&2
+"$bin" bench --suite quality --out "$out" >/dev/null
 echo "benchmarks: skips" >&2
 "$bin" bench --suite skips --out "$out" >/dev/null
 echo "benchmarks: scaling" >&2
@@ -87,6 +89,8 @@ usable; \`bench\` uses timer queries only on drivers where they are valid), no r
 ${frames#*$'\n'}
 
 $(cat "$out/sweep-summary.md")
+
+$(cat "$out/quality.md")
 
 $(cat "$out/skips.md")
 

@@ -1,5 +1,7 @@
 //! The Pareto frontier of time against error, the cheapest configuration within an error
-//! budget, and the frontier file (`assets/frontier.toml`) that `render --max-rmse` reads.
+//! budget, and the frontier file (`assets/frontier.toml`) that `render --max-rmse` reads:
+//! its frame times order the candidates that `lab::quality` measures on the scene, and its
+//! errors are the prediction ([`Frontier::apply`]) for a scene that cannot be measured.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -167,8 +169,10 @@ impl Frontier {
             s,
             "# Written by `blinn-phong bench` (scripts/benchmarks.sh): median frame time (ms) and\n\
              # RMSE (LSB) against the analytic primitive for each shading model and tessellation\n\
-             # (segments; rings = segments / 2). `render --max-rmse X` picks the cheapest point\n\
-             # within X from the group of the scene's primitive, reflection model and nearest size."
+             # (segments; rings = segments / 2). `render --max-rmse X` tries the points cheapest\n\
+             # first by these times, measuring each on the scene; where it cannot measure (meshes,\n\
+             # other shader sets), it takes the cheapest point within X from the group of the\n\
+             # scene's primitive, reflection model and nearest size."
         );
         let _ = writeln!(s, "renderer = {:?}", self.renderer);
         for g in &self.groups {
@@ -211,18 +215,12 @@ impl Frontier {
             })
     }
 
-    /// Picks the shading model and each sphere's and torus's tessellation for `scene` so
-    /// that every such object's measured RMSE is within `max_rmse` at the least total frame
-    /// time, and applies them. The shading model is scene-wide: every shading that lets
-    /// every object meet the budget is tried and the cheapest sum taken. Where no
-    /// measured configuration meets the budget, each object gets its most accurate one
-    /// (under the shading model that is most accurate overall), and `within_budget` is
-    /// false. `None` when the scene has no sphere or torus, or the file has no group for
-    /// them.
-    pub(crate) fn apply(&self, scene: &mut Scene, max_rmse: f64) -> Option<Choice> {
+    /// The scene's spheres and tori that this file has a group for (their primitive, the
+    /// scene's reflection model, the nearest size): (object index, model, group).
+    pub(crate) fn tessellated(&self, scene: &Scene) -> Vec<(usize, Model, &Group)> {
         let size = (scene.output.width, scene.output.height);
         let reflection = scene.render.reflection;
-        let objects: Vec<(usize, Model, &Group)> = scene
+        scene
             .objects
             .iter()
             .enumerate()
@@ -234,7 +232,19 @@ impl Frontier {
                 };
                 Some((i, model, self.group(model.name(), reflection, size)?))
             })
-            .collect();
+            .collect()
+    }
+
+    /// Picks the shading model and each sphere's and torus's tessellation for `scene` so
+    /// that every such object's measured RMSE is within `max_rmse` at the least total frame
+    /// time, and applies them. The shading model is scene-wide: every shading that lets
+    /// every object meet the budget is tried and the cheapest sum taken. Where no
+    /// measured configuration meets the budget, each object gets its most accurate one
+    /// (under the shading model that is most accurate overall), and `within_budget` is
+    /// false. `None` when the scene has no sphere or torus, or the file has no group for
+    /// them.
+    pub(crate) fn apply(&self, scene: &mut Scene, max_rmse: f64) -> Option<Choice> {
+        let objects = self.tessellated(scene);
         if objects.is_empty() {
             return None;
         }

@@ -236,8 +236,9 @@ pub(crate) fn sweep_suite(
         "### Cheapest configuration within an error budget\n\n\
          Per model, size and reflection model (the reflection model changes the picture, not \
          its accuracy, so it is the user's choice, not a trade-off): the fastest measured \
-         configuration whose RMSE is within the budget. `render --max-rmse X` applies the \
-         same choice to spheres and tori, from `assets/frontier.toml` (written by this run).\n\n",
+         configuration whose RMSE is within the budget. `render --max-rmse X` takes the \
+         frame times of `assets/frontier.toml` (written by this run) to try its candidates \
+         cheapest first, and measures their error on the scene itself (the next section).\n\n",
     );
     md.push_str(&recommendations);
     for (r, name) in &charts {

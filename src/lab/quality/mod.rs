@@ -98,28 +98,6 @@ struct Candidate {
     cost: f64,
 }
 
-/// The scene's spheres and tori that the frontier has a group for: (object, model, group).
-fn tessellated<'f>(scene: &Scene, frontier: &'f Frontier) -> Vec<(usize, Model, &'f Group)> {
-    let size = (scene.output.width, scene.output.height);
-    scene
-        .objects
-        .iter()
-        .enumerate()
-        .filter_map(|(i, o)| {
-            let model = match o.shape {
-                Shape::Sphere { .. } => Model::Sphere,
-                Shape::Torus { .. } => Model::Torus,
-                _ => return None,
-            };
-            Some((
-                i,
-                model,
-                frontier.group(model.name(), scene.render.reflection, size)?,
-            ))
-        })
-        .collect()
-}
-
 /// Why the exact renderer cannot measure `scene`, or `None` when it can.
 fn unmeasurable(scene: &Scene) -> Option<String> {
     if scene.render.shaders != ShaderSet::Corrected {
@@ -335,7 +313,7 @@ pub(crate) fn pick(
     frontier: &Frontier,
     opts: &PickOptions,
 ) -> Result<Option<Pick>> {
-    let groups = tessellated(scene, frontier);
+    let groups = frontier.tessellated(scene);
     if groups.is_empty() {
         return Ok(None);
     }
@@ -419,7 +397,7 @@ mod tests {
         let f = Frontier::builtin();
         let mut scene = crate::lab::accuracy::sphere_scene(8, ShadingModel::Flat, 256).unwrap();
         scene.objects.push(scene.objects[0].clone());
-        let groups = tessellated(&scene, &f);
+        let groups = f.tessellated(&scene);
         assert_eq!(groups.len(), 2);
         let c = candidates(&groups);
         assert_eq!(c.len(), 24, "3 shadings x 8 tessellations");

@@ -222,7 +222,8 @@ pub(crate) fn hit_rate(
 /// The frontier's frame time for `scene`'s shading and tessellation: the sum over its
 /// spheres and tori of their groups' points (0 for a point it lacks).
 fn cost(frontier: &Frontier, scene: &Scene) -> f64 {
-    super::tessellated(scene, frontier)
+    frontier
+        .tessellated(scene)
         .iter()
         .map(|&(i, _, g)| {
             let segments = match scene.objects[i].shape {
@@ -346,8 +347,8 @@ pub(crate) fn quality_suite(
          (`--backend analytic`, silhouettes masked, as the sweep measures), apart from the \
          picker. \"claimed within, over\": picks that said they met the budget and did not; \
          \"worst full / expected\": the full-size RMSE over the prediction or the picker's \
-         measurement; \"probe's pick over\": scenes where the probe's pick was over budget \
-         at the full size and the search went on there; \"pick ms\": the time to pick (for \
+         measurement; \"probe's pick over\": scenes where the search went on at the full \
+         size (the probe's pick was over budget there, or the probe met none); \"pick ms\": the time to pick (for \
          the measured picker: both exact images and every candidate drawn); \"mean frame \
          ms\": the frontier's frame time of the picks, a mean over the scenes.\n\n{table}",
         if quick { " --quick" } else { "" },
