@@ -8,6 +8,7 @@ use clap::Args;
 use crate::backend::opengl::Renderer;
 use crate::gl::DeviceSelector;
 use crate::lab::bench::{self as lab, six_combinations, time_frames};
+use crate::lab::quality;
 use crate::{Error, Result};
 
 use super::{OverrideArgs, load_objects, load_scene};
@@ -57,6 +58,8 @@ enum Suite {
     Targets,
     /// Only the targets' fixed-function row: the shader set against Mesa's pipeline.
     FixedFunction,
+    /// How often `render --max-rmse` keeps its budget on scenes it has not seen.
+    Quality,
 }
 
 pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
@@ -81,6 +84,7 @@ pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
         Suite::FixedFunction => print!("{}", lab::fixed_function_suite(r, quick)?),
         Suite::Turntable => print!("{}", lab::turntable_suite(r, quick, out)?),
         Suite::Scaling => print!("{}", lab::scaling_suite(r, quick, out)?),
+        Suite::Quality => print!("{}", quality::unseen::quality_suite(r, quick, out)?),
     }
     Ok(())
 }
