@@ -66,6 +66,72 @@ fn bunny_frames(
     (loaded, images)
 }
 
+/// The frames of the GIF at `path`, each drawn over the ones before it as a viewer draws
+/// them (every frame's disposal must be "keep" or "none"), as palette indices, with the
+/// global palette and the sizes of the frames' rectangles; every raw frame pixel also
+/// goes into `seen` (its colour in `pngs` -> the index the GIF gave it).
+fn composited_gif(
+    path: &std::path::Path,
+    pngs: &[image::RgbImage],
+    seen: &mut std::collections::HashMap<[u8; 3], std::collections::HashSet<u8>>,
+) -> (Vec<[u8; 3]>, Vec<Vec<u8>>, Vec<usize>) {
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::Indexed);
+    let mut decoder = options
+        .read_info(std::fs::File::open(path).unwrap())
+        .unwrap();
+    let (w, h) = (decoder.width() as usize, decoder.height() as usize);
+    let palette: Vec<[u8; 3]> = decoder
+        .global_palette()
+        .expect("a global palette")
+        .chunks_exact(3)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    let (mut canvas, mut frames, mut areas) = (None::<Vec<u8>>, Vec::new(), Vec::new());
+    while let Some(frame) = decoder.read_next_frame().unwrap() {
+        let n = frames.len();
+        assert!(
+            frame.palette.is_none(),
+            "frame {n} has a palette of its own"
+        );
+        assert!(
+            matches!(
+                frame.dispose,
+                gif::DisposalMethod::Keep | gif::DisposalMethod::Any
+            ),
+            "frame {n}: disposal {:?}",
+            frame.dispose
+        );
+        let (left, top) = (usize::from(frame.left), usize::from(frame.top));
+        let (fw, fh) = (usize::from(frame.width), usize::from(frame.height));
+        assert!(
+            left + fw <= w && top + fh <= h,
+            "frame {n} is outside the picture"
+        );
+        let canvas = canvas.get_or_insert_with(|| {
+            assert_eq!((fw, fh), (w, h), "the first frame covers the picture");
+            vec![0; w * h]
+        });
+        for y in 0..fh {
+            for x in 0..fw {
+                let index = frame.buffer[y * fw + x];
+                if frame.transparent == Some(index) {
+                    continue;
+                }
+                let p = (top + y) * w + left + x;
+                canvas[p] = index;
+                let px = pngs[n].as_raw();
+                seen.entry([px[3 * p], px[3 * p + 1], px[3 * p + 2]])
+                    .or_default()
+                    .insert(index);
+            }
+        }
+        frames.push(canvas.clone());
+        areas.push(fw * fh);
+    }
+    (palette, frames, areas)
+}
+
 #[test]
 fn a_gif_turntable_has_one_palette_and_frames_close_to_the_pngs() {
     let dir = temp_dir("gif-palette");
@@ -76,31 +142,22 @@ fn a_gif_turntable_has_one_palette_and_frames_close_to_the_pngs() {
     for table in [Turntable::plain(frames), Turntable::pipelined(frames)] {
         crate::backend::opengl::turntable::run(&mut r, &loaded, &Sink::Gif(gif.clone()), &table)
             .unwrap();
-        let mut options = gif::DecodeOptions::new();
-        options.set_color_output(gif::ColorOutput::Indexed);
-        let mut decoder = options
-            .read_info(std::fs::File::open(&gif).unwrap())
-            .unwrap();
-        let palette: Vec<[u8; 3]> = decoder
-            .global_palette()
-            .expect("a global palette")
-            .chunks_exact(3)
-            .map(|c| [c[0], c[1], c[2]])
-            .collect();
-        let mut n = 0;
-        while let Some(frame) = decoder.read_next_frame().unwrap() {
-            assert!(
-                frame.palette.is_none(),
-                "frame {n} has a palette of its own"
-            );
-            assert_eq!(
-                (frame.width, frame.height, frame.left, frame.top),
-                (96, 72, 0, 0)
-            );
-            // Each pixel is its palette colour: close to the drawn frame.
-            let png = &pngs[n];
+        let mut seen = std::collections::HashMap::new();
+        let (palette, composited, areas) = composited_gif(&gif, &pngs, &mut seen);
+        assert_eq!(composited.len(), frames);
+        assert!(
+            areas.iter().any(|a| *a < 96 * 72),
+            "some frame encodes only part of the picture: {areas:?}"
+        );
+        // One colour, one index, wherever and whenever it was drawn.
+        for (colour, indices) in &seen {
+            assert_eq!(indices.len(), 1, "{colour:?} got indices {indices:?}");
+        }
+        for (n, (canvas, png)) in composited.iter().zip(&pngs).enumerate() {
             let mut sum = 0.0;
-            for (index, px) in frame.buffer.iter().zip(png.pixels()) {
+            for (index, px) in canvas.iter().zip(png.pixels()) {
+                // What the viewer shows is this frame's colour, mapped, not a stale one.
+                assert!(seen[&px.0].contains(index), "frame {n}: a stale pixel");
                 let c = palette[usize::from(*index)];
                 for (a, b) in c.iter().zip(px.0) {
                     sum += (f64::from(*a) - f64::from(b)).powi(2);
@@ -108,9 +165,7 @@ fn a_gif_turntable_has_one_palette_and_frames_close_to_the_pngs() {
             }
             let rmse = (sum / (3.0 * 96.0 * 72.0)).sqrt();
             assert!(rmse < 4.0, "frame {n}: RMSE {rmse:.2} against the PNG");
-            n += 1;
         }
-        assert_eq!(n, frames);
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -51,21 +51,24 @@ impl Palette {
         &self.rgb
     }
 
-    /// The palette index of each pixel of `rgba` (RGBA8; alpha is ignored). A pixel equal
-    /// to the one before it (the background, flat regions) reuses its index.
-    pub(crate) fn map(&self, rgba: &[u8]) -> Vec<u8> {
-        let mut out = vec![0u8; rgba.len() / 4];
+    /// The palette indices of the pixels of `rows` (RGBA8; alpha is ignored), one row
+    /// after the other. A pixel equal to the one before it (the background, flat regions)
+    /// reuses its index.
+    pub(crate) fn map_rows<'a>(&self, rows: impl Iterator<Item = &'a [u8]>) -> Vec<u8> {
+        let mut out = Vec::new();
         let mut last: Option<([u8; 3], u8)> = None;
-        for (index, px) in out.iter_mut().zip(rgba.chunks_exact(4)) {
-            let rgb = [px[0], px[1], px[2]];
-            *index = match last {
-                Some((seen, i)) if seen == rgb => i,
-                _ => {
-                    let i = self.lookup(rgb);
-                    last = Some((rgb, i));
-                    i
+        for row in rows {
+            out.extend(row.chunks_exact(4).map(|px| {
+                let rgb = [px[0], px[1], px[2]];
+                match last {
+                    Some((seen, i)) if seen == rgb => i,
+                    _ => {
+                        let i = self.lookup(rgb);
+                        last = Some((rgb, i));
+                        i
+                    }
                 }
-            };
+            }));
         }
         out
     }

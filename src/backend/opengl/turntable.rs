@@ -144,44 +144,129 @@ struct Encoding<'a> {
     palette: Option<Palette>,
 }
 
-fn encode(encoding: &Encoding, index: usize, image: image::RgbaImage) -> Result<Encoded> {
+/// A drawn frame on its way to an encoder, with the frame before it (for a GIF, which
+/// encodes only the rectangle that changed).
+struct Job {
+    index: usize,
+    image: Arc<image::RgbaImage>,
+    previous: Option<Arc<image::RgbaImage>>,
+}
+
+/// Hands frames on as jobs in index order, each with the one before it.
+#[derive(Default)]
+struct Jobs {
+    previous: Option<Arc<image::RgbaImage>>,
+}
+
+impl Jobs {
+    fn job(&mut self, index: usize, image: image::RgbaImage) -> Job {
+        let image = Arc::new(image);
+        Job {
+            index,
+            previous: self.previous.replace(Arc::clone(&image)),
+            image,
+        }
+    }
+}
+
+/// The smallest rectangle `(left, top, width, height)` outside which `image` equals
+/// `previous` (the whole image without a previous one or with another size); `None` when
+/// they are equal.
+fn changed_rect(
+    image: &image::RgbaImage,
+    previous: Option<&image::RgbaImage>,
+) -> Option<(u32, u32, u32, u32)> {
+    let (w, h) = image.dimensions();
+    let Some(previous) = previous.filter(|p| p.dimensions() == (w, h)) else {
+        return Some((0, 0, w, h));
+    };
+    let stride = 4 * w as usize;
+    let rows = || {
+        image
+            .as_raw()
+            .chunks_exact(stride)
+            .zip(previous.as_raw().chunks_exact(stride))
+    };
+    let top = rows().position(|(a, b)| a != b)?;
+    let bottom = h as usize - rows().rev().position(|(a, b)| a != b)?;
+    let (mut left, mut right) = (w as usize, 0);
+    for (a, b) in rows().take(bottom).skip(top).filter(|(a, b)| a != b) {
+        let px = |(a, b): (&[u8], &[u8])| a != b;
+        let pixels = || a.chunks_exact(4).zip(b.chunks_exact(4));
+        if let Some(x) = pixels().take(left).position(px) {
+            left = x;
+        }
+        if let Some(x) = pixels().skip(right).rev().position(px) {
+            right = w as usize - x;
+        }
+    }
+    Some((
+        left as u32,
+        top as u32,
+        (right - left) as u32,
+        (bottom - top) as u32,
+    ))
+}
+
+/// A GIF frame of `job`: the rectangle that changed since the frame before, mapped to the
+/// palette and LZW-compressed, drawn over the frame before (disposal "keep").
+fn gif_frame(path: &Path, palette: &Palette, job: &Job) -> Result<gif::Frame<'static>> {
+    let image = &job.image;
+    // Nothing changed: one pixel, the same as before.
+    let (left, top, w, h) = changed_rect(image, job.previous.as_deref()).unwrap_or((0, 0, 1, 1));
+    let too_big = |_| Error::Image {
+        path: path.into(),
+        message: "a GIF is at most 65535 pixels on a side".into(),
+    };
+    let stride = 4 * image.width() as usize;
+    let rows = image
+        .as_raw()
+        .chunks_exact(stride)
+        .skip(top as usize)
+        .take(h as usize)
+        .map(|row| &row[4 * left as usize..4 * (left + w) as usize]);
+    let mut frame = gif::Frame {
+        left: u16::try_from(left).map_err(too_big)?,
+        top: u16::try_from(top).map_err(too_big)?,
+        width: u16::try_from(w).map_err(too_big)?,
+        height: u16::try_from(h).map_err(too_big)?,
+        buffer: std::borrow::Cow::Owned(palette.map_rows(rows)),
+        delay: GIF_DELAY,
+        dispose: gif::DisposalMethod::Keep,
+        ..gif::Frame::default()
+    };
+    // LZW-compress here, on the worker, so the in-order writer only copies bytes.
+    frame.make_lzw_pre_encoded();
+    Ok(frame)
+}
+
+fn encode(encoding: &Encoding, job: Job) -> Result<Encoded> {
     match encoding.sink {
         Sink::Pngs(base) => {
-            crate::output::write_png(&frame_path(base, index), &image)?;
+            crate::output::write_png(&frame_path(base, job.index), &job.image)?;
             Ok(Encoded::Written)
         }
         Sink::Gif(path) => {
-            let (w, h) = image.dimensions();
-            let (w, h) = match (u16::try_from(w), u16::try_from(h)) {
-                (Ok(w), Ok(h)) => (w, h),
-                _ => {
-                    return Err(Error::Image {
-                        path: path.clone(),
-                        message: "a GIF is at most 65535 pixels on a side".into(),
-                    });
-                }
-            };
             let palette = encoding.palette.as_ref().ok_or_else(|| Error::Image {
                 path: path.clone(),
                 message: "no palette learnt for the GIF".into(),
             })?;
-            let mut frame = gif::Frame {
-                width: w,
-                height: h,
-                buffer: std::borrow::Cow::Owned(palette.map(image.as_raw())),
-                delay: GIF_DELAY,
-                ..gif::Frame::default()
-            };
-            // LZW-compress here, on the worker, so the in-order writer only copies bytes.
-            frame.make_lzw_pre_encoded();
-            Ok(Encoded::GifFrame(frame))
+            Ok(Encoded::GifFrame(gif_frame(path, palette, &job)?))
         }
         Sink::Apng(_) => Ok(Encoded::Rgb(
-            image::DynamicImage::ImageRgba8(image)
-                .into_rgb8()
-                .into_raw(),
+            job.image
+                .as_raw()
+                .chunks_exact(4)
+                .flat_map(|px| [px[0], px[1], px[2]])
+                .collect(),
         )),
     }
+}
+
+/// A frame on its way out of the render loop: drawn already, or being read back.
+enum Pending {
+    Drawn(usize, image::RgbaImage),
+    Reading(usize, usize),
 }
 
 /// Frames that arrive out of order, handed on in index order as soon as each is next.
@@ -428,6 +513,7 @@ pub(crate) fn run(
     let encoding = &Encoding { sink, palette };
     if !turntable.pipelined {
         let mut finisher = Finisher::new(encoding, size, frames)?;
+        let mut jobs = Jobs::default();
         for i in 0..frames {
             let image = match drawn.remove(&i) {
                 Some(image) => image,
@@ -437,7 +523,7 @@ pub(crate) fn run(
                     gpu.framebuffer()?.read_rgba8()?
                 }
             };
-            finisher.add(i, encode(encoding, i, image)?)?;
+            finisher.add(i, encode(encoding, jobs.job(i, image))?)?;
         }
         finisher.finish()?;
         return Ok(Stats {
@@ -453,7 +539,7 @@ pub(crate) fn run(
     let workers = turntable.encoders.max(1);
     std::thread::scope(|scope| -> Result<()> {
         // Bounded: at most a few decoded frames wait for an encoder.
-        let (jobs, job_rx) = sync_channel::<(usize, image::RgbaImage)>(workers);
+        let (jobs, job_rx) = sync_channel::<Job>(workers);
         let job_rx = Arc::new(Mutex::new(job_rx));
         let (done_tx, done_rx): (Sender<(usize, Result<Encoded>)>, Receiver<_>) = channel();
         for _ in 0..workers {
@@ -462,8 +548,8 @@ pub(crate) fn run(
             scope.spawn(move || {
                 loop {
                     let job = job_rx.lock().map(|rx| rx.recv());
-                    let Ok(Ok((i, image))) = job else { break };
-                    if done_tx.send((i, encode(encoding, i, image))).is_err() {
+                    let Ok(Ok(job)) = job else { break };
+                    if done_tx.send((job.index, encode(encoding, job))).is_err() {
                         break;
                     }
                 }
@@ -484,29 +570,44 @@ pub(crate) fn run(
                 None => finisher.finish(),
             }
         });
+        // Frames leave in index order (each job carries the frame before it): those drawn
+        // for the palette wait in the queue among the readbacks in flight.
         let mut in_flight = std::collections::VecDeque::new();
+        let mut next = Jobs::default();
+        let mut send = |pbos: &mut PixelBuffers, pending: Pending| -> Result<()> {
+            let (i, image) = match pending {
+                Pending::Drawn(i, image) => (i, image),
+                Pending::Reading(i, slot) => (i, pbos.finish(slot)?),
+            };
+            jobs.send(next.job(i, image))
+                .map_err(|_| Error::Gl("the encoders stopped".into()))
+        };
         let mut render = || -> Result<()> {
+            let reading = |q: &std::collections::VecDeque<Pending>| {
+                q.iter()
+                    .filter(|p| matches!(p, Pending::Reading(..)))
+                    .count()
+            };
             for i in 0..frames {
                 if let Some(image) = drawn.remove(&i) {
-                    jobs.send((i, image))
-                        .map_err(|_| Error::Gl("the encoders stopped".into()))?;
-                    continue;
+                    in_flight.push_back(Pending::Drawn(i, image));
+                } else {
+                    place(&mut gpu, i);
+                    renderer.draw(&gpu)?;
+                    while reading(&in_flight) == pbos.len() {
+                        let pending = in_flight.pop_front().expect("ring is full");
+                        send(&mut pbos, pending)?;
+                    }
+                    let slot = pbos.start(gpu.framebuffer()?)?;
+                    in_flight.push_back(Pending::Reading(i, slot));
                 }
-                place(&mut gpu, i);
-                renderer.draw(&gpu)?;
-                if in_flight.len() == pbos.len() {
-                    let (j, slot) = in_flight.pop_front().expect("ring is full");
-                    let image = pbos.finish(slot)?;
-                    jobs.send((j, image))
-                        .map_err(|_| Error::Gl("the encoders stopped".into()))?;
+                while let Some(Pending::Drawn(..)) = in_flight.front() {
+                    let pending = in_flight.pop_front().expect("a drawn frame");
+                    send(&mut pbos, pending)?;
                 }
-                let slot = pbos.start(gpu.framebuffer()?)?;
-                in_flight.push_back((i, slot));
             }
-            while let Some((j, slot)) = in_flight.pop_front() {
-                let image = pbos.finish(slot)?;
-                jobs.send((j, image))
-                    .map_err(|_| Error::Gl("the encoders stopped".into()))?;
+            while let Some(pending) = in_flight.pop_front() {
+                send(&mut pbos, pending)?;
             }
             Ok(())
         };
@@ -538,6 +639,29 @@ mod tests {
             Sink::Gif("a.GIF".into())
         );
         assert!(Sink::for_output(Path::new("a.jpg")).is_err());
+    }
+
+    #[test]
+    fn the_changed_rectangle_bounds_the_changed_pixels() {
+        let blank = image::RgbaImage::from_pixel(8, 6, image::Rgba([10, 20, 30, 255]));
+        assert_eq!(changed_rect(&blank, None), Some((0, 0, 8, 6)));
+        assert_eq!(changed_rect(&blank, Some(&blank)), None);
+        let mut one = blank.clone();
+        one.put_pixel(5, 2, image::Rgba([10, 20, 31, 255]));
+        assert_eq!(changed_rect(&one, Some(&blank)), Some((5, 2, 1, 1)));
+        let mut two = one.clone();
+        two.put_pixel(1, 4, image::Rgba([0, 0, 0, 255]));
+        assert_eq!(changed_rect(&two, Some(&blank)), Some((1, 2, 5, 3)));
+        assert_eq!(changed_rect(&two, Some(&one)), Some((1, 4, 1, 1)));
+        let corners = {
+            let mut c = blank.clone();
+            c.put_pixel(0, 0, image::Rgba([0, 0, 0, 255]));
+            c.put_pixel(7, 5, image::Rgba([0, 0, 0, 255]));
+            c
+        };
+        assert_eq!(changed_rect(&corners, Some(&blank)), Some((0, 0, 8, 6)));
+        let other_size = image::RgbaImage::new(4, 4);
+        assert_eq!(changed_rect(&blank, Some(&other_size)), Some((0, 0, 8, 6)));
     }
 
     #[test]

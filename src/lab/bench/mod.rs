@@ -496,6 +496,7 @@ pub(crate) fn targets_suite(
     bar.inc(1);
     rows.push(turntable_target(renderer, size, quick)?);
     bar.inc(1);
+    rows.push(throughput::bound_target(renderer, size, quick)?);
     rows.push(throughput::gif_target(renderer, size, quick)?);
     bar.finish_and_clear();
     let exe = std::env::current_exe().map_err(|e| crate::Error::io("the running program", e))?;

@@ -156,6 +156,59 @@ pub(crate) fn gif_target(
     ))
 }
 
+/// The pipelined PNG turntable of `frames` frames at `size` against the bound that the
+/// cores allow when rendering keeps them all busy, cores / (cores x (render + read) +
+/// encode), from the stages timed alone (`stage_times`): >= 90% of it. Each round times
+/// the stages, then the turntable; the share is the median of the rounds' shares.
+pub(crate) fn bound_target(
+    renderer: &mut Renderer,
+    size: (u32, u32),
+    quick: bool,
+) -> Result<TargetRow> {
+    let frames = if quick { 6 } else { 36 };
+    let rounds = if quick { 1 } else { 5 };
+    let mut scene = crate::scene::Scene::bundled_default();
+    scene.output.width = size.0;
+    scene.output.height = size.1;
+    let loaded = LoadedScene::load(scene)?;
+    let dir = std::env::temp_dir().join(format!("blinn-phong-bound-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let sink = Sink::Pngs(dir.join("out.png"));
+    let table = Turntable::pipelined(frames);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get()) as f64;
+    let measured = (|| -> Result<Vec<(f64, f64)>> {
+        turntable::run(renderer, &loaded, &sink, &table)?;
+        let mut rounds_fps = Vec::new();
+        for _ in 0..rounds {
+            let (render, read, encode) = super::stage_times(renderer, &loaded, frames, &dir)?;
+            let bound = 1e3 * cores / (cores * (render + read) + encode);
+            let fps = turntable::run(renderer, &loaded, &sink, &table)?.fps();
+            rounds_fps.push((fps, bound));
+        }
+        Ok(rounds_fps)
+    })();
+    let _ = std::fs::remove_dir_all(&dir);
+    let measured = measured?;
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let share = median(measured.iter().map(|(f, b)| f / b).collect());
+    let fps = median(measured.iter().map(|m| m.0).collect());
+    let bound = median(measured.iter().map(|m| m.1).collect());
+    Ok((
+        format!(
+            "pipelined turntable of {frames} frames at {}x{} (PNGs): >= 90% of the bound {cores} cores allow (cores / (cores x (render + read) + encode))",
+            size.0, size.1
+        ),
+        format!(
+            "{fps:.1} frames/s against a bound of {bound:.1} (medians of {rounds} rounds, each timing the stages alone, then the turntable): {:.0}%",
+            100.0 * share
+        ),
+        if share >= 0.9 { "met" } else { "missed" }.to_owned(),
+    ))
+}
+
 /// The medians of `rounds` timings of `a` and of `b`, alternating, after one untimed run
 /// of each.
 fn alternate(
