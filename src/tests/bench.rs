@@ -209,3 +209,30 @@ fn the_fixed_function_row_times_every_round_on_both_sides() {
     assert!(m.ours > std::time::Duration::ZERO && m.mesa > std::time::Duration::ZERO);
     assert_eq!(m.ratio(), m.ratios[1], "the median round");
 }
+
+#[test]
+fn the_bound_row_compares_the_pipelined_turntable_with_both_bounds() {
+    let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
+    let (target, measured, verdict) =
+        crate::lab::bench::throughput::bound_target(&mut r, (64, 48), true).unwrap();
+    assert!(target.contains(">= 90% of the bound"), "{target}");
+    // "F frames/s against a bound of B (...): S% (and T% of I, ...)", all of them numbers.
+    let number = |after: &str| -> f64 {
+        let rest = &measured[measured.find(after).unwrap() + after.len()..];
+        let end = rest
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap();
+        rest[..end].parse().unwrap()
+    };
+    let (fps, bound, share) = (
+        measured.split(' ').next().unwrap().parse::<f64>().unwrap(),
+        number("a bound of "),
+        number("): "),
+    );
+    assert!(fps > 0.0 && bound > 0.0, "{measured}");
+    assert!(
+        (100.0 * fps / bound - share).abs() < 1.0,
+        "one round: {measured}"
+    );
+    assert_eq!(verdict, if share >= 90.0 { "met" } else { "missed" });
+}

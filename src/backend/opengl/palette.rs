@@ -56,18 +56,16 @@ impl Palette {
     /// reuses its index.
     pub(crate) fn map_rows<'a>(&self, rows: impl Iterator<Item = &'a [u8]>) -> Vec<u8> {
         let mut out = Vec::new();
-        let mut last: Option<([u8; 3], u8)> = None;
+        // The last colour looked up (RGB in the low 24 bits; none yet: all ones) and its index.
+        let mut last = (u32::MAX, 0u8);
         for row in rows {
+            out.reserve(row.len() / 4);
             out.extend(row.chunks_exact(4).map(|px| {
-                let rgb = [px[0], px[1], px[2]];
-                match last {
-                    Some((seen, i)) if seen == rgb => i,
-                    _ => {
-                        let i = self.lookup(rgb);
-                        last = Some((rgb, i));
-                        i
-                    }
+                let rgb = u32::from_le_bytes([px[0], px[1], px[2], 0]);
+                if rgb != last.0 {
+                    last = (rgb, self.lookup([px[0], px[1], px[2]]));
                 }
+                last.1
             }));
         }
         out

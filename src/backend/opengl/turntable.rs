@@ -6,6 +6,10 @@
 //! A GIF has one palette for the whole animation ([`Palette`]), learnt once from frames
 //! spread over the turn (up to 4, drawn first and counted in the turntable's time, then
 //! encoded as they are instead of being drawn again), each frame mapped to it by a table lookup on the encoder threads.
+//! After the first, a GIF frame holds only the rectangle that changed since the frame before
+//! (the background is static) and is drawn over it (disposal "keep"), so the mapping and the
+//! LZW compression see about half the pixels of the bunny's turntable; the encoders get the
+//! frames in index order, each with the one before it.
 //!
 //! The pipelined loop keeps the renderer busy: each frame's pixels are copied into a pixel
 //! buffer object (2 or 3 in flight) and picked up a few frames later, and encoding (PNG, or
@@ -14,7 +18,7 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{Receiver, Sender, channel, sync_channel};
+use std::sync::mpsc::{Receiver, Sender, SyncSender, channel, sync_channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -191,8 +195,9 @@ fn changed_rect(
     let bottom = h as usize - rows().rev().position(|(a, b)| a != b)?;
     let (mut left, mut right) = (w as usize, 0);
     for (a, b) in rows().take(bottom).skip(top).filter(|(a, b)| a != b) {
-        let px = |(a, b): (&[u8], &[u8])| a != b;
-        let pixels = || a.chunks_exact(4).zip(b.chunks_exact(4));
+        let px = |(a, b): (u32, u32)| a != b;
+        let word = |p: &[u8]| u32::from_ne_bytes([p[0], p[1], p[2], p[3]]);
+        let pixels = || a.chunks_exact(4).map(word).zip(b.chunks_exact(4).map(word));
         if let Some(x) = pixels().take(left).position(px) {
             left = x;
         }
@@ -486,6 +491,58 @@ fn learn_palette(
     Ok(Some(Palette::learn(&drawn.values().collect::<Vec<_>>())))
 }
 
+/// The pipelined loop's drawing: draws frames `0..frames` (taking those already in
+/// `drawn`), reads them back through `pbos` and sends them to the encoders in index order
+/// (each job carries the frame before it); the frames drawn for the palette wait in the
+/// queue among the readbacks in flight.
+fn render_in_order(
+    renderer: &mut Renderer,
+    gpu: &mut crate::backend::opengl::GpuScene,
+    place: &dyn Fn(&mut crate::backend::opengl::GpuScene, usize),
+    drawn: &mut BTreeMap<usize, image::RgbaImage>,
+    pbos: &mut PixelBuffers,
+    jobs: &SyncSender<Job>,
+    frames: usize,
+) -> Result<()> {
+    let mut in_flight = std::collections::VecDeque::new();
+    let mut next = Jobs::default();
+    let mut send = |pbos: &mut PixelBuffers, pending: Pending| -> Result<()> {
+        let (i, image) = match pending {
+            Pending::Drawn(i, image) => (i, image),
+            Pending::Reading(i, slot) => (i, pbos.finish(slot)?),
+        };
+        jobs.send(next.job(i, image))
+            .map_err(|_| Error::Gl("the encoders stopped".into()))
+    };
+    let reading = |q: &std::collections::VecDeque<Pending>| {
+        q.iter()
+            .filter(|p| matches!(p, Pending::Reading(..)))
+            .count()
+    };
+    for i in 0..frames {
+        if let Some(image) = drawn.remove(&i) {
+            in_flight.push_back(Pending::Drawn(i, image));
+        } else {
+            place(gpu, i);
+            renderer.draw(gpu)?;
+            while reading(&in_flight) == pbos.len() {
+                let pending = in_flight.pop_front().expect("ring is full");
+                send(pbos, pending)?;
+            }
+            let slot = pbos.start(gpu.framebuffer()?)?;
+            in_flight.push_back(Pending::Reading(i, slot));
+        }
+        while let Some(Pending::Drawn(..)) = in_flight.front() {
+            let pending = in_flight.pop_front().expect("a drawn frame");
+            send(pbos, pending)?;
+        }
+    }
+    while let Some(pending) = in_flight.pop_front() {
+        send(pbos, pending)?;
+    }
+    Ok(())
+}
+
 /// Draws the turntable of `scene` into `sink`.
 pub(crate) fn run(
     renderer: &mut Renderer,
@@ -570,48 +627,9 @@ pub(crate) fn run(
                 None => finisher.finish(),
             }
         });
-        // Frames leave in index order (each job carries the frame before it): those drawn
-        // for the palette wait in the queue among the readbacks in flight.
-        let mut in_flight = std::collections::VecDeque::new();
-        let mut next = Jobs::default();
-        let mut send = |pbos: &mut PixelBuffers, pending: Pending| -> Result<()> {
-            let (i, image) = match pending {
-                Pending::Drawn(i, image) => (i, image),
-                Pending::Reading(i, slot) => (i, pbos.finish(slot)?),
-            };
-            jobs.send(next.job(i, image))
-                .map_err(|_| Error::Gl("the encoders stopped".into()))
-        };
-        let mut render = || -> Result<()> {
-            let reading = |q: &std::collections::VecDeque<Pending>| {
-                q.iter()
-                    .filter(|p| matches!(p, Pending::Reading(..)))
-                    .count()
-            };
-            for i in 0..frames {
-                if let Some(image) = drawn.remove(&i) {
-                    in_flight.push_back(Pending::Drawn(i, image));
-                } else {
-                    place(&mut gpu, i);
-                    renderer.draw(&gpu)?;
-                    while reading(&in_flight) == pbos.len() {
-                        let pending = in_flight.pop_front().expect("ring is full");
-                        send(&mut pbos, pending)?;
-                    }
-                    let slot = pbos.start(gpu.framebuffer()?)?;
-                    in_flight.push_back(Pending::Reading(i, slot));
-                }
-                while let Some(Pending::Drawn(..)) = in_flight.front() {
-                    let pending = in_flight.pop_front().expect("a drawn frame");
-                    send(&mut pbos, pending)?;
-                }
-            }
-            while let Some(pending) = in_flight.pop_front() {
-                send(&mut pbos, pending)?;
-            }
-            Ok(())
-        };
-        let rendered = render();
+        let rendered = render_in_order(
+            renderer, &mut gpu, &place, &mut drawn, &mut pbos, &jobs, frames,
+        );
         drop(jobs);
         let finished = finisher
             .join()

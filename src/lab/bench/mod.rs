@@ -11,7 +11,7 @@ pub(crate) mod report;
 pub(crate) mod scaling;
 pub(crate) mod skips;
 pub(crate) mod sweep;
-mod throughput;
+pub(crate) mod throughput;
 
 use std::time::{Duration, Instant};
 

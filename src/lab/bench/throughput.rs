@@ -119,7 +119,7 @@ pub(crate) fn gif_target(
     quick: bool,
 ) -> Result<TargetRow> {
     let frames = if quick { 6 } else { 60 };
-    let rounds = if quick { 1 } else { 3 };
+    let rounds = if quick { 1 } else { 5 };
     let mut scene = crate::scene::Scene::bundled_default();
     scene.output.width = size.0;
     scene.output.height = size.1;
@@ -176,14 +176,16 @@ pub(crate) fn bound_target(
     let sink = Sink::Pngs(dir.join("out.png"));
     let table = Turntable::pipelined(frames);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get()) as f64;
-    let measured = (|| -> Result<Vec<(f64, f64)>> {
+    // (frames/s, the busy bound, the bound with the cores left to the encoders)
+    let measured = (|| -> Result<Vec<(f64, f64, f64)>> {
         turntable::run(renderer, &loaded, &sink, &table)?;
         let mut rounds_fps = Vec::new();
         for _ in 0..rounds {
             let (render, read, encode) = super::stage_times(renderer, &loaded, frames, &dir)?;
-            let bound = 1e3 * cores / (cores * (render + read) + encode);
+            let busy = 1e3 * cores / (cores * (render + read) + encode);
+            let ideal = 1e3 / (render + read).max(encode / cores);
             let fps = turntable::run(renderer, &loaded, &sink, &table)?.fps();
-            rounds_fps.push((fps, bound));
+            rounds_fps.push((fps, busy, ideal));
         }
         Ok(rounds_fps)
     })();
@@ -193,17 +195,20 @@ pub(crate) fn bound_target(
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     };
-    let share = median(measured.iter().map(|(f, b)| f / b).collect());
+    let share = median(measured.iter().map(|m| m.0 / m.1).collect());
+    let ideal_share = median(measured.iter().map(|m| m.0 / m.2).collect());
     let fps = median(measured.iter().map(|m| m.0).collect());
     let bound = median(measured.iter().map(|m| m.1).collect());
+    let ideal = median(measured.iter().map(|m| m.2).collect());
     Ok((
         format!(
             "pipelined turntable of {frames} frames at {}x{} (PNGs): >= 90% of the bound {cores} cores allow (cores / (cores x (render + read) + encode))",
             size.0, size.1
         ),
         format!(
-            "{fps:.1} frames/s against a bound of {bound:.1} (medians of {rounds} rounds, each timing the stages alone, then the turntable): {:.0}%",
-            100.0 * share
+            "{fps:.1} frames/s against a bound of {bound:.1} (medians of {rounds} rounds, each timing the stages alone, then the turntable): {:.0}% (and {:.0}% of {ideal:.1}, the bound if rendering left the cores to the encoders, 1 / max(render + read, encode / cores))",
+            100.0 * share,
+            100.0 * ideal_share
         ),
         if share >= 0.9 { "met" } else { "missed" }.to_owned(),
     ))
