@@ -330,12 +330,7 @@ pub(crate) fn turntable_suite(
     } else {
         (36, (1024, 768))
     };
-    let mut scene = crate::scene::Scene::bundled_default();
-    scene.output.width = size.0;
-    scene.output.height = size.1;
-    let loaded = LoadedScene::load(scene)?;
-    let dir = std::env::temp_dir().join(format!("blinn-phong-turntable-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
+    let (loaded, dir) = bunny_and_scratch(size, "turntable")?;
     let result = (|| -> Result<String> {
         let (render_ms, read_ms, encode_ms) = stage_times(renderer, &loaded, frames, &dir)?;
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -407,6 +402,18 @@ pub(crate) fn turntable_suite(
     );
     write_file(out, "turntable.md", &md)?;
     Ok(table)
+}
+
+/// The bundled default scene (the bunny) at `size`, loaded, and a scratch folder for this
+/// process in the temporary directory, `blinn-phong-TAG-PID` (the caller removes it).
+fn bunny_and_scratch(size: (u32, u32), tag: &str) -> Result<(LoadedScene, std::path::PathBuf)> {
+    let mut scene = crate::scene::Scene::bundled_default();
+    scene.output.width = size.0;
+    scene.output.height = size.1;
+    let loaded = LoadedScene::load(scene)?;
+    let dir = std::env::temp_dir().join(format!("blinn-phong-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
+    Ok((loaded, dir))
 }
 
 /// The median per-frame times, in ms, of the turntable's stages measured alone: render
@@ -569,12 +576,7 @@ fn specialisation_target(renderer: &mut Renderer, quick: bool) -> Result<TargetR
 fn turntable_target(renderer: &mut Renderer, size: (u32, u32), quick: bool) -> Result<TargetRow> {
     use crate::backend::opengl::turntable::Sink;
     let frames = if quick { 6 } else { 36 };
-    let mut scene = crate::scene::Scene::bundled_default();
-    scene.output.width = size.0;
-    scene.output.height = size.1;
-    let loaded = LoadedScene::load(scene)?;
-    let dir = std::env::temp_dir().join(format!("blinn-phong-targets-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
+    let (loaded, dir) = bunny_and_scratch(size, "targets")?;
     let sink = Sink::Pngs(dir.join("out.png"));
     let r = turntable_fps(renderer, &loaded, &sink, frames, if quick { 1 } else { 5 });
     let _ = std::fs::remove_dir_all(&dir);

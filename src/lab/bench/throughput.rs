@@ -7,11 +7,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use super::{FrameStats, TargetRow};
+use super::{FrameStats, TargetRow, bunny_and_scratch};
 use crate::backend::opengl::Renderer;
 use crate::backend::opengl::turntable::{self, Sink, Turntable};
 use crate::error::{Error, Result};
-use crate::scene::load::LoadedScene;
 
 /// Scene `i` of the batch: one of four shapes (the bundled bunny, a sphere, a torus, a
 /// cube), turned by a different angle, 256x256.
@@ -120,12 +119,7 @@ pub(crate) fn gif_target(
 ) -> Result<TargetRow> {
     let frames = if quick { 6 } else { 60 };
     let rounds = if quick { 1 } else { 5 };
-    let mut scene = crate::scene::Scene::bundled_default();
-    scene.output.width = size.0;
-    scene.output.height = size.1;
-    let loaded = LoadedScene::load(scene)?;
-    let dir = std::env::temp_dir().join(format!("blinn-phong-gif-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let (loaded, dir) = bunny_and_scratch(size, "gif")?;
     let (gif, png) = (
         Sink::Gif(dir.join("spin.gif")),
         Sink::Pngs(dir.join("f.png")),
@@ -167,12 +161,7 @@ pub(crate) fn bound_target(
 ) -> Result<TargetRow> {
     let frames = if quick { 6 } else { 36 };
     let rounds = if quick { 1 } else { 5 };
-    let mut scene = crate::scene::Scene::bundled_default();
-    scene.output.width = size.0;
-    scene.output.height = size.1;
-    let loaded = LoadedScene::load(scene)?;
-    let dir = std::env::temp_dir().join(format!("blinn-phong-bound-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let (loaded, dir) = bunny_and_scratch(size, "bound")?;
     let sink = Sink::Pngs(dir.join("out.png"));
     let table = Turntable::pipelined(frames);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get()) as f64;
