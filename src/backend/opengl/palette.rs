@@ -51,21 +51,22 @@ impl Palette {
         &self.rgb
     }
 
-    /// The palette index of each pixel of `rgba` (RGBA8; alpha is ignored). A pixel equal
-    /// to the one before it (the background, flat regions) reuses its index.
-    pub(crate) fn map(&self, rgba: &[u8]) -> Vec<u8> {
-        let mut out = vec![0u8; rgba.len() / 4];
-        let mut last: Option<([u8; 3], u8)> = None;
-        for (index, px) in out.iter_mut().zip(rgba.chunks_exact(4)) {
-            let rgb = [px[0], px[1], px[2]];
-            *index = match last {
-                Some((seen, i)) if seen == rgb => i,
-                _ => {
-                    let i = self.lookup(rgb);
-                    last = Some((rgb, i));
-                    i
+    /// The palette indices of the pixels of `rows` (RGBA8; alpha is ignored), one row
+    /// after the other. A pixel equal to the one before it (the background, flat regions)
+    /// reuses its index.
+    pub(crate) fn map_rows<'a>(&self, rows: impl Iterator<Item = &'a [u8]>) -> Vec<u8> {
+        let mut out = Vec::new();
+        // The last colour looked up (RGB in the low 24 bits; none yet: all ones) and its index.
+        let mut last = (u32::MAX, 0u8);
+        for row in rows {
+            out.reserve(row.len() / 4);
+            out.extend(row.chunks_exact(4).map(|px| {
+                let rgb = u32::from_le_bytes([px[0], px[1], px[2], 0]);
+                if rgb != last.0 {
+                    last = (rgb, self.lookup([px[0], px[1], px[2]]));
                 }
-            };
+                last.1
+            }));
         }
         out
     }

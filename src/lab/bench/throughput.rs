@@ -7,11 +7,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use super::{FrameStats, TargetRow};
+use super::{FrameStats, TargetRow, bunny_and_scratch};
 use crate::backend::opengl::Renderer;
 use crate::backend::opengl::turntable::{self, Sink, Turntable};
 use crate::error::{Error, Result};
-use crate::scene::load::LoadedScene;
 
 /// Scene `i` of the batch: one of four shapes (the bundled bunny, a sphere, a torus, a
 /// cube), turned by a different angle, 256x256.
@@ -119,13 +118,8 @@ pub(crate) fn gif_target(
     quick: bool,
 ) -> Result<TargetRow> {
     let frames = if quick { 6 } else { 60 };
-    let rounds = if quick { 1 } else { 3 };
-    let mut scene = crate::scene::Scene::bundled_default();
-    scene.output.width = size.0;
-    scene.output.height = size.1;
-    let loaded = LoadedScene::load(scene)?;
-    let dir = std::env::temp_dir().join(format!("blinn-phong-gif-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let rounds = if quick { 1 } else { 5 };
+    let (loaded, dir) = bunny_and_scratch(size, "gif")?;
     let (gif, png) = (
         Sink::Gif(dir.join("spin.gif")),
         Sink::Pngs(dir.join("f.png")),
@@ -153,6 +147,59 @@ pub(crate) fn gif_target(
             fps(p)
         ),
         if ratio >= 0.8 { "met" } else { "missed" }.to_owned(),
+    ))
+}
+
+/// The pipelined PNG turntable of `frames` frames at `size` against the bound that the
+/// cores allow when rendering keeps them all busy, cores / (cores x (render + read) +
+/// encode), from the stages timed alone (`stage_times`): >= 90% of it. Each round times
+/// the stages, then the turntable; the share is the median of the rounds' shares.
+pub(crate) fn bound_target(
+    renderer: &mut Renderer,
+    size: (u32, u32),
+    quick: bool,
+) -> Result<TargetRow> {
+    let frames = if quick { 6 } else { 36 };
+    let rounds = if quick { 1 } else { 5 };
+    let (loaded, dir) = bunny_and_scratch(size, "bound")?;
+    let sink = Sink::Pngs(dir.join("out.png"));
+    let table = Turntable::pipelined(frames);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get()) as f64;
+    // (frames/s, the busy bound, the bound with the cores left to the encoders)
+    let measured = (|| -> Result<Vec<(f64, f64, f64)>> {
+        turntable::run(renderer, &loaded, &sink, &table)?;
+        let mut rounds_fps = Vec::new();
+        for _ in 0..rounds {
+            let (render, read, encode) = super::stage_times(renderer, &loaded, frames, &dir)?;
+            let busy = 1e3 * cores / (cores * (render + read) + encode);
+            let ideal = 1e3 / (render + read).max(encode / cores);
+            let fps = turntable::run(renderer, &loaded, &sink, &table)?.fps();
+            rounds_fps.push((fps, busy, ideal));
+        }
+        Ok(rounds_fps)
+    })();
+    let _ = std::fs::remove_dir_all(&dir);
+    let measured = measured?;
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let share = median(measured.iter().map(|m| m.0 / m.1).collect());
+    let ideal_share = median(measured.iter().map(|m| m.0 / m.2).collect());
+    let fps = median(measured.iter().map(|m| m.0).collect());
+    let bound = median(measured.iter().map(|m| m.1).collect());
+    let ideal = median(measured.iter().map(|m| m.2).collect());
+    Ok((
+        format!(
+            "pipelined turntable of {frames} frames at {}x{} (PNGs): >= 90% of the bound {cores} cores allow (cores / (cores x (render + read) + encode))",
+            size.0, size.1
+        ),
+        format!(
+            "{fps:.1} frames/s against a bound of {bound:.1} (medians of {rounds} rounds, each timing the stages alone, then the turntable): {:.0}% (and {:.0}% of {ideal:.1}, the bound if rendering left the cores to the encoders, 1 / max(render + read, encode / cores))",
+            100.0 * share,
+            100.0 * ideal_share
+        ),
+        if share >= 0.9 { "met" } else { "missed" }.to_owned(),
     ))
 }
 
