@@ -258,6 +258,8 @@ struct Search {
     best: Option<(f64, Candidate)>,
     /// Candidates drawn.
     tries: usize,
+    /// Each candidate drawn, with its RMSE, in the order drawn.
+    measured: Vec<(f64, Candidate)>,
 }
 
 impl Search {
@@ -281,6 +283,7 @@ impl Search {
             }
             let rmse = measure(c)?;
             self.tries += 1;
+            self.measured.push((rmse, *c));
             if self.best.is_none_or(|(e, _)| rmse < e) {
                 self.best = Some((rmse, *c));
             }
@@ -348,14 +351,24 @@ pub(crate) fn pick(
         at_probe.first_within(&candidates, threshold, |c| measure_at(&exact, probe, c))?;
     let mut at_full = Search::default();
     if probe != full {
-        // At the full size, from the probe's pick on (from the start when it found none).
+        // At the full size, from the probe's pick on. When the probe found none, only
+        // the candidates the probe measured within the budget itself (short of the margin),
+        // then its most accurate one: a scene no candidate suits is not drawn again at
+        // the full size candidate by candidate (the one taken is still measured there).
         let exact = Exact::new(scene, full)?;
-        let from = found.map_or(0, |(_, c)| {
-            candidates.iter().position(|&d| d == c).unwrap_or(0)
-        });
-        found = at_full.first_within(&candidates[from..], max_rmse, |c| {
-            measure_at(&exact, full, c)
-        })?;
+        let rest: Vec<Candidate> = match found {
+            Some((_, c)) => {
+                let from = candidates.iter().position(|&d| d == c).unwrap_or(0);
+                candidates[from..].to_vec()
+            }
+            None => {
+                let near = at_probe.measured.iter().filter(|(e, _)| *e <= max_rmse);
+                let mut rest: Vec<Candidate> = near.map(|&(_, c)| c).collect();
+                rest.extend(at_probe.best.map(|(_, c)| c).filter(|c| !rest.contains(c)));
+                rest
+            }
+        };
+        found = at_full.first_within(&rest, max_rmse, |c| measure_at(&exact, full, c))?;
     }
     let within_budget = found.is_some();
     let best = if probe == full {
