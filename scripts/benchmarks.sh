@@ -114,5 +114,11 @@ ${cold}
 from this script; its last output is kept in \`benchmarks/peers.md\`:
 
 $(cat "$out/peers.md" 2>/dev/null || echo "(not measured yet: run scripts/peers.sh > benchmarks/peers.md)")
+
+## How the throughput targets were worked
+
+[benchmarks/investigations.md](benchmarks/investigations.md) (kept by hand): each change
+before and after, the fixed-function floor, the GIF profile, the cold start's phases and
+causes.
 MD
 echo "wrote BENCHMARKS.md, ${out}/ and assets/frontier.toml"
