@@ -53,6 +53,7 @@ mod gl;
 mod lab;
 mod output;
 mod pipeline;
+mod priority;
 mod scene;
 #[cfg(test)]
 mod tests;

@@ -82,6 +82,8 @@ pub(super) fn run(args: &RenderArgs, dir: &Path, device: &DeviceSelector) -> Res
             for _ in 0..jobs {
                 let (receive, write) = (&receive, &write);
                 s.spawn(move || {
+                    // Below llvmpipe's rasterizer threads: see `crate::priority`.
+                    crate::priority::lowest_for_this_thread();
                     loop {
                         let next = receive
                             .lock()

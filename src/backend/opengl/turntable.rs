@@ -603,6 +603,8 @@ pub(crate) fn run(
             let job_rx = Arc::clone(&job_rx);
             let done_tx = done_tx.clone();
             scope.spawn(move || {
+                // Below llvmpipe's rasterizer threads: see `crate::priority`.
+                crate::priority::lowest_for_this_thread();
                 loop {
                     let job = job_rx.lock().map(|rx| rx.recv());
                     let Ok(Ok(job)) = job else { break };
