@@ -133,6 +133,11 @@ fn quick_skips_and_scaling_suites_run() {
     {
         assert!(row.ends_with("| 0 |"), "{row}");
     }
+    // Level of detail changes the image (the picker keeps it within the budget).
+    assert!(
+        md.contains("| level of detail (render --max-rmse) |"),
+        "{md}"
+    );
     let out = run(&["bench", "--suite", "scaling", "--quick", "--out", d]);
     ok(&out);
     assert!(dir.join("scaling.png").is_file());

@@ -247,10 +247,16 @@ fn choose_quality(
             probe: (w, h),
             tries,
             full_tries,
+            lod,
             ..
         } => format!(
-            "RMSE {:.2} LSB against the exact image; {tries} candidates drawn at {w}x{h}, cheapest first by {source}, {full_tries} at the full size",
-            p.rmse
+            "RMSE {:.2} LSB against the exact image; {tries} candidates drawn at {w}x{h}, cheapest first by {source}, {full_tries} at the full size{}",
+            p.rmse,
+            if *lod {
+                "; level of detail: fewer segments for the objects smaller on screen"
+            } else {
+                ""
+            }
         ),
         quality::How::Predicted { why } => format!(
             "predicted RMSE {:.2} LSB from {source}, not measured: {why}",

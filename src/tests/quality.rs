@@ -45,6 +45,7 @@ fn full_size_rmse(renderer: &mut Renderer, scene: &Scene) -> f64 {
 const PROBE: PickOptions = PickOptions {
     probe_pixels: 32 * 32,
     margin: crate::lab::quality::MARGIN,
+    level_of_detail: true,
 };
 
 /// Six unseen scenes, 96 to 192 pixels wide: every one larger than the probe.
@@ -109,4 +110,66 @@ fn a_scene_the_exact_renderer_cannot_draw_is_predicted_and_says_why() {
         How::Predicted { why } => assert!(why.contains("tutorial"), "{why}"),
         How::Measured { .. } => panic!("the tutorial set cannot be measured: {p:?}"),
     }
+}
+
+/// A sphere filling much of the image and four far ones a few pixels across.
+fn near_and_far_spheres() -> Scene {
+    let mut text = String::from(
+        "[output]\nwidth = 160\nheight = 120\n[camera]\neye = [0, 0, 4]\n\
+         [[light]]\nposition = [3, 4, 6]\n\
+         [[object]]\nprimitive = \"sphere\"\nsegments = 16\nrings = 8\n",
+    );
+    for x in [-3.0, -1.0, 1.0, 3.0] {
+        text.push_str(&format!(
+            "[[object]]\nprimitive = \"sphere\"\nsegments = 16\nrings = 8\n\
+             translate = [{x:?}, 2.0, -30.0]\nscale = [0.6, 0.6, 0.6]\n"
+        ));
+    }
+    Scene::from_toml_str(
+        &text,
+        std::path::Path::new("."),
+        std::path::Path::new("lod"),
+    )
+    .unwrap()
+}
+
+#[test]
+fn level_of_detail_gives_far_spheres_fewer_segments_and_keeps_the_budget() {
+    let mut r = Renderer::new(&DeviceSelector::Auto).unwrap();
+    let frontier = Frontier::builtin();
+    let budget = 1.0;
+    let mut uniform = near_and_far_spheres();
+    let no_lod = PickOptions {
+        level_of_detail: false,
+        ..PROBE
+    };
+    let u = pick(&mut r, &mut uniform, budget, &frontier, &no_lod)
+        .unwrap()
+        .unwrap();
+    let mut lod = near_and_far_spheres();
+    let l = pick(&mut r, &mut lod, budget, &frontier, &PROBE)
+        .unwrap()
+        .unwrap();
+    assert!(u.within_budget && l.within_budget, "{u:?} {l:?}");
+    assert!(matches!(l.how, How::Measured { lod: true, .. }), "{l:?}");
+    let near = u.segments[0].1;
+    assert!(
+        near >= 32,
+        "the near sphere needs segments for 1 LSB: {u:?}"
+    );
+    assert!(u.segments.iter().all(|&(_, n)| n == near), "{u:?}");
+    assert_eq!(
+        l.segments[0],
+        (0, near),
+        "the largest keeps its segments: {l:?}"
+    );
+    assert!(l.segments[1..].iter().all(|&(_, n)| n < near), "{l:?}");
+    // Both measured apart from the picker, at the full size.
+    let (eu, el) = (
+        full_size_rmse(&mut r, &uniform),
+        full_size_rmse(&mut r, &lod),
+    );
+    assert!(eu <= budget && el <= budget, "uniform {eu}, lod {el}");
+    let triangles = |s: &Scene| LoadedScene::load(s.clone()).unwrap().triangle_count();
+    assert!(triangles(&lod) < triangles(&uniform));
 }

@@ -280,7 +280,8 @@ pub(crate) fn skips_suite(
          (so that a change in the machine's load falls on both); each cell is the median \
          frame time (clear + draw + glFinish) over every round. \"image diff\" is the \
          largest channel difference between the before and after images: every skip \
-         leaves the image as it was. Occlusion queries and the depth pre-pass apply where \
+         leaves the image as it was, but level of detail, which `render --max-rmse` keeps \
+         only where the scene so drawn is measured within the budget. Occlusion queries and the depth pre-pass apply where \
          a rule says (`src/scene/skip/occlusion.rs`); each is measured where its rule \
          applies and where it does not, or where it would lose. On llvmpipe, a tiled \
          software rasteriser that bins a whole frame before it draws, the queries' results \

@@ -67,6 +67,9 @@ struct Experiment {
     scene: String,
     loaded: LoadedScene,
     mode: Mode,
+    /// The scene drawn after, where the skip changes the scene itself (level of detail);
+    /// `None`: `loaded` both ways.
+    after: Option<LoadedScene>,
 }
 
 /// The renderer's default skips before with `off` applied, and the default after.
@@ -167,8 +170,55 @@ fn experiments(quick: bool) -> Result<Vec<Experiment>> {
     specialisation_experiments(&mut out, big)?;
     culling_experiments(&mut out, big, quick)?;
     hidden_experiments(&mut out, big, quick)?;
+    lod_experiment(&mut out, big, quick)?;
     state_experiments(&mut out, big, quick)?;
     Ok(out)
+}
+
+/// Level of detail (`render --max-rmse`, [`crate::lab::quality::level_of_detail`]): a
+/// sphere near the eye and a row of far ones, all with the near one's segments before,
+/// and the far ones with fewer after. The image changes (within the budget the picker
+/// measures; the table gives the largest channel difference).
+fn lod_experiment(out: &mut Vec<Experiment>, big: (u32, u32), quick: bool) -> Result<()> {
+    let (far, segments) = if quick { (4, 64) } else { (12, 128) };
+    let mut text = format!(
+        "[output]\nwidth = {}\nheight = {}\n[camera]\neye = [0, 0, 4]\n\
+         [render]\nshading = \"phong\"\n[[light]]\nposition = [3, 4, 6]\n\
+         [[object]]\nprimitive = \"sphere\"\nsegments = {segments}\nrings = {}\n",
+        big.0,
+        big.1,
+        segments / 2
+    );
+    for k in 0..far {
+        let x = -11.0 + 22.0 * k as f64 / (far - 1) as f64;
+        text.push_str(&format!(
+            "[[object]]\nprimitive = \"sphere\"\nsegments = {segments}\nrings = {}\n\
+             translate = [{x:?}, 5.0, -30.0]\nscale = [0.6, 0.6, 0.6]\n",
+            segments / 2
+        ));
+    }
+    let before = parse(&text, "level of detail")?;
+    let each: Vec<(usize, u32)> = (0..=far).map(|i| (i, segments)).collect();
+    let grid = [8, 16, 32, 64, 128, 256, 512, 1024];
+    let fewer = crate::lab::quality::level_of_detail(&before, &each, &grid)?;
+    let mut after = before.clone();
+    for &(i, n) in &fewer {
+        if let crate::scene::Shape::Sphere { segments, rings } = &mut after.objects[i].shape {
+            (*segments, *rings) = (n, n / 2);
+        }
+    }
+    let far_segments = fewer.get(1).map_or(segments, |&(_, n)| n);
+    out.push(Experiment {
+        skip: "level of detail (render --max-rmse)",
+        scene: format!(
+            "a sphere near the eye and {far} far ones, {segments} segments each before, the far ones {far_segments} after, phong, {}x{}",
+            big.0, big.1
+        ),
+        loaded: LoadedScene::load(before)?,
+        mode: with(|_| {}),
+        after: Some(LoadedScene::load(after)?),
+    });
+    Ok(())
 }
 
 /// Adds one experiment to `out`.
@@ -184,6 +234,7 @@ fn push(
         scene,
         loaded,
         mode,
+        after: None,
     });
 }
 
@@ -542,7 +593,8 @@ fn run_matching(
         for _ in 0..rounds {
             let (t, img_b) = frames(renderer, &e.loaded, before, extra_before, 2, per_round)?;
             tb.extend(t);
-            let (t, img_a) = frames(renderer, &e.loaded, after, extra_after, 2, per_round)?;
+            let drawn_after = e.after.as_ref().unwrap_or(&e.loaded);
+            let (t, img_a) = frames(renderer, drawn_after, after, extra_after, 2, per_round)?;
             ta.extend(t);
             max_diff = img_a
                 .as_raw()

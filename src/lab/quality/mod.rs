@@ -28,6 +28,7 @@ use crate::lab::bench::sweep::{Model, rings_for};
 use crate::lab::compare::{CompareOptions, compare_pixels};
 use crate::scene::lighting::{ShaderSet, ShadingModel};
 use crate::scene::load::LoadedScene;
+use crate::scene::skip::{BoundingSphere, screen_share};
 use crate::scene::{Scene, Shape};
 
 /// The most pixels a probe has: scenes larger than this are measured at a reduced size of
@@ -46,6 +47,9 @@ pub(crate) struct PickOptions {
     pub probe_pixels: u64,
     /// The share of the budget a probe smaller than the scene must meet.
     pub margin: f64,
+    /// Whether objects smaller on screen may get fewer segments ([`level_of_detail`]),
+    /// measured like every pick.
+    pub level_of_detail: bool,
 }
 
 impl Default for PickOptions {
@@ -53,6 +57,7 @@ impl Default for PickOptions {
         PickOptions {
             probe_pixels: PROBE_PIXELS,
             margin: MARGIN,
+            level_of_detail: true,
         }
     }
 }
@@ -68,6 +73,8 @@ pub(crate) enum How {
         threshold: f64,
         tries: usize,
         full_tries: usize,
+        /// Whether level of detail gave some objects fewer segments ([`level_of_detail`]).
+        lod: bool,
     },
     /// Predicted from the frontier, because the scene cannot be measured (`why`).
     Predicted { why: String },
@@ -376,13 +383,34 @@ pub(crate) fn pick(
     } else {
         at_full.best
     };
-    let Some((rmse, c)) = found.or(best) else {
+    let Some((mut rmse, c)) = found.or(best) else {
         return Ok(None);
     };
     set(scene, &objects, c.shading, c.segments);
+    let mut segments: Vec<(usize, u32)> = objects.iter().map(|&(i, _)| (i, c.segments)).collect();
+    // Level of detail: fewer segments for the objects smaller on screen, kept only when the
+    // scene so drawn is measured within the budget at the full size.
+    let mut lod = false;
+    if within_budget && opts.level_of_detail {
+        let grid: Vec<u32> = candidates
+            .iter()
+            .filter(|d| d.shading == c.shading)
+            .map(|d| d.segments)
+            .collect();
+        let fewer = level_of_detail(scene, &segments, &grid)?;
+        if fewer != segments {
+            let mut trial = scene.clone();
+            set_each(&mut trial, &objects, &fewer);
+            let exact = Exact::new(scene, full)?;
+            let e = exact.rmse(&draw(renderer, trial.clone())?)?;
+            if e <= max_rmse {
+                (*scene, segments, rmse, lod) = (trial, fewer, e, true);
+            }
+        }
+    }
     Ok(Some(Pick {
         shading: c.shading,
-        segments: objects.iter().map(|&(i, _)| (i, c.segments)).collect(),
+        segments,
         rmse,
         within_budget,
         how: How::Measured {
@@ -390,8 +418,66 @@ pub(crate) fn pick(
             threshold,
             tries: at_probe.tries,
             full_tries: at_full.tries,
+            lod,
         },
     }))
+}
+
+/// Level of detail for `segments` (object index, segments) in `scene`: the object largest
+/// on screen keeps its segments, and each other one gets the fewest of `grid` that are at
+/// least its share of them, in proportion to the square root of its projected radius (an
+/// outline of n segments about a disc of r pixels is off by about r (pi / n)^2 / 2 pixels,
+/// so the same error in pixels takes segments in proportion to the root of r). The
+/// projected radius is the root of the image share of the object's bounding sphere.
+pub(crate) fn level_of_detail(
+    scene: &Scene,
+    segments: &[(usize, u32)],
+    grid: &[u32],
+) -> Result<Vec<(usize, u32)>> {
+    let loaded = LoadedScene::load(scene.clone())?;
+    let cam = &scene.camera;
+    let aspect = f64::from(scene.output.width) / f64::from(scene.output.height.max(1));
+    let (view, proj) = (cam.view_matrix_f64(), cam.projection_matrix_f64(aspect));
+    let radius = |index: usize| -> f64 {
+        loaded
+            .objects
+            .iter()
+            .filter(|o| o.source == index)
+            .map(|o| {
+                let world = BoundingSphere::of_mesh(&o.mesh).transformed(&o.model);
+                screen_share(&view, &proj, &world).sqrt()
+            })
+            .fold(0.0, f64::max)
+    };
+    let radii: Vec<f64> = segments.iter().map(|&(i, _)| radius(i)).collect();
+    let largest = radii.iter().copied().fold(0.0, f64::max);
+    if largest <= 0.0 {
+        return Ok(segments.to_vec());
+    }
+    Ok(segments
+        .iter()
+        .zip(&radii)
+        .map(|(&(i, n), &r)| {
+            let wanted = f64::from(n) * (r / largest).sqrt();
+            let fewest = grid
+                .iter()
+                .copied()
+                .filter(|&g| g <= n && f64::from(g) >= wanted)
+                .min()
+                .unwrap_or(n);
+            (i, fewest)
+        })
+        .collect())
+}
+
+/// [`set`] with one tessellation per object: `segments` is (object index, segments).
+fn set_each(scene: &mut Scene, objects: &[(usize, Model)], segments: &[(usize, u32)]) {
+    let shading = scene.render.shading;
+    for &(i, n) in segments {
+        if let Some(o) = objects.iter().find(|(j, _)| *j == i) {
+            set(scene, std::slice::from_ref(o), shading, n);
+        }
+    }
 }
 
 #[cfg(test)]

@@ -40,6 +40,7 @@ use glam::{DMat3, DMat4};
 pub(crate) use bounds::{BoundingSphere, Frustum, uniform_scale};
 pub(crate) use occlusion::{
     Coverage, box_corners, depth_prepass, overdraw, queried_last, queried_objects, scene_coverage,
+    screen_share,
 };
 pub(crate) use order::{draw_order, sort_front_to_back, view_depth};
 pub(crate) use topology::{closed_objects, is_closed};
