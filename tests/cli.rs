@@ -418,10 +418,8 @@ fn quirky_obj_renders_with_one_warning_line_per_kind() {
     assert!(stderr.contains("2 times, first at line 10"), "{what}");
     // The other commands that load the mesh print the same lines, once (grid loads once
     // for its six pictures).
-    for args in [
-        &["grid", "--mesh", "q.obj", "--size", "16x16", "-o", "g.png"][..],
-        &["compare", "--mesh", "q.obj", "--size", "16x16"][..],
-    ] {
+    // `args` succeeds and prints `expected` warning lines.
+    let warns = |args: &[&str], expected: usize| {
         let out = run_in(d.path(), args);
         let what = describe(args, &out);
         assert!(out.status.success(), "{what}");
@@ -430,8 +428,13 @@ fn quirky_obj_renders_with_one_warning_line_per_kind() {
             .lines()
             .filter(|l| l.starts_with("warning: "))
             .count();
-        assert_eq!(warnings, 5, "{what}");
-    }
+        assert_eq!(warnings, expected, "{what}");
+    };
+    warns(
+        &["grid", "--mesh", "q.obj", "--size", "16x16", "-o", "g.png"],
+        5,
+    );
+    warns(&["compare", "--mesh", "q.obj", "--size", "16x16"], 5);
     // A batch prints each scene's warnings (the mesh is loaded once, its warnings belong to
     // both scenes).
     scene(&d, "a.toml", &mesh_scene("q.obj"));
@@ -448,15 +451,7 @@ fn quirky_obj_renders_with_one_warning_line_per_kind() {
             "--jobs",
             jobs,
         ];
-        let out = run_in(d.path(), &args);
-        let what = describe(&args, &out);
-        assert!(out.status.success(), "{what}");
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        let warnings = stderr
-            .lines()
-            .filter(|l| l.starts_with("warning: "))
-            .count();
-        assert_eq!(warnings, 10, "{what}");
+        warns(&args, 10);
     }
     // Strict: one error line, no output.
     check_render_fails(
