@@ -114,17 +114,7 @@ fn a_scene_the_exact_renderer_cannot_draw_is_predicted_and_says_why() {
 
 /// A sphere filling much of the image and four far ones a few pixels across.
 fn near_and_far_spheres() -> Scene {
-    let mut text = String::from(
-        "[output]\nwidth = 160\nheight = 120\n[camera]\neye = [0, 0, 4]\n\
-         [[light]]\nposition = [3, 4, 6]\n\
-         [[object]]\nprimitive = \"sphere\"\nsegments = 16\nrings = 8\n",
-    );
-    for x in [-3.0, -1.0, 1.0, 3.0] {
-        text.push_str(&format!(
-            "[[object]]\nprimitive = \"sphere\"\nsegments = 16\nrings = 8\n\
-             translate = [{x:?}, 2.0, -30.0]\nscale = [0.6, 0.6, 0.6]\n"
-        ));
-    }
+    let text = crate::lab::bench::skip_scenes::lod_scene(4, 16, (160, 120));
     Scene::from_toml_str(
         &text,
         std::path::Path::new("."),

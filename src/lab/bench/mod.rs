@@ -9,6 +9,7 @@ pub(crate) mod frontier;
 pub(crate) mod plot;
 pub(crate) mod report;
 pub(crate) mod scaling;
+pub(crate) mod skip_scenes;
 pub(crate) mod skips;
 pub(crate) mod sweep;
 pub(crate) mod throughput;

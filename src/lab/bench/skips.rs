@@ -18,6 +18,8 @@ use crate::scene::load::LoadedScene;
 use crate::scene::skip::Skips;
 use crate::scene::{Light, Scene};
 
+use super::skip_scenes::{depth_stack, grid_scene, lod_scene, nested_shells, wall_scene};
+
 /// One skip's measurement.
 #[derive(Clone, Debug)]
 pub(crate) struct Measurement {
@@ -116,53 +118,6 @@ fn unspecular(mut s: Scene) -> Scene {
     s
 }
 
-/// `n x m` objects of `shape` (TOML lines) on a grid in the plane z = 0, `step` apart.
-fn grid_scene(
-    shape: &str,
-    (n, m): (usize, usize),
-    step: f64,
-    scale: f64,
-    eye_z: f64,
-    size: (u32, u32),
-    shading: ShadingModel,
-) -> String {
-    let mut t = format!(
-        "[output]\nwidth = {}\nheight = {}\n[camera]\neye = [0.0, 0.0, {eye_z}]\n\
-         [render]\nshading = \"{shading}\"\n[[light]]\nposition = [2.0, 2.0, 12.0]\n",
-        size.0, size.1
-    );
-    for i in 0..n {
-        for j in 0..m {
-            let x = (i as f64 - (n - 1) as f64 / 2.0) * step;
-            let y = (j as f64 - (m - 1) as f64 / 2.0) * step;
-            let _ = write!(
-                t,
-                "[[object]]\n{shape}\ntranslate = [{x:.4}, {y:.4}, 0.0]\nrotate_deg = [20.0, 30.0, 0.0]\nscale = [{scale}, {scale}, {scale}]\n"
-            );
-        }
-    }
-    t
-}
-
-/// Spheres one behind the other along the view axis, listed farthest first (the worst
-/// order for early depth rejection), each covering most of the image.
-fn depth_stack(count: usize, size: (u32, u32)) -> String {
-    let mut t = format!(
-        "[output]\nwidth = {}\nheight = {}\n[camera]\neye = [0.0, 0.0, 3.0]\n\
-         [render]\nshading = \"phong\"\n[[light]]\nposition = [2.0, 2.0, 4.0]\n",
-        size.0, size.1
-    );
-    for k in 0..count {
-        let z = -(count as f64 - 1.0 - k as f64) * 0.6;
-        let _ = write!(
-            t,
-            "[[object]]\nprimitive = \"sphere\"\nsegments = 64\nrings = 32\ntranslate = [{:.2}, 0.0, {z:.2}]\n",
-            0.1 * k as f64
-        );
-    }
-    t
-}
-
 /// Every experiment of the suite, in the order of the table (`quick`: smaller scenes).
 fn experiments(quick: bool) -> Result<Vec<Experiment>> {
     let big = if quick { (256, 192) } else { (1024, 768) };
@@ -181,32 +136,13 @@ fn experiments(quick: bool) -> Result<Vec<Experiment>> {
 /// measures; the table gives the largest channel difference).
 fn lod_experiment(out: &mut Vec<Experiment>, big: (u32, u32), quick: bool) -> Result<()> {
     let (far, segments) = if quick { (4, 64) } else { (12, 128) };
-    let mut text = format!(
-        "[output]\nwidth = {}\nheight = {}\n[camera]\neye = [0, 0, 4]\n\
-         [render]\nshading = \"phong\"\n[[light]]\nposition = [3, 4, 6]\n\
-         [[object]]\nprimitive = \"sphere\"\nsegments = {segments}\nrings = {}\n",
-        big.0,
-        big.1,
-        segments / 2
-    );
-    for k in 0..far {
-        let x = -11.0 + 22.0 * k as f64 / (far - 1) as f64;
-        text.push_str(&format!(
-            "[[object]]\nprimitive = \"sphere\"\nsegments = {segments}\nrings = {}\n\
-             translate = [{x:?}, 5.0, -30.0]\nscale = [0.6, 0.6, 0.6]\n",
-            segments / 2
-        ));
-    }
-    let before = parse(&text, "level of detail")?;
+    let before = parse(&lod_scene(far, segments, big), "level of detail")?;
     let each: Vec<(usize, u32)> = (0..=far).map(|i| (i, segments)).collect();
-    let grid = [8, 16, 32, 64, 128, 256, 512, 1024];
+    // The segment counts the sweep measures, as `render --max-rmse` takes them.
+    let grid = crate::lab::bench::sweep::SweepConfig::full().sphere_segments;
     let fewer = crate::lab::quality::level_of_detail(&before, &each, &grid)?;
     let mut after = before.clone();
-    for &(i, n) in &fewer {
-        if let crate::scene::Shape::Sphere { segments, rings } = &mut after.objects[i].shape {
-            (*segments, *rings) = (n, n / 2);
-        }
-    }
+    crate::lab::quality::set_each(&mut after, &fewer);
     let far_segments = fewer.get(1).map_or(segments, |&(_, n)| n);
     out.push(Experiment {
         skip: "level of detail (render --max-rmse)",
@@ -348,53 +284,6 @@ fn culling_experiments(out: &mut Vec<Experiment>, big: (u32, u32), quick: bool) 
         with(|s| s.front_to_back = false),
     );
     Ok(())
-}
-
-/// Heavy spheres (`segments` around) on a `cols x rows` grid at z = 0 and a wall (a flat
-/// box) covering the view at `wall_z`: in front of them (z > 0: all hidden) or behind
-/// them (nothing hidden). Camera at z = 6.
-fn wall_scene(
-    (cols, rows): (usize, usize),
-    segments: u32,
-    wall_z: f64,
-    size: (u32, u32),
-) -> String {
-    let mut t = grid_scene(
-        &format!(
-            "primitive = \"sphere\"\nsegments = {segments}\nrings = {}",
-            segments / 2
-        ),
-        (cols, rows),
-        0.5,
-        0.2,
-        6.0,
-        size,
-        ShadingModel::Phong,
-    );
-    let _ = write!(
-        t,
-        "[[object]]\nprimitive = \"cube\"\ntranslate = [0.0, 0.0, {wall_z}]\nscale = [4.0, 3.0, 0.05]\n"
-    );
-    t
-}
-
-/// Spheres of radius 0.5, 0.6, ... about one centre, the smallest listed first
-/// (`inside_out`: the centres tie, so the front-to-back order keeps the worst order and
-/// each larger shell is shaded over the smaller ones) or last (the best order).
-fn nested_shells(count: usize, inside_out: bool, size: (u32, u32)) -> String {
-    let mut t = format!(
-        "[output]\nwidth = {}\nheight = {}\n[camera]\neye = [0.0, 0.0, 4.0]\n\
-         [render]\nshading = \"phong\"\n[[light]]\nposition = [2.0, 2.0, 4.0]\n",
-        size.0, size.1
-    );
-    for k in 0..count {
-        let r = 0.5 + 0.1 * if inside_out { k } else { count - 1 - k } as f64;
-        let _ = write!(
-            t,
-            "[[object]]\nprimitive = \"sphere\"\nsegments = 64\nrings = 32\nscale = [{r:.2}, {r:.2}, {r:.2}]\n"
-        );
-    }
-    t
 }
 
 /// Occlusion queries (objects behind a wall, and the same with nothing hidden) and the

@@ -400,7 +400,7 @@ pub(crate) fn pick(
         let fewer = level_of_detail(scene, &segments, &grid)?;
         if fewer != segments {
             let mut trial = scene.clone();
-            set_each(&mut trial, &objects, &fewer);
+            set_each(&mut trial, &fewer);
             let exact = Exact::new(scene, full)?;
             let e = exact.rmse(&draw(renderer, trial.clone())?)?;
             if e <= max_rmse {
@@ -470,13 +470,17 @@ pub(crate) fn level_of_detail(
         .collect())
 }
 
-/// [`set`] with one tessellation per object: `segments` is (object index, segments).
-fn set_each(scene: &mut Scene, objects: &[(usize, Model)], segments: &[(usize, u32)]) {
+/// [`set`] with one tessellation per sphere or torus: `segments` is (object index,
+/// segments); other objects are left as they are.
+pub(crate) fn set_each(scene: &mut Scene, segments: &[(usize, u32)]) {
     let shading = scene.render.shading;
     for &(i, n) in segments {
-        if let Some(o) = objects.iter().find(|(j, _)| *j == i) {
-            set(scene, std::slice::from_ref(o), shading, n);
-        }
+        let model = match scene.objects.get(i).map(|o| &o.shape) {
+            Some(Shape::Sphere { .. }) => Model::Sphere,
+            Some(Shape::Torus { .. }) => Model::Torus,
+            _ => continue,
+        };
+        set(scene, &[(i, model)], shading, n);
     }
 }
 
