@@ -357,12 +357,14 @@ pub(crate) fn pick(
     let mut found =
         at_probe.first_within(&candidates, threshold, |c| measure_at(&exact, probe, c))?;
     let mut at_full = Search::default();
+    // The exact image at the full size: the probe's when the probe is the full size.
+    let mut full_exact = None;
     if probe != full {
         // At the full size, from the probe's pick on. When the probe found none, only
         // the candidates the probe measured within the budget itself (short of the margin),
         // then its most accurate one: a scene no candidate suits is not drawn again at
         // the full size candidate by candidate (the one taken is still measured there).
-        let exact = Exact::new(scene, full)?;
+        let exact = full_exact.insert(Exact::new(scene, full)?);
         let rest: Vec<Candidate> = match found {
             Some((_, c)) => {
                 let from = candidates.iter().position(|&d| d == c).unwrap_or(0);
@@ -375,8 +377,9 @@ pub(crate) fn pick(
                 rest
             }
         };
-        found = at_full.first_within(&rest, max_rmse, |c| measure_at(&exact, full, c))?;
+        found = at_full.first_within(&rest, max_rmse, |c| measure_at(exact, full, c))?;
     }
+    let full_exact = full_exact.as_ref().unwrap_or(&exact);
     let within_budget = found.is_some();
     let best = if probe == full {
         at_probe.best
@@ -401,8 +404,7 @@ pub(crate) fn pick(
         if fewer != segments {
             let mut trial = scene.clone();
             set_each(&mut trial, &fewer);
-            let exact = Exact::new(scene, full)?;
-            let e = exact.rmse(&draw(renderer, trial.clone())?)?;
+            let e = full_exact.rmse(&draw(renderer, trial.clone())?)?;
             if e <= max_rmse {
                 (*scene, segments, rmse, lod) = (trial, fewer, e, true);
             }
