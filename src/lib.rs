@@ -54,6 +54,7 @@ mod lab;
 mod output;
 mod pipeline;
 mod priority;
+mod progress;
 mod scene;
 #[cfg(test)]
 mod tests;
