@@ -15,9 +15,12 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// How long work runs before its bar appears.
+#[allow(dead_code)]
 const DELAY: Duration = Duration::from_secs(1);
 
 /// The progress of one long piece of work (see the module documentation).
+// Used by the loaders (PLY, STL, OBJ) as they land.
+#[allow(dead_code)]
 pub(crate) struct Progress {
     label: String,
     total: u64,
@@ -29,6 +32,7 @@ pub(crate) struct Progress {
     finished: AtomicBool,
 }
 
+#[allow(dead_code)]
 impl Progress {
     /// Progress over `total` bytes of `label` (a file name).
     pub(crate) fn bytes(label: impl Into<String>, total: u64) -> Self {
@@ -83,10 +87,8 @@ impl Progress {
     }
 
     fn make_bar(&self) -> ProgressBar {
-        let bar = ProgressBar::with_draw_target(
-            Some(self.total),
-            ProgressDrawTarget::stderr_with_hz(10),
-        );
+        let bar =
+            ProgressBar::with_draw_target(Some(self.total), ProgressDrawTarget::stderr_with_hz(10));
         let style = ProgressStyle::with_template(
             "{msg} [{bar:30}] {bytes}/{total_bytes} ({bytes_per_sec}, {eta} left)",
         )

@@ -112,7 +112,12 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
     if let Some(frames) = args.frames {
         return spin(args, frames, &loaded, &mut renderer);
     }
-    let image = renderer.render(&loaded)?;
+    let gpu = renderer.upload(&loaded, crate::gl::ColorFormat::Rgba8)?;
+    // The GL copies are all the draw needs: the meshes and images in memory go first, so
+    // a big model is not held twice while it is drawn.
+    drop(loaded);
+    renderer.draw(&gpu)?;
+    let image = gpu.read_rgba8()?;
     output::write_png(&args.output, &image)
 }
 

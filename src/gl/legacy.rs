@@ -20,7 +20,7 @@ use glutin::prelude::*;
 use super::context::{
     DeviceInfo, DeviceSelector, GlInfo, RawContext, create_raw, first_device, gl_info,
 };
-use super::geometry::{VertexData, bytes_of_f32, bytes_of_u32};
+use super::geometry::{Indices, VertexData, bytes_of_vec2, bytes_of_vec3};
 use crate::error::{Error, Result};
 use crate::scene::mesh::Mesh;
 
@@ -564,6 +564,8 @@ pub(crate) struct LegacyMesh {
     texcoords: Option<usize>,
     colors: Option<usize>,
     index_count: i32,
+    /// `GL_UNSIGNED_SHORT` or `GL_UNSIGNED_INT` ([`Indices`]).
+    index_type: u32,
 }
 
 const POSITIONS: usize = 0;
@@ -589,19 +591,22 @@ impl LegacyMesh {
             texcoords: None,
             colors: None,
             index_count,
+            index_type: glow::UNSIGNED_INT,
         };
+        let indices = Indices::of(mesh);
+        out.index_type = indices.gl_type();
         let mut data = vec![
-            (glow::ARRAY_BUFFER, bytes_of_f32(&positions)),
-            (glow::ARRAY_BUFFER, bytes_of_f32(&normals)),
-            (glow::ELEMENT_ARRAY_BUFFER, bytes_of_u32(&mesh.indices)),
+            (glow::ARRAY_BUFFER, bytes_of_vec3(positions)),
+            (glow::ARRAY_BUFFER, bytes_of_vec3(&normals)),
+            (glow::ELEMENT_ARRAY_BUFFER, indices.bytes()),
         ];
-        if let Some(t) = &texcoords {
+        if let Some(t) = texcoords {
             out.texcoords = Some(data.len());
-            data.push((glow::ARRAY_BUFFER, bytes_of_f32(t)));
+            data.push((glow::ARRAY_BUFFER, bytes_of_vec2(t)));
         }
-        if let Some(c) = &colors {
+        if let Some(c) = colors {
             out.colors = Some(data.len());
-            data.push((glow::ARRAY_BUFFER, bytes_of_f32(c)));
+            data.push((glow::ARRAY_BUFFER, bytes_of_vec3(c)));
         }
         for (target, bytes) in data {
             // SAFETY: a new buffer is filled from a byte slice of exactly its length; the
@@ -628,7 +633,7 @@ impl LegacyMesh {
         let e = &fixed.entry;
         let b = &self.buffers;
         // SAFETY: every array points at offset 0 of a live buffer bound to GL_ARRAY_BUFFER
-        // when its pointer is set; the index buffer holds `index_count` u32 indices that
+        // when its pointer is set; the index buffer holds `index_count` indices of `index_type` that
         // address only vertices of these buffers (`Mesh::validate`).
         unsafe {
             gl.bind_vertex_array(None);
@@ -654,7 +659,7 @@ impl LegacyMesh {
                 (e.color_pointer)(3, FLOAT, 0, std::ptr::null());
             }
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(b[INDICES]));
-            gl.draw_elements(glow::TRIANGLES, self.index_count, glow::UNSIGNED_INT, 0);
+            gl.draw_elements(glow::TRIANGLES, self.index_count, self.index_type, 0);
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, None);
             gl.bind_buffer(glow::ARRAY_BUFFER, None);
             (e.disable_client_state)(VERTEX_ARRAY);

@@ -32,7 +32,7 @@ pub(crate) use readback::PixelBuffers;
 pub(crate) use state::{
     FrameState, bind_default_framebuffer, clear, finish, set_back_face_culling,
 };
-pub(crate) use texture::Texture;
+pub(crate) use texture::{Texture, TextureSet};
 pub(crate) use timer::{TimerQuery, timer_queries_valid};
 pub(crate) use window::WindowContext;
 

@@ -74,6 +74,37 @@ impl Texture {
     }
 }
 
+/// The textures of one upload, each decoded image uploaded once: objects that share an
+/// image (an `Arc` the loader shares by canonical path) share its texture.
+#[derive(Default)]
+pub(crate) struct TextureSet {
+    textures: Vec<Texture>,
+    /// The image each texture was made from, by address, kept alive so that no address is
+    /// reused while the set is built.
+    images: Vec<Arc<image::RgbaImage>>,
+}
+
+impl TextureSet {
+    /// The index of `image`'s texture, uploaded the first time it is asked for.
+    pub(crate) fn index_of(
+        &mut self,
+        gl: &Arc<glow::Context>,
+        image: &Arc<image::RgbaImage>,
+    ) -> Result<usize> {
+        if let Some(i) = self.images.iter().position(|x| Arc::ptr_eq(x, image)) {
+            return Ok(i);
+        }
+        self.textures.push(Texture::new(gl, image)?);
+        self.images.push(Arc::clone(image));
+        Ok(self.textures.len() - 1)
+    }
+
+    /// The textures, in the order first asked for.
+    pub(crate) fn into_textures(self) -> Vec<Texture> {
+        self.textures
+    }
+}
+
 impl Drop for Texture {
     fn drop(&mut self) {
         // SAFETY: created on this context, deleted once.

@@ -22,6 +22,7 @@ mod quality;
 mod reference;
 mod render;
 mod scenes;
+mod sharing;
 mod skips;
 mod snapshots;
 mod stress;

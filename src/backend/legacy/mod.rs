@@ -178,6 +178,8 @@ struct Pipeline {
 struct Uploaded {
     framebuffer: Framebuffer,
     objects: Vec<UploadedObject>,
+    /// Each distinct image once ([`crate::gl::TextureSet`]).
+    textures: Vec<Texture>,
     lights: Vec<FixedFunctionLight>,
     model: FixedFunctionModel,
     view: [f32; 16],
@@ -188,7 +190,8 @@ struct Uploaded {
 
 struct UploadedObject {
     mesh: LegacyMesh,
-    texture: Option<Texture>,
+    /// The object's texture in [`Uploaded::textures`].
+    texture: Option<usize>,
     modelview: [f32; 16],
     front: FaceMaterial,
     back: FaceMaterial,
@@ -253,12 +256,13 @@ impl Pipeline {
         let skips = crate::scene::skip::Skips::default();
         let culled = crate::scene::skip::cull_decisions(scene, &skips, &frame);
         let mut objects = Vec::with_capacity(scene.objects.len());
+        let mut textures = crate::gl::TextureSet::default();
         for i in crate::scene::skip::draw_order(scene, &skips, &frame) {
             let (object, cull) = (&scene.objects[i], culled[i]);
             let texture = object
                 .texture
-                .as_deref()
-                .map(|t| Texture::new(gl, t))
+                .as_ref()
+                .map(|t| textures.index_of(gl, t))
                 .transpose()?;
             objects.push(UploadedObject {
                 mesh: LegacyMesh::new(gl, &object.mesh)?,
@@ -274,6 +278,7 @@ impl Pipeline {
         Ok(Uploaded {
             framebuffer,
             objects,
+            textures: textures.into_textures(),
             lights: FixedFunctionLight::all(&frame),
             model: FixedFunctionModel::new(&s.lighting),
             view: matrices.modelview,
@@ -336,9 +341,9 @@ impl Pipeline {
                 ff.material(face, Colour::Emission, rgba(mat.emission));
                 ff.material_shininess(face, mat.shininess);
             }
-            match &object.texture {
+            match object.texture {
                 Some(t) => {
-                    t.bind(0);
+                    up.textures[t].bind(0);
                     ff.texture_modulate(true);
                 }
                 None => ff.texture_modulate(false),

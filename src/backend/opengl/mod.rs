@@ -37,14 +37,38 @@ pub struct Renderer {
     proxies: Option<ProxyBoxes>,
     /// Objects the last frame left out because their query failed.
     occluded: usize,
+    /// Where the last upload spent its time ([`Renderer::upload_times`]).
+    upload_times: UploadTimes,
     gl: Arc<glow::Context>,
     // Dropped last: the GL objects above belong to it.
     headless: Option<HeadlessContext>,
 }
 
+/// The time one upload spent in each of its phases (`render --timings` prints them), and
+/// what it uploaded.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct UploadTimes {
+    /// Whether each mesh is closed (back-face culling's test, [`crate::scene::skip::is_closed`]).
+    pub closed: std::time::Duration,
+    /// The flat-shading copies (one vertex per corner) of meshes that need face normals.
+    pub flat: std::time::Duration,
+    /// Vertex and index buffers.
+    pub buffers: std::time::Duration,
+    /// Textures (each distinct image once).
+    pub textures: std::time::Duration,
+    /// Bounding spheres and boxes (frustum and occlusion tests).
+    pub bounds: std::time::Duration,
+    /// Placing the objects in the frame and sorting them (draw order, culling).
+    pub placing: std::time::Duration,
+    /// How many textures were uploaded.
+    pub textures_uploaded: usize,
+}
+
 /// A scene on the GPU, ready to draw repeatedly (benchmarks, turntables).
 pub struct GpuScene {
     objects: Vec<GpuObject>,
+    /// Each distinct decoded image once, however many objects use it.
+    textures: Vec<Texture>,
     /// Draw order (nearest first with `front_to_back`; queried objects last).
     order: Vec<usize>,
     /// Where the queried objects start in `order` (its length: none).
@@ -66,7 +90,8 @@ pub struct GpuScene {
 
 struct GpuObject {
     mesh: GpuMesh,
-    texture: Option<Texture>,
+    /// The object's texture in [`GpuScene::textures`].
+    texture: Option<usize>,
     variant: Variant,
     uniforms: ObjectUniforms,
     /// Bumped whenever the uniforms change.
@@ -124,6 +149,7 @@ impl Renderer {
             closed: HashMap::new(),
             proxies: None,
             occluded: 0,
+            upload_times: UploadTimes::default(),
             gl,
             headless: None,
         })
@@ -221,25 +247,39 @@ impl Renderer {
         let skips = self.skips;
         let gl = self.gl.clone();
         let frame = FrameUniforms::new(s);
+        let mut times = UploadTimes::default();
+        let mut clock = std::time::Instant::now();
+        let mut lap = |into: &mut std::time::Duration| {
+            let now = std::time::Instant::now();
+            *into += now - clock;
+            clock = now;
+        };
         // The shape, or the mesh (checked once per mesh); the reference asks the same.
         let closed = crate::scene::skip::closed_objects(scene, &skips, |m| self.mesh_closed(m));
+        lap(&mut times.closed);
         let mut objects = Vec::with_capacity(scene.objects.len());
+        let mut textures = crate::gl::TextureSet::default();
         for (object, closed) in scene.objects.iter().zip(closed) {
             let variant = Variant::for_object(&options, scene, object, &skips)?;
             let mesh = if variant.needs_face_normals() {
-                GpuMesh::new(&gl, &object.mesh.flat_shaded())?
+                let flat = object.mesh.flat_shaded();
+                lap(&mut times.flat);
+                GpuMesh::new(&gl, &flat)?
             } else {
                 GpuMesh::new(&gl, &object.mesh)?
             };
+            lap(&mut times.buffers);
             let texture = object
                 .texture
-                .as_deref()
-                .map(|t| Texture::new(&gl, t))
+                .as_ref()
+                .map(|t| textures.index_of(&gl, t))
                 .transpose()?;
+            lap(&mut times.textures);
             self.program(variant)?;
             let model = frame.model(&object.model);
             let bounds = BoundingSphere::of_mesh(&object.mesh);
             let (lo, hi) = object.mesh.bounds();
+            lap(&mut times.bounds);
             objects.push(GpuObject {
                 mesh,
                 texture,
@@ -262,6 +302,7 @@ impl Renderer {
         };
         static UPLOADS: AtomicU64 = AtomicU64::new(1);
         let mut gpu = GpuScene {
+            textures: textures.into_textures(),
             order: (0..objects.len()).collect(),
             queried_from: objects.len(),
             boxes: Vec::new(),
@@ -280,6 +321,9 @@ impl Renderer {
             gpu.place(i, &model);
         }
         gpu.sort();
+        lap(&mut times.placing);
+        times.textures_uploaded = gpu.textures.len();
+        self.upload_times = times;
         Ok(gpu)
     }
 
@@ -358,9 +402,7 @@ impl Renderer {
             .object_uniforms(object.variant, i, object.generation);
         // The tutorial's fragment shader always samples (white where untextured).
         let texture = object.variant.samples_texture()
-            && self
-                .tracker
-                .texture(object.texture.as_ref().map_or(usize::MAX, |_| i));
+            && self.tracker.texture(object.texture.unwrap_or(usize::MAX));
         let program = self.program(object.variant)?;
         if bind {
             program.bind();
@@ -374,10 +416,18 @@ impl Renderer {
                 .set_object_uniforms(program, &object.uniforms);
         }
         if texture {
-            object.texture.as_ref().unwrap_or(&self.white).bind(0);
+            object
+                .texture
+                .map_or(&self.white, |t| &gpu.textures[t])
+                .bind(0);
         }
         object.mesh.draw();
         Ok(())
+    }
+
+    /// Where the last upload spent its time, phase by phase.
+    pub(crate) fn upload_times(&self) -> &UploadTimes {
+        &self.upload_times
     }
 
     /// Objects the last frame left out because their occlusion query failed.

@@ -51,10 +51,40 @@ pub(crate) fn timed_render(
         time: loading,
         alongside: true,
     });
+    let t = scene.times;
+    for (name, time) in [
+        ("  of which: meshes (read, parse, normals)", t.meshes),
+        ("  of which: textures (each file decoded once)", t.textures),
+        ("  of which: merging the parts drawn alike", t.merging),
+        ("  of which: fitting the camera", t.fitting),
+    ] {
+        phases.push(Phase {
+            name,
+            time,
+            alongside: true,
+        });
+    }
     renderer.build_programs(&scene)?;
     lap("shader compilation", &mut phases);
     let gpu = renderer.upload(&scene, ColorFormat::Rgba8)?;
     lap("upload (meshes, textures, framebuffer)", &mut phases);
+    // As `render` does: the meshes in memory go once they are on the GPU.
+    drop(scene);
+    let t = renderer.upload_times();
+    for (name, time) in [
+        ("  of which: closed-mesh test (back-face culling)", t.closed),
+        ("  of which: flat-shading copies", t.flat),
+        ("  of which: vertex and index buffers", t.buffers),
+        ("  of which: textures", t.textures),
+        ("  of which: bounds (frustum, occlusion)", t.bounds),
+        ("  of which: placing and sorting", t.placing),
+    ] {
+        phases.push(Phase {
+            name,
+            time,
+            alongside: true,
+        });
+    }
     renderer.draw(&gpu)?;
     renderer.finish();
     lap("drawing", &mut phases);

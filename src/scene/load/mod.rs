@@ -8,6 +8,7 @@ use glam::DMat4;
 mod cache;
 pub(crate) mod inspect;
 mod material;
+pub(crate) mod merge;
 
 pub(crate) use cache::LoadCache;
 pub(crate) use material::{FaceMaterial, ResolvedMaterial};
@@ -54,6 +55,21 @@ pub struct LoadedScene {
     /// Whether `scene.camera` was fitted to the objects when loading (`[camera] fit`, see
     /// [`crate::scene::fit`]); the scene's camera is then the fitted one.
     pub(crate) fitted: bool,
+    /// Where loading spent its time (`render --timings` prints it).
+    pub(crate) times: LoadTimes,
+}
+
+/// The time [`LoadedScene::load`] spent in each of its phases.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct LoadTimes {
+    /// Reading, parsing and building the meshes (normals included).
+    pub meshes: std::time::Duration,
+    /// Decoding textures (each file once).
+    pub textures: std::time::Duration,
+    /// Merging the parts drawn alike ([`merge`]).
+    pub merging: std::time::Duration,
+    /// Fitting the camera to the objects (`[camera] fit`).
+    pub fitting: std::time::Duration,
 }
 
 impl LoadedScene {
@@ -76,12 +92,24 @@ impl LoadedScene {
     }
 
     fn load_with(mut scene: Scene, cache: Option<&LoadCache>) -> Result<Self> {
+        // Textures are shared within one scene even without a batch's cache: a file whose
+        // thousands of parts name one texture decodes it once.
+        let own_textures = LoadCache::default();
+        let textures = cache.unwrap_or(&own_textures);
         let limit = scene.limits.max_triangles;
         let mut budget = limit;
         let mut objects = Vec::new();
         let mut warnings = Warnings::default();
+        let mut times = LoadTimes::default();
+        let mut clock = std::time::Instant::now();
+        let mut lap = |into: &mut std::time::Duration| {
+            let now = std::time::Instant::now();
+            *into += now - clock;
+            clock = now;
+        };
         for (source, object) in scene.objects.iter().enumerate() {
             let file = shape_parts(&object.shape, budget, limit, scene.import.normals, cache)?;
+            lap(&mut times.meshes);
             warnings.extend(file.warnings.clone());
             if scene.import.strict
                 && let Some(w) = warnings.0.first()
@@ -110,6 +138,7 @@ impl LoadedScene {
             }
             budget -= triangles;
             let model = object.model_matrix_f64();
+            let first = objects.len();
             for part in parts.iter() {
                 // `[import] vertex_colors = false`: the material's colours, on every backend.
                 let drawn = match &part.mesh.colors {
@@ -121,11 +150,12 @@ impl LoadedScene {
                 };
                 let material = object.material.resolve(part.material.as_ref());
                 material::check_material(&part.name, &material)?;
-                let texture = match (&material.texture, cache) {
-                    (Some(path), Some(c)) => Some(c.texture(path, || mesh::load_texture(path))?),
-                    (Some(path), None) => Some(Arc::new(mesh::load_texture(path)?)),
-                    (None, _) => None,
+                lap(&mut times.meshes);
+                let texture = match &material.texture {
+                    Some(path) => Some(textures.texture(path, || mesh::load_texture(path))?),
+                    None => None,
                 };
+                lap(&mut times.textures);
                 objects.push(LoadedObject {
                     label: part.name.clone(),
                     source,
@@ -136,16 +166,20 @@ impl LoadedScene {
                     model: model * DMat4::from_translation(part.origin),
                 });
             }
+            merge::merge_alike(&mut objects, first);
+            lap(&mut times.merging);
         }
         let fitted = scene.camera.fit;
         if fitted {
             crate::scene::fit::fit(&mut scene, &objects)?;
         }
+        lap(&mut times.fitting);
         Ok(LoadedScene {
             scene,
             objects,
             warnings,
             fitted,
+            times,
         })
     }
 
@@ -167,6 +201,7 @@ impl LoadedScene {
             objects,
             warnings: self.warnings.clone(),
             fitted: self.fitted,
+            times: self.times,
         })
     }
 
@@ -178,6 +213,7 @@ impl LoadedScene {
             objects: self.objects.clone(),
             warnings: self.warnings.clone(),
             fitted: self.fitted,
+            times: self.times,
         }
     }
 

@@ -177,7 +177,8 @@ impl Mesh {
     /// a seam in the texcoords) is smooth across them. Texcoords and colours stay as
     /// they are.
     pub(crate) fn smooth_normals_by_position(&mut self) {
-        let mut groups = std::collections::HashMap::new();
+        let mut groups = rustc_hash::FxHashMap::default();
+        groups.reserve(self.positions.len());
         let group: Vec<usize> = self
             .positions
             .iter()
@@ -322,6 +323,8 @@ pub(crate) const MAX_TEXTURE_BYTES: u64 = 256 << 20;
 /// checked against the header before the image is allocated, so that a small file claiming
 /// a huge image is refused instead of allocating it.
 pub(crate) fn load_texture(path: &Path) -> Result<image::RgbaImage> {
+    #[cfg(test)]
+    TEXTURE_DECODES.with(|n| n.set(n.get() + 1));
     let open = || {
         image::ImageReader::open(path)
             .and_then(|r| r.with_guessed_format())
@@ -365,6 +368,12 @@ pub(crate) fn load_texture(path: &Path) -> Result<image::RgbaImage> {
         });
     }
     Ok(image.to_rgba8())
+}
+
+#[cfg(test)]
+thread_local! {
+    /// How many times [`load_texture`] ran on this thread (the tests of texture sharing).
+    pub(crate) static TEXTURE_DECODES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
 /// Test helpers shared by this module's test suites.

@@ -1,7 +1,7 @@
 //! Whether a mesh is closed: from its shape where that says, else from its edges. Back-face
 //! culling needs it (the inside of an open mesh can show).
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
 use crate::scene::Shape;
@@ -24,7 +24,8 @@ pub(crate) fn shape_is_closed(shape: &Shape) -> Option<bool> {
 /// triangle occurs exactly once, and so does `b -> a`. Degenerate triangles (two welded
 /// corners) are ignored. An empty mesh is not closed.
 pub(crate) fn is_closed(mesh: &Mesh) -> bool {
-    let mut ids: HashMap<[u32; 3], u32> = HashMap::with_capacity(mesh.positions.len());
+    let mut ids: FxHashMap<[u32; 3], u32> =
+        FxHashMap::with_capacity_and_hasher(mesh.positions.len(), Default::default());
     let weld: Vec<u32> = mesh
         .positions
         .iter()
@@ -35,24 +36,57 @@ pub(crate) fn is_closed(mesh: &Mesh) -> bool {
             *ids.entry(key).or_insert(next)
         })
         .collect();
-    // Directed edges as a << 32 | b; closed and consistently wound exactly when every
-    // directed edge is unique and the reversed edges are the same set.
-    let mut edges: Vec<u64> = Vec::with_capacity(mesh.indices.len());
+    let welded = ids.len();
+    drop(ids);
+    // The triangles over welded vertices, degenerate ones (two welded corners) left out.
+    let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(mesh.indices.len() / 3);
     for t in mesh.indices.chunks_exact(3) {
         let v = [0, 1, 2].map(|k| weld.get(t[k] as usize).copied());
         let [Some(a), Some(b), Some(c)] = v else {
             return false;
         };
-        if a == b || b == c || a == c {
-            continue;
+        if a != b && b != c && a != c {
+            triangles.push([a, b, c]);
         }
-        let e = |x: u32, y: u32| (u64::from(x) << 32) | u64::from(y);
-        edges.extend([e(a, b), e(b, c), e(c, a)]);
     }
-    let mut reversed: Vec<u64> = edges.iter().map(|e| e.rotate_left(32)).collect();
-    edges.sort_unstable();
-    reversed.sort_unstable();
-    !edges.is_empty() && edges.windows(2).all(|w| w[0] != w[1]) && edges == reversed
+    drop(weld);
+    if triangles.is_empty() {
+        return false;
+    }
+    // Closed and consistently wound exactly when every directed edge a -> b occurs once
+    // and so does b -> a: then the reversed edges are the edges. The edges leaving each
+    // vertex, by a counting sort (linear): `start[a]..start[a + 1]` in `to`.
+    let mut start = vec![0u32; welded + 1];
+    for t in &triangles {
+        for &a in t {
+            start[a as usize + 1] += 1;
+        }
+    }
+    for i in 0..welded {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut to = vec![0u32; 3 * triangles.len()];
+    for &[a, b, c] in &triangles {
+        for (x, y) in [(a, b), (b, c), (c, a)] {
+            let slot = &mut fill[x as usize];
+            to[*slot as usize] = y;
+            *slot += 1;
+        }
+    }
+    drop(fill);
+    drop(triangles);
+    // Each vertex's targets sorted (its own short run of `to`), so a repeat is a neighbour
+    // and a lookup a binary search, however large one vertex's fan.
+    for a in 0..welded {
+        to[start[a] as usize..start[a + 1] as usize].sort_unstable();
+    }
+    let out = |a: u32| &to[start[a as usize] as usize..start[a as usize + 1] as usize];
+    (0..welded as u32).all(|a| {
+        let edges = out(a);
+        edges.windows(2).all(|w| w[0] != w[1])
+            && edges.iter().all(|&b| out(b).binary_search(&a).is_ok())
+    })
 }
 
 /// Per loaded object of `scene`, whether its mesh is closed, as back-face culling takes
