@@ -9,7 +9,6 @@ use crate::backend::{Backend, Backends};
 use crate::scene::Scene;
 use crate::scene::load::LoadedScene;
 use crate::scene::load::merge::MERGE;
-use crate::scene::mesh::TEXTURE_DECODES;
 
 use super::common::{TempDir, device, max_abs_diff, renderer};
 
@@ -82,11 +81,9 @@ fn load(scene: Scene, merge: bool) -> LoadedScene {
 fn a_texture_used_by_many_parts_is_decoded_and_uploaded_once() {
     let dir = TempDir::new("shared-texture");
     let obj = many_groups(&dir, 60);
-    let before = TEXTURE_DECODES.get();
     let loaded = load(scene_of(&obj), false);
     assert_eq!(
-        TEXTURE_DECODES.get() - before,
-        1,
+        loaded.times.textures_decoded, 1,
         "60 parts over three materials naming one file decode it once"
     );
     assert_eq!(loaded.objects.len(), 60);
@@ -103,6 +100,24 @@ fn a_texture_used_by_many_parts_is_decoded_and_uploaded_once() {
         .upload(&loaded, crate::gl::ColorFormat::Rgba8)
         .expect("upload");
     assert_eq!(gl.upload_times().textures_uploaded, 1);
+}
+
+#[test]
+fn a_batch_decodes_a_texture_once_for_all_its_scenes() {
+    let dir = TempDir::new("batch-texture");
+    let obj = many_groups(&dir, 12);
+    let cache = crate::scene::load::LoadCache::default();
+    let first = LoadedScene::load_cached(scene_of(&obj), &cache).unwrap();
+    let second = LoadedScene::load_cached(scene_of(&obj), &cache).unwrap();
+    assert_eq!(
+        (first.times.textures_decoded, second.times.textures_decoded),
+        (1, 0)
+    );
+    let (a, b) = (&first.objects[0], &second.objects[0]);
+    assert!(Arc::ptr_eq(
+        a.texture.as_ref().unwrap(),
+        b.texture.as_ref().unwrap()
+    ));
 }
 
 #[test]

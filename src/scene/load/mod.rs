@@ -1,5 +1,6 @@
 //! A scene with its files loaded: meshes, materials and textures, ready for any backend.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -70,6 +71,9 @@ pub(crate) struct LoadTimes {
     pub merging: std::time::Duration,
     /// Fitting the camera to the objects (`[camera] fit`).
     pub fitting: std::time::Duration,
+    /// How many texture files were decoded (each distinct file once; none that a batch's
+    /// cache already held).
+    pub textures_decoded: usize,
 }
 
 impl LoadedScene {
@@ -150,22 +154,19 @@ impl LoadedScene {
                 };
                 let material = object.material.resolve(part.material.as_ref());
                 material::check_material(&part.name, &material)?;
-                lap(&mut times.meshes);
-                let texture = match &material.texture {
-                    Some(path) => Some(textures.texture(path, || mesh::load_texture(path))?),
-                    None => None,
-                };
-                lap(&mut times.textures);
                 objects.push(LoadedObject {
                     label: part.name.clone(),
                     source,
                     mesh: drawn,
                     material,
-                    texture,
+                    texture: None,
                     // The part's positions are relative to its file's local origin.
                     model: model * DMat4::from_translation(part.origin),
                 });
             }
+            lap(&mut times.meshes);
+            times.textures_decoded += attach_textures(&mut objects[first..], textures)?;
+            lap(&mut times.textures);
             merge::merge_alike(&mut objects, first);
             lap(&mut times.merging);
         }
@@ -221,6 +222,47 @@ impl LoadedScene {
     pub fn triangle_count(&self) -> usize {
         self.objects.iter().map(|o| o.mesh.triangle_count()).sum()
     }
+}
+
+/// Gives each of `objects` the texture its material names: every distinct file decoded
+/// once (through `cache`), the files on all cores at once. A file that fails gives the
+/// error of the first object that names it, in the objects' order.
+/// Returns how many files it decoded (none that `cache` already held).
+fn attach_textures(objects: &mut [LoadedObject], cache: &LoadCache) -> Result<usize> {
+    use rayon::prelude::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    // Each distinct path, in the order first named, and each object's index into them.
+    let mut index: HashMap<PathBuf, usize> = HashMap::new();
+    let mut paths: Vec<PathBuf> = Vec::new();
+    let which: Vec<Option<usize>> = objects
+        .iter()
+        .map(|o| {
+            o.material.texture.as_ref().map(|p| {
+                *index.entry(p.clone()).or_insert_with(|| {
+                    paths.push(p.clone());
+                    paths.len() - 1
+                })
+            })
+        })
+        .collect();
+    let decodes = AtomicUsize::new(0);
+    let decoded: Vec<Result<Arc<image::RgbaImage>>> = paths
+        .par_iter()
+        .map(|p| {
+            cache.texture(p, || {
+                decodes.fetch_add(1, Ordering::Relaxed);
+                mesh::load_texture(p)
+            })
+        })
+        .collect();
+    let mut images = Vec::with_capacity(decoded.len());
+    for d in decoded {
+        images.push(d?);
+    }
+    for (o, k) in objects.iter_mut().zip(which) {
+        o.texture = k.map(|k| images[k].clone());
+    }
+    Ok(decodes.into_inner())
 }
 
 /// The triangles a primitive will have (None for meshes: counted while loading).

@@ -323,8 +323,6 @@ pub(crate) const MAX_TEXTURE_BYTES: u64 = 256 << 20;
 /// checked against the header before the image is allocated, so that a small file claiming
 /// a huge image is refused instead of allocating it.
 pub(crate) fn load_texture(path: &Path) -> Result<image::RgbaImage> {
-    #[cfg(test)]
-    TEXTURE_DECODES.with(|n| n.set(n.get() + 1));
     let open = || {
         image::ImageReader::open(path)
             .and_then(|r| r.with_guessed_format())
@@ -368,12 +366,6 @@ pub(crate) fn load_texture(path: &Path) -> Result<image::RgbaImage> {
         });
     }
     Ok(image.to_rgba8())
-}
-
-#[cfg(test)]
-thread_local! {
-    /// How many times [`load_texture`] ran on this thread (the tests of texture sharing).
-    pub(crate) static TEXTURE_DECODES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
 /// Test helpers shared by this module's test suites.
