@@ -14,32 +14,118 @@ pub(crate) const MAX_MESH_FILE_BYTES: u64 = 2 << 30;
 
 /// Reads the regular file at `path` if it holds at most `max_bytes`.
 pub(crate) fn read_bounded(path: &Path, max_bytes: u64) -> Result<Vec<u8>> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let meta = file.metadata().map_err(|e| Error::io(path, e))?;
-    if !meta.is_file() {
-        return Err(Error::io(path, std::io::Error::other("not a regular file")));
+    BoundedFile::open(path, max_bytes)?.read_rest(Vec::new(), None)
+}
+
+/// How many bytes the loaders read from files on this thread: lets a test prove that a
+/// refusal came from a file's header alone.
+#[cfg(test)]
+pub(crate) mod counter {
+    use std::cell::Cell;
+
+    thread_local! {
+        static READ: Cell<u64> = const { Cell::new(0) };
     }
-    if meta.len() > max_bytes {
-        return Err(Error::io(
-            path,
-            std::io::Error::other(format!(
-                "{} bytes exceed the limit of {max_bytes}",
-                meta.len()
-            )),
-        ));
+
+    pub(crate) fn add(n: usize) {
+        READ.with(|r| r.set(r.get() + n as u64));
     }
-    // The size can change under us: read at most one byte past the limit to notice.
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    file.take(max_bytes + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| Error::io(path, e))?;
-    if bytes.len() as u64 > max_bytes {
-        return Err(Error::io(
-            path,
-            std::io::Error::other("the file grew past the size limit"),
-        ));
+
+    /// The bytes read on this thread so far.
+    pub(crate) fn bytes_read() -> u64 {
+        READ.with(Cell::get)
     }
-    Ok(bytes)
+}
+
+/// A regular file of at most a stated size, opened so that its first bytes (a header) can be
+/// read and judged before the rest is: [`BoundedFile::head`], then [`BoundedFile::read_rest`].
+pub(crate) struct BoundedFile {
+    file: std::fs::File,
+    path: std::path::PathBuf,
+    len: u64,
+    max_bytes: u64,
+}
+
+/// How much [`BoundedFile::read_rest`] reads between two progress updates.
+const CHUNK: u64 = 8 << 20;
+
+impl BoundedFile {
+    /// Opens `path`, refusing anything but a regular file of at most `max_bytes`.
+    pub(crate) fn open(path: &Path, max_bytes: u64) -> Result<Self> {
+        let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+        let meta = file.metadata().map_err(|e| Error::io(path, e))?;
+        if !meta.is_file() {
+            return Err(Error::io(path, std::io::Error::other("not a regular file")));
+        }
+        if meta.len() > max_bytes {
+            return Err(Error::io(
+                path,
+                std::io::Error::other(format!(
+                    "{} bytes exceed the limit of {max_bytes}",
+                    meta.len()
+                )),
+            ));
+        }
+        Ok(BoundedFile {
+            file,
+            path: path.to_path_buf(),
+            len: meta.len(),
+            max_bytes,
+        })
+    }
+
+    /// The file's size when it was opened.
+    pub(crate) fn len(&self) -> u64 {
+        self.len
+    }
+
+    /// Reads the file's first `n` bytes (fewer when the file is shorter); call it once,
+    /// before [`BoundedFile::read_rest`].
+    pub(crate) fn head(&mut self, n: usize) -> Result<Vec<u8>> {
+        let mut head = Vec::with_capacity(n.min(self.len as usize));
+        (&self.file)
+            .take(n as u64)
+            .read_to_end(&mut head)
+            .map_err(|e| Error::io(&self.path, e))?;
+        #[cfg(test)]
+        counter::add(head.len());
+        Ok(head)
+    }
+
+    /// The whole file: `head` (what [`BoundedFile::head`] gave, or nothing) followed by the
+    /// rest, read in chunks that advance `progress`.
+    pub(crate) fn read_rest(
+        self,
+        mut bytes: Vec<u8>,
+        progress: Option<&crate::progress::Progress>,
+    ) -> Result<Vec<u8>> {
+        let path = &self.path;
+        // The size can change under us: read at most one byte past the limit to notice.
+        bytes.reserve_exact((self.len as usize).saturating_sub(bytes.len()));
+        let mut rest = (&self.file).take((self.max_bytes + 1).saturating_sub(bytes.len() as u64));
+        loop {
+            let got = rest
+                .by_ref()
+                .take(CHUNK)
+                .read_to_end(&mut bytes)
+                .map_err(|e| Error::io(path, e))?;
+            #[cfg(test)]
+            counter::add(got);
+            if let Some(p) = progress {
+                p.set(bytes.len() as u64);
+            }
+            if got == 0 {
+                break;
+            }
+        }
+        if bytes.len() as u64 > self.max_bytes {
+            return Err(Error::io(
+                path,
+                std::io::Error::other("the file grew past the size limit"),
+            ));
+        }
+        Ok(bytes)
+    }
 }
 
 #[cfg(test)]

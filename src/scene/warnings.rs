@@ -53,6 +53,11 @@ pub enum WarningKind {
     FacetNormalComputed,
     /// PLY elements and properties this loader does not read: ignored.
     IgnoredProperty,
+    /// STL facet normals that point against their triangle's winding or at right angles
+    /// to it: kept with `[import] normals = "file"`, else the winding's normal is used.
+    FacetNormalDisagrees,
+    /// A PLY magic line in another letter case (`PLY`): read as `ply`.
+    PlyMagicCase,
 }
 
 impl WarningKind {
@@ -92,6 +97,12 @@ impl WarningKind {
             WarningKind::LargePolygonFan => {
                 "non-convex polygon too large for ear clipping; triangulated as a fan"
             }
+            WarningKind::FacetNormalDisagrees => {
+                "STL facet normals disagree with their triangles' winding (against it or \
+                 at right angles); kept with [import] normals = \"file\", else the winding's \
+                 normal is used"
+            }
+            WarningKind::PlyMagicCase => "PLY magic line not in lower case; read as `ply`",
         }
     }
 }

@@ -13,10 +13,12 @@ use crate::error::{Error, Result};
 
 mod obj;
 mod ply;
+mod ply_fast;
 mod polygon;
 pub(crate) mod primitives;
 mod stl;
 mod text;
+mod weld;
 
 #[cfg(test)]
 pub(crate) use obj::load_obj;
@@ -41,20 +43,66 @@ pub(crate) fn over_budget(path: &Path, count: impl std::fmt::Display, limit: usi
     )
 }
 
-/// Loads a mesh file, its format chosen by content: PLY by its `ply` magic line, a binary
-/// STL by its size (84 + 50 bytes a triangle), an ASCII STL by `solid` and `facet`, and
-/// anything else as OBJ text. `normals` says which normals the meshes get (see
-/// [`MeshNormals`]); the triangle budget is `max_triangles`.
+/// Loads a mesh file, its format chosen by content: PLY by its `ply` magic line (in any
+/// letter case), a binary STL by its size (84 + 50 bytes a triangle), an ASCII STL by
+/// `solid` and `facet`, and anything else as OBJ text. `normals` says which normals the
+/// meshes get (see [`MeshNormals`]); the triangle budget is `max_triangles`.
+///
+/// The file's head is read first: a binary STL whose header count, or a PLY whose header's
+/// face count, is over the budget is refused before the rest is read.
 pub(crate) fn load_mesh_file(
     path: &Path,
     max_triangles: usize,
     normals: MeshNormals,
 ) -> Result<MeshFile> {
-    let bytes = crate::files::read_bounded(path, crate::files::MAX_MESH_FILE_BYTES)?;
-    let mut file = if stl::is_binary(&bytes) || stl::is_ascii(&bytes) {
-        stl::load_stl(path, bytes, max_triangles)?
-    } else if ply::is_ply(&bytes) {
-        ply::load_ply(path, &bytes, max_triangles)?
+    let mut reader = crate::files::BoundedFile::open(path, crate::files::MAX_MESH_FILE_BYTES)?;
+    let len = reader.len();
+    let head = reader.head(ply::HEADER_SEARCH)?;
+    let label = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let binary_stl = stl::is_binary_file(&head, len);
+    if let Some(n) = stl::binary_count(&head).filter(|&n| binary_stl && n as usize > max_triangles)
+    {
+        return Err(over_budget(
+            path,
+            format_args!("{n} triangles"),
+            max_triangles,
+        ));
+    }
+    let is_stl = binary_stl || stl::is_ascii(&head);
+    let mut ply_header = None;
+    if !is_stl && ply::is_ply(&head) {
+        match ply::read_header(path, &head) {
+            Ok(h) => {
+                ply::check_budget(path, &h, max_triangles)?;
+                ply_header = Some(h);
+            }
+            // The header may go on past the head: it is read again from the whole file.
+            Err(_) if (head.len() as u64) < len => {}
+            Err(e) => return Err(e),
+        }
+    }
+    let bytes = {
+        let reading = crate::progress::Progress::bytes(&label, len);
+        reader.read_rest(head, Some(&reading))?
+    };
+    let parsing = crate::progress::Progress::bytes(&label, len);
+    if is_stl {
+        // The corners are welded and their normals made as `normals` asks.
+        return stl::load_stl(path, bytes, max_triangles, normals, &parsing);
+    }
+    let mut file = if ply::is_ply(&bytes) {
+        let header = match ply_header {
+            Some(h) => h,
+            None => {
+                let h = ply::read_header(path, &bytes)?;
+                ply::check_budget(path, &h, max_triangles)?;
+                h
+            }
+        };
+        ply::load_ply_with(path, &bytes, &header, max_triangles, &parsing)?
     } else {
         obj::load_obj_bytes(path, bytes, max_triangles)?
     };

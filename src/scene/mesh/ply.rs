@@ -8,21 +8,27 @@
 //! `vertex_index`) of any size. Version 3 is used: 4 needs Rust 1.87, this crate's MSRV is
 //! 1.85.
 
-use std::io::{BufReader, Cursor};
 use std::path::Path;
 
 use glam::{DVec3, Vec2, Vec3};
 use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::{Property, PropertyAccess};
+use ply_rs_bw::ply::{Header, Property, PropertyAccess};
 
 use super::obj::local_origin;
 use super::{Mesh, MeshFile, file_error, over_budget, polygon};
 use crate::error::Result;
+use crate::progress::Progress;
 use crate::scene::warnings::{WarningKind, Warnings};
 
-/// Whether `bytes` start with PLY's magic line.
+/// Whether `bytes` start with PLY's magic line, in any letter case (`PLY` is read with a
+/// warning).
 pub(crate) fn is_ply(bytes: &[u8]) -> bool {
-    bytes.starts_with(b"ply\n") || bytes.starts_with(b"ply\r\n")
+    let magic = |m: &[u8]| {
+        bytes
+            .get(..m.len())
+            .is_some_and(|b| b.eq_ignore_ascii_case(m))
+    };
+    magic(b"ply\n") || magic(b"ply\r\n")
 }
 
 /// One element of any kind, with the properties this loader reads.
@@ -74,7 +80,7 @@ fn list(p: Property) -> Option<Vec<i64>> {
 }
 
 /// The properties read, by name; every other one is ignored (a warning, from the header).
-const KNOWN: &[&str] = &[
+pub(super) const KNOWN: &[&str] = &[
     "x",
     "y",
     "z",
@@ -120,6 +126,54 @@ impl PropertyAccess for Element {
     }
 }
 
+/// A PLY header, parsed, and where the data after it starts.
+pub(crate) struct PlyHeader {
+    pub header: Header,
+    /// The offset of the first byte after `end_header`'s line.
+    pub data_start: usize,
+    /// Whether the magic line was not `ply` in lower case (`PLY`).
+    pub odd_case: bool,
+}
+
+/// Parses the PLY header at the start of `bytes` (a file's first bytes, or all of it).
+pub(crate) fn read_header(path: &Path, bytes: &[u8]) -> Result<PlyHeader> {
+    let odd_case = bytes.len() >= 3 && &bytes[..3] != b"ply";
+    let patched;
+    let bytes = if odd_case && is_ply(bytes) {
+        // `ply-rs-bw` wants `ply`: read the header from a copy with the magic lowered.
+        let end = bytes.len().min(HEADER_SEARCH);
+        patched = [b"ply", &bytes[3..end]].concat();
+        &patched[..]
+    } else {
+        bytes
+    };
+    let mut reader = bytes;
+    let header = Parser::<Element>::new()
+        .read_header(&mut reader)
+        .map_err(|e| file_error(path, format!("invalid PLY header: {e}")))?;
+    Ok(PlyHeader {
+        header,
+        data_start: bytes.len() - reader.len(),
+        odd_case,
+    })
+}
+
+/// How far into a file its PLY header is looked for before the data is read.
+pub(crate) const HEADER_SEARCH: usize = 1 << 20;
+
+/// Refuses a file whose header says more faces than `max_triangles` (each valid face gives
+/// at least one triangle), before its data is read.
+pub(crate) fn check_budget(path: &Path, header: &PlyHeader, max_triangles: usize) -> Result<()> {
+    match header.header.elements.get("face") {
+        Some(def) if def.count > max_triangles => Err(over_budget(
+            path,
+            format_args!("{} faces", def.count),
+            max_triangles,
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Loads the PLY in `bytes` (read from `path`) as one part named after the file.
 ///
 /// Faces of any size are triangulated as OBJ polygons are (fan or ear clipping); a face
@@ -129,16 +183,47 @@ impl PropertyAccess for Element {
 /// when every vertex has them. Errors name the file: a malformed header or payload, a
 /// vertex without `x y z` or with a non-finite one, no triangles, or more than
 /// `max_triangles`.
+///
+/// The common layouts are decoded straight from the bytes ([`super::ply_fast`]); anything
+/// that path does not take (odd property types, a malformed payload) is read by
+/// `ply-rs-bw`, so that both give the same mesh, warnings and errors.
+#[cfg(test)]
 pub(crate) fn load_ply(path: &Path, bytes: &[u8], max_triangles: usize) -> Result<MeshFile> {
-    let parser = Parser::<Element>::new();
-    let mut reader = BufReader::new(Cursor::new(bytes));
-    let header = parser
-        .read_header(&mut reader)
-        .map_err(|e| file_error(path, format!("invalid PLY header: {e}")))?;
+    let header = read_header(path, bytes)?;
+    load_ply_with(path, bytes, &header, max_triangles, &Progress::hidden())
+}
+
+/// [`load_ply`] with the header already read (by [`read_header`] from the same bytes).
+pub(crate) fn load_ply_with(
+    path: &Path,
+    bytes: &[u8],
+    header: &PlyHeader,
+    max_triangles: usize,
+    progress: &Progress,
+) -> Result<MeshFile> {
+    let warnings = header_warnings(path, header);
+    check_budget(path, header, max_triangles)?;
+    let data = bytes.get(header.data_start..).unwrap_or_default();
+    if let Some(file) = super::ply_fast::load(
+        path,
+        &header.header,
+        data,
+        max_triangles,
+        warnings.clone(),
+        progress,
+    ) {
+        return file;
+    }
+    load_generic(path, &header.header, data, max_triangles, warnings)
+}
+
+/// The warnings the header alone gives: the magic's case, elements and properties not read.
+fn header_warnings(path: &Path, header: &PlyHeader) -> Warnings {
     let mut warnings = Warnings::default();
-    let mut vertices = Vec::new();
-    let mut faces = Vec::new();
-    for (name, def) in &header.elements {
+    if header.odd_case {
+        warnings.add(path, WarningKind::PlyMagicCase, Some(1), String::new);
+    }
+    for (name, def) in &header.header.elements {
         let used = matches!(name.as_str(), "vertex" | "face");
         if !used {
             let kind = WarningKind::IgnoredProperty;
@@ -150,15 +235,25 @@ pub(crate) fn load_ply(path: &Path, bytes: &[u8], max_triangles: usize) -> Resul
                 warnings.add(path, kind, None, || format!("{name} property {p}"));
             }
         }
-        if name == "face" && def.count > max_triangles {
-            return Err(over_budget(
-                path,
-                format_args!("{} faces", def.count),
-                max_triangles,
-            ));
-        }
+    }
+    warnings
+}
+
+/// The generic path: every element through `ply-rs-bw`.
+pub(crate) fn load_generic(
+    path: &Path,
+    header: &Header,
+    data: &[u8],
+    max_triangles: usize,
+    warnings: Warnings,
+) -> Result<MeshFile> {
+    let parser = Parser::<Element>::new();
+    let mut reader = data;
+    let mut vertices = Vec::new();
+    let mut faces = Vec::new();
+    for (name, def) in &header.elements {
         let elements = parser
-            .read_payload_for_element(&mut reader, def, &header)
+            .read_payload_for_element(&mut reader, def, header)
             .map_err(|e| file_error(path, format!("invalid PLY {name} data: {e}")))?;
         match name.as_str() {
             "vertex" => vertices = elements,
@@ -167,6 +262,16 @@ pub(crate) fn load_ply(path: &Path, bytes: &[u8], max_triangles: usize) -> Resul
         }
     }
     build(path, &vertices, faces, max_triangles, warnings)
+}
+
+/// A vertex element decoded: positions relative to `origin`, and the attributes every
+/// vertex has.
+pub(super) struct Columns {
+    pub positions: Vec<Vec3>,
+    pub origin: DVec3,
+    pub normals: Option<Vec<Vec3>>,
+    pub colors: Option<Vec<Vec3>>,
+    pub texcoords: Option<Vec<Vec2>>,
 }
 
 /// The part from the vertex and face elements.
@@ -212,11 +317,107 @@ fn build(
             .map(|v| Vec2::from(v.uv.map(|c| c.unwrap_or(0.0))))
             .collect::<Vec<_>>()
     });
-    let mut indices = Vec::new();
-    let mut triangles = 0usize;
-    for (k, face) in faces.into_iter().enumerate() {
-        let corners = face.indices.unwrap_or_default();
-        let n = positions.len() as i64;
+    let columns = Columns {
+        positions,
+        origin,
+        normals,
+        colors,
+        texcoords,
+    };
+    let mut sink = Faces::new(path, &columns.positions, max_triangles, 0);
+    for face in faces {
+        sink.polygon(&face.indices.unwrap_or_default(), &mut warnings)?;
+    }
+    let indices = sink.indices;
+    finish(path, columns, indices, warnings)
+}
+
+/// The faces of a PLY file, triangulated into an index list as they come, with the
+/// warnings for those skipped.
+pub(super) struct Faces<'a> {
+    path: &'a Path,
+    positions: &'a [Vec3],
+    max_triangles: usize,
+    pub indices: Vec<u32>,
+    triangles: usize,
+    /// The next face's number.
+    k: usize,
+    pts: Vec<Vec3>,
+}
+
+impl<'a> Faces<'a> {
+    pub(super) fn new(
+        path: &'a Path,
+        positions: &'a [Vec3],
+        max_triangles: usize,
+        capacity: usize,
+    ) -> Self {
+        Faces {
+            path,
+            positions,
+            max_triangles,
+            indices: Vec::with_capacity(capacity),
+            triangles: 0,
+            k: 0,
+            pts: Vec::new(),
+        }
+    }
+
+    fn refuse(&self) -> crate::error::Error {
+        over_budget(
+            self.path,
+            format_args!("more than {} triangles", self.max_triangles),
+            self.max_triangles,
+        )
+    }
+
+    /// A face of three corners: [`Faces::polygon`] of `[a, b, c]`, without its allocations.
+    #[inline]
+    pub(super) fn triangle(
+        &mut self,
+        a: i64,
+        b: i64,
+        c: i64,
+        warnings: &mut Warnings,
+    ) -> Result<()> {
+        let k = self.k;
+        self.k += 1;
+        let n = self.positions.len() as i64;
+        if let Some(i) = [a, b, c].into_iter().find(|&i| i < 0 || i >= n) {
+            warnings.add(self.path, WarningKind::InvalidFace, None, || {
+                format!("face {k}: index {i} is out of range ({n} vertices)")
+            });
+            return Ok(());
+        }
+        // The smallest index used twice, as sorting the corners finds it.
+        let twice = if a == b || a == c {
+            Some(a)
+        } else {
+            (b == c).then_some(b)
+        };
+        if let Some(v) = twice {
+            warnings.add(self.path, WarningKind::InvalidFace, None, || {
+                format!("face {k}: vertex {v} is used twice")
+            });
+            return Ok(());
+        }
+        self.triangles += 1;
+        if self.triangles > self.max_triangles {
+            return Err(self.refuse());
+        }
+        self.indices.extend([a as u32, b as u32, c as u32]);
+        Ok(())
+    }
+
+    /// A face of any number of corners: skipped with a warning when it has fewer than 3,
+    /// an index out of range or one used twice, else triangulated.
+    pub(super) fn polygon(&mut self, corners: &[i64], warnings: &mut Warnings) -> Result<()> {
+        if let &[a, b, c] = corners {
+            return self.triangle(a, b, c, warnings);
+        }
+        let k = self.k;
+        self.k += 1;
+        let n = self.positions.len() as i64;
         let why = if corners.len() < 3 {
             Some(format!("face {k} has {} corners", corners.len()))
         } else if let Some(i) = corners.iter().find(|&&i| i < 0 || i >= n) {
@@ -224,7 +425,7 @@ fn build(
                 "face {k}: index {i} is out of range ({n} vertices)"
             ))
         } else {
-            let mut sorted = corners.clone();
+            let mut sorted = corners.to_vec();
             sorted.sort_unstable();
             sorted
                 .windows(2)
@@ -232,27 +433,35 @@ fn build(
                 .map(|w| format!("face {k}: vertex {} is used twice", w[0]))
         };
         if let Some(why) = why {
-            warnings.add(path, WarningKind::InvalidFace, None, || why);
-            continue;
+            warnings.add(self.path, WarningKind::InvalidFace, None, || why);
+            return Ok(());
         }
-        triangles = triangles.saturating_add(corners.len() - 2);
-        if triangles > max_triangles {
-            return Err(over_budget(
-                path,
-                format_args!("more than {max_triangles} triangles"),
-                max_triangles,
-            ));
+        self.triangles = self.triangles.saturating_add(corners.len() - 2);
+        if self.triangles > self.max_triangles {
+            return Err(self.refuse());
         }
-        let pts: Vec<Vec3> = corners.iter().map(|&i| positions[i as usize]).collect();
-        let t = polygon::triangulate(&pts);
+        self.pts.clear();
+        self.pts
+            .extend(corners.iter().map(|&i| self.positions[i as usize]));
+        let t = polygon::triangulate(&self.pts);
         if t.fan_fallback {
             let kind = WarningKind::LargePolygonFan;
-            warnings.add(path, kind, None, || format!("face {k}"));
+            warnings.add(self.path, kind, None, || format!("face {k}"));
         }
         for tri in t.triangles {
-            indices.extend(tri.map(|c| corners[c] as u32));
+            self.indices.extend(tri.map(|c| corners[c] as u32));
         }
+        Ok(())
     }
+}
+
+/// The part from the decoded vertices and the faces' indices.
+pub(super) fn finish(
+    path: &Path,
+    columns: Columns,
+    indices: Vec<u32>,
+    warnings: Warnings,
+) -> Result<MeshFile> {
     if indices.is_empty() {
         return Err(file_error(
             path,
@@ -260,15 +469,21 @@ fn build(
         ));
     }
     let mut mesh = Mesh {
-        normals: normals.unwrap_or_default(),
-        positions,
-        texcoords,
-        colors,
+        normals: columns.normals.unwrap_or_default(),
+        positions: columns.positions,
+        texcoords: columns.texcoords,
+        colors: columns.colors,
         indices,
     };
     if mesh.normals.is_empty() {
         mesh.compute_smooth_normals();
     }
     mesh.validate(path)?;
-    Ok(MeshFile::single(path, "ply", mesh, origin, warnings))
+    Ok(MeshFile::single(
+        path,
+        "ply",
+        mesh,
+        columns.origin,
+        warnings,
+    ))
 }
