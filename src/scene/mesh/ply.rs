@@ -218,7 +218,7 @@ pub(crate) fn load_ply_with(
 }
 
 /// The warnings the header alone gives: the magic's case, elements and properties not read.
-fn header_warnings(path: &Path, header: &PlyHeader) -> Warnings {
+pub(super) fn header_warnings(path: &Path, header: &PlyHeader) -> Warnings {
     let mut warnings = Warnings::default();
     if header.odd_case {
         warnings.add(path, WarningKind::PlyMagicCase, Some(1), String::new);

@@ -334,6 +334,34 @@ mod tests {
     }
 
     #[test]
+    fn a_binary_header_over_the_budget_is_refused_before_the_data_is_read() {
+        let dir = super::super::test_util::temp_dir("stl-budget");
+        let path = dir.join("big.stl");
+        let n: u32 = 20_000_000;
+        let mut header = vec![b' '; 80];
+        header.extend(n.to_le_bytes());
+        std::fs::write(&path, &header).unwrap();
+        // The size the count gives, sparse on disk: a gigabyte if it were read.
+        let f = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
+        f.set_len(84 + 50 * u64::from(n)).unwrap();
+        drop(f);
+        let before = crate::files::counter::bytes_read();
+        let e = super::super::load_mesh_file(&path, 1000, MeshNormals::Smooth)
+            .unwrap_err()
+            .to_string();
+        let read = crate::files::counter::bytes_read() - before;
+        assert!(
+            e.contains("big.stl") && e.contains("20000000 triangles exceed the limit of 1000"),
+            "{e}"
+        );
+        assert!(
+            read <= super::super::ply::HEADER_SEARCH as u64,
+            "{read} bytes read"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn truncated_and_garbled_binaries_do_not_panic() {
         let good = binary(&cube());
         for len in 0..good.len() {
