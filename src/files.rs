@@ -14,7 +14,7 @@ pub(crate) const MAX_MESH_FILE_BYTES: u64 = 2 << 30;
 
 /// Reads the regular file at `path` if it holds at most `max_bytes`.
 pub(crate) fn read_bounded(path: &Path, max_bytes: u64) -> Result<Vec<u8>> {
-    BoundedFile::open(path, max_bytes)?.read_rest(Vec::new(), None)
+    BoundedFile::open(path, max_bytes)?.read_rest(Vec::new(), &crate::progress::Progress::hidden())
 }
 
 /// How many bytes the loaders read from files on this thread: lets a test prove that a
@@ -97,7 +97,7 @@ impl BoundedFile {
     pub(crate) fn read_rest(
         self,
         mut bytes: Vec<u8>,
-        progress: Option<&crate::progress::Progress>,
+        progress: &crate::progress::Progress,
     ) -> Result<Vec<u8>> {
         let path = &self.path;
         // The size can change under us: read at most one byte past the limit to notice.
@@ -111,9 +111,7 @@ impl BoundedFile {
                 .map_err(|e| Error::io(path, e))?;
             #[cfg(test)]
             counter::add(got);
-            if let Some(p) = progress {
-                p.set(bytes.len() as u64);
-            }
+            progress.add(got as u64);
             if got == 0 {
                 break;
             }

@@ -86,7 +86,8 @@ pub(crate) fn load_mesh_file(
     }
     let bytes = {
         let reading = crate::progress::Progress::bytes(&label, len);
-        reader.read_rest(head, Some(&reading))?
+        reading.set(head.len() as u64);
+        reader.read_rest(head, &reading)?
     };
     let parsing = crate::progress::Progress::bytes(&label, len);
     if is_stl {

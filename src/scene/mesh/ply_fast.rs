@@ -828,6 +828,9 @@ mod tests {
         assert_eq!(fast.warnings, generic.warnings, "{what}");
     }
 
+    /// Properties as `(type, name)`.
+    type Props<'a> = Vec<(&'a str, &'a str)>;
+
     const FORMATS: [&str; 3] = ["ascii", "binary_little_endian", "binary_big_endian"];
 
     /// Five vertices far from the origin (a pentagon, concave), faces of every kind.
@@ -873,7 +876,7 @@ mod tests {
             ("float", "t"),
             ("float", "quality"),
         ];
-        let layouts: Vec<(Vec<(&str, &str)>, Vec<(&str, &str)>)> = vec![
+        let layouts: Vec<(Props, Props)> = vec![
             (full.to_vec(), vec![("list uchar int", "vertex_indices")]),
             (
                 full[..9].to_vec(),
