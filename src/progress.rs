@@ -15,12 +15,9 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// How long work runs before its bar appears.
-#[allow(dead_code)]
 const DELAY: Duration = Duration::from_secs(1);
 
 /// The progress of one long piece of work (see the module documentation).
-// Used by the loaders (PLY, STL, OBJ) as they land.
-#[allow(dead_code)]
 pub(crate) struct Progress {
     label: String,
     total: u64,
@@ -32,7 +29,6 @@ pub(crate) struct Progress {
     finished: AtomicBool,
 }
 
-#[allow(dead_code)]
 impl Progress {
     /// Progress over `total` bytes of `label` (a file name).
     pub(crate) fn bytes(label: impl Into<String>, total: u64) -> Self {

@@ -237,7 +237,7 @@ fn stl_and_ply_refusals_name_the_file_and_the_budget() {
         ),
         (
             "cut.ply",
-            ply(&tris, "binary_little_endian")[..900].to_vec(),
+            ply(&tris[..8], "binary_little_endian")[..400].to_vec(),
             "invalid PLY",
         ),
         ("cut.stl", stl_ascii(&tris)[..700].to_vec(), "invalid STL"),
