@@ -27,9 +27,10 @@ pub(crate) struct BenchArgs {
     /// A small sweep (a few seconds) for CI.
     #[arg(long)]
     quick: bool,
-    /// Directory for the CSV, Markdown and PNG files.
-    #[arg(long, value_name = "DIR", default_value = "benchmarks")]
-    out: PathBuf,
+    /// Directory for the CSV, Markdown and PNG files (default `benchmarks`; for `--suite
+    /// meshes`, a new folder in the temporary directory, printed: its models take GBs).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
     /// Where the sweep writes its frontier for `render --max-rmse` (default OUT/frontier.toml).
     #[arg(long, value_name = "FILE")]
     frontier: Option<PathBuf>,
@@ -39,6 +40,16 @@ pub(crate) struct BenchArgs {
     /// Untimed frames first (`--suite six`).
     #[arg(long, default_value_t = 10)]
     warmup: usize,
+    /// Runs of each tool on each model (`--suite meshes`; default 3, with --quick 1).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    runs: Option<u16>,
+    /// The largest sphere of `--suite meshes`, in triangles, of 10k, 100k, 1M, 2M, 10M,
+    /// 20M (default 10M, with --quick 1M).
+    #[arg(long, value_name = "TRIANGLES")]
+    up_to: Option<usize>,
+    /// Texture size of `--suite meshes`' SketchUp-like model, pixels square.
+    #[arg(long, value_name = "PX", default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=8192))]
+    texture_size: u32,
 }
 
 /// The measurements `bench` can run.
@@ -60,6 +71,10 @@ enum Suite {
     FixedFunction,
     /// How often `render --max-rmse` keeps its budget on scenes it has not seen.
     Quality,
+    /// Load, upload, draw, wall time and peak memory against triangles (spheres of 10k to
+    /// 10M as PLY, STL and OBJ, and a SketchUp-like textured OBJ), each a `render` process,
+    /// with tobj's load and f3d end to end side by side.
+    Meshes,
 }
 
 pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
@@ -73,35 +88,65 @@ pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
             "a scene file and scene overrides apply to --suite six only",
         ));
     }
+    if suite == Suite::Meshes {
+        return meshes(args);
+    }
     let mut renderer = Renderer::new(device)?;
     let r = &mut renderer;
-    let (quick, out) = (args.quick, &args.out);
+    let out = &args.out.clone().unwrap_or_else(|| "benchmarks".into());
+    let quick = args.quick;
     match suite {
         Suite::Six => return six(args, r),
-        Suite::Sweep => return sweep(args, r),
+        Suite::Sweep => return sweep(args, r, out),
         Suite::Skips => print!("{}", lab::skips_suite(r, quick, out)?),
         Suite::Targets => print!("{}", lab::targets_suite(r, quick, out)?),
         Suite::FixedFunction => print!("{}", lab::fixed_function_suite(r, quick)?),
         Suite::Turntable => print!("{}", lab::turntable_suite(r, quick, out)?),
         Suite::Scaling => print!("{}", lab::scaling_suite(r, quick, out)?),
         Suite::Quality => print!("{}", quality::unseen::quality_suite(r, quick, out)?),
+        Suite::Meshes => unreachable!("run above"),
     }
     Ok(())
 }
 
 /// `--suite sweep`: the files in OUT, the frontier, the cheapest configurations on stdout.
-fn sweep(args: &BenchArgs, renderer: &mut Renderer) -> Result<()> {
+fn sweep(args: &BenchArgs, renderer: &mut Renderer, out: &std::path::Path) -> Result<()> {
     let frontier = args
         .frontier
         .clone()
-        .unwrap_or_else(|| args.out.join("frontier.toml"));
-    let table = lab::sweep_suite(renderer, args.quick, &args.out, &frontier)?;
+        .unwrap_or_else(|| out.join("frontier.toml"));
+    let table = lab::sweep_suite(renderer, args.quick, out, &frontier)?;
     println!("cheapest configuration within each RMSE budget (LSB):");
     print!("{table}");
     println!(
         "wrote {} (sweep.csv, sweep.md, pareto-*.png, sweep-summary.md) and {}",
-        args.out.display(),
+        out.display(),
         frontier.display()
+    );
+    Ok(())
+}
+
+/// `--suite meshes`: the models and reports in OUT (a new temporary folder by default),
+/// the Markdown on stdout. Renders in child processes: no renderer here.
+fn meshes(args: &BenchArgs) -> Result<()> {
+    let out = args.out.clone().unwrap_or_else(|| {
+        std::env::temp_dir().join(format!("blinn-phong-meshes-{}", std::process::id()))
+    });
+    eprintln!("meshes: writing into {}", out.display());
+    let config = lab::meshes::MeshesConfig {
+        out: out.clone(),
+        runs: args
+            .runs
+            .map_or(if args.quick { 1 } else { 3 }, usize::from),
+        up_to: args
+            .up_to
+            .unwrap_or(if args.quick { 1_000_000 } else { 10_000_000 }),
+        texture_size: args.texture_size,
+    };
+    print!("{}", lab::meshes::meshes_suite(&config)?);
+    println!(
+        "\nwrote {} (meshes.md, meshes.csv, meshes.png; models/, renders/, logs/)",
+        out.display()
     );
     Ok(())
 }

@@ -6,6 +6,8 @@
 pub(crate) mod cold;
 pub(crate) mod fixed;
 pub(crate) mod frontier;
+pub(crate) mod meshes;
+pub(crate) mod meshgen;
 pub(crate) mod plot;
 pub(crate) mod report;
 pub(crate) mod scaling;
