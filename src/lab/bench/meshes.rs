@@ -17,6 +17,18 @@ use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 use std::time::{Duration, Instant};
 
 use super::meshgen::{self, Format, SketchupSpec, SphereGrid, short_count};
+
+/// A triangle count for prose: `10k`, `100k`, `1M`, `2M` (three significant digits).
+fn size_label(n: usize) -> String {
+    let n = n as f64;
+    if n >= 1e6 {
+        format!("{}M", significant(n / 1e6))
+    } else if n >= 1e3 {
+        format!("{}k", significant(n / 1e3))
+    } else {
+        significant(n)
+    }
+}
 use super::plot::{self, Panel, Series, significant};
 use super::{TargetRow, target_table, write_file};
 use crate::error::{Error, Result};
@@ -139,20 +151,28 @@ fn kib_field(text: &str, key: &str) -> Option<u64> {
 }
 
 /// Runs `cmd` (stdout discarded, stderr to `log`), watched: killed over `limits`. Returns
-/// the wall time, the peak resident memory in bytes, and an error naming the log unless it
-/// exited 0. The `unsafe` is libc's: `kill`, `waitid` (without reaping) and `wait4`
+/// the wall time and the peak resident memory in bytes, or, unless it exited 0, why not
+/// (the program's name, what happened, the log). The `unsafe` is libc's: `kill`, `waitid` (without reaping) and `wait4`
 /// (reaping, for the rusage), none of which std offers.
 #[allow(unsafe_code)]
-fn run_child(cmd: &mut Command, log: &Path, limits: Limits) -> Result<(Duration, u64)> {
-    let what = format!("{:?}", cmd.get_program());
-    let err_file = std::fs::File::create(log).map_err(|e| Error::io(log, e))?;
+fn run_child(
+    cmd: &mut Command,
+    log: &Path,
+    limits: Limits,
+) -> std::result::Result<(Duration, u64), String> {
+    let what = Path::new(cmd.get_program())
+        .file_name()
+        .unwrap_or(cmd.get_program())
+        .to_string_lossy()
+        .into_owned();
+    let err_file = std::fs::File::create(log).map_err(|e| format!("{}: {e}", log.display()))?;
     let start = Instant::now();
     let child = cmd
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(err_file)
         .spawn()
-        .map_err(|e| Error::io(&what, e))?;
+        .map_err(|e| format!("{what}: {e}"))?;
     let pid = child.id() as libc::pid_t;
     let (done, killed) = (Arc::new(AtomicBool::new(false)), Arc::new(AtomicU8::new(0)));
     let watchdog = {
@@ -210,7 +230,10 @@ fn run_child(cmd: &mut Command, log: &Path, limits: Limits) -> Result<(Duration,
     let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
     drop(child);
     if r != pid {
-        return Err(Error::io(&what, std::io::Error::last_os_error()));
+        return Err(format!(
+            "{what}: wait4: {}",
+            std::io::Error::last_os_error()
+        ));
     }
     let peak = u64::try_from(usage.ru_maxrss).unwrap_or(0) * 1024;
     let failure = match killed.load(Ordering::Acquire) {
@@ -232,10 +255,7 @@ fn run_child(cmd: &mut Command, log: &Path, limits: Limits) -> Result<(Duration,
     };
     match failure {
         None => Ok((wall, peak)),
-        Some(f) => Err(Error::invalid(
-            "bench",
-            format!("{what}: {f} (log: {})", log.display()),
-        )),
+        Some(f) => Err(format!("{what}: {f} (log: {})", log.display())),
     }
 }
 
@@ -443,20 +463,16 @@ fn measure(
             .arg(&model.path)
             .args(["--size", "1024x768", "--timings", "-o"])
             .arg(&png);
-        ours.push(
-            run_child(&mut cmd, &log, limits)
-                .map_err(|e| e.to_string())
-                .map(|(wall, peak)| {
-                    let phases = parse_timings(&std::fs::read_to_string(&log).unwrap_or_default());
-                    Run {
-                        wall: super::ms(wall),
-                        peak_mib: peak as f64 / f64::from(1 << 20),
-                        load: phase(&phases, "scene and mesh loading"),
-                        upload: phase(&phases, "upload"),
-                        draw: phase(&phases, "drawing"),
-                    }
-                }),
-        );
+        ours.push(run_child(&mut cmd, &log, limits).map(|(wall, peak)| {
+            let phases = parse_timings(&std::fs::read_to_string(&log).unwrap_or_default());
+            Run {
+                wall: super::ms(wall),
+                peak_mib: peak as f64 / f64::from(1 << 20),
+                load: phase(&phases, "scene and mesh loading"),
+                upload: phase(&phases, "upload"),
+                draw: phase(&phases, "drawing"),
+            }
+        }));
         if model.format == Format::Obj {
             tobj.push(match tobj_load(&model.path) {
                 Ok((t, n)) if n == model.triangles => Ok(super::ms(t)),
@@ -473,21 +489,17 @@ fn measure(
             cmd.arg(format!("--output={}", png.display()))
                 .arg("--resolution=1024,768")
                 .arg(&model.path);
-            theirs.push(
-                run_child(&mut cmd, &log, limits)
-                    .map_err(|e| e.to_string())
-                    .and_then(|(wall, peak)| {
-                        if png.is_file() {
-                            Ok(Run {
-                                wall: super::ms(wall),
-                                peak_mib: peak as f64 / f64::from(1 << 20),
-                                ..Run::default()
-                            })
-                        } else {
-                            Err(format!("f3d wrote no PNG (log: {})", log.display()))
-                        }
-                    }),
-            );
+            theirs.push(run_child(&mut cmd, &log, limits).and_then(|(wall, peak)| {
+                if png.is_file() {
+                    Ok(Run {
+                        wall: super::ms(wall),
+                        peak_mib: peak as f64 / f64::from(1 << 20),
+                        ..Run::default()
+                    })
+                } else {
+                    Err(format!("f3d wrote no PNG (log: {})", log.display()))
+                }
+            }));
         }
     }
     let tobj = (!tobj.is_empty()).then(|| match tobj.iter().find_map(|r| r.as_ref().err()) {
@@ -619,11 +631,14 @@ fn series(rows: &[Row], format: Format, value: &dyn Fn(&Row) -> Option<f64>) -> 
         .collect()
 }
 
+/// A cost of a row by name: how to read it, `None` where it was not measured.
+type Cost<'a> = (&'a str, &'a dyn Fn(&Row) -> Option<f64>);
+
 /// The costs that grow faster than linearly: for each format and cost, the per-million
 /// cost at each size from 100k on, and the local log-log slope between neighbours; a slope
 /// over 1.1 is flagged.
 pub(crate) fn growth(rows: &[Row]) -> String {
-    let costs: [(&str, &dyn Fn(&Row) -> Option<f64>); 6] = [
+    let costs: [Cost; 6] = [
         ("load", &|r| r.ours.as_ref().ok()?.load),
         ("upload", &|r| r.ours.as_ref().ok()?.upload),
         ("draw", &|r| r.ours.as_ref().ok()?.draw),
@@ -651,7 +666,7 @@ pub(crate) fn growth(rows: &[Row]) -> String {
                     format!(
                         "{} {unit} at {}",
                         significant(v / (n / 1e6)),
-                        short_count(*n as usize)
+                        size_label(*n as usize)
                     )
                 })
                 .collect();
@@ -661,8 +676,8 @@ pub(crate) fn growth(rows: &[Row]) -> String {
                 if slope > 1.1 {
                     faster.push(format!(
                         "{} to {} (slope {slope:.2})",
-                        short_count(w[0].0 as usize),
-                        short_count(w[1].0 as usize)
+                        size_label(w[0].0 as usize),
+                        size_label(w[1].0 as usize)
                     ));
                 }
             }
@@ -985,28 +1000,34 @@ fn plot_rows(rows: &[Row], path: &Path) -> Result<()> {
 mod tests {
     use super::*;
 
-    /// The stderr of `blinn-phong render --mesh sphere-10k.ply --size 1024x768 --timings`
-    /// on this machine (llvmpipe).
-    const SAMPLE: &str = "   14.87 ms  context creation
-    5.03 ms  scene and mesh loading (on another thread, during context creation)
-    2.41 ms  shader compilation
-    1.95 ms  upload (meshes, textures, framebuffer)
-    9.12 ms  drawing
-    1.10 ms  readback
-   11.64 ms  PNG encoding
-    0.31 ms  writing (atomic rename)
-   41.40 ms  in all (the phases on the way to the output)
+    /// The stderr of `blinn-phong render --mesh sphere-1m.ply --size 1024x768 --timings`
+    /// in a run of the suite on the 2-core development machine (llvmpipe).
+    const SAMPLE: &str = " 2490.26 ms  context creation
+ 2479.06 ms  scene and mesh loading (on another thread, during context creation)
+  126.18 ms  shader compilation
+ 1152.08 ms  upload (meshes, textures, framebuffer)
+  731.89 ms  drawing
+    0.95 ms  readback
+   17.19 ms  PNG encoding
+    0.25 ms  writing (atomic rename)
+ 4518.80 ms  in all (the phases on the way to the output)
 ";
 
     #[test]
     fn timings_are_parsed_by_phase() {
         let p = parse_timings(&format!("warning: something\n{SAMPLE}"));
         assert_eq!(p.len(), 9);
-        assert_eq!(phase(&p, "scene and mesh loading"), Some(5.03));
-        assert_eq!(phase(&p, "upload"), Some(1.95));
-        assert_eq!(phase(&p, "drawing"), Some(9.12));
-        assert_eq!(phase(&p, "in all"), Some(41.4));
+        assert_eq!(phase(&p, "scene and mesh loading"), Some(2479.06));
+        assert_eq!(phase(&p, "upload"), Some(1152.08));
+        assert_eq!(phase(&p, "drawing"), Some(731.89));
+        assert_eq!(phase(&p, "in all"), Some(4518.8));
         assert_eq!(phase(&p, "nothing"), None);
+        // main's `--timings` adds indented sub-phases; they do not shadow the phases.
+        let p = parse_timings(
+            "  900.00 ms    of which: textures (each file decoded once)\n 1152.08 ms  upload (meshes)\n",
+        );
+        assert_eq!(phase(&p, "upload"), Some(1152.08));
+        assert_eq!(phase(&p, "of which: textures"), Some(900.0));
     }
 
     fn model(format: Format, triangles: usize) -> Model {
@@ -1087,19 +1108,19 @@ mod tests {
         let g = growth(&rows);
         assert!(
             g.contains(
-                "- STL total (wall): per M triangles 1000 ms at 100k, 1000 ms at 1m, 3000 ms at 10m"
+                "- STL total (wall): per M triangles 1000 ms at 100k, 1000 ms at 1M, 3000 ms at 10M"
             ),
             "{g}"
         );
         assert!(
-            g.contains("**faster than linear** from 1m to 10m (slope 1.48)"),
+            g.contains("**faster than linear** from 1M to 10M (slope 1.48)"),
             "{g}"
         );
         assert!(
             g.contains("- STL upload: per M triangles 10 ms at 100k"),
             "{g}"
         );
-        assert!(g.contains("STL upload: per M triangles 10 ms at 100k, 1 ms at 1m, 0.1 ms at 10m; log-log slope 0.00 over all: no faster than linear"), "{g}");
+        assert!(g.contains("STL upload: per M triangles 10 ms at 100k, 1 ms at 1M, 0.1 ms at 10M; log-log slope 0.00 over all: no faster than linear"), "{g}");
     }
 
     #[test]
@@ -1117,8 +1138,8 @@ mod tests {
             "-c",
             "x=aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa; while true; do x=$x$x; done",
         ]);
-        let e = run_child(&mut cmd, &log, limits).unwrap_err().to_string();
-        assert!(e.contains("killed over 64 MiB"), "{e}");
+        let e = run_child(&mut cmd, &log, limits).unwrap_err();
+        assert!(e.starts_with("sh: killed over 64 MiB after "), "{e}");
         let mut ok = Command::new("sh");
         ok.args(["-c", "echo hi >&2"]);
         let (wall, peak) = run_child(&mut ok, &log, limits).unwrap();
