@@ -576,8 +576,10 @@ pub(crate) fn table(rows: &[Row]) -> String {
                 cell(o.draw),
                 cell(Some(o.wall)),
                 cell(Some(o.peak_mib)),
-                cell(Some(o.wall / mtri)),
-                cell(o.load.map(|l| l / mtri)),
+                // Per million triangles only for the spheres: the SketchUp-like model's
+                // cost is in its groups and textures.
+                cell(Some(o.wall / mtri).filter(|_| m.is_sphere())),
+                cell(o.load.map(|l| l / mtri).filter(|_| m.is_sphere())),
             ]),
             Err(e) => {
                 let n = note(e, &mut notes);
@@ -702,7 +704,10 @@ pub(crate) fn growth(rows: &[Row]) -> String {
     format!(
         "Cost per million triangles from 100k triangles on (below that fixed costs dominate), \
          and the local log-log slope between neighbouring sizes (1 = linear; above 1.1 is \
-         flagged): {flagged} of the costs grow faster than linearly somewhere.\n\n{out}"
+         flagged): {flagged} of the costs grow faster than linearly somewhere. On a loaded \
+         machine a single run's slope is off by 0.2 or more: f3d's rows, which this program \
+         does not change, show the noise; trust a flag that holds over several sizes and \
+         runs.\n\n{out}"
     )
 }
 
