@@ -53,6 +53,12 @@ pub enum WarningKind {
     FacetNormalComputed,
     /// PLY elements and properties this loader does not read: ignored.
     IgnoredProperty,
+    /// A polygon that uses a vertex more than once: the repeated corners are dropped and
+    /// the rest triangulated.
+    RepeatedCorner,
+    /// A number that writes its exponent's sign before the `e` (`3.1+e2`): read as
+    /// `3.1e+2`, as assimp does.
+    SignBeforeExponent,
 }
 
 impl WarningKind {
@@ -91,6 +97,12 @@ impl WarningKind {
             WarningKind::IgnoredProperty => "PLY elements or properties not read, ignored",
             WarningKind::LargePolygonFan => {
                 "non-convex polygon too large for ear clipping; triangulated as a fan"
+            }
+            WarningKind::RepeatedCorner => {
+                "polygons using a vertex twice; the repeated corners dropped"
+            }
+            WarningKind::SignBeforeExponent => {
+                "numbers with the exponent's sign before the e (3.1+e2) read as 3.1e+2"
             }
         }
     }

@@ -55,6 +55,38 @@ pub(crate) fn decode(path: &Path, bytes: Vec<u8>, warnings: &mut Warnings) -> Re
     }
 }
 
+/// [`decode`] as bytes that are valid UTF-8, for large files: a file that is UTF-8
+/// already (most) is checked on all cores and kept as it is, without its byte order mark;
+/// any other goes through [`decode`].
+pub(crate) fn decode_bytes(path: &Path, mut bytes: Vec<u8>, warnings: &mut Warnings) -> Result<Vec<u8>> {
+    use rayon::prelude::*;
+    const PIECE: usize = 1 << 20;
+    let utf16 = matches!(bytes.get(..2), Some([0xff, 0xfe] | [0xfe, 0xff]));
+    // Pieces that start at a character boundary: valid UTF-8 pieces make a valid whole.
+    let mut starts = vec![0];
+    let mut at = PIECE;
+    while at < bytes.len() {
+        while at < bytes.len() && (0x80..0xc0).contains(&bytes[at]) && at - starts[starts.len() - 1] < PIECE + 4 {
+            at += 1;
+        }
+        starts.push(at);
+        at += PIECE;
+    }
+    starts.push(bytes.len());
+    let clean = !utf16
+        && starts.par_windows(2).all(|w| {
+            let piece = &bytes[w[0]..w[1]];
+            memchr::memchr(0, piece).is_none() && std::str::from_utf8(piece).is_ok()
+        });
+    if !clean {
+        return decode(path, bytes, warnings).map(String::into_bytes);
+    }
+    if bytes.starts_with(b"\xef\xbb\xbf") {
+        bytes.drain(..3);
+    }
+    Ok(bytes)
+}
+
 fn windows_1252(b: u8) -> char {
     match b {
         0x80..=0x9f => CP1252_HIGH[usize::from(b - 0x80)],

@@ -10,7 +10,6 @@
 //! ([`LOCAL_ORIGIN_GRID`]), so that the f32 positions only hold offsets within the mesh
 //! however far from zero the file's coordinates are; [`MeshPart::origin`] carries it.
 
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use glam::{DVec3, Vec2, Vec3};
@@ -18,8 +17,12 @@ use glam::{DVec3, Vec2, Vec3};
 use super::polygon;
 use super::{Mesh, MeshFile, file_error, over_budget};
 use crate::error::{Error, Result};
+use crate::progress::Progress;
 use crate::scene::warnings::{WarningKind, Warnings};
 
+mod against_tobj;
+mod chunked;
+mod lex;
 mod mtl;
 #[cfg(test)]
 mod tests;
@@ -95,12 +98,34 @@ pub(crate) fn load_obj_bytes(
     max_triangles: usize,
 ) -> Result<MeshFile> {
     let mut warnings = Warnings::default();
-    let text = super::text::decode(path, bytes, &mut warnings)?;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    parse(path, &text, max_triangles, Some(dir), warnings)
+    if bytes.len() < CHUNKED_FROM_BYTES {
+        let text = super::text::decode(path, bytes, &mut warnings)?;
+        return parse(path, &text, max_triangles, Some(dir), warnings);
+    }
+    let text = super::text::decode_bytes(path, bytes, &mut warnings)?;
+    let name = path.file_name().unwrap_or(path.as_os_str());
+    let progress = Progress::bytes(name.to_string_lossy(), text.len() as u64);
+    let opt = chunked::Options {
+        label: path,
+        max_triangles,
+        mtl_dir: Some(dir),
+        chunk_bytes: chunk_bytes(text.len()),
+        progress: &progress,
+    };
+    chunked::parse(&text, &opt, warnings)
+}
+
+/// Texts from this size on are parsed in chunks on all cores ([`chunked`]); smaller ones
+/// on one thread.
+const CHUNKED_FROM_BYTES: usize = 1 << 20;
+
+/// The chunk size for a text of `len` bytes: a few chunks per core, 1 to 16 MiB each.
+fn chunk_bytes(len: usize) -> usize {
+    (len / (4 * rayon::current_num_threads())).clamp(1 << 20, 16 << 20)
 }
 
 /// Same as [`load_obj`], from OBJ text in memory (e.g. a model embedded with
@@ -108,13 +133,19 @@ pub(crate) fn load_obj_bytes(
 /// libraries against, so a `mtllib` is a missing library (a warning).
 pub(crate) fn load_obj_str(label: &str, text: &str, max_triangles: usize) -> Result<MeshFile> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    parse(
-        Path::new(label),
-        text,
+    let label = Path::new(label);
+    if text.len() < CHUNKED_FROM_BYTES {
+        return parse(label, text, max_triangles, None, Warnings::default());
+    }
+    let progress = Progress::hidden();
+    let opt = chunked::Options {
+        label,
         max_triangles,
-        None,
-        Warnings::default(),
-    )
+        mtl_dir: None,
+        chunk_bytes: chunk_bytes(text.len()),
+        progress: &progress,
+    };
+    chunked::parse(text.as_bytes(), &opt, Warnings::default())
 }
 
 fn line_error(path: &Path, line: usize, message: impl std::fmt::Display) -> Error {
@@ -130,27 +161,149 @@ fn statement(raw: &str) -> (&str, &str) {
     }
 }
 
-/// Parses whitespace-separated finite `f32`s.
-fn numbers(rest: &str, what: &str) -> std::result::Result<Vec<f32>, String> {
+/// `t` when it writes its exponent's sign before the `e` (`3.1+e2`, `2-E5`, as some
+/// exporters do): read as `3.1e+2` (what assimp reads), `None` for anything else.
+fn sign_before_exponent<F: std::str::FromStr>(t: &str) -> Option<F> {
+    let at = t.char_indices().skip(1).find_map(|(i, c)| {
+        (matches!(c, '+' | '-') && matches!(t.as_bytes().get(i + 1), Some(b'e' | b'E')))
+            .then_some(i)
+    })?;
+    let (mantissa, sign, digits) = (&t[..at], &t[at..=at], &t[at + 2..]);
+    let plain = !mantissa.contains(['e', 'E']) && mantissa.parse::<F>().is_ok();
+    let exponent = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit());
+    (plain && exponent)
+        .then(|| format!("{mantissa}e{sign}{digits}").parse().ok())
+        .flatten()
+}
+
+/// Parses whitespace-separated `F`s that pass `finite`. With `lenient`, a number that
+/// writes its exponent's sign before the `e` is read (see [`sign_before_exponent`]) and
+/// the first such token is left in `quirk`.
+fn read_numbers<F: std::str::FromStr + Copy>(
+    rest: &str,
+    what: &str,
+    finite: fn(F) -> bool,
+    lenient: Option<&mut Option<String>>,
+) -> std::result::Result<Vec<F>, String> {
+    let mut quirk = lenient;
     rest.split_whitespace()
-        .map(|t| match t.parse::<f32>() {
-            Ok(x) if x.is_finite() => Ok(x),
-            Ok(_) => Err(format!("{what} {t:?} is not finite")),
-            Err(_) => Err(format!("{what} {t:?} is not a number")),
+        .map(|t| {
+            let x = match t.parse::<F>() {
+                Ok(x) => x,
+                Err(_) => match (&mut quirk, sign_before_exponent::<F>(t)) {
+                    (Some(q), Some(x)) => {
+                        q.get_or_insert_with(|| format!("{t:?}"));
+                        x
+                    }
+                    _ => return Err(format!("{what} {t:?} is not a number")),
+                },
+            };
+            if finite(x) {
+                Ok(x)
+            } else {
+                Err(format!("{what} {t:?} is not finite"))
+            }
         })
         .collect()
 }
 
-/// Parses whitespace-separated `f64`s that are finite as `f32` too (vertex positions:
-/// parsed in f64 so that a local origin can be subtracted before rounding).
-fn numbers_f64(rest: &str, what: &str) -> std::result::Result<Vec<f64>, String> {
-    rest.split_whitespace()
-        .map(|t| match t.parse::<f64>() {
-            Ok(x) if (x as f32).is_finite() => Ok(x),
-            Ok(_) => Err(format!("{what} {t:?} is not finite")),
-            Err(_) => Err(format!("{what} {t:?} is not a number")),
-        })
-        .collect()
+/// Parses whitespace-separated finite `f32`s (MTL values: strict).
+fn numbers(rest: &str, what: &str) -> std::result::Result<Vec<f32>, String> {
+    read_numbers(rest, what, f32::is_finite, None)
+}
+
+/// `v x y z [w | r g b]` from its numbers (parsed in f64): the position divided by `w`,
+/// and the colour.
+fn vertex_values(vals: &[f64]) -> std::result::Result<(DVec3, Option<Vec3>), String> {
+    let p = DVec3::new(
+        *vals.first().unwrap_or(&0.0),
+        *vals.get(1).unwrap_or(&0.0),
+        *vals.get(2).unwrap_or(&0.0),
+    );
+    let (p, color) = match vals.len() {
+        3 => (p, None),
+        6 => (p, Some(DVec3::new(vals[3], vals[4], vals[5]).as_vec3())),
+        4 if vals[3] != 0.0 => (p / vals[3], None),
+        4 => return Err("vertex w is zero".into()),
+        k => {
+            return Err(format!(
+                "a vertex needs x y z, optionally followed by w or by r g b \
+                 ({k} numbers given)"
+            ));
+        }
+    };
+    if !p.as_vec3().is_finite() {
+        return Err("vertex x/w, y/w, z/w is not finite".into());
+    }
+    if let Some(c) = color
+        && c.min_element() < 0.0
+    {
+        return Err(format!("vertex colour {c} is negative"));
+    }
+    Ok((p, color))
+}
+
+/// `vt u [v [w]]` from its numbers (`v` is 0 when absent).
+fn texcoord_values(vals: &[f32]) -> std::result::Result<Vec2, String> {
+    if !(1..=3).contains(&vals.len()) {
+        return Err(format!(
+            "a texcoord needs u [v [w]] ({} numbers given)",
+            vals.len()
+        ));
+    }
+    Ok(Vec2::new(vals[0], vals.get(1).copied().unwrap_or(0.0)))
+}
+
+/// `vn x y z` from its numbers.
+fn normal_values(vals: &[f32]) -> std::result::Result<Vec3, String> {
+    let [x, y, z] = vals[..] else {
+        return Err(format!(
+            "a normal needs x y z ({} numbers given)",
+            vals.len()
+        ));
+    };
+    Ok(Vec3::new(x, y, z))
+}
+
+/// Which of `v`, `vt`, `vn` a statement defines.
+#[derive(Clone, Copy)]
+enum Attribute {
+    Position,
+    Texcoord,
+    Normal,
+}
+
+/// A `v`/`vt`/`vn` statement's value, read from its `rest` by the `str` path.
+enum Value {
+    Position(DVec3, Option<Vec3>),
+    Texcoord(Vec2),
+    Normal(Vec3),
+}
+
+/// Reads the `v`, `vt` or `vn` statement `rest`; `quirk` gets the first number written
+/// with its exponent's sign before the `e`.
+fn attribute(
+    what: Attribute,
+    rest: &str,
+    quirk: &mut Option<String>,
+) -> std::result::Result<Value, String> {
+    let finite32 = f32::is_finite;
+    Ok(match what {
+        Attribute::Position => {
+            let finite = |x: f64| (x as f32).is_finite();
+            let vals = read_numbers(rest, "vertex coordinate", finite, Some(quirk))?;
+            let (p, c) = vertex_values(&vals)?;
+            Value::Position(p, c)
+        }
+        Attribute::Texcoord => {
+            let vals = read_numbers(rest, "texcoord", finite32, Some(quirk))?;
+            Value::Texcoord(texcoord_values(&vals)?)
+        }
+        Attribute::Normal => {
+            let vals = read_numbers(rest, "normal component", finite32, Some(quirk))?;
+            Value::Normal(normal_values(&vals)?)
+        }
+    })
 }
 
 /// Resolves one OBJ index (1-based, or negative relative to `count`) to a 0-based index
@@ -187,14 +340,153 @@ fn resolve(
 }
 
 /// One corner of a face: its position, texcoord and normal (0-based).
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct Corner {
     v: u32,
     vt: Option<u32>,
     vn: Option<u32>,
 }
 
-/// The faces between two `o`/`g`/`usemtl` statements, already triangulated.
+/// Where a parser's warnings go: straight into [`Warnings`] (the single-threaded parser)
+/// or into a chunk's record (the chunked one).
+trait Sink {
+    fn warn(&mut self, kind: WarningKind, line: usize, detail: &dyn Fn() -> String);
+}
+
+/// A [`Sink`] that adds to `warnings` for `label`.
+struct Direct<'a> {
+    label: &'a Path,
+    warnings: &'a mut Warnings,
+}
+
+impl Sink for Direct<'_> {
+    fn warn(&mut self, kind: WarningKind, line: usize, detail: &dyn Fn() -> String) {
+        self.warnings.add(self.label, kind, Some(line), detail);
+    }
+}
+
+/// One `v`, `v/vt`, `v//vn` or `v/vt/vn` reference of a face, resolved against `counts`
+/// (the `v`, `vt` and `vn` defined before its line).
+fn corner(
+    r: &str,
+    counts: [usize; 3],
+) -> std::result::Result<Corner, std::result::Result<String, String>> {
+    let mut parts = r.split('/');
+    let fields = [parts.next(), parts.next(), parts.next(), parts.next()];
+    let (v, vt, vn) = match fields {
+        [Some(v), None, ..] => (v, None, None),
+        [Some(v), Some(vt), None, _] if !vt.is_empty() => (v, Some(vt), None),
+        [Some(v), Some(vt), Some(vn), None] if !vn.is_empty() => {
+            (v, (!vt.is_empty()).then_some(vt), Some(vn))
+        }
+        _ => {
+            return Err(Err(format!(
+                "face vertex {r:?} is not v, v/vt, v//vn or v/vt/vn"
+            )));
+        }
+    };
+    Ok(Corner {
+        v: resolve(v, counts[0], "vertex")?,
+        vt: vt
+            .map(|t| resolve(t, counts[1], "texcoord"))
+            .transpose()?,
+        vn: vn.map(|t| resolve(t, counts[2], "normal")).transpose()?,
+    })
+}
+
+/// Reads the references of the face `f rest` on `line` into `out` (cleared first),
+/// resolved against `counts`. `Ok(None)`: all read; `Ok(Some(why))`: one references
+/// nothing (the face is skipped); `Err(message)`: a reference is malformed (an error).
+fn face_corners(
+    rest: &str,
+    counts: [usize; 3],
+    line: usize,
+    out: &mut Vec<Corner>,
+    sink: &mut dyn Sink,
+) -> std::result::Result<Option<String>, String> {
+    out.clear();
+    let mut skip = None;
+    for r in rest.split_whitespace() {
+        // `1/` and `1//` (some exporters write them): the vertex alone.
+        let bare = r.trim_end_matches('/');
+        if bare.len() < r.len() && !bare.is_empty() && !bare.contains('/') {
+            sink.warn(WarningKind::EmptyReferenceFields, line, &|| format!("{r:?}"));
+        }
+        let r = if bare.contains('/') || bare.is_empty() {
+            r
+        } else {
+            bare
+        };
+        match corner(r, counts) {
+            Ok(c) => out.push(c),
+            Err(Err(message)) => return Err(message),
+            Err(Ok(why)) => {
+                skip.get_or_insert(why);
+            }
+        }
+    }
+    Ok(skip)
+}
+
+/// Drops every corner whose vertex an earlier corner of the face already uses; the first
+/// such vertex (0-based), if any.
+fn drop_repeated(corners: &mut Vec<Corner>) -> Option<u32> {
+    let n = corners.len();
+    let repeated = if n <= 16 {
+        (1..n).any(|i| corners[..i].iter().any(|c| c.v == corners[i].v))
+    } else {
+        let mut seen: Vec<u32> = corners.iter().map(|c| c.v).collect();
+        seen.sort_unstable();
+        seen.windows(2).any(|w| w[0] == w[1])
+    };
+    if !repeated {
+        return None;
+    }
+    let mut seen = rustc_hash::FxHashSet::default();
+    let mut first = None;
+    corners.retain(|c| {
+        let fresh = seen.insert(c.v);
+        if !fresh {
+            first.get_or_insert(c.v);
+        }
+        fresh
+    });
+    first
+}
+
+/// Checks a face's corners (read by [`face_corners`], `skip` its verdict): `Err(why)` when
+/// the face is skipped, else repeated corners are dropped ([`drop_repeated`]) and warned
+/// about.
+fn check_face(
+    corners: &mut Vec<Corner>,
+    skip: Option<String>,
+    line: usize,
+    sink: &mut dyn Sink,
+) -> std::result::Result<(), String> {
+    if let Some(why) = skip {
+        return Err(why);
+    }
+    if corners.len() < 3 {
+        return Err(format!(
+            "a face needs at least 3 vertices ({} given)",
+            corners.len()
+        ));
+    }
+    if let Some(v) = drop_repeated(corners) {
+        if corners.len() < 3 {
+            return Err(format!(
+                "vertex {} is used twice, which leaves fewer than 3 vertices",
+                v + 1
+            ));
+        }
+        sink.warn(WarningKind::RepeatedCorner, line, &|| {
+            format!("vertex {} is used twice", v + 1)
+        });
+    }
+    Ok(())
+}
+
+/// Faces between two `o`/`g`/`usemtl` statements, already triangulated.
 struct Group {
     name: String,
     /// The `usemtl` name in force and the line it was on.
@@ -203,20 +495,93 @@ struct Group {
     corners: Vec<Corner>,
 }
 
-/// The parser's state as it reads the file.
-struct Parser<'a> {
+impl Group {
+    fn new(name: String, material: Option<(String, usize)>) -> Self {
+        Group {
+            name,
+            material,
+            corners: Vec::new(),
+        }
+    }
+}
+
+/// The groups being built: the current one and those ended with faces.
+struct Groups {
+    done: Vec<Group>,
+    current: Group,
+}
+
+impl Groups {
+    fn new() -> Self {
+        Groups {
+            done: Vec::new(),
+            current: Group::new("unnamed_object".into(), None),
+        }
+    }
+
+    /// Ends the current group (kept when it has faces) and starts one.
+    fn split(&mut self, name: String, material: Option<(String, usize)>) {
+        let ended = std::mem::replace(&mut self.current, Group::new(name, material));
+        if !ended.corners.is_empty() {
+            self.done.push(ended);
+        }
+    }
+
+    /// `o name` / `g name`: a group of that name with the material in force.
+    fn object(&mut self, rest: &str) {
+        let name = if rest.is_empty() {
+            "unnamed_object"
+        } else {
+            rest
+        };
+        self.split(name.to_owned(), self.current.material.clone());
+    }
+
+    /// `usemtl rest` on `line`: a group of the same name with that material.
+    fn use_material(&mut self, rest: &str, line: usize) {
+        let material = (!rest.is_empty()).then(|| (rest.to_owned(), line));
+        self.split(self.current.name.clone(), material);
+    }
+
+    fn finish(mut self) -> Vec<Group> {
+        self.split(String::new(), None);
+        self.done
+    }
+}
+
+/// Free-form geometry statements: not drawn.
+fn is_free_form(kw: &str) -> bool {
+    matches!(
+        kw,
+        "vp" | "cstype"
+            | "deg"
+            | "bmat"
+            | "step"
+            | "curv"
+            | "curv2"
+            | "surf"
+            | "parm"
+            | "trim"
+            | "hole"
+            | "scrv"
+            | "sp"
+            | "end"
+            | "con"
+    )
+}
+
+/// What a parser read, before the parts are built: every vertex attribute, the groups of
+/// triangles, the warnings so far.
+struct Parsed<'a> {
     label: &'a Path,
-    mtl_dir: Option<&'a Path>,
     warnings: Warnings,
     origin: Option<DVec3>,
     positions: Vec<Vec3>,
-    /// One per position, `None` where the `v` had no colour.
+    /// One per position when any `v` has a colour (`None` where one has not), else empty.
     colors: Vec<Option<Vec3>>,
-    any_color: bool,
     texcoords: Vec<Vec2>,
     normals: Vec<Vec3>,
-    done: Vec<Group>,
-    current: Group,
+    groups: Vec<Group>,
     triangles: usize,
     max_triangles: usize,
     /// `l`, `p` and free-form statements: geometry that is not drawn.
@@ -224,6 +589,17 @@ struct Parser<'a> {
     libraries: mtl::Libraries,
 }
 
+/// The single-threaded parser's state as it reads the file, line by line (the oracle the
+/// chunked parser is tested against, and the path for small files).
+struct Parser<'a> {
+    mtl_dir: Option<&'a Path>,
+    out: Parsed<'a>,
+    any_color: bool,
+    groups: Groups,
+    scratch: Vec<Corner>,
+}
+
+/// Parses OBJ `text` on one thread.
 fn parse(
     label: &Path,
     text: &str,
@@ -232,265 +608,145 @@ fn parse(
     warnings: Warnings,
 ) -> Result<MeshFile> {
     let mut p = Parser {
-        label,
         mtl_dir,
-        warnings,
-        origin: None,
-        positions: Vec::new(),
-        colors: Vec::new(),
-        any_color: false,
-        texcoords: Vec::new(),
-        normals: Vec::new(),
-        done: Vec::new(),
-        current: Group {
-            name: "unnamed_object".into(),
-            material: None,
-            corners: Vec::new(),
+        out: Parsed {
+            label,
+            warnings,
+            origin: None,
+            positions: Vec::new(),
+            colors: Vec::new(),
+            texcoords: Vec::new(),
+            normals: Vec::new(),
+            groups: Vec::new(),
+            triangles: 0,
+            max_triangles,
+            not_drawn: 0,
+            libraries: mtl::Libraries::default(),
         },
-        triangles: 0,
-        max_triangles,
-        not_drawn: 0,
-        libraries: mtl::Libraries::default(),
+        any_color: false,
+        groups: Groups::new(),
+        scratch: Vec::new(),
     };
     for (n, raw) in text.lines().enumerate() {
         p.line(n + 1, raw)?;
     }
-    p.finish()
+    let mut out = p.out;
+    out.groups = p.groups.finish();
+    if !p.any_color {
+        out.colors = Vec::new();
+    }
+    out.finish()
 }
 
 impl Parser<'_> {
     fn line(&mut self, line: usize, raw: &str) -> Result<()> {
-        let err = |m: String| line_error(self.label, line, m);
+        let label = self.out.label;
         let (kw, rest) = statement(raw);
-        match kw {
-            "v" => self.vertex(rest).map_err(err),
-            "vt" => self.texcoord(rest).map_err(err),
-            "vn" => self.normal(rest).map_err(err),
-            "f" => self.face(rest, line),
+        let what = match kw {
+            "v" => Attribute::Position,
+            "vt" => Attribute::Texcoord,
+            "vn" => Attribute::Normal,
+            "f" => return self.face(rest, line),
             "o" | "g" => {
-                let name = if rest.is_empty() {
-                    "unnamed_object"
-                } else {
-                    rest
-                };
-                self.split(name.to_owned(), self.current.material.clone());
-                Ok(())
+                self.groups.object(rest);
+                return Ok(());
             }
             "mtllib" => {
-                if self.triangles > 0 {
-                    self.warnings.add(
-                        self.label,
-                        WarningKind::LateMaterialLibrary,
-                        Some(line),
-                        || rest.to_owned(),
-                    );
+                let o = &mut self.out;
+                if o.triangles > 0 {
+                    let kind = WarningKind::LateMaterialLibrary;
+                    o.warnings.add(label, kind, Some(line), || rest.to_owned());
                 }
-                self.libraries
-                    .load(rest, self.mtl_dir, self.label, line, &mut self.warnings)
+                return o
+                    .libraries
+                    .load(rest, self.mtl_dir, label, line, &mut o.warnings);
             }
             "usemtl" => {
-                let material = (!rest.is_empty()).then(|| (rest.to_owned(), line));
-                self.split(self.current.name.clone(), material);
-                Ok(())
+                self.groups.use_material(rest, line);
+                return Ok(());
             }
             "l" | "p" => {
-                self.not_drawn += 1;
+                self.out.not_drawn += 1;
                 let kind = WarningKind::LinesAndPoints;
-                self.warnings.add(self.label, kind, Some(line), String::new);
-                Ok(())
+                self.out.warnings.add(label, kind, Some(line), String::new);
+                return Ok(());
             }
-            "vp" | "cstype" | "deg" | "bmat" | "step" | "curv" | "curv2" | "surf" | "parm"
-            | "trim" | "hole" | "scrv" | "sp" | "end" | "con" => {
-                self.not_drawn += 1;
+            kw if is_free_form(kw) => {
+                self.out.not_drawn += 1;
                 let kind = WarningKind::FreeFormGeometry;
-                self.warnings
-                    .add(self.label, kind, Some(line), || kw.to_owned());
-                Ok(())
+                self.out
+                    .warnings
+                    .add(label, kind, Some(line), || kw.to_owned());
+                return Ok(());
             }
             // Comments, blank lines, smoothing and merging groups, display attributes:
             // ignored.
-            _ => Ok(()),
-        }
-    }
-
-    /// Ends the current group (kept when it has faces) and starts one.
-    fn split(&mut self, name: String, material: Option<(String, usize)>) {
-        let next = Group {
-            name,
-            material,
-            corners: Vec::new(),
+            _ => return Ok(()),
         };
-        let ended = std::mem::replace(&mut self.current, next);
-        if !ended.corners.is_empty() {
-            self.done.push(ended);
+        let mut quirk = None;
+        let value = attribute(what, rest, &mut quirk).map_err(|m| line_error(label, line, m))?;
+        if let Some(t) = quirk {
+            let kind = WarningKind::SignBeforeExponent;
+            self.out.warnings.add(label, kind, Some(line), || t);
         }
-    }
-
-    /// `v x y z [w | r g b]`: divided by `w`, written relative to the local origin.
-    fn vertex(&mut self, rest: &str) -> std::result::Result<(), String> {
-        let vals = numbers_f64(rest, "vertex coordinate")?;
-        let p = DVec3::new(
-            *vals.first().unwrap_or(&0.0),
-            *vals.get(1).unwrap_or(&0.0),
-            *vals.get(2).unwrap_or(&0.0),
-        );
-        let (p, color) = match vals.len() {
-            3 => (p, None),
-            6 => (p, Some(DVec3::new(vals[3], vals[4], vals[5]).as_vec3())),
-            4 if vals[3] != 0.0 => (p / vals[3], None),
-            4 => return Err("vertex w is zero".into()),
-            k => {
-                return Err(format!(
-                    "a vertex needs x y z, optionally followed by w or by r g b \
-                     ({k} numbers given)"
-                ));
+        let o = &mut self.out;
+        match value {
+            Value::Position(p, color) => {
+                let origin = *o.origin.get_or_insert_with(|| local_origin(p));
+                o.positions.push((p - origin).as_vec3());
+                o.colors.push(color);
+                self.any_color |= color.is_some();
             }
-        };
-        if !p.as_vec3().is_finite() {
-            return Err("vertex x/w, y/w, z/w is not finite".into());
+            Value::Texcoord(t) => o.texcoords.push(t),
+            Value::Normal(n) => o.normals.push(n),
         }
-        if let Some(c) = color
-            && c.min_element() < 0.0
-        {
-            return Err(format!("vertex colour {c} is negative"));
-        }
-        let o = *self.origin.get_or_insert_with(|| local_origin(p));
-        self.positions.push((p - o).as_vec3());
-        self.colors.push(color);
-        self.any_color |= color.is_some();
-        Ok(())
-    }
-
-    /// `vt u [v [w]]` (`v` is 0 when absent).
-    fn texcoord(&mut self, rest: &str) -> std::result::Result<(), String> {
-        let vals = numbers(rest, "texcoord")?;
-        if !(1..=3).contains(&vals.len()) {
-            return Err(format!(
-                "a texcoord needs u [v [w]] ({} numbers given)",
-                vals.len()
-            ));
-        }
-        self.texcoords
-            .push(Vec2::new(vals[0], vals.get(1).copied().unwrap_or(0.0)));
-        Ok(())
-    }
-
-    /// `vn x y z`.
-    fn normal(&mut self, rest: &str) -> std::result::Result<(), String> {
-        let vals = numbers(rest, "normal component")?;
-        let [x, y, z] = vals[..] else {
-            return Err(format!(
-                "a normal needs x y z ({} numbers given)",
-                vals.len()
-            ));
-        };
-        self.normals.push(Vec3::new(x, y, z));
         Ok(())
     }
 
     /// `f` with its corner references: triangulated into the current group, or skipped
-    /// with a warning when it references nothing, repeats a vertex or has under 3 corners.
+    /// with a warning when it references nothing or has under 3 distinct corners.
     fn face(&mut self, rest: &str, line: usize) -> Result<()> {
-        let mut corners = Vec::new();
-        let mut skip = None;
-        for r in rest.split_whitespace() {
-            // `1/` and `1//` (some exporters write them): the vertex alone.
-            let bare = r.trim_end_matches('/');
-            if bare.len() < r.len() && !bare.is_empty() && !bare.contains('/') {
-                let kind = WarningKind::EmptyReferenceFields;
-                self.warnings
-                    .add(self.label, kind, Some(line), || format!("{r:?}"));
-            }
-            let r = if bare.contains('/') || bare.is_empty() {
-                r
-            } else {
-                bare
-            };
-            match self.corner(r) {
-                Ok(c) => corners.push(c),
-                Err(Err(message)) => return Err(line_error(self.label, line, message)),
-                Err(Ok(why)) => {
-                    skip.get_or_insert(why);
-                }
-            }
-        }
-        if skip.is_none() && corners.len() < 3 {
-            skip = Some(format!(
-                "a face needs at least 3 vertices ({} given)",
-                corners.len()
-            ));
-        }
-        if skip.is_none() {
-            let mut seen: Vec<u32> = corners.iter().map(|c| c.v).collect();
-            seen.sort_unstable();
-            if let Some(w) = seen.windows(2).find(|w| w[0] == w[1]) {
-                skip = Some(format!("vertex {} is used twice", w[0] + 1));
-            }
-        }
-        if let Some(why) = skip {
+        let o = &mut self.out;
+        let counts = [o.positions.len(), o.texcoords.len(), o.normals.len()];
+        let mut sink = Direct {
+            label: o.label,
+            warnings: &mut o.warnings,
+        };
+        let corners = &mut self.scratch;
+        let skip = face_corners(rest, counts, line, corners, &mut sink)
+            .map_err(|m| line_error(o.label, line, m))?;
+        if let Err(why) = check_face(corners, skip, line, &mut sink) {
             let kind = WarningKind::InvalidFace;
-            self.warnings.add(self.label, kind, Some(line), || why);
+            o.warnings.add(o.label, kind, Some(line), || why);
             return Ok(());
         }
-        self.triangles = self.triangles.saturating_add(corners.len() - 2);
-        if self.triangles > self.max_triangles {
+        o.triangles = o.triangles.saturating_add(corners.len() - 2);
+        if o.triangles > o.max_triangles {
             // Over the budget: only counted from here on, for the message.
             return Ok(());
         }
-        let points: Vec<Vec3> = corners
-            .iter()
-            .map(|c| self.positions[c.v as usize])
-            .collect();
+        if corners.len() == 3 {
+            self.groups.current.corners.extend_from_slice(corners);
+            return Ok(());
+        }
+        let points: Vec<Vec3> = corners.iter().map(|c| o.positions[c.v as usize]).collect();
         let t = polygon::triangulate(&points);
         if t.fan_fallback {
             let kind = WarningKind::LargePolygonFan;
-            self.warnings.add(self.label, kind, Some(line), || {
+            o.warnings.add(o.label, kind, Some(line), || {
                 format!("{} corners", corners.len())
             });
         }
         for tri in t.triangles {
-            self.current.corners.extend(tri.map(|k| corners[k]));
+            self.groups.current.corners.extend(tri.map(|k| corners[k]));
         }
         Ok(())
     }
+}
 
-    /// One `v`, `v/vt`, `v//vn` or `v/vt/vn` reference of a face, resolved.
-    fn corner(&self, r: &str) -> std::result::Result<Corner, std::result::Result<String, String>> {
-        let parts: Vec<&str> = r.split('/').collect();
-        let (v, vt, vn) = match parts[..] {
-            [v] => (v, None, None),
-            [v, vt] if !vt.is_empty() => (v, Some(vt), None),
-            [v, vt, vn] if !vn.is_empty() => (v, (!vt.is_empty()).then_some(vt), Some(vn)),
-            _ => {
-                return Err(Err(format!(
-                    "face vertex {r:?} is not v, v/vt, v//vn or v/vt/vn"
-                )));
-            }
-        };
-        Ok(Corner {
-            v: resolve(v, self.positions.len(), "vertex")?,
-            vt: vt
-                .map(|t| resolve(t, self.texcoords.len(), "texcoord"))
-                .transpose()?,
-            vn: vn
-                .map(|t| resolve(t, self.normals.len(), "normal"))
-                .transpose()?,
-        })
-    }
-
+impl Parsed<'_> {
     /// Builds the parts, resolving each `usemtl` against every library the file named.
     fn finish(mut self) -> Result<MeshFile> {
-        let last = std::mem::replace(
-            &mut self.current,
-            Group {
-                name: String::new(),
-                material: None,
-                corners: Vec::new(),
-            },
-        );
-        if !last.corners.is_empty() {
-            self.done.push(last);
-        }
         if self.triangles > self.max_triangles {
             return Err(over_budget(
                 self.label,
@@ -498,7 +754,7 @@ impl Parser<'_> {
                 self.max_triangles,
             ));
         }
-        if self.done.is_empty() {
+        if self.groups.is_empty() {
             let message = if self.not_drawn > 0 {
                 format!(
                     "no triangles: the file has only lines and points or free-form curves and \
@@ -522,10 +778,11 @@ impl Parser<'_> {
             };
             return Err(file_error(self.label, message));
         }
-        let groups = std::mem::take(&mut self.done);
+        let groups = std::mem::take(&mut self.groups);
+        let mut first = vec![u32::MAX; self.positions.len()];
         let mut parts = Vec::with_capacity(groups.len());
         for g in groups {
-            parts.push(self.part(g)?);
+            parts.push(self.part(g, &mut first)?);
         }
         Ok(MeshFile {
             parts,
@@ -534,16 +791,31 @@ impl Parser<'_> {
     }
 
     /// One group as a mesh: each distinct corner one vertex, in the order first used.
-    fn part(&mut self, g: Group) -> Result<MeshPart> {
-        let mut index: HashMap<Corner, u32> = HashMap::new();
+    /// `first` (one entry per position, all `u32::MAX`, and so again on return) holds the
+    /// vertex made for the first corner seen with each position, so that a file whose
+    /// corners are single-indexed (`f 1/1/1 ...`) needs no hashing at all.
+    fn part(&mut self, g: Group, first: &mut [u32]) -> Result<MeshPart> {
+        let mut others: rustc_hash::FxHashMap<Corner, u32> = Default::default();
         let mut corners: Vec<Corner> = Vec::new();
         let mut indices = Vec::with_capacity(g.corners.len());
         for c in &g.corners {
-            let i = *index.entry(*c).or_insert_with(|| {
+            let slot = &mut first[c.v as usize];
+            let i = if *slot == u32::MAX {
+                *slot = corners.len() as u32;
                 corners.push(*c);
-                (corners.len() - 1) as u32
-            });
+                *slot
+            } else if corners[*slot as usize] == *c {
+                *slot
+            } else {
+                *others.entry(*c).or_insert_with(|| {
+                    corners.push(*c);
+                    (corners.len() - 1) as u32
+                })
+            };
             indices.push(i);
+        }
+        for c in &corners {
+            first[c.v as usize] = u32::MAX;
         }
         let all_vt = corners.iter().all(|c| c.vt.is_some());
         let any_vt = corners.iter().any(|c| c.vt.is_some());
@@ -599,7 +871,7 @@ impl Parser<'_> {
 
     /// The part's vertex colours, when any of its vertices has one (white where not).
     fn part_colors(&mut self, corners: &[Corner]) -> Option<Vec<Vec3>> {
-        if !self.any_color {
+        if self.colors.is_empty() {
             return None;
         }
         let colors: Vec<Option<Vec3>> = corners.iter().map(|c| self.colors[c.v as usize]).collect();

@@ -198,7 +198,7 @@ fn faces_referencing_nothing_are_skipped_with_a_warning() {
         ("f 1/-9223372036854775808 2/1 3/1", "out of range"),
         ("f 1//6148914691236517207 2//1 3//1", "out of range"),
         ("f 1 2", "at least 3"),
-        ("f 1 2 2 3", "vertex 2 is used twice"),
+        ("f 1 2 1", "vertex 1 is used twice, which leaves fewer than 3"),
     ] {
         let text = format!("{v}{face}\nf 3 2 1\n");
         let w = warnings_of(&text);
@@ -213,6 +213,42 @@ fn faces_referencing_nothing_are_skipped_with_a_warning() {
         warning(&warnings_of(text), WarningKind::InvalidFace).first_line,
         Some(1)
     );
+}
+
+#[test]
+fn repeated_corners_are_dropped_with_a_warning() {
+    // tobj reads these; the repeated corner is dropped and the rest triangulated.
+    let v = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+    for face in ["f 1 2 2 3 4", "f 1 2 3 4 1", "f 1 2 3 2 4", "f 1/1 2/1 3/1 1/1 4/1"] {
+        let text = format!("{v}vt 0 0\n{face}\n");
+        let m = one(&text);
+        assert_eq!(m.triangle_count(), 2, "{face}");
+        let w = warnings_of(&text);
+        let w = warning(&w, WarningKind::RepeatedCorner);
+        assert_eq!(w.first_line, Some(6), "{face}");
+        assert!(!warnings_of(&text).has(WarningKind::InvalidFace), "{face}");
+    }
+    let w = warnings_of(&format!("{v}f 1 2 2 3\nf 1 3 3 4\n"));
+    let w = warning(&w, WarningKind::RepeatedCorner);
+    assert_eq!((w.count, w.first_line, &*w.detail), (2, Some(5), "vertex 2 is used twice"));
+}
+
+#[test]
+fn a_sign_before_the_exponent_is_read_with_a_warning() {
+    // `3.1+e2` as assimp reads it: 3.1e+2; `2-E1`: 2e-1.
+    let text = "v 3.1+e2 0 0\nv 1 2-E1 0\nv 0 1 0\nvt 1+e0 0\nvn 0 0 1-e0\nf 1/1/1 2/1/1 3/1/1\n";
+    let m = one(text);
+    assert_eq!(m.positions[0], Vec3::new(310.0, 0.0, 0.0));
+    assert_eq!(m.positions[1], Vec3::new(1.0, 0.2, 0.0));
+    assert_eq!(m.texcoords.unwrap()[0], Vec2::new(10.0, 0.0));
+    assert_eq!(m.normals[0], Vec3::new(0.0, 0.0, 0.1));
+    let w = warnings_of(text);
+    let w = warning(&w, WarningKind::SignBeforeExponent);
+    assert_eq!((w.count, w.first_line, &*w.detail), (4, Some(1), "\"3.1+e2\""));
+    for bad in ["v 3.1+e 0 0", "v 3.1e2+e2 0 0", "v +e2 0 0", "v 3.1+e2.5 0 0", "v 3.1++e2 0 0"] {
+        let msg = str_err(&format!("{bad}\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));
+        assert!(msg.contains("not a number"), "{bad}: {msg}");
+    }
 }
 
 #[test]
