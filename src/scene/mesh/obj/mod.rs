@@ -25,6 +25,10 @@ mod chunked;
 mod lex;
 mod mtl;
 #[cfg(test)]
+mod against_tobj_tests;
+#[cfg(test)]
+mod parallel_tests;
+#[cfg(test)]
 mod tests;
 
 pub(crate) use mtl::ObjMaterial;

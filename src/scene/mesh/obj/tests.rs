@@ -236,15 +236,15 @@ fn repeated_corners_are_dropped_with_a_warning() {
 #[test]
 fn a_sign_before_the_exponent_is_read_with_a_warning() {
     // `3.1+e2` as assimp reads it: 3.1e+2; `2-E1`: 2e-1.
-    let text = "v 3.1+e2 0 0\nv 1 2-E1 0\nv 0 1 0\nvt 1+e0 0\nvn 0 0 1-e0\nf 1/1/1 2/1/1 3/1/1\n";
+    let text = "v 1 2-E1 0\nv 3.1+e2 0 0\nv 0 1 0\nvt 1+e1 0\nvn 0 0 1-e1\nf 1/1/1 2/1/1 3/1/1\n";
     let m = one(text);
-    assert_eq!(m.positions[0], Vec3::new(310.0, 0.0, 0.0));
-    assert_eq!(m.positions[1], Vec3::new(1.0, 0.2, 0.0));
+    assert_eq!(m.positions[0], Vec3::new(1.0, 0.2, 0.0));
+    assert_eq!(m.positions[1], Vec3::new(310.0, 0.0, 0.0));
     assert_eq!(m.texcoords.unwrap()[0], Vec2::new(10.0, 0.0));
     assert_eq!(m.normals[0], Vec3::new(0.0, 0.0, 0.1));
     let w = warnings_of(text);
     let w = warning(&w, WarningKind::SignBeforeExponent);
-    assert_eq!((w.count, w.first_line, &*w.detail), (4, Some(1), "\"3.1+e2\""));
+    assert_eq!((w.count, w.first_line, &*w.detail), (4, Some(1), "\"2-E1\""));
     for bad in ["v 3.1+e 0 0", "v 3.1e2+e2 0 0", "v +e2 0 0", "v 3.1+e2.5 0 0", "v 3.1++e2 0 0"] {
         let msg = str_err(&format!("{bad}\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));
         assert!(msg.contains("not a number"), "{bad}: {msg}");
