@@ -91,3 +91,21 @@ fn quirky_files_that_tobj_reads_we_read() {
     assert!(ours > std::time::Duration::ZERO && theirs > std::time::Duration::ZERO);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The measure on a large file: `OBJ_BENCH=file.obj cargo test --release --lib
+/// time_on_a_large_file -- --ignored --nocapture`.
+#[test]
+#[ignore = "a measure, on a file given by OBJ_BENCH"]
+fn time_on_a_large_file() {
+    let Some(path) = std::env::var_os("OBJ_BENCH") else {
+        return;
+    };
+    let runs = std::env::var("OBJ_BENCH_RUNS").ok().and_then(|r| r.parse().ok()).unwrap_or(5);
+    let (ours, theirs, triangles) = time_against_tobj(Path::new(&path), runs).unwrap();
+    println!(
+        "{triangles} triangles: ours {:.0} ms, tobj {:.0} ms, tobj/ours {:.2}x",
+        ours.as_secs_f64() * 1e3,
+        theirs.as_secs_f64() * 1e3,
+        theirs.as_secs_f64() / ours.as_secs_f64()
+    );
+}
