@@ -139,13 +139,31 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
     let mut groups = Groups::new();
     let mut triangles = 0usize;
     let mut not_drawn = 0usize;
-    for c in &chunks {
+    for ci in 0..chunks.len() {
+        let mut corners = std::mem::take(&mut chunks[ci].corners);
+        let c = &chunks[ci];
+        let len = corners.len();
         let mut taken = 0;
+        // Gives the chunk's corners up to `to` to the current group: the whole chunk's
+        // list moves when it starts a group; a group that starts gets room for the
+        // corners the next chunks give it.
         let mut give = |groups: &mut Groups, to: usize| {
-            groups
-                .current
-                .corners
-                .extend_from_slice(&c.corners[taken..to]);
+            if to == taken {
+                return;
+            }
+            let group = &mut groups.current.corners;
+            if group.is_empty() {
+                let ahead = if to == len { run_on(&chunks[ci + 1..]) } else { 0 };
+                if taken == 0 && to == len {
+                    *group = std::mem::take(&mut corners);
+                } else {
+                    group.reserve_exact(to - taken + ahead);
+                    group.extend_from_slice(&corners[taken..to]);
+                }
+                group.reserve_exact(ahead);
+            } else {
+                group.extend_from_slice(&corners[taken..to]);
+            }
             taken = to;
         };
         for e in &c.events {
@@ -180,7 +198,7 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
                 }
             }
         }
-        give(&mut groups, c.corners.len());
+        give(&mut groups, len);
         for &(kind, extra) in &c.extra {
             if extra > 0
                 && let Some(w) = warnings
@@ -209,6 +227,23 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
         libraries,
     }
     .finish()
+}
+
+/// The corners that `chunks` add to a group that runs on into them: up to their first
+/// `o`/`g`/`usemtl`.
+fn run_on(chunks: &[Chunk]) -> usize {
+    let mut n = 0;
+    for c in chunks {
+        let split = c.events.iter().find_map(|e| match e {
+            Event::Object { at, .. } | Event::UseMtl { at, .. } => Some(*at),
+            _ => None,
+        });
+        match split {
+            Some(at) => return n + at,
+            None => n += c.corners.len(),
+        }
+    }
+    n
 }
 
 /// `text` cut into chunks of about `chunk_bytes`, each ending just after a line end (the
@@ -540,7 +575,7 @@ impl ChunkParser<'_> {
                     } else {
                         None
                     };
-                    self.scratch.push(Corner { v, vt, vn });
+                    self.scratch.push(Corner::new(v, vt, vn));
                     s = &s[len..];
                 }
                 let c = &self.scratch;

@@ -123,7 +123,7 @@ pub(super) fn index(x: i64, count: usize) -> Option<u32> {
         let back = usize::try_from(x.unsigned_abs()).ok()?;
         (back > 0 && back <= count).then(|| count - back)?
     };
-    u32::try_from(i).ok()
+    u32::try_from(i).ok().filter(|&i| i != u32::MAX)
 }
 
 #[cfg(test)]

@@ -336,19 +336,44 @@ fn resolve(
             "{what} index 0 is invalid (OBJ indices start at 1)"
         )));
     };
-    resolved.and_then(|i| u32::try_from(i).ok()).ok_or_else(|| {
+    resolved
+        .and_then(|i| u32::try_from(i).ok())
+        .filter(|&i| i != Corner::NONE)
+        .ok_or_else(|| {
         Ok(format!(
             "{what} index {x} is out of range ({count} defined before this line)"
         ))
     })
 }
 
-/// One corner of a face: its position, texcoord and normal (0-based).
+/// One corner of a face: its position, texcoord and normal (0-based; [`Corner::NONE`]
+/// where the reference has none). Twelve bytes: millions of them are copied.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct Corner {
     v: u32,
-    vt: Option<u32>,
-    vn: Option<u32>,
+    t: u32,
+    n: u32,
+}
+
+impl Corner {
+    /// No texcoord or normal (no index reaches it: a file holds under 2^32 statements).
+    const NONE: u32 = u32::MAX;
+
+    fn new(v: u32, vt: Option<u32>, vn: Option<u32>) -> Self {
+        Corner {
+            v,
+            t: vt.unwrap_or(Self::NONE),
+            n: vn.unwrap_or(Self::NONE),
+        }
+    }
+
+    fn vt(&self) -> Option<u32> {
+        (self.t != Self::NONE).then_some(self.t)
+    }
+
+    fn vn(&self) -> Option<u32> {
+        (self.n != Self::NONE).then_some(self.n)
+    }
 }
 
 /// Where a parser's warnings go: straight into [`Warnings`] (the single-threaded parser)
@@ -389,13 +414,12 @@ fn corner(
             )));
         }
     };
-    Ok(Corner {
-        v: resolve(v, counts[0], "vertex")?,
-        vt: vt
-            .map(|t| resolve(t, counts[1], "texcoord"))
+    Ok(Corner::new(
+        resolve(v, counts[0], "vertex")?,
+        vt.map(|t| resolve(t, counts[1], "texcoord"))
             .transpose()?,
-        vn: vn.map(|t| resolve(t, counts[2], "normal")).transpose()?,
-    })
+        vn.map(|t| resolve(t, counts[2], "normal")).transpose()?,
+    ))
 }
 
 /// Reads the references of the face `f rest` on `line` into `out` (cleared first),
@@ -821,17 +845,17 @@ impl Parsed<'_> {
         for c in &corners {
             first[c.v as usize] = u32::MAX;
         }
-        let all_vt = corners.iter().all(|c| c.vt.is_some());
-        let any_vt = corners.iter().any(|c| c.vt.is_some());
-        let all_vn = corners.iter().all(|c| c.vn.is_some());
-        let any_vn = corners.iter().any(|c| c.vn.is_some());
+        let all_vt = corners.iter().all(|c| c.vt().is_some());
+        let any_vt = corners.iter().any(|c| c.vt().is_some());
+        let all_vn = corners.iter().all(|c| c.vn().is_some());
+        let any_vn = corners.iter().any(|c| c.vn().is_some());
         if (any_vt && !all_vt) || (any_vn && !all_vn) {
             let kind = WarningKind::PartialAttributes;
             self.warnings
                 .add(self.label, kind, None, || format!("object {:?}", g.name));
         }
         let at = |list: &[Vec2], i: Option<u32>| i.map_or(Vec2::ZERO, |i| list[i as usize]);
-        let texcoords = any_vt.then(|| corners.iter().map(|c| at(&self.texcoords, c.vt)).collect());
+        let texcoords = any_vt.then(|| corners.iter().map(|c| at(&self.texcoords, c.vt())).collect());
         let mut mesh = Mesh {
             positions: corners
                 .iter()
@@ -840,7 +864,7 @@ impl Parsed<'_> {
             normals: if all_vn {
                 corners
                     .iter()
-                    .map(|c| c.vn.map_or(Vec3::ZERO, |i| self.normals[i as usize]))
+                    .map(|c| c.vn().map_or(Vec3::ZERO, |i| self.normals[i as usize]))
                     .collect()
             } else {
                 Vec::new()
