@@ -58,7 +58,11 @@ pub(crate) fn decode(path: &Path, bytes: Vec<u8>, warnings: &mut Warnings) -> Re
 /// [`decode`] as bytes that are valid UTF-8, for large files: a file that is UTF-8
 /// already (most) is checked on all cores and kept as it is, without its byte order mark;
 /// any other goes through [`decode`].
-pub(crate) fn decode_bytes(path: &Path, mut bytes: Vec<u8>, warnings: &mut Warnings) -> Result<Vec<u8>> {
+pub(crate) fn decode_bytes(
+    path: &Path,
+    mut bytes: Vec<u8>,
+    warnings: &mut Warnings,
+) -> Result<Vec<u8>> {
     use rayon::prelude::*;
     const PIECE: usize = 1 << 20;
     let utf16 = matches!(bytes.get(..2), Some([0xff, 0xfe] | [0xfe, 0xff]));
@@ -66,7 +70,10 @@ pub(crate) fn decode_bytes(path: &Path, mut bytes: Vec<u8>, warnings: &mut Warni
     let mut starts = vec![0];
     let mut at = PIECE;
     while at < bytes.len() {
-        while at < bytes.len() && (0x80..0xc0).contains(&bytes[at]) && at - starts[starts.len() - 1] < PIECE + 4 {
+        while at < bytes.len()
+            && (0x80..0xc0).contains(&bytes[at])
+            && at - starts[starts.len() - 1] < PIECE + 4
+        {
             at += 1;
         }
         starts.push(at);

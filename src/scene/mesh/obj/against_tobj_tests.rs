@@ -55,18 +55,54 @@ fn quirky_files_that_tobj_reads_we_read() {
         ("pentagon", format!("{v}f 1 2 3 5 4\n"), true),
         // tobj keeps the degenerate triangle a repeated corner makes; ours drops the corner.
         ("repeated", format!("{v}f 1 2 2 3 4\nf 1 2 3 1\n"), false),
-        ("no-mtllib", format!("mtllib nowhere.mtl\n{v}usemtl red\nf 1 2 3\n"), true),
+        (
+            "no-mtllib",
+            format!("mtllib nowhere.mtl\n{v}usemtl red\nf 1 2 3\n"),
+            true,
+        ),
         ("vp", format!("{v}vp 0.5 0.5\nf 1 2 3\n"), true),
         // tobj reads `l` as a polygon: its triangles differ from ours (not drawn).
         ("lines", format!("{v}l 1 2\nl 1 2 3\nf 1 2 3\n"), false),
-        ("negative", format!("{v}f -3 -2 -1\nf -5/-3/-1 -4/-2/-1 -3/-1/-1\n"), true),
-        ("comments", format!("# a\n{v}#b\nf 1 2 3\n# f 1 2 3\n"), true),
-        ("crlf", format!("{v}f 1 2 3\nf 1 3 4\n").replace('\n', "\r\n"), true),
-        ("tabs", format!("{v}f\t1\t2\t3\nv\t2\t2\t2\nf 1 2 6\n"), true),
-        ("refs", format!("{v}f 1/1 2/2 3/3\nf 1//1 3//1 4//1\nf 1/1/1 3/3/1 4/1/1\n"), true),
-        ("groups", format!("{v}o a\nf 1 2 3\ng b c\nusemtl x\nf 1 3 4\ns 1\nf 2 3 4\n"), true),
-        ("w", "v 0 0 0 2\nv 2 0 0 2\nv 0 2 0 2\nf 1 2 3\n".into(), true),
-        ("colours", "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n".into(), true),
+        (
+            "negative",
+            format!("{v}f -3 -2 -1\nf -5/-3/-1 -4/-2/-1 -3/-1/-1\n"),
+            true,
+        ),
+        (
+            "comments",
+            format!("# a\n{v}#b\nf 1 2 3\n# f 1 2 3\n"),
+            true,
+        ),
+        (
+            "crlf",
+            format!("{v}f 1 2 3\nf 1 3 4\n").replace('\n', "\r\n"),
+            true,
+        ),
+        (
+            "tabs",
+            format!("{v}f\t1\t2\t3\nv\t2\t2\t2\nf 1 2 6\n"),
+            true,
+        ),
+        (
+            "refs",
+            format!("{v}f 1/1 2/2 3/3\nf 1//1 3//1 4//1\nf 1/1/1 3/3/1 4/1/1\n"),
+            true,
+        ),
+        (
+            "groups",
+            format!("{v}o a\nf 1 2 3\ng b c\nusemtl x\nf 1 3 4\ns 1\nf 2 3 4\n"),
+            true,
+        ),
+        (
+            "w",
+            "v 0 0 0 2\nv 2 0 0 2\nv 0 2 0 2\nf 1 2 3\n".into(),
+            true,
+        ),
+        (
+            "colours",
+            "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n".into(),
+            true,
+        ),
         ("continuation", format!("{v}f 1 2 \\\n3\nf 1 2 3\n"), false),
         ("empty-name", format!("{v}o\nf 1 2 3\ng\nf 1 3 4\n"), true),
         ("no-final-newline", format!("{v}f 1 2 3"), true),
@@ -79,7 +115,11 @@ fn quirky_files_that_tobj_reads_we_read() {
     }
     // What tobj refuses and ours reads: UTF-16, Latin-1, `3.1+e2`.
     let latin1 = dir.join("latin1.obj");
-    std::fs::write(&latin1, [b"o caf\xe9\n".as_slice(), v.as_bytes(), b"f 1 2 3\n"].concat()).unwrap();
+    std::fs::write(
+        &latin1,
+        [b"o caf\xe9\n".as_slice(), v.as_bytes(), b"f 1 2 3\n"].concat(),
+    )
+    .unwrap();
     let quirk = dir.join("quirk.obj");
     std::fs::write(&quirk, format!("{v}v 3.1+e2 0 0\nf 1 2 6\n")).unwrap();
     for p in [&latin1, &quirk] {
@@ -100,7 +140,10 @@ fn time_on_a_large_file() {
     let Some(path) = std::env::var_os("OBJ_BENCH") else {
         return;
     };
-    let runs = std::env::var("OBJ_BENCH_RUNS").ok().and_then(|r| r.parse().ok()).unwrap_or(5);
+    let runs = std::env::var("OBJ_BENCH_RUNS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(5);
     let (ours, theirs, triangles) = time_against_tobj(Path::new(&path), runs).unwrap();
     println!(
         "{triangles} triangles: ours {:.0} ms, tobj {:.0} ms, tobj/ours {:.2}x",

@@ -66,8 +66,8 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
             origin = Some(first_origin(&text[r.start + at..r.end]));
         }
         line += c.lines;
-        for k in 0..3 {
-            counts[k] += c.counts[k];
+        for (n, c) in counts.iter_mut().zip(c.counts) {
+            *n += c;
         }
     }
     let origin_or_zero = origin.unwrap_or(DVec3::ZERO);
@@ -75,7 +75,8 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
     let mut chunks: Vec<Chunk> = ranges
         .par_iter()
         .zip(&bases)
-        .map(|(r, &(line, base))| {
+        .zip(&census)
+        .map(|((r, &(line, base)), census)| {
             let mut p = ChunkParser {
                 label: opt.label,
                 base,
@@ -84,7 +85,13 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
                 max_triangles: opt.max_triangles,
                 pending: 0,
                 over: false,
-                out: Chunk::default(),
+                out: Chunk {
+                    positions: Vec::with_capacity(census.counts[0]),
+                    texcoords: Vec::with_capacity(census.counts[1]),
+                    normals: Vec::with_capacity(census.counts[2]),
+                    corners: Vec::with_capacity(3 * census.faces),
+                    ..Chunk::default()
+                },
                 seen: Vec::new(),
                 scratch: Vec::new(),
             };
@@ -105,9 +112,10 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
                 }
             }
         }
-        return Err(chunks[bad].error.take().unwrap_or_else(|| {
-            line_error(opt.label, 0, "unreachable: a chunk error vanished")
-        }));
+        return Err(chunks[bad]
+            .error
+            .take()
+            .unwrap_or_else(|| line_error(opt.label, 0, "unreachable: a chunk error vanished")));
     }
 
     // Join the attribute lists.
@@ -153,7 +161,11 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
             }
             let group = &mut groups.current.corners;
             if group.is_empty() {
-                let ahead = if to == len { run_on(&chunks[ci + 1..]) } else { 0 };
+                let ahead = if to == len {
+                    run_on(&chunks[ci + 1..])
+                } else {
+                    0
+                };
                 if taken == 0 && to == len {
                     *group = std::mem::take(&mut corners);
                 } else {
@@ -331,6 +343,8 @@ fn as_str(line: &[u8]) -> &str {
 struct Census {
     lines: usize,
     counts: [usize; 3],
+    /// `f` lines read by the fast path (for room: 3 corners each).
+    faces: usize,
     /// Where the chunk's first `v` line starts.
     first_v: Option<usize>,
 }
@@ -341,12 +355,17 @@ impl Census {
         let mut c = Census {
             lines: 0,
             counts: [0; 3],
+            faces: 0,
             first_v: None,
         };
         for (at, line) in lines(chunk) {
             c.lines += 1;
             let k = match classify(line, ascii) {
-                Line::Skip | Line::Fast(Kind::Face, _) => continue,
+                Line::Skip => continue,
+                Line::Fast(Kind::Face, _) => {
+                    c.faces += 1;
+                    continue;
+                }
                 Line::Fast(Kind::Position, _) => 0,
                 Line::Fast(Kind::Texcoord, _) => 1,
                 Line::Fast(Kind::Normal, _) => 2,
@@ -580,8 +599,7 @@ impl ChunkParser<'_> {
                 }
                 let c = &self.scratch;
                 let n = c.len();
-                if !(3..=16).contains(&n) || (1..n).any(|i| c[..i].iter().any(|x| x.v == c[i].v))
-                {
+                if !(3..=16).contains(&n) || (1..n).any(|i| c[..i].iter().any(|x| x.v == c[i].v)) {
                     return None;
                 }
                 self.face(0);
@@ -609,7 +627,7 @@ impl ChunkParser<'_> {
                 let mut corners = std::mem::take(&mut self.scratch);
                 let mut record = self.record();
                 let read = face_corners(rest, counts, line, &mut corners, &mut record)
-                    .and_then(|skip| Ok(check_face(&mut corners, skip, line, &mut record)));
+                    .map(|skip| check_face(&mut corners, skip, line, &mut record));
                 self.scratch = corners;
                 match read? {
                     Ok(()) => self.face(line),

@@ -21,11 +21,11 @@ use crate::progress::Progress;
 use crate::scene::warnings::{WarningKind, Warnings};
 
 mod against_tobj;
+#[cfg(test)]
+mod against_tobj_tests;
 mod chunked;
 mod lex;
 mod mtl;
-#[cfg(test)]
-mod against_tobj_tests;
 #[cfg(test)]
 mod parallel_tests;
 #[cfg(test)]
@@ -340,10 +340,10 @@ fn resolve(
         .and_then(|i| u32::try_from(i).ok())
         .filter(|&i| i != Corner::NONE)
         .ok_or_else(|| {
-        Ok(format!(
-            "{what} index {x} is out of range ({count} defined before this line)"
-        ))
-    })
+            Ok(format!(
+                "{what} index {x} is out of range ({count} defined before this line)"
+            ))
+        })
 }
 
 /// One corner of a face: its position, texcoord and normal (0-based; [`Corner::NONE`]
@@ -416,8 +416,7 @@ fn corner(
     };
     Ok(Corner::new(
         resolve(v, counts[0], "vertex")?,
-        vt.map(|t| resolve(t, counts[1], "texcoord"))
-            .transpose()?,
+        vt.map(|t| resolve(t, counts[1], "texcoord")).transpose()?,
         vn.map(|t| resolve(t, counts[2], "normal")).transpose()?,
     ))
 }
@@ -438,7 +437,9 @@ fn face_corners(
         // `1/` and `1//` (some exporters write them): the vertex alone.
         let bare = r.trim_end_matches('/');
         if bare.len() < r.len() && !bare.is_empty() && !bare.contains('/') {
-            sink.warn(WarningKind::EmptyReferenceFields, line, &|| format!("{r:?}"));
+            sink.warn(WarningKind::EmptyReferenceFields, line, &|| {
+                format!("{r:?}")
+            });
         }
         let r = if bare.contains('/') || bare.is_empty() {
             r
@@ -855,7 +856,12 @@ impl Parsed<'_> {
                 .add(self.label, kind, None, || format!("object {:?}", g.name));
         }
         let at = |list: &[Vec2], i: Option<u32>| i.map_or(Vec2::ZERO, |i| list[i as usize]);
-        let texcoords = any_vt.then(|| corners.iter().map(|c| at(&self.texcoords, c.vt())).collect());
+        let texcoords = any_vt.then(|| {
+            corners
+                .iter()
+                .map(|c| at(&self.texcoords, c.vt()))
+                .collect()
+        });
         let mut mesh = Mesh {
             positions: corners
                 .iter()

@@ -24,7 +24,11 @@ fn same(text: &str, max: usize, dir: Option<&Path>, chunk_bytes: usize) {
             assert_eq!(a.parts, b.parts, "chunks of {chunk_bytes}: {text:?}");
         }
         (Err(a), Err(b)) => {
-            assert_eq!(a.to_string(), b.to_string(), "chunks of {chunk_bytes}: {text:?}");
+            assert_eq!(
+                a.to_string(),
+                b.to_string(),
+                "chunks of {chunk_bytes}: {text:?}"
+            );
         }
         (a, b) => panic!(
             "chunks of {chunk_bytes}: {:?} vs {:?} for {text:?}",
@@ -79,7 +83,9 @@ fn lenient_files_parse_the_same_in_chunks() {
     same_everywhere(&texts[6], 3, None);
     same_everywhere(&texts[6], 4, None);
     for name in ["bunny.obj", "crate.obj"] {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models").join(name);
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("assets/models")
+            .join(name);
         if let Ok(text) = std::fs::read_to_string(&path) {
             for chunk in [997, 10_000, 100_000] {
                 same(&text, 1_000_000, path.parent(), chunk);
@@ -91,11 +97,17 @@ fn lenient_files_parse_the_same_in_chunks() {
 #[test]
 fn material_libraries_are_replayed_in_file_order() {
     let dir = temp_dir("chunked-mtl");
-    std::fs::write(dir.join("a.mtl"), "newmtl red\nKd 1 0 0\nNi 1\nnewmtl\nKd 1 1 1\n").unwrap();
+    std::fs::write(
+        dir.join("a.mtl"),
+        "newmtl red\nKd 1 0 0\nNi 1\nnewmtl\nKd 1 1 1\n",
+    )
+    .unwrap();
     std::fs::write(dir.join("bad.mtl"), "newmtl x\nKd 1 1\n").unwrap();
     let v = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
     for text in [
-        format!("mtllib a.mtl\n{v}usemtl red\nf 1 2 3\nusemtl blue\nl 1 2\nf 1 3 4\nmtllib gone.mtl\n"),
+        format!(
+            "mtllib a.mtl\n{v}usemtl red\nf 1 2 3\nusemtl blue\nl 1 2\nf 1 3 4\nmtllib gone.mtl\n"
+        ),
         format!("{v}usemtl red\nf 1 2 3\nmtllib a.mtl\n"),
         format!("{v}f 1 2 3\nmtllib bad.mtl\nv 1 2\n"),
         format!("{v}f 1 2 3\nv 1 2\nmtllib bad.mtl\n"),
@@ -110,7 +122,9 @@ fn material_libraries_are_replayed_in_file_order() {
 fn generated(seed: u64, lines: usize, errors: bool) -> String {
     let mut s = seed;
     let mut next = move |n: u64| {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (s >> 33) % n
     };
     let mut out = String::new();
@@ -120,7 +134,11 @@ fn generated(seed: u64, lines: usize, errors: bool) -> String {
         let line = match r {
             0..=24 => {
                 nv += 1;
-                let (x, y, z) = (next(2000) as f64 / 7.0, next(2000) as f64 / 3.0, next(9) as f64);
+                let (x, y, z) = (
+                    next(2000) as f64 / 7.0,
+                    next(2000) as f64 / 3.0,
+                    next(9) as f64,
+                );
                 match next(12) {
                     0 => format!("v {x} {y} {z} 2"),
                     1 => format!("v {x} {y} {z} 0.5 0.25 1"),
@@ -135,7 +153,7 @@ fn generated(seed: u64, lines: usize, errors: bool) -> String {
                 nt += 1;
                 match next(6) {
                     0 => format!("vt {}", next(10) as f32 / 10.0),
-                    1 => format!("vt 0.5 0.25 1"),
+                    1 => "vt 0.5 0.25 1".to_owned(),
                     _ => format!("vt {} {}", next(10) as f32 / 10.0, next(10) as f32 / 9.0),
                 }
             }
@@ -170,7 +188,9 @@ fn generated(seed: u64, lines: usize, errors: bool) -> String {
                         1 => format!(" {a}/{b}"),
                         2 => format!(" {a}//{c}"),
                         3 => format!(" {a}/{b}/{c}"),
-                        _ => [format!(" {a}/"), format!(" {a}//"), format!(" {a}/{b}/{c}")][next(3) as usize].clone(),
+                        _ => [format!(" {a}/"), format!(" {a}//"), format!(" {a}/{b}/{c}")]
+                            [next(3) as usize]
+                            .clone(),
                     });
                 }
                 if next(10) == 0 {
@@ -182,8 +202,12 @@ fn generated(seed: u64, lines: usize, errors: bool) -> String {
             83..=85 => ["usemtl red", "usemtl", "usemtl blue"][next(3) as usize].into(),
             86 => "mtllib lib.mtl".into(),
             87..=88 => ["l 1 2", "p 1", "vp 0.5", "curv 0 1 1 2", "end"][next(5) as usize].into(),
-            89..=91 => ["s 1", "s off", "# comment", "", "   ", "\t#x", "bevel off"][next(7) as usize].into(),
-            _ if errors && next(40) == 0 => ["v 1 2", "f 1 x 2", "vt nan", "f 1/2/3/4 1 1"][next(4) as usize].into(),
+            89..=91 => ["s 1", "s off", "# comment", "", "   ", "\t#x", "bevel off"]
+                [next(7) as usize]
+                .into(),
+            _ if errors && next(40) == 0 => {
+                ["v 1 2", "f 1 x 2", "vt nan", "f 1/2/3/4 1 1"][next(4) as usize].into()
+            }
             _ => "f 1 2 3".into(),
         };
         out.push_str(&line);
@@ -218,6 +242,13 @@ fn large_texts_take_the_chunked_path() {
     }
     assert!(text.len() >= CHUNKED_FROM_BYTES);
     let a = load_obj_str("big.obj", &text, 1_000_000).unwrap();
-    let b = parse(Path::new("big.obj"), &text, 1_000_000, None, Warnings::default()).unwrap();
+    let b = parse(
+        Path::new("big.obj"),
+        &text,
+        1_000_000,
+        None,
+        Warnings::default(),
+    )
+    .unwrap();
     assert_eq!((a.parts, a.warnings), (b.parts, b.warnings));
 }

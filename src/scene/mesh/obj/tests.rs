@@ -198,7 +198,10 @@ fn faces_referencing_nothing_are_skipped_with_a_warning() {
         ("f 1/-9223372036854775808 2/1 3/1", "out of range"),
         ("f 1//6148914691236517207 2//1 3//1", "out of range"),
         ("f 1 2", "at least 3"),
-        ("f 1 2 1", "vertex 1 is used twice, which leaves fewer than 3"),
+        (
+            "f 1 2 1",
+            "vertex 1 is used twice, which leaves fewer than 3",
+        ),
     ] {
         let text = format!("{v}{face}\nf 3 2 1\n");
         let w = warnings_of(&text);
@@ -219,7 +222,12 @@ fn faces_referencing_nothing_are_skipped_with_a_warning() {
 fn repeated_corners_are_dropped_with_a_warning() {
     // tobj reads these; the repeated corner is dropped and the rest triangulated.
     let v = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
-    for face in ["f 1 2 2 3 4", "f 1 2 3 4 1", "f 1 2 3 2 4", "f 1/1 2/1 3/1 1/1 4/1"] {
+    for face in [
+        "f 1 2 2 3 4",
+        "f 1 2 3 4 1",
+        "f 1 2 3 2 4",
+        "f 1/1 2/1 3/1 1/1 4/1",
+    ] {
         let text = format!("{v}vt 0 0\n{face}\n");
         let m = one(&text);
         assert_eq!(m.triangle_count(), 2, "{face}");
@@ -230,7 +238,10 @@ fn repeated_corners_are_dropped_with_a_warning() {
     }
     let w = warnings_of(&format!("{v}f 1 2 2 3\nf 1 3 3 4\n"));
     let w = warning(&w, WarningKind::RepeatedCorner);
-    assert_eq!((w.count, w.first_line, &*w.detail), (2, Some(5), "vertex 2 is used twice"));
+    assert_eq!(
+        (w.count, w.first_line, &*w.detail),
+        (2, Some(5), "vertex 2 is used twice")
+    );
 }
 
 #[test]
@@ -244,8 +255,17 @@ fn a_sign_before_the_exponent_is_read_with_a_warning() {
     assert_eq!(m.normals[0], Vec3::new(0.0, 0.0, 0.1));
     let w = warnings_of(text);
     let w = warning(&w, WarningKind::SignBeforeExponent);
-    assert_eq!((w.count, w.first_line, &*w.detail), (4, Some(1), "\"2-E1\""));
-    for bad in ["v 3.1+e 0 0", "v 3.1e2+e2 0 0", "v +e2 0 0", "v 3.1+e2.5 0 0", "v 3.1++e2 0 0"] {
+    assert_eq!(
+        (w.count, w.first_line, &*w.detail),
+        (4, Some(1), "\"2-E1\"")
+    );
+    for bad in [
+        "v 3.1+e 0 0",
+        "v 3.1e2+e2 0 0",
+        "v +e2 0 0",
+        "v 3.1+e2.5 0 0",
+        "v 3.1++e2 0 0",
+    ] {
         let msg = str_err(&format!("{bad}\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));
         assert!(msg.contains("not a number"), "{bad}: {msg}");
     }
