@@ -85,9 +85,15 @@ pub(crate) fn load_obj(path: &Path, max_triangles: usize) -> Result<MeshFile> {
 /// anywhere on a line. Numbers are Rust's `f64` syntax (`1e-5`, `-.5`, `+1`, `1.`).
 /// Smoothing groups and free-form geometry are ignored.
 ///
+/// Texts of [`CHUNKED_FROM_BYTES`] and more are parsed in chunks on all cores
+/// ([`chunked`]), with the same result as the single-threaded parser that reads smaller
+/// ones; a progress bar shows on a terminal when it takes over a second.
+///
 /// Accepted with a warning (see [`WarningKind`]): text in Latin-1/Windows-1252 or UTF-16
-/// with a byte order mark; `l` and `p`; faces with an index out of range, a repeated
-/// index or fewer than 3 corners (skipped); parts where only some corners have `vt`/`vn`
+/// with a byte order mark; `l` and `p`; numbers with the exponent's sign before the `e`
+/// (`3.1+e2`, read as `3.1e+2`); polygons that use a vertex twice (the repeated corners
+/// dropped, the rest triangulated); faces with an index out of range or fewer than 3
+/// distinct corners (skipped); parts where only some corners have `vt`/`vn`
 /// or only some vertices a colour; a missing or unreadable `mtllib`, one after the first
 /// face, a `usemtl` naming no known material (the default material); the MTL quirks of
 /// [`mtl`].
