@@ -83,8 +83,10 @@ impl Progress {
     }
 
     fn make_bar(&self) -> ProgressBar {
-        let bar =
-            ProgressBar::with_draw_target(Some(self.total), ProgressDrawTarget::stderr_with_hz(10));
+        let bar = ProgressBar::with_draw_target(
+            Some(self.total),
+            ProgressDrawTarget::stderr_with_hz(10),
+        );
         let style = ProgressStyle::with_template(
             "{msg} [{bar:30}] {bytes}/{total_bytes} ({bytes_per_sec}, {eta} left)",
         )
