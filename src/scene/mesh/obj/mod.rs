@@ -32,6 +32,9 @@ mod parallel_tests;
 mod tests;
 
 pub(crate) use mtl::ObjMaterial;
+/// For `bench --suite meshes` (re-exported by `scene::mesh` where the bench needs it).
+#[allow(unused_imports)]
+pub(crate) use against_tobj::time_against_tobj;
 
 /// One part of a mesh file: a mesh and the material its faces use.
 #[derive(Debug, Clone, PartialEq)]
