@@ -142,6 +142,7 @@ fn meshes(args: &BenchArgs) -> Result<()> {
             .up_to
             .unwrap_or(if args.quick { 1_000_000 } else { 10_000_000 }),
         texture_size: args.texture_size,
+        targets_only: false,
     };
     print!("{}", lab::meshes::meshes_suite(&config)?);
     println!(

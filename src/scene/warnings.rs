@@ -58,6 +58,12 @@ pub enum WarningKind {
     FacetNormalDisagrees,
     /// A PLY magic line in another letter case (`PLY`): read as `ply`.
     PlyMagicCase,
+    /// A polygon that uses a vertex more than once: the repeated corners are dropped and
+    /// the rest triangulated.
+    RepeatedCorner,
+    /// A number that writes its exponent's sign before the `e` (`3.1+e2`): read as
+    /// `3.1e+2`, as assimp does.
+    SignBeforeExponent,
 }
 
 impl WarningKind {
@@ -103,6 +109,12 @@ impl WarningKind {
                  normal is used"
             }
             WarningKind::PlyMagicCase => "PLY magic line not in lower case; read as `ply`",
+            WarningKind::RepeatedCorner => {
+                "polygons using a vertex twice; the repeated corners dropped"
+            }
+            WarningKind::SignBeforeExponent => {
+                "numbers with the exponent's sign before the e (3.1+e2) read as 3.1e+2"
+            }
         }
     }
 }

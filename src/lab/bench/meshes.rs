@@ -50,6 +50,9 @@ pub(crate) struct MeshesConfig {
     pub up_to: usize,
     /// Texture size of the SketchUp-like model, pixels square.
     pub texture_size: u32,
+    /// Only the models the targets name: the largest sphere size up to `up_to`
+    /// (the 2M one) and the SketchUp-like model (`bench --suite targets`).
+    pub targets_only: bool,
 }
 
 /// One measured model file.
@@ -93,6 +96,8 @@ pub(crate) struct Row {
     pub ours: Summary,
     /// tobj's load, ms (OBJ only).
     pub tobj: Option<std::result::Result<f64, String>>,
+    /// Our OBJ parser in this process, in the same rounds as tobj, ms (OBJ only).
+    pub ours_parse: Option<f64>,
     /// f3d end to end (`None`: f3d not run).
     pub f3d: Option<Summary>,
 }
@@ -259,22 +264,11 @@ fn run_child(
     }
 }
 
-/// tobj's load of the OBJ at `path` (single index, triangulated; its MTL read, no
-/// textures): the time and its triangle count. The one place tobj is called, to point at
-/// `scene::mesh::obj::against_tobj::time_against_tobj` once the OBJ parser has it.
-fn tobj_load(path: &Path) -> Result<(Duration, usize)> {
-    let start = Instant::now();
-    let options = tobj::LoadOptions {
-        single_index: true,
-        triangulate: true,
-        ..Default::default()
-    };
-    let (models, _materials) = tobj::load_obj(path, &options)
-        .map_err(|e| Error::invalid("tobj", format!("{}: {e}", path.display())))?;
-    let triangles = models.iter().map(|m| m.mesh.indices.len() / 3).sum();
-    let time = start.elapsed();
-    drop(models);
-    Ok((time, triangles))
+/// Our OBJ parser and tobj's load of the OBJ at `path`, one after the other in this process
+/// ([`crate::scene::mesh::time_against_tobj`]: tobj single index, triangulated, f64; its
+/// MTL read, no textures): the two times and the triangle count they agree on.
+fn tobj_load(path: &Path) -> Result<(Duration, Duration, usize)> {
+    crate::scene::mesh::time_against_tobj(path, 1)
 }
 
 /// The first directory of `PATH` holding an executable `name`.
@@ -339,6 +333,27 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
 /// The suite: generates the models into `OUT/models`, measures, writes `meshes.md`,
 /// `meshes.csv` and `meshes.png` into OUT; returns the Markdown.
 pub(crate) fn meshes_suite(config: &MeshesConfig) -> Result<String> {
+    Ok(run(config)?.0)
+}
+
+/// The target rows alone (`bench --suite targets`): the 2M-triangle sphere in each
+/// format (100k with `quick`) and the SketchUp-like model, with f3d where it can run.
+pub(crate) fn target_rows(out: &Path, quick: bool) -> Result<Vec<TargetRow>> {
+    let config = MeshesConfig {
+        out: out.join("meshes-targets"),
+        runs: if quick { 1 } else { 3 },
+        up_to: if quick { 100_000 } else { 2_000_000 },
+        texture_size: 1024,
+        targets_only: true,
+    };
+    let rows = run(&config)?.1;
+    // The models are big (hundreds of MB): not kept.
+    let _ = std::fs::remove_dir_all(config.out.join("models"));
+    Ok(targets(&rows))
+}
+
+/// Generates and measures the models; the report and the rows.
+fn run(config: &MeshesConfig) -> Result<(String, Vec<Row>)> {
     let out = &config.out;
     let (models_dir, renders, logs) = (out.join("models"), out.join("renders"), out.join("logs"));
     for d in [&models_dir, &renders, &logs] {
@@ -370,7 +385,7 @@ pub(crate) fn meshes_suite(config: &MeshesConfig) -> Result<String> {
     write_file(out, "meshes.csv", &csv(&rows))?;
     plot_rows(&rows, &out.join("meshes.png"))?;
     write_file(out, "meshes.md", &md)?;
-    Ok(md)
+    Ok((md, rows))
 }
 
 fn loadavg() -> String {
@@ -382,7 +397,17 @@ fn loadavg() -> String {
 /// Writes every model; returns them smallest first, the SketchUp-like one last.
 fn generate(config: &MeshesConfig, dir: &Path) -> Result<Vec<Model>> {
     let mut models = Vec::new();
-    for &n in SIZES.iter().filter(|&&n| n <= config.up_to) {
+    let sizes: Vec<usize> = SIZES
+        .iter()
+        .copied()
+        .filter(|&n| n <= config.up_to)
+        .collect();
+    let sizes = if config.targets_only {
+        sizes.last().copied().into_iter().collect()
+    } else {
+        sizes
+    };
+    for n in sizes {
         let grid = SphereGrid::for_triangles(n);
         for format in Format::ALL {
             let path = dir.join(format!("sphere-{}.{}", short_count(n), format.ext()));
@@ -453,6 +478,7 @@ fn measure(
         .map_or_else(|| "model".into(), |s| s.to_string_lossy().into_owned());
     let tag = format!("{stem}-{}", model.format.ext());
     let (mut ours, mut tobj, mut theirs) = (Vec::new(), Vec::new(), Vec::new());
+    let mut parse = Vec::new();
     for round in 0..runs.max(1) {
         eprintln!("meshes: {tag} round {}/{}", round + 1, runs.max(1));
         let png = renders.join(format!("ours-{tag}.png"));
@@ -475,8 +501,11 @@ fn measure(
         }));
         if model.format == Format::Obj {
             tobj.push(match tobj_load(&model.path) {
-                Ok((t, n)) if n == model.triangles => Ok(super::ms(t)),
-                Ok((_, n)) => Err(format!("tobj read {n} triangles")),
+                Ok((o, t, n)) if n == model.triangles => {
+                    parse.push(super::ms(o));
+                    Ok(super::ms(t))
+                }
+                Ok((_, _, n)) => Err(format!("tobj read {n} triangles")),
                 Err(e) => Err(e.to_string()),
             });
         }
@@ -515,6 +544,7 @@ fn measure(
         model: model.clone(),
         ours: summarize(&ours),
         tobj,
+        ours_parse: median(parse),
         f3d: f3d.map(|_| summarize(&theirs)),
     }
 }
@@ -551,6 +581,7 @@ pub(crate) fn table(rows: &[Row]) -> String {
         ("peak MiB", Align::Right),
         ("total ms / M tri", Align::Right),
         ("load ms / M tri", Align::Right),
+        ("ours parse ms (in process)", Align::Right),
         ("tobj load ms", Align::Right),
         ("f3d ms (wall)", Align::Right),
         ("f3d peak MiB", Align::Right),
@@ -594,6 +625,7 @@ pub(crate) fn table(rows: &[Row]) -> String {
                 ]);
             }
         }
+        cells.push(cell(r.ours_parse));
         cells.push(match &r.tobj {
             None => "-".into(),
             Some(Ok(t)) => cell(Some(*t)),
@@ -1063,6 +1095,7 @@ mod tests {
                 model: model(Format::Ply, 2_000_000),
                 ours: Ok(run(1000.0, 500.0)),
                 tobj: None,
+                ours_parse: None,
                 f3d: Some(Ok(Run {
                     wall: 4000.0,
                     peak_mib: 900.0,
@@ -1073,6 +1106,7 @@ mod tests {
                 model: model(Format::Obj, 2_000_000),
                 ours: Err("killed over 100 MiB".into()),
                 tobj: Some(Ok(321.0)),
+                ours_parse: Some(160.0),
                 f3d: Some(Err("f3d wrote no PNG".into())),
             },
         ];
@@ -1107,6 +1141,7 @@ mod tests {
             model: model(Format::Stl, n),
             ours: Ok(run(wall, wall / 2.0)),
             tobj: None,
+            ours_parse: None,
             f3d: None,
         })
         .collect();

@@ -665,12 +665,19 @@ mod tests {
             assert_eq!(file.parts.len(), 1, "{format}");
             let mesh = &file.parts[0].mesh;
             assert_eq!(mesh.triangle_count(), s.triangles(), "{format}");
-            // STL has three corners a triangle; the others share the grid's vertices.
-            let vertices = match format {
-                Format::Stl => 3 * s.triangles(),
-                _ => s.vertices(),
-            };
-            assert_eq!(mesh.positions.len(), vertices, "{format}");
+            // STL has three corners a triangle, of which the loader welds those equal in
+            // position and facet normal (the two triangles of a grid quad share its normal);
+            // the others share the grid's vertices.
+            match format {
+                Format::Stl => {
+                    let n = mesh.positions.len();
+                    assert!(
+                        (s.vertices()..=3 * s.triangles()).contains(&n),
+                        "STL: {n} vertices"
+                    );
+                }
+                _ => assert_eq!(mesh.positions.len(), s.vertices(), "{format}"),
+            }
             assert!(file.warnings.is_empty(), "{format}: {:?}", file.warnings);
             let (lo, hi) = mesh.bounds();
             assert!(

@@ -518,6 +518,8 @@ pub(crate) fn targets_suite(
     let exe = std::env::current_exe().map_err(|e| crate::Error::io("the running program", e))?;
     rows.push(throughput::batch_target(&exe, quick)?);
     rows.push(fixed::target(renderer, size, quick)?);
+    // The big-model rows: each model a `render` process, f3d beside it under Xvfb.
+    rows.extend(meshes::target_rows(out, quick)?);
     let t = target_table(&rows);
     let note = "The turntable's speed-up is bounded on 2 cores: llvmpipe renders on both, so \
          when it keeps both busy the pipelined loop can only add the encoders' work to the \

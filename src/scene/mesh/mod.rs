@@ -22,7 +22,7 @@ mod weld;
 
 #[cfg(test)]
 pub(crate) use obj::load_obj;
-pub(crate) use obj::{MeshPart, ObjMaterial, load_obj_str};
+pub(crate) use obj::{MeshPart, ObjMaterial, load_obj_str, time_against_tobj};
 
 pub(crate) use crate::scene::MeshNormals;
 
