@@ -1115,11 +1115,11 @@ mod tests {
         assert!(lines[0].starts_with("| model | format | triangles | load ms |"));
         assert_eq!(
             lines[2],
-            "| sphere | PLY | 2,000,000 | 500 | 1 | 2 | 1000 | 100 | 500 | 250 | - | 4000 | 900 | 0.25 |"
+            "| sphere | PLY | 2,000,000 | 500 | 1 | 2 | 1000 | 100 | 500 | 250 | - | - | 4000 | 900 | 0.25 |"
         );
         assert_eq!(
             lines[3],
-            "| sphere | OBJ | 2,000,000 | failed [1] | - | - | - | - | - | - | 321 | failed [2] | - | - |"
+            "| sphere | OBJ | 2,000,000 | failed [1] | - | - | - | - | - | - | 160 | 321 | failed [2] | - | - |"
         );
         assert_eq!(lines[5], "[1] killed over 100 MiB");
         assert_eq!(lines[6], "[2] f3d wrote no PNG");
