@@ -1,7 +1,8 @@
 //! Whether a mesh is closed: from its shape where that says, else from its edges. Back-face
 //! culling needs it (the inside of an open mesh can show).
 
-use rustc_hash::FxHashMap;
+use glam::Vec3;
+use rayon::prelude::*;
 use std::sync::Arc;
 
 use crate::scene::Shape;
@@ -22,71 +23,160 @@ pub(crate) fn shape_is_closed(shape: &Shape) -> Option<bool> {
 /// Whether `mesh` is closed and consistently wound: with vertices at the same position
 /// welded (seams and split normals do not open a mesh), every directed edge `a -> b` of a
 /// triangle occurs exactly once, and so does `b -> a`. Degenerate triangles (two welded
-/// corners) are ignored. An empty mesh is not closed.
+/// corners) are ignored. An empty mesh is not closed, nor is one with an index out of
+/// range.
+///
+/// Linear, and at about the speed of the memory traffic: the positions are welded by an
+/// open-addressing table of 8-byte slots (the keys apart, in first-seen order, so that
+/// the welded ids follow the mesh's own order and the later phases keep its locality);
+/// each welded vertex's corners are gathered by a counting sort as `(next, prev)` pairs;
+/// then each vertex is checked on its own corners alone (in parallel): its `next`s are
+/// distinct and each is among its `prev`s. That is the edge condition: a corner of `a`
+/// with next `b` is the edge `a -> b`, and `b` among `a`'s prevs is the edge `b -> a`.
 pub(crate) fn is_closed(mesh: &Mesh) -> bool {
-    let mut ids: FxHashMap<[u32; 3], u32> =
-        FxHashMap::with_capacity_and_hasher(mesh.positions.len(), Default::default());
-    let weld: Vec<u32> = mesh
-        .positions
-        .iter()
-        .map(|p| {
-            // + 0.0 turns -0.0 into 0.0, so that both weld.
-            let key = [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits());
-            let next = ids.len() as u32;
-            *ids.entry(key).or_insert(next)
-        })
-        .collect();
-    let welded = ids.len();
-    drop(ids);
-    // The triangles over welded vertices, degenerate ones (two welded corners) left out.
-    let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(mesh.indices.len() / 3);
-    for t in mesh.indices.chunks_exact(3) {
-        let v = [0, 1, 2].map(|k| weld.get(t[k] as usize).copied());
-        let [Some(a), Some(b), Some(c)] = v else {
+    let indices = &mesh.indices[..mesh.indices.len() / 3 * 3];
+    if indices.is_empty() {
+        return false;
+    }
+    // For a closed mesh the welded vertices are about half the triangles (Euler), whether
+    // the file shares vertices or not: the table's first guess (it grows past it).
+    let expected = (indices.len() / 6 + 16).min(mesh.positions.len());
+    let (weld, welded) = weld_positions(&mesh.positions, expected);
+    // Each welded vertex's corners, by a counting sort: `start[a]..start[a + 1]`.
+    let mut start = vec![0u32; welded + 1];
+    let mut kept = 0usize;
+    for t in indices.chunks_exact(3) {
+        let (Some(&a), Some(&b), Some(&c)) = (
+            weld.get(t[0] as usize),
+            weld.get(t[1] as usize),
+            weld.get(t[2] as usize),
+        ) else {
             return false;
         };
         if a != b && b != c && a != c {
-            triangles.push([a, b, c]);
-        }
-    }
-    drop(weld);
-    if triangles.is_empty() {
-        return false;
-    }
-    // Closed and consistently wound exactly when every directed edge a -> b occurs once
-    // and so does b -> a: then the reversed edges are the edges. The edges leaving each
-    // vertex, by a counting sort (linear): `start[a]..start[a + 1]` in `to`.
-    let mut start = vec![0u32; welded + 1];
-    for t in &triangles {
-        for &a in t {
+            kept += 1;
             start[a as usize + 1] += 1;
+            start[b as usize + 1] += 1;
+            start[c as usize + 1] += 1;
         }
+    }
+    if kept == 0 {
+        return false;
     }
     for i in 0..welded {
         start[i + 1] += start[i];
     }
+    // `(next, prev)` per corner, its vertex's corners together.
+    let mut corners = vec![[0u32; 2]; 3 * kept];
     let mut fill = start.clone();
-    let mut to = vec![0u32; 3 * triangles.len()];
-    for &[a, b, c] in &triangles {
-        for (x, y) in [(a, b), (b, c), (c, a)] {
-            let slot = &mut fill[x as usize];
-            to[*slot as usize] = y;
-            *slot += 1;
+    for t in indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| weld[t[k] as usize]);
+        if a != b && b != c && a != c {
+            for (x, next, prev) in [(a, b, c), (b, c, a), (c, a, b)] {
+                let slot = &mut fill[x as usize];
+                corners[*slot as usize] = [next, prev];
+                *slot += 1;
+            }
         }
     }
     drop(fill);
-    drop(triangles);
-    // Each vertex's targets sorted (its own short run of `to`), so a repeat is a neighbour
-    // and a lookup a binary search, however large one vertex's fan.
-    for a in 0..welded {
-        to[start[a] as usize..start[a + 1] as usize].sort_unstable();
+    drop(weld);
+    (0..welded)
+        .into_par_iter()
+        .with_min_len(1 << 12)
+        .try_for_each_init(
+            || (Vec::new(), Vec::new()),
+            |scratch, a| {
+                let run = &corners[start[a] as usize..start[a + 1] as usize];
+                if vertex_closed(run, scratch) {
+                    Ok(())
+                } else {
+                    Err(())
+                }
+            },
+        )
+        .is_ok()
+}
+
+/// Whether the corners of one vertex `(next, prev)` close it: the nexts are distinct and
+/// each is among the prevs (there are as many prevs as nexts, so they are then the same
+/// set). Small fans compare pairwise; large ones (a pole) sort into `scratch`.
+fn vertex_closed(run: &[[u32; 2]], scratch: &mut (Vec<u32>, Vec<u32>)) -> bool {
+    if run.len() <= 16 {
+        return run.iter().enumerate().all(|(i, &[b, _])| {
+            run[..i].iter().all(|&[x, _]| x != b) && run.iter().any(|&[_, p]| p == b)
+        });
     }
-    let out = |a: u32| &to[start[a as usize] as usize..start[a as usize + 1] as usize];
-    (0..welded as u32).all(|a| {
-        let edges = out(a);
-        edges.windows(2).all(|w| w[0] != w[1])
-            && edges.iter().all(|&b| out(b).binary_search(&a).is_ok())
-    })
+    let (nexts, prevs) = scratch;
+    nexts.clear();
+    prevs.clear();
+    nexts.extend(run.iter().map(|c| c[0]));
+    prevs.extend(run.iter().map(|c| c[1]));
+    nexts.sort_unstable();
+    prevs.sort_unstable();
+    nexts == prevs && nexts.windows(2).all(|w| w[0] != w[1])
+}
+
+/// The bits of a position as a weld key: equal exactly when the coordinates are (`-0.0`
+/// taken as `+0.0`).
+fn position_key(p: Vec3) -> [u32; 3] {
+    // + 0.0 turns -0.0 into 0.0, so that both weld.
+    [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits())
+}
+
+/// A 64-bit mix of a key (multiply-xorshift, as in `mesh::weld`).
+fn key_hash(k: [u32; 3]) -> u64 {
+    const M: u64 = 0xD6E8_FEB8_6659_FD93;
+    let mut h =
+        (0x9E37_79B9_7F4A_7C15 ^ (u64::from(k[0]) | (u64::from(k[1]) << 32))).wrapping_mul(M);
+    h ^= h >> 32;
+    h = (h ^ u64::from(k[2])).wrapping_mul(M);
+    h ^ (h >> 32)
+}
+
+/// Per position, the id of its distinct position (ids in first-seen order), and how many
+/// there are. An open-addressing table (linear probing, load at most 1/2) of slots
+/// `tag << 32 | id + 1` (0 is empty), sized for `expected` distinct positions and grown
+/// past them; the keys apart, by id, so a slot is 8 bytes and a key is read only when its
+/// 32-bit tag matches.
+fn weld_positions(positions: &[Vec3], expected: usize) -> (Vec<u32>, usize) {
+    let mut slots = vec![0u64; (expected.max(8) * 2).next_power_of_two()];
+    let mut mask = slots.len() - 1;
+    let mut keys: Vec<[u32; 3]> = Vec::with_capacity(expected);
+    let mut ids = Vec::with_capacity(positions.len());
+    for &p in positions {
+        let k = position_key(p);
+        let h = key_hash(k);
+        let tag = h >> 32;
+        let mut s = h as usize & mask;
+        let id = loop {
+            let slot = slots[s];
+            if slot == 0 {
+                let id = keys.len() as u32;
+                keys.push(k);
+                slots[s] = tag << 32 | u64::from(id + 1);
+                if keys.len() * 2 > slots.len() {
+                    slots = vec![0u64; slots.len() * 2];
+                    mask = slots.len() - 1;
+                    for (i, &k) in keys.iter().enumerate() {
+                        let h = key_hash(k);
+                        let mut s = h as usize & mask;
+                        while slots[s] != 0 {
+                            s = (s + 1) & mask;
+                        }
+                        slots[s] = (h >> 32) << 32 | (i as u64 + 1);
+                    }
+                }
+                break id;
+            }
+            if slot >> 32 == tag && keys[(slot as u32 - 1) as usize] == k {
+                break slot as u32 - 1;
+            }
+            s = (s + 1) & mask;
+        };
+        ids.push(id);
+    }
+    (ids, keys.len())
 }
 
 /// Per loaded object of `scene`, whether its mesh is closed, as back-face culling takes
@@ -124,6 +214,7 @@ pub(crate) fn closed_objects(
 mod tests {
     use super::*;
     use crate::scene::mesh::{cube, plane, sphere, torus};
+    use glam::Vec2;
 
     #[test]
     fn primitives_closed_or_open_as_the_shape_says() {
@@ -185,5 +276,280 @@ mod tests {
             [true, false, true, true, false]
         );
         assert_eq!(asked.get(), 3);
+    }
+    /// The implementation before the linear one (FxHashMap weld, per-vertex sorted runs,
+    /// reverse edges by binary search): the oracle the tests compare against.
+    fn is_closed_oracle(mesh: &Mesh) -> bool {
+        use rustc_hash::FxHashMap;
+        let mut ids: FxHashMap<[u32; 3], u32> =
+            FxHashMap::with_capacity_and_hasher(mesh.positions.len(), Default::default());
+        let weld: Vec<u32> = mesh
+            .positions
+            .iter()
+            .map(|p| {
+                let key = [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits());
+                let next = ids.len() as u32;
+                *ids.entry(key).or_insert(next)
+            })
+            .collect();
+        let welded = ids.len();
+        drop(ids);
+        let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(mesh.indices.len() / 3);
+        for t in mesh.indices.chunks_exact(3) {
+            let v = [0, 1, 2].map(|k| weld.get(t[k] as usize).copied());
+            let [Some(a), Some(b), Some(c)] = v else {
+                return false;
+            };
+            if a != b && b != c && a != c {
+                triangles.push([a, b, c]);
+            }
+        }
+        drop(weld);
+        if triangles.is_empty() {
+            return false;
+        }
+        let mut start = vec![0u32; welded + 1];
+        for t in &triangles {
+            for &a in t {
+                start[a as usize + 1] += 1;
+            }
+        }
+        for i in 0..welded {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut to = vec![0u32; 3 * triangles.len()];
+        for &[a, b, c] in &triangles {
+            for (x, y) in [(a, b), (b, c), (c, a)] {
+                let slot = &mut fill[x as usize];
+                to[*slot as usize] = y;
+                *slot += 1;
+            }
+        }
+        drop(fill);
+        drop(triangles);
+        for a in 0..welded {
+            to[start[a] as usize..start[a + 1] as usize].sort_unstable();
+        }
+        let out = |a: u32| &to[start[a as usize] as usize..start[a as usize + 1] as usize];
+        (0..welded as u32).all(|a| {
+            let edges = out(a);
+            edges.windows(2).all(|w| w[0] != w[1])
+                && edges.iter().all(|&b| out(b).binary_search(&a).is_ok())
+        })
+    }
+
+    /// `is_closed` and the oracle agree on `mesh`, and say `expect`.
+    fn check(mesh: &Mesh, expect: bool, what: &str) {
+        assert_eq!(is_closed_oracle(mesh), expect, "oracle: {what}");
+        assert_eq!(is_closed(mesh), expect, "{what}");
+    }
+
+    /// A mesh of `positions` and `indices` (normals zero).
+    fn mesh_of(positions: Vec<Vec3>, indices: Vec<u32>) -> Mesh {
+        Mesh {
+            normals: vec![Vec3::ZERO; positions.len()],
+            positions,
+            indices,
+            ..Mesh::default()
+        }
+    }
+
+    #[test]
+    fn agrees_with_the_oracle_on_primitives_and_broken_ones() {
+        let closed = [
+            ("sphere", sphere(16, 8).unwrap()),
+            ("small sphere", sphere(3, 2).unwrap()),
+            ("cube", cube()),
+            ("torus", torus(1.0, 0.3, 12, 6).unwrap()),
+        ];
+        for (what, m) in &closed {
+            check(m, true, what);
+            check(&m.flat_shaded(), true, &format!("{what}, flat shaded"));
+        }
+        check(&plane(4).unwrap(), false, "plane");
+        check(
+            &plane(4).unwrap().flat_shaded(),
+            false,
+            "plane, flat shaded",
+        );
+        for (what, m) in &closed {
+            let mut removed = m.clone();
+            removed.indices.drain(3..6);
+            check(&removed, false, &format!("{what}, one triangle removed"));
+            let mut flipped = m.clone();
+            flipped.indices.swap(3, 4);
+            check(&flipped, false, &format!("{what}, one triangle flipped"));
+            let mut doubled = m.clone();
+            doubled.indices.extend_from_within(0..3);
+            check(&doubled, false, &format!("{what}, a triangle twice"));
+            let mut out_of_range = m.clone();
+            out_of_range.indices[4] = m.positions.len() as u32;
+            check(
+                &out_of_range,
+                false,
+                &format!("{what}, an index out of range"),
+            );
+            // Degenerate triangles (two corners welded, or one index twice) change nothing.
+            let mut degenerate = m.clone();
+            let [a, b] = [degenerate.indices[0], degenerate.indices[1]];
+            degenerate.indices.extend([a, a, b, b, a, b]);
+            degenerate.positions.push(m.positions[a as usize]);
+            degenerate.normals.push(Vec3::ZERO);
+            if let Some(t) = degenerate.texcoords.as_mut() {
+                t.push(Vec2::ZERO);
+            }
+            let twin = m.positions.len() as u32;
+            degenerate.indices.extend([a, twin, b]);
+            check(
+                &degenerate,
+                true,
+                &format!("{what}, with degenerate triangles"),
+            );
+            // Two copies apart are closed; two on top of each other weld into doubled edges.
+            for (shift, expect) in [(Vec3::splat(10.0), true), (Vec3::ZERO, false)] {
+                let mut two = m.clone();
+                let n = m.positions.len() as u32;
+                two.positions.extend(m.positions.iter().map(|&p| p + shift));
+                two.normals.extend_from_within(..);
+                if let Some(t) = two.texcoords.as_mut() {
+                    t.extend_from_within(..);
+                }
+                two.indices.extend(m.indices.iter().map(|&i| i + n));
+                check(&two, expect, &format!("{what}, twice, shifted by {shift}"));
+            }
+        }
+        check(&Mesh::default(), false, "empty");
+        let mut only_degenerate = cube();
+        only_degenerate.indices = vec![0, 0, 1, 2, 2, 2];
+        check(&only_degenerate, false, "only degenerate triangles");
+        let mut out_of_range = cube();
+        out_of_range.indices = vec![0, 1, 99];
+        check(&out_of_range, false, "one triangle, out of range");
+    }
+
+    #[test]
+    fn non_manifold_edges_and_signed_zeros() {
+        // A tetrahedron is closed; a third triangle on one of its edges is not.
+        let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z];
+        let tet = vec![0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3];
+        check(&mesh_of(p.clone(), tet.clone()), true, "tetrahedron");
+        let mut fin = p.clone();
+        fin.push(Vec3::new(1.0, 1.0, 1.0));
+        let mut fin_indices = tet.clone();
+        fin_indices.extend([0, 1, 4]);
+        check(
+            &mesh_of(fin, fin_indices),
+            false,
+            "three triangles on one edge",
+        );
+        // Two tetrahedra sharing the edge 0-1 (four triangles on it, each direction twice).
+        let mut two = p.clone();
+        two.extend([Vec3::new(0.0, -1.0, 0.0), Vec3::new(0.0, 0.0, -1.0)]);
+        let mut two_indices = tet.clone();
+        two_indices.extend([0, 4, 1, 0, 1, 5, 0, 5, 4, 1, 4, 5]);
+        check(
+            &mesh_of(two, two_indices),
+            false,
+            "two tetrahedra on one edge",
+        );
+        // -0.0 and 0.0 weld: the tetrahedron again with a copy of its corners whose zeros
+        // are -0.0, the triangles taking their corners from either copy in turn.
+        let mut split = p.clone();
+        split.extend(
+            p.iter()
+                .map(|&v| Vec3::select(v.cmpeq(Vec3::ZERO), -Vec3::ZERO, v)),
+        );
+        assert!(split[4..].iter().any(|v| v.x.is_sign_negative()));
+        let mixed: Vec<u32> = (0..tet.len())
+            .map(|i| tet[i] + 4 * (i as u32 % 2))
+            .collect();
+        check(
+            &mesh_of(split.clone(), mixed.clone()),
+            true,
+            "signed zeros weld",
+        );
+        // Without the weld it would be open: the split corners at other positions.
+        split[4..].iter_mut().for_each(|v| *v += Vec3::splat(5.0));
+        check(&mesh_of(split, mixed), false, "the copy apart");
+    }
+
+    /// Small random meshes over few distinct positions (so that corners weld, and -0.0
+    /// meets 0.0), and mutations of closed ones: the same answer as the oracle.
+    mod random {
+        use super::*;
+        use proptest::prelude::*;
+
+        fn coord() -> impl Strategy<Value = f32> {
+            prop_oneof![Just(0.0f32), Just(-0.0f32), Just(1.0f32), Just(2.0f32)]
+        }
+
+        proptest! {
+            #[test]
+            fn random_meshes_agree_with_the_oracle(
+                positions in prop::collection::vec((coord(), coord(), coord()), 1..12),
+                indices in prop::collection::vec(0u32..13, 0..40),
+            ) {
+                let positions: Vec<Vec3> =
+                    positions.into_iter().map(|(x, y, z)| Vec3::new(x, y, z)).collect();
+                let m = mesh_of(positions, indices);
+                prop_assert_eq!(is_closed(&m), is_closed_oracle(&m));
+            }
+
+            #[test]
+            fn mutated_closed_meshes_agree_with_the_oracle(
+                which in 0usize..4,
+                flat in any::<bool>(),
+                edits in prop::collection::vec((0usize..4, any::<prop::sample::Index>(),
+                    any::<prop::sample::Index>()), 0..4),
+            ) {
+                let m = [sphere(6, 4).unwrap(), cube(), torus(1.0, 0.4, 5, 4).unwrap(),
+                    sphere(3, 2).unwrap()][which].clone();
+                let mut m = if flat { m.flat_shaded() } else { m };
+                for (kind, i, j) in edits {
+                    let t = m.indices.len() / 3;
+                    if t == 0 {
+                        break;
+                    }
+                    let (ti, tj) = (i.index(t), j.index(t));
+                    match kind {
+                        0 => { m.indices.drain(3 * ti..3 * ti + 3); }
+                        1 => m.indices.swap(3 * ti, 3 * ti + 1),
+                        2 => m.indices.extend_from_within(3 * ti..3 * ti + 3),
+                        _ => m.indices[3 * ti + j.index(3)] = m.indices[3 * tj],
+                    }
+                }
+                prop_assert_eq!(is_closed(&m), is_closed_oracle(&m));
+            }
+        }
+    }
+
+    /// `cargo test --release --lib -- --ignored closed_mesh_timings --nocapture`: the old
+    /// and the new test on a 2,000,000-triangle UV sphere, indexed (as a PLY gives it) and
+    /// unwelded (as an STL does), best of a few runs each, in one process.
+    #[test]
+    #[ignore]
+    fn closed_mesh_timings() {
+        let indexed = sphere(1000, 1001).unwrap();
+        let unwelded = indexed.flat_shaded();
+        for (what, m) in [("indexed", &indexed), ("unwelded", &unwelded)] {
+            let best = |f: &dyn Fn(&Mesh) -> bool| {
+                (0..5)
+                    .map(|_| {
+                        let t = std::time::Instant::now();
+                        assert!(f(m));
+                        t.elapsed()
+                    })
+                    .min()
+                    .unwrap()
+            };
+            let (old, new) = (best(&is_closed_oracle), best(&is_closed));
+            println!(
+                "{what}: {} triangles, {} vertices: old {old:.1?}, new {new:.1?} ({:.1}x)",
+                m.triangle_count(),
+                m.positions.len(),
+                old.as_secs_f64() / new.as_secs_f64()
+            );
+        }
     }
 }
