@@ -4,6 +4,8 @@
 use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::Arc;
+use std::sync::atomic::AtomicU64;
+use std::sync::atomic::Ordering::Relaxed;
 
 use crate::scene::Shape;
 use crate::scene::load::LoadedScene;
@@ -28,11 +30,17 @@ pub(crate) fn shape_is_closed(shape: &Shape) -> Option<bool> {
 ///
 /// Linear, and at about the speed of the memory traffic: the positions are welded by an
 /// open-addressing table of 8-byte slots (the keys apart, in first-seen order, so that
-/// the welded ids follow the mesh's own order and the later phases keep its locality);
-/// each welded vertex's corners are gathered by a counting sort as `(next, prev)` pairs;
-/// then each vertex is checked on its own corners alone (in parallel): its `next`s are
-/// distinct and each is among its `prev`s. That is the edge condition: a corner of `a`
-/// with next `b` is the edge `a -> b`, and `b` among `a`'s prevs is the edge `b -> a`.
+/// the welded ids follow the mesh's own order and the later phases keep its locality),
+/// behind a small cache of recent keys; each welded vertex's corners are gathered by a
+/// counting sort as `(next, prev)` pairs (a part of the triangles per thread); then each
+/// vertex is checked on its own corners alone (in parallel, stopping at the first
+/// failure): its `next`s are distinct and each is among its `prev`s. That is the edge
+/// condition: a corner of `a` with next `b` is the edge `a -> b`, and `b` among `a`'s
+/// prevs is the edge `b -> a`.
+///
+/// The weld cannot be skipped when the indices alone are closed: two copies of a closed
+/// mesh on top of each other are closed unwelded and not welded (each edge twice), and
+/// welding can make triangles degenerate.
 pub(crate) fn is_closed(mesh: &Mesh) -> bool {
     let indices = &mesh.indices[..mesh.indices.len() / 3 * 3];
     if indices.is_empty() {
@@ -42,46 +50,94 @@ pub(crate) fn is_closed(mesh: &Mesh) -> bool {
     // the file shares vertices or not: the table's first guess (it grows past it).
     let expected = (indices.len() / 6 + 16).min(mesh.positions.len());
     let (weld, welded) = weld_positions(&mesh.positions, expected);
-    // Each welded vertex's corners, by a counting sort: `start[a]..start[a + 1]`.
-    let mut start = vec![0u32; welded + 1];
-    let mut kept = 0usize;
-    for t in indices.chunks_exact(3) {
-        let (Some(&a), Some(&b), Some(&c)) = (
-            weld.get(t[0] as usize),
-            weld.get(t[1] as usize),
-            weld.get(t[2] as usize),
-        ) else {
-            return false;
-        };
-        if a != b && b != c && a != c {
-            kept += 1;
-            start[a as usize + 1] += 1;
-            start[b as usize + 1] += 1;
-            start[c as usize + 1] += 1;
-        }
-    }
-    if kept == 0 {
+    let Some((start, corners)) = corner_runs(indices, &weld, welded) else {
         return false;
-    }
-    for i in 0..welded {
-        start[i + 1] += start[i];
-    }
-    // `(next, prev)` per corner, its vertex's corners together.
-    let mut corners = vec![[0u32; 2]; 3 * kept];
-    let mut fill = start.clone();
-    for t in indices.chunks_exact(3) {
-        let [a, b, c] = [0, 1, 2].map(|k| weld[t[k] as usize]);
-        if a != b && b != c && a != c {
-            for (x, next, prev) in [(a, b, c), (b, c, a), (c, a, b)] {
-                let slot = &mut fill[x as usize];
-                corners[*slot as usize] = [next, prev];
-                *slot += 1;
+    };
+    drop(weld);
+    runs_closed(&start, &corners)
+}
+
+/// Each welded vertex's corners `next << 32 | prev`, by a counting sort over the triangles
+/// (welded by `weld`, degenerate ones left out): vertex `a`'s are
+/// `corners[start[a]..start[a + 1]]`. `None` when an index is out of range or no triangle
+/// is left. Large meshes are cut into a part per thread, each counted and then placed
+/// (after the parts before it, vertex by vertex) in parallel.
+fn corner_runs(indices: &[u32], weld: &[u32], welded: usize) -> Option<(Vec<u32>, Vec<AtomicU64>)> {
+    let triangles = indices.len() / 3;
+    let parts = if triangles < 1 << 16 {
+        1
+    } else {
+        rayon::current_num_threads().clamp(1, 8)
+    };
+    let parts: Vec<&[u32]> = indices.chunks(3 * triangles.div_ceil(parts)).collect();
+    // The welded corners of triangle `t`, unless degenerate; `None` past the positions.
+    let welded_triangle = |t: &[u32]| -> Option<Option<[u32; 3]>> {
+        let v = [
+            weld.get(t[0] as usize)?,
+            weld.get(t[1] as usize)?,
+            weld.get(t[2] as usize)?,
+        ];
+        let [a, b, c] = v.map(|&i| i);
+        Some((a != b && b != c && a != c).then_some([a, b, c]))
+    };
+    // Per part, its corners per vertex (then where its first goes) and how many.
+    let mut counts: Vec<(Vec<u32>, usize)> = parts
+        .par_iter()
+        .map(|part| {
+            let mut count = vec![0u32; welded];
+            let mut kept = 0;
+            for t in part.chunks_exact(3) {
+                if let Some([a, b, c]) = welded_triangle(t)? {
+                    kept += 1;
+                    count[a as usize] += 1;
+                    count[b as usize] += 1;
+                    count[c as usize] += 1;
+                }
             }
+            Some((count, kept))
+        })
+        .collect::<Option<_>>()?;
+    let kept: usize = counts.iter().map(|c| c.1).sum();
+    if kept == 0 {
+        return None;
+    }
+    let mut start = vec![0u32; welded + 1];
+    let mut total = 0u32;
+    for (v, s) in start[..welded].iter_mut().enumerate() {
+        *s = total;
+        for (count, _) in &mut counts {
+            let n = count[v];
+            count[v] = total;
+            total += n;
         }
     }
-    drop(fill);
-    drop(weld);
-    (0..welded)
+    start[welded] = total;
+    let corners: Vec<AtomicU64> = (0..3 * kept)
+        .into_par_iter()
+        .map(|_| AtomicU64::new(0))
+        .collect();
+    parts
+        .par_iter()
+        .zip(counts.par_iter_mut())
+        .for_each(|(part, (fill, _))| {
+            for t in part.chunks_exact(3) {
+                if let Some(Some([a, b, c])) = welded_triangle(t) {
+                    for (x, next, prev) in [(a, b, c), (b, c, a), (c, a, b)] {
+                        let slot = &mut fill[x as usize];
+                        corners[*slot as usize]
+                            .store(u64::from(next) << 32 | u64::from(prev), Relaxed);
+                        *slot += 1;
+                    }
+                }
+            }
+        });
+    Some((start, corners))
+}
+
+/// Whether every vertex's run of corners closes it ([`vertex_closed`]), in parallel,
+/// stopping at the first that does not.
+fn runs_closed(start: &[u32], corners: &[AtomicU64]) -> bool {
+    (0..start.len() - 1)
         .into_par_iter()
         .with_min_len(1 << 12)
         .try_for_each_init(
@@ -101,17 +157,26 @@ pub(crate) fn is_closed(mesh: &Mesh) -> bool {
 /// Whether the corners of one vertex `(next, prev)` close it: the nexts are distinct and
 /// each is among the prevs (there are as many prevs as nexts, so they are then the same
 /// set). Small fans compare pairwise; large ones (a pole) sort into `scratch`.
-fn vertex_closed(run: &[[u32; 2]], scratch: &mut (Vec<u32>, Vec<u32>)) -> bool {
+fn vertex_closed(run: &[AtomicU64], scratch: &mut (Vec<u32>, Vec<u32>)) -> bool {
+    let pair = |c: &AtomicU64| {
+        let c = c.load(Relaxed);
+        ((c >> 32) as u32, c as u32)
+    };
     if run.len() <= 16 {
-        return run.iter().enumerate().all(|(i, &[b, _])| {
-            run[..i].iter().all(|&[x, _]| x != b) && run.iter().any(|&[_, p]| p == b)
+        let mut pairs = [(0u32, 0u32); 16];
+        for (p, c) in pairs.iter_mut().zip(run) {
+            *p = pair(c);
+        }
+        let pairs = &pairs[..run.len()];
+        return pairs.iter().enumerate().all(|(i, &(b, _))| {
+            pairs[..i].iter().all(|&(x, _)| x != b) && pairs.iter().any(|&(_, p)| p == b)
         });
     }
     let (nexts, prevs) = scratch;
     nexts.clear();
     prevs.clear();
-    nexts.extend(run.iter().map(|c| c[0]));
-    prevs.extend(run.iter().map(|c| c[1]));
+    nexts.extend(run.iter().map(|c| pair(c).0));
+    prevs.extend(run.iter().map(|c| pair(c).1));
     nexts.sort_unstable();
     prevs.sort_unstable();
     nexts == prevs && nexts.windows(2).all(|w| w[0] != w[1])
@@ -144,9 +209,18 @@ fn weld_positions(positions: &[Vec3], expected: usize) -> (Vec<u32>, usize) {
     let mut mask = slots.len() - 1;
     let mut keys: Vec<[u32; 3]> = Vec::with_capacity(expected);
     let mut ids = Vec::with_capacity(positions.len());
+    // The last key seen per front slot (other hash bits than the table's), with its id:
+    // a cache of the recent keys (corners of one position come close together) that
+    // stays in the core's cache, where the table's slots are spread over many pages.
+    let mut front = vec![([0u32; 3], u32::MAX); FRONT];
     for &p in positions {
         let k = position_key(p);
         let h = key_hash(k);
+        let f = &mut front[(h >> 40) as usize & (FRONT - 1)];
+        if f.1 != u32::MAX && f.0 == k {
+            ids.push(f.1);
+            continue;
+        }
         let tag = h >> 32;
         let mut s = h as usize & mask;
         let id = loop {
@@ -174,10 +248,14 @@ fn weld_positions(positions: &[Vec3], expected: usize) -> (Vec<u32>, usize) {
             }
             s = (s + 1) & mask;
         };
+        *f = (k, id);
         ids.push(id);
     }
     (ids, keys.len())
 }
+
+/// The slots of [`weld_positions`]'s cache of recent keys (a power of two; 512 KiB).
+const FRONT: usize = 1 << 15;
 
 /// Per loaded object of `scene`, whether its mesh is closed, as back-face culling takes
 /// it: from the [`Shape`] of the scene object it came from ([`LoadedObject::source`],
@@ -549,6 +627,20 @@ mod tests {
                 m.triangle_count(),
                 m.positions.len(),
                 old.as_secs_f64() / new.as_secs_f64()
+            );
+            // The new one's phases.
+            let t = std::time::Instant::now();
+            let (weld, welded) = weld_positions(&m.positions, m.indices.len() / 6 + 16);
+            let weld_time = t.elapsed();
+            let t = std::time::Instant::now();
+            let (start, corners) = corner_runs(&m.indices, &weld, welded).unwrap();
+            let runs_time = t.elapsed();
+            let t = std::time::Instant::now();
+            assert!(runs_closed(&start, &corners));
+            println!(
+                "  new: weld {weld_time:.1?} ({welded} welded), corner runs {runs_time:.1?}, \
+                 check {:.1?}",
+                t.elapsed()
             );
         }
     }
