@@ -213,46 +213,67 @@ fn weld_positions(positions: &[Vec3], expected: usize) -> (Vec<u32>, usize) {
     // a cache of the recent keys (corners of one position come close together) that
     // stays in the core's cache, where the table's slots are spread over many pages.
     let mut front = vec![([0u32; 3], u32::MAX); FRONT];
-    for &p in positions {
-        let k = position_key(p);
-        let h = key_hash(k);
-        let f = &mut front[(h >> 40) as usize & (FRONT - 1)];
-        if f.1 != u32::MAX && f.0 == k {
-            ids.push(f.1);
-            continue;
+    // A block's keys, hashes and cache hits first, and a read of each key's first slot,
+    // all at once: the table's cache misses overlap instead of coming one after the other
+    // (reading only the slots of the keys the cache lacks measured no better).
+    let mut touched = 0u64;
+    for block in positions.chunks(BLOCK) {
+        let mut hashed = [([0u32; 3], 0u64, u32::MAX); BLOCK];
+        for (khf, &p) in hashed.iter_mut().zip(block) {
+            let k = position_key(p);
+            let h = key_hash(k);
+            let f = front[(h >> 40) as usize & (FRONT - 1)];
+            let hit = if f.0 == k { f.1 } else { u32::MAX };
+            touched ^= slots[h as usize & mask];
+            *khf = (k, h, hit);
         }
-        let tag = h >> 32;
-        let mut s = h as usize & mask;
-        let id = loop {
-            let slot = slots[s];
-            if slot == 0 {
-                let id = keys.len() as u32;
-                keys.push(k);
-                slots[s] = tag << 32 | u64::from(id + 1);
-                if keys.len() * 2 > slots.len() {
-                    slots = vec![0u64; slots.len() * 2];
-                    mask = slots.len() - 1;
-                    for (i, &k) in keys.iter().enumerate() {
-                        let h = key_hash(k);
-                        let mut s = h as usize & mask;
-                        while slots[s] != 0 {
-                            s = (s + 1) & mask;
+        for &(k, h, hit) in &hashed[..block.len()] {
+            if hit != u32::MAX {
+                ids.push(hit);
+                continue;
+            }
+            let f = &mut front[(h >> 40) as usize & (FRONT - 1)];
+            if f.1 != u32::MAX && f.0 == k {
+                ids.push(f.1);
+                continue;
+            }
+            let tag = h >> 32;
+            let mut s = h as usize & mask;
+            let id = loop {
+                let slot = slots[s];
+                if slot == 0 {
+                    let id = keys.len() as u32;
+                    keys.push(k);
+                    slots[s] = tag << 32 | u64::from(id + 1);
+                    if keys.len() * 2 > slots.len() {
+                        slots = vec![0u64; slots.len() * 2];
+                        mask = slots.len() - 1;
+                        for (i, &k) in keys.iter().enumerate() {
+                            let h = key_hash(k);
+                            let mut s = h as usize & mask;
+                            while slots[s] != 0 {
+                                s = (s + 1) & mask;
+                            }
+                            slots[s] = (h >> 32) << 32 | (i as u64 + 1);
                         }
-                        slots[s] = (h >> 32) << 32 | (i as u64 + 1);
                     }
+                    break id;
                 }
-                break id;
-            }
-            if slot >> 32 == tag && keys[(slot as u32 - 1) as usize] == k {
-                break slot as u32 - 1;
-            }
-            s = (s + 1) & mask;
-        };
-        *f = (k, id);
-        ids.push(id);
+                if slot >> 32 == tag && keys[(slot as u32 - 1) as usize] == k {
+                    break slot as u32 - 1;
+                }
+                s = (s + 1) & mask;
+            };
+            *f = (k, id);
+            ids.push(id);
+        }
     }
+    std::hint::black_box(touched);
     (ids, keys.len())
 }
+
+/// The positions [`weld_positions`] hashes ahead of looking them up.
+const BLOCK: usize = 16;
 
 /// The slots of [`weld_positions`]'s cache of recent keys (a power of two; 512 KiB).
 const FRONT: usize = 1 << 15;
