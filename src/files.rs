@@ -100,6 +100,9 @@ impl BoundedFile {
         progress: &crate::progress::Progress,
     ) -> Result<Vec<u8>> {
         let path = &self.path;
+        if self.len.saturating_sub(bytes.len() as u64) >= PARALLEL_FROM {
+            return self.read_rest_in_parallel(bytes, progress);
+        }
         // The size can change under us: read at most one byte past the limit to notice.
         bytes.reserve_exact((self.len as usize).saturating_sub(bytes.len()));
         let mut rest = (&self.file).take((self.max_bytes + 1).saturating_sub(bytes.len() as u64));
@@ -126,9 +129,83 @@ impl BoundedFile {
     }
 }
 
+impl BoundedFile {
+    /// [`BoundedFile::read_rest`] of a large file: the rest read in chunks at their offsets
+    /// on all cores into a zeroed buffer (fresh pages from the system, not written twice),
+    /// so the copies out of the page cache and the page faults of the new buffer share the
+    /// cores. A file that shrank fails (a chunk reads short), one that grew too (a byte past
+    /// the size it had when opened).
+    fn read_rest_in_parallel(
+        self,
+        head: Vec<u8>,
+        progress: &crate::progress::Progress,
+    ) -> Result<Vec<u8>> {
+        use rayon::prelude::*;
+        use std::os::unix::fs::FileExt;
+        let path = &self.path;
+        let len = self.len as usize;
+        let start = head.len();
+        let mut bytes = vec![0u8; len];
+        bytes[..start].copy_from_slice(&head);
+        drop(head);
+        let file = &self.file;
+        bytes[start..]
+            .par_chunks_mut(CHUNK as usize)
+            .enumerate()
+            .try_for_each(|(k, chunk)| {
+                let at = start as u64 + k as u64 * CHUNK;
+                file.read_exact_at(chunk, at)?;
+                progress.add(chunk.len() as u64);
+                Ok(())
+            })
+            .map_err(|e: std::io::Error| {
+                let e = if e.kind() == std::io::ErrorKind::UnexpectedEof {
+                    std::io::Error::other("the file shrank while it was read")
+                } else {
+                    e
+                };
+                Error::io(path, e)
+            })?;
+        #[cfg(test)]
+        counter::add(len - start);
+        let mut past = [0u8; 1];
+        let grew = file
+            .read_at(&mut past, len as u64)
+            .map_err(|e| Error::io(path, e))?;
+        if grew > 0 {
+            return Err(Error::io(
+                path,
+                std::io::Error::other("the file grew while it was read"),
+            ));
+        }
+        Ok(bytes)
+    }
+}
+
+/// From how many bytes left to read [`BoundedFile::read_rest`] reads on all cores.
+const PARALLEL_FROM: u64 = 32 << 20;
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_large_file_read_on_all_cores_is_the_file() {
+        let dir = std::env::temp_dir().join(format!("blinn-phong-files-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("big.bin");
+        // Not a multiple of the chunk, every byte telling where it is.
+        let n = PARALLEL_FROM as usize + 3 * CHUNK as usize + 12_345;
+        let data: Vec<u8> = (0..n).map(|i| (i % 251) as u8 ^ (i >> 20) as u8).collect();
+        std::fs::write(&path, &data).unwrap();
+        let mut f = BoundedFile::open(&path, u64::MAX).unwrap();
+        let head = f.head(1000).unwrap();
+        let p = crate::progress::Progress::hidden();
+        let read = f.read_rest(head, &p).unwrap();
+        assert!(read == data, "the bytes read differ from the file");
+        assert_eq!(p.done(), (n - 1000) as u64);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn device_files_and_directories_are_refused() {

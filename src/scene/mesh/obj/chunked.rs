@@ -95,7 +95,7 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
                 seen: Vec::new(),
                 scratch: Vec::new(),
             };
-            p.run(&text[r.clone()], line);
+            p.run(&text[r.clone()], line, census.ascii);
             opt.progress.add(r.len() as u64);
             p.finish()
         })
@@ -341,6 +341,8 @@ fn as_str(line: &[u8]) -> &str {
 
 /// A chunk's lines and `v`/`vt`/`vn` statements.
 struct Census {
+    /// Whether the chunk is ASCII (the fast path needs to know it of each line).
+    ascii: bool,
     lines: usize,
     counts: [usize; 3],
     /// `f` lines read by the fast path (for room: 3 corners each).
@@ -353,6 +355,7 @@ impl Census {
     fn of(chunk: &[u8]) -> Self {
         let ascii = chunk.is_ascii();
         let mut c = Census {
+            ascii,
             lines: 0,
             counts: [0; 3],
             faces: 0,
@@ -523,8 +526,9 @@ impl ChunkParser<'_> {
         ]
     }
 
-    fn run(&mut self, chunk: &[u8], first_line: usize) {
-        let ascii = chunk.is_ascii();
+    /// Parses `chunk`, whose first line is `first_line`; `ascii` says the chunk is ASCII
+    /// (its [`Census`] found out: the text is not scanned again for it).
+    fn run(&mut self, chunk: &[u8], first_line: usize, ascii: bool) {
         for (n, (_, raw)) in lines(chunk).enumerate() {
             let line = first_line + n;
             let done = match classify(raw, ascii) {
