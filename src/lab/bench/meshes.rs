@@ -380,6 +380,9 @@ fn run(config: &MeshesConfig) -> Result<(String, Vec<Row>)> {
             &logs,
         ));
     }
+    for row in &mut rows {
+        parse_in_process(row, config.runs);
+    }
     let elapsed = started.elapsed();
     let md = report(&rows, config, &f3d, limits, elapsed, &load_at_start)?;
     write_file(out, "meshes.csv", &csv(&rows))?;
@@ -477,8 +480,7 @@ fn measure(
         .file_stem()
         .map_or_else(|| "model".into(), |s| s.to_string_lossy().into_owned());
     let tag = format!("{stem}-{}", model.format.ext());
-    let (mut ours, mut tobj, mut theirs) = (Vec::new(), Vec::new(), Vec::new());
-    let mut parse = Vec::new();
+    let (mut ours, mut theirs) = (Vec::new(), Vec::new());
     for round in 0..runs.max(1) {
         eprintln!("meshes: {tag} round {}/{}", round + 1, runs.max(1));
         let png = renders.join(format!("ours-{tag}.png"));
@@ -499,16 +501,6 @@ fn measure(
                 draw: phase(&phases, "drawing"),
             }
         }));
-        if model.format == Format::Obj {
-            tobj.push(match tobj_load(&model.path) {
-                Ok((o, t, n)) if n == model.triangles => {
-                    parse.push(super::ms(o));
-                    Ok(super::ms(t))
-                }
-                Ok((_, _, n)) => Err(format!("tobj read {n} triangles")),
-                Err(e) => Err(e.to_string()),
-            });
-        }
         if let Some((f3d, _)) = f3d {
             let png = renders.join(format!("f3d-{tag}.png"));
             let log = logs.join(format!("f3d-{tag}-{round}.log"));
@@ -531,22 +523,40 @@ fn measure(
             }));
         }
     }
-    let tobj = (!tobj.is_empty()).then(|| match tobj.iter().find_map(|r| r.as_ref().err()) {
-        Some(e) => Err(e.clone()),
-        None => Ok(median(
-            tobj.iter()
-                .filter_map(|r| r.as_ref().ok().copied())
-                .collect(),
-        )
-        .unwrap_or(f64::NAN)),
-    });
     Row {
         model: model.clone(),
         ours: summarize(&ours),
-        tobj,
-        ours_parse: median(parse),
+        tobj: None,
+        ours_parse: None,
         f3d: f3d.map(|_| summarize(&theirs)),
     }
+}
+
+/// Our OBJ parser and tobj on the OBJ of `row`, `runs` times in this process: its `tobj`
+/// and `ours_parse`. Run after every child process of the suite, because a child's
+/// `ru_maxrss` starts from the peak of the process it was spawned from (Linux counts the
+/// parent's memory it is spawned in): a big parse here would inflate every later child's
+/// peak.
+fn parse_in_process(row: &mut Row, runs: usize) {
+    if row.model.format != Format::Obj {
+        return;
+    }
+    let (mut tobj, mut parse) = (Vec::new(), Vec::new());
+    for _ in 0..runs.max(1) {
+        tobj.push(match tobj_load(&row.model.path) {
+            Ok((o, t, n)) if n == row.model.triangles => {
+                parse.push(super::ms(o));
+                Ok(super::ms(t))
+            }
+            Ok((_, _, n)) => Err(format!("tobj read {n} triangles")),
+            Err(e) => Err(e.to_string()),
+        });
+    }
+    row.tobj = Some(match tobj.iter().find_map(|r| r.as_ref().err()) {
+        Some(e) => Err(e.clone()),
+        None => Ok(median(tobj.into_iter().filter_map(Result::ok).collect()).unwrap_or(f64::NAN)),
+    });
+    row.ours_parse = median(parse);
 }
 
 /// A number for a table: three significant digits; `-` when absent.
@@ -869,9 +879,10 @@ fn report(
          --timings` as a child process: load, upload and draw are its `--timings` phases \
          (the load runs alongside context creation, on another thread), total is the \
          child's wall time from spawn to exit, peak its `ru_maxrss` (wait4). Side by side \
-         in the same run: tobj 4 loading the OBJ in the bench process (single index, \
-         triangulated, MTL read, no textures), and {f3d_note}. The tools alternate run by \
-         run; medians of {runs} run(s) each, no untimed warm-up (the files were just \
+         in the same run: our OBJ parser and tobj 4 (single index, triangulated, f64, MTL \
+         read, no textures) loading the OBJ in the bench process, alternating, after every \
+         child has run (a child's peak memory would count the bench process's), and \
+         {f3d_note}. Our render and f3d alternate run by run; medians of {runs} run(s) each, no untimed warm-up (the files were just \
          written, so in the page cache). Spheres: full UV grids (pole rows' degenerate \
          triangles included; 1000 x 1000 is 2,000,000 triangles over 1,002,001 vertices), \
          OBJ with v/vt/vn, binary PLY (x y z nx ny nz), binary STL. SketchUp-like: {} groups \
