@@ -766,7 +766,7 @@ pub(crate) fn targets(rows: &[Row]) -> Vec<TargetRow> {
     if two_m.is_empty() {
         out.push((
             target,
-            "not in this run (--up-to below 2M)".into(),
+            "not in this run (only smaller spheres: --quick, or --up-to below 2M)".into(),
             "-".into(),
         ));
     } else {
