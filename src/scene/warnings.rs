@@ -64,6 +64,11 @@ pub enum WarningKind {
     /// A number that writes its exponent's sign before the `e` (`3.1+e2`): read as
     /// `3.1e+2`, as assimp does.
     SignBeforeExponent,
+    /// PLY triangle strips (`element tristrips`, `-1` restarting a strip): read as
+    /// triangles, every other one's winding flipped to keep the strip's orientation.
+    TriangleStrips,
+    /// A mesh whose triangles all have zero area: it draws nothing.
+    ZeroAreaTriangles,
 }
 
 impl WarningKind {
@@ -115,6 +120,8 @@ impl WarningKind {
             WarningKind::SignBeforeExponent => {
                 "numbers with the exponent's sign before the e (3.1+e2) read as 3.1e+2"
             }
+            WarningKind::TriangleStrips => "triangle strips read as triangles",
+            WarningKind::ZeroAreaTriangles => "triangles of zero area (nothing to draw)",
         }
     }
 }

@@ -19,6 +19,7 @@ mod legacy;
 mod loaders;
 mod pipeline;
 mod quality;
+mod quirks;
 mod reference;
 mod render;
 mod scenes;

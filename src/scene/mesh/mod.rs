@@ -16,6 +16,7 @@ mod ply;
 mod ply_fast;
 mod polygon;
 pub(crate) mod primitives;
+mod sniff;
 mod stl;
 mod text;
 mod weld;
@@ -45,7 +46,8 @@ pub(crate) fn over_budget(path: &Path, count: impl std::fmt::Display, limit: usi
 
 /// Loads a mesh file, its format chosen by content: PLY by its `ply` magic line (in any
 /// letter case), a binary STL by its size (84 + 50 bytes a triangle), an ASCII STL by
-/// `solid` and `facet`, and anything else as OBJ text. `normals` says which normals the
+/// `solid` and `facet`, a format not read here (glTF, FBX, 3DS, COLLADA, ZIP/3MF, Blender)
+/// by its magic bytes, refused by name, and anything else as OBJ text. `normals` says which normals the
 /// meshes get (see [`MeshNormals`]); the triangle budget is `max_triangles`.
 ///
 /// The file's head is read first: a binary STL whose header count, or a PLY whose header's
@@ -72,6 +74,12 @@ pub(crate) fn load_mesh_file(
         ));
     }
     let is_stl = binary_stl || stl::is_ascii(&head);
+    if !is_stl
+        && !ply::is_ply(&head)
+        && let Some(format) = sniff::foreign_format(path, &head)
+    {
+        return Err(file_error(path, sniff::refusal(format)));
+    }
     let mut ply_header = None;
     if !is_stl && ply::is_ply(&head) {
         match ply::read_header(path, &head) {
@@ -92,7 +100,9 @@ pub(crate) fn load_mesh_file(
     let parsing = crate::progress::Progress::bytes(&label, len);
     if is_stl {
         // The corners are welded and their normals made as `normals` asks.
-        return stl::load_stl(path, bytes, max_triangles, normals, &parsing);
+        let mut file = stl::load_stl(path, bytes, max_triangles, normals, &parsing)?;
+        warn_zero_area(path, &mut file);
+        return Ok(file);
     }
     let mut file = if ply::is_ply(&bytes) {
         let header = match ply_header {
@@ -114,7 +124,35 @@ pub(crate) fn load_mesh_file(
             MeshNormals::Faceted => part.mesh = part.mesh.flat_shaded(),
         }
     }
+    warn_zero_area(path, &mut file);
     Ok(file)
+}
+
+/// Warns, with their count, when every triangle of `file` has zero area (its cross
+/// product, in f64, is zero): such a mesh draws nothing, which would otherwise look like a
+/// renderer's fault. A mesh with only some such triangles (common, and harmless) is quiet.
+fn warn_zero_area(path: &Path, file: &mut MeshFile) {
+    let mut total = 0usize;
+    let mut zero = 0usize;
+    for part in &file.parts {
+        let m = &part.mesh;
+        for [a, b, c] in m.triangles() {
+            let [p0, p1, p2] = [a, b, c].map(|i| m.positions[i].as_dvec3());
+            total += 1;
+            if (p1 - p0).cross(p2 - p0) == glam::DVec3::ZERO {
+                zero += 1;
+            }
+        }
+    }
+    if total > 0 && zero == total {
+        file.warnings.0.push(crate::scene::warnings::LoadWarning {
+            file: path.to_path_buf(),
+            kind: crate::scene::warnings::WarningKind::ZeroAreaTriangles,
+            count: zero,
+            first_line: None,
+            detail: format!("all {zero} of the mesh's triangles"),
+        });
+    }
 }
 
 /// What a mesh file gave: its parts, and what was skipped or guessed reading it.

@@ -176,7 +176,8 @@ pub(crate) fn check_budget(path: &Path, header: &PlyHeader, max_triangles: usize
 
 /// Loads the PLY in `bytes` (read from `path`) as one part named after the file.
 ///
-/// Faces of any size are triangulated as OBJ polygons are (fan or ear clipping); a face
+/// Faces of any size are triangulated as OBJ polygons are (fan or ear clipping), and
+/// triangle strips (`element tristrips`) split into triangles with a warning; a face
 /// with an index out of range, a repeated index or fewer than 3 corners is skipped with
 /// a warning, as are properties and elements this loader does not read. Normals are the
 /// file's when every vertex has `nx ny nz`, else smooth; colours and texcoords are kept
@@ -224,7 +225,7 @@ pub(super) fn header_warnings(path: &Path, header: &PlyHeader) -> Warnings {
         warnings.add(path, WarningKind::PlyMagicCase, Some(1), String::new);
     }
     for (name, def) in &header.header.elements {
-        let used = matches!(name.as_str(), "vertex" | "face");
+        let used = matches!(name.as_str(), "vertex" | "face" | "tristrips");
         if !used {
             let kind = WarningKind::IgnoredProperty;
             warnings.add(path, kind, None, || format!("element {name}"));
@@ -251,6 +252,7 @@ pub(crate) fn load_generic(
     let mut reader = data;
     let mut vertices = Vec::new();
     let mut faces = Vec::new();
+    let mut strips = Vec::new();
     for (name, def) in &header.elements {
         let elements = parser
             .read_payload_for_element(&mut reader, def, header)
@@ -258,10 +260,11 @@ pub(crate) fn load_generic(
         match name.as_str() {
             "vertex" => vertices = elements,
             "face" => faces = elements,
+            "tristrips" => strips = elements,
             _ => {}
         }
     }
-    build(path, &vertices, faces, max_triangles, warnings)
+    build(path, &vertices, faces, strips, max_triangles, warnings)
 }
 
 /// A vertex element decoded: positions relative to `origin`, and the attributes every
@@ -279,6 +282,7 @@ fn build(
     path: &Path,
     vertices: &[Element],
     faces: Vec<Element>,
+    strips: Vec<Element>,
     max_triangles: usize,
     mut warnings: Warnings,
 ) -> Result<MeshFile> {
@@ -327,6 +331,11 @@ fn build(
     let mut sink = Faces::new(path, &columns.positions, max_triangles, 0);
     for face in faces {
         sink.polygon(&face.indices.unwrap_or_default(), &mut warnings)?;
+    }
+    for (k, strip) in strips.into_iter().enumerate() {
+        let kind = WarningKind::TriangleStrips;
+        warnings.add(path, kind, None, || format!("tristrips element {k}"));
+        sink.strip(k, &strip.indices.unwrap_or_default(), &mut warnings)?;
     }
     let indices = sink.indices;
     finish(path, columns, indices, warnings)
@@ -406,6 +415,42 @@ impl<'a> Faces<'a> {
             return Err(self.refuse());
         }
         self.indices.extend([a as u32, b as u32, c as u32]);
+        Ok(())
+    }
+
+    /// A triangle strip (the `k`th row of `element tristrips`), `-1` restarting it: each
+    /// run of `n` indices gives the triangles `(i, i+1, i+2)` for `i` in `0..n-2`, every
+    /// odd one's first two corners swapped so that all keep the first one's winding. A
+    /// triangle using a vertex twice (how strips join, on purpose) is skipped silently; an
+    /// index out of range skips its run's triangles that use it, with a warning.
+    pub(super) fn strip(
+        &mut self,
+        k: usize,
+        indices: &[i64],
+        warnings: &mut Warnings,
+    ) -> Result<()> {
+        let n = self.positions.len() as i64;
+        // `-1` restarts; so does its bit pattern read as an unsigned int.
+        for run in indices.split(|&i| i == -1 || i == i64::from(u32::MAX)) {
+            for (i, w) in run.windows(3).enumerate() {
+                let [a, b, c] = [w[0], w[1], w[2]];
+                if let Some(bad) = [a, b, c].into_iter().find(|&i| i < 0 || i >= n) {
+                    warnings.add(self.path, WarningKind::InvalidFace, None, || {
+                        format!("strip {k}: index {bad} is out of range ({n} vertices)")
+                    });
+                    continue;
+                }
+                if a == b || b == c || a == c {
+                    continue;
+                }
+                self.triangles += 1;
+                if self.triangles > self.max_triangles {
+                    return Err(self.refuse());
+                }
+                let [a, b] = if i % 2 == 0 { [a, b] } else { [b, a] };
+                self.indices.extend([a as u32, b as u32, c as u32]);
+            }
+        }
         Ok(())
     }
 

@@ -3,11 +3,12 @@
 //! properties), binary (rows at fixed offsets, no allocation per element) or ASCII (lines
 //! split on blanks over the byte slice, no allocation per token).
 //!
-//! [`load`] gives `None` for anything it does not take — a vertex property that is a list,
-//! an index list of floats, a face element before the vertices, and any malformed or
-//! truncated data, a non-finite coordinate included — and the caller then reads the file
-//! with `ply-rs-bw`, so that errors and odd files are what they always were. What it does
-//! take gives the mesh and warnings `ply-rs-bw`'s path gives (the tests compare them).
+//! [`load`] gives `None` for anything it does not take — triangle strips, a vertex property
+//! that is a list, an index list of floats, a face element before the vertices, and any
+//! malformed or truncated data, a non-finite coordinate included — and the caller then reads
+//! the file with `ply-rs-bw`, so that errors and odd files are what they always were. What
+//! it does take gives the mesh and warnings `ply-rs-bw`'s path gives (the tests compare
+//! them).
 
 use std::path::Path;
 
@@ -388,6 +389,10 @@ pub(super) fn load(
     mut warnings: Warnings,
     progress: &Progress,
 ) -> Option<Result<MeshFile>> {
+    // Triangle strips are the generic path's.
+    if header.elements.contains_key("tristrips") {
+        return None;
+    }
     let big = match header.encoding {
         Encoding::Ascii => return ascii(path, header, data, max_triangles, warnings, progress),
         Encoding::BinaryBigEndian => true,
