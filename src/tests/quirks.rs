@@ -70,11 +70,8 @@ fn triangles_facing_up(path: &std::path::Path) -> (Vec<[Vec3; 3]>, f64) {
     for t in m.indices.chunks(3) {
         let p = [0, 1, 2].map(|k| m.positions[t[k] as usize] + o);
         let n = (p[1] - p[0]).cross(p[2] - p[0]);
-        for k in 0..3 {
-            assert!(
-                n.dot(m.normals[t[k] as usize]) > 0.0,
-                "{p:?} winds against +Z"
-            );
+        for &i in t {
+            assert!(n.dot(m.normals[i as usize]) > 0.0, "{p:?} winds against +Z");
         }
         let left = p.map(|q| q.x < 1.5);
         assert!(
