@@ -75,6 +75,31 @@ pub(crate) fn check_png_path(path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// An error unless the directory `path` is written into exists: the one line names the
+/// directory and says to create it (the operating system's "No such file or directory"
+/// names neither). Checked before a write, and by `render` before it draws.
+pub(crate) fn check_output_dir(path: &Path) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => return Ok(()),
+    };
+    match std::fs::metadata(dir) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(Error::io(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                format!(
+                    "the directory {} does not exist; create it first (mkdir -p {})",
+                    dir.display(),
+                    dir.display()
+                ),
+            ),
+        )),
+        // Not a directory, not readable: the write says so, naming the file.
+        _ => Ok(()),
+    }
+}
+
 /// Writes `bytes` to `path` atomically: through an anonymous file where the system has
 /// them, else through a named temporary file in the same directory, then a rename.
 pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -95,6 +120,7 @@ static TEMPORARIES: AtomicU64 = AtomicU64::new(0);
 
 /// [`write_atomically`], with the anonymous file allowed or not (the fallback's tests).
 fn write_with(path: &Path, bytes: &[u8], anonymous: bool) -> Result<Method> {
+    check_output_dir(path)?;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -253,6 +279,11 @@ mod tests {
         let img = image::RgbaImage::new(2, 2);
         let err = write_png(&path, &img).unwrap_err().to_string();
         assert!(err.contains("x.png"), "{err}");
+        let missing = dir.join("missing").display().to_string();
+        assert!(
+            err.contains(&format!("the directory {missing} does not exist")),
+            "{err}"
+        );
         assert!(!path.exists());
         for anonymous in [true, false] {
             let err = write_with(&path, b"x", anonymous).unwrap_err().to_string();

@@ -65,7 +65,10 @@ enum Suite {
     Scaling,
     /// Turntable frames/s: the plain loop against the pipelined one.
     Turntable,
-    /// The targets, each measured.
+    /// The performance targets, each measured and marked met or missed (targets.md):
+    /// Phong shading at 60 frames/s on the bunny, the specialised variant 15% faster than
+    /// the general shader, the pipelined turntable 1.5x the plain loop, batch and GIF
+    /// throughput, the fixed-function row and the big models.
     Targets,
     /// Only the targets' fixed-function row: the shader set against Mesa's pipeline.
     FixedFunction,

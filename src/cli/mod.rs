@@ -136,6 +136,7 @@ struct OverrideArgs {
     #[arg(long, value_enum)]
     view: Option<View>,
     /// The up direction (the model's, when the camera is fitted): STL and CAD files are +z.
+    /// [possible values: +y, -y, +z, -z, +x, -x]
     #[arg(long, value_name = "AXIS", value_parser = values::up_axis, allow_hyphen_values = true)]
     up: Option<[f32; 3]>,
 }
@@ -220,6 +221,11 @@ fn load_scene(path: Option<&Path>, overrides: &OverrideArgs) -> Result<Scene> {
         Some(p) => e.in_file(p),
         None => e,
     })?;
+    if let Some(mesh) = &overrides.mesh {
+        // The flag, not only the path: the loader's error would not say where it came from.
+        std::fs::metadata(mesh)
+            .map_err(|e| Error::invalid(format!("--mesh {}", mesh.display()), e.to_string()))?;
+    }
     Ok(scene)
 }
 
@@ -254,8 +260,8 @@ fn run(cli: &Cli) -> Result<ExitCode> {
 
 /// The `blinn-phong` command: parses `args` (the program's name first, as
 /// [`std::env::args_os`] gives them), runs the command and turns an error into one line on
-/// stderr. The exit status is 0 on success, 1 on a failure or bad input (2 for `compare`
-/// and `check` errors, as diff(1) does), and clap's 2 for a command line it refuses.
+/// stderr. The exit status is 0 on success, 1 on a failure or bad input, a command line
+/// refused included (2 for `compare` and `check` errors, as diff(1) does).
 ///
 /// `blinn-phong --help` lists the commands: `render`, `info`, `compare`, `accuracy`,
 /// `stress`, `legacy-report`, `view`, `bench`, `grid`, `shaders` and `check`.
@@ -280,22 +286,67 @@ fn fail(error: &Error, compare: bool) -> ExitCode {
     ExitCode::from(if compare { 2 } else { 1 })
 }
 
-/// A command line clap refuses. A value that one of [`values`]' parsers refuses (`--size
-/// 0x0`, `--background 1,2`) is this crate's [`Error`] and ends as any other error does
-/// ([`fail`]: one line, the command's status); clap's own usage errors keep clap's message
-/// and its exit status 2.
+/// A command line clap refuses. Help and the version are printed as clap prints them
+/// (stdout, exit status 0; the help that a bare `blinn-phong` gives, on stderr, 2). Anything
+/// else ends as any other error does ([`fail`]: one line, exit status 1, or 2 for `compare`
+/// and `check`): a value that one of [`values`]' parsers refuses (`--size 0x0`,
+/// `--background 1,2`) is this crate's [`Error`]; clap's own refusals (a mistyped flag, a
+/// value not among the possible ones) become [`usage_line`].
 fn refused_value(e: clap::Error, args: &[std::ffi::OsString]) -> ExitCode {
-    match e.source().and_then(|s| s.downcast_ref::<Error>()) {
-        Some(error) => {
-            // The parse stopped at the value; again, leniently, for the command's name.
-            let compare = Cli::command()
-                .ignore_errors(true)
-                .try_get_matches_from(args)
-                .is_ok_and(|m| matches!(m.subcommand_name(), Some("compare" | "check")));
-            fail(error, compare)
-        }
-        None => e.exit(),
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        e.exit();
     }
+    // The parse stopped at the refusal; again, leniently, for the command's name.
+    let command = Cli::command()
+        .ignore_errors(true)
+        .try_get_matches_from(args)
+        .ok()
+        .and_then(|m| m.subcommand_name().map(str::to_owned));
+    let compare = matches!(command.as_deref(), Some("compare" | "check"));
+    match e.source().and_then(|s| s.downcast_ref::<Error>()) {
+        Some(error) => fail(error, compare),
+        None => {
+            eprintln!("blinn-phong: error: {}", usage_line(&e, command.as_deref()));
+            ExitCode::from(if compare { 2 } else { 1 })
+        }
+    }
+}
+
+/// clap's refusal as one line: its first line, clap's suggestion in brackets, and the
+/// command's `--help`: `unexpected argument '--sise' (did you mean --size?); see
+/// blinn-phong render --help`.
+fn usage_line(e: &clap::Error, command: Option<&str>) -> String {
+    use clap::error::{ContextKind, ContextValue};
+    let rendered = e.render().to_string();
+    let first = rendered.lines().next().unwrap_or_default();
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    let mut line = first.strip_suffix(" found").unwrap_or(first).to_owned();
+    let one = |kind| match e.get(kind) {
+        Some(ContextValue::String(s)) => Some(s.clone()),
+        Some(ContextValue::Strings(v)) => v.first().cloned(),
+        _ => None,
+    };
+    let suggested = one(ContextKind::SuggestedArg)
+        .or_else(|| one(ContextKind::SuggestedValue))
+        .or_else(|| one(ContextKind::SuggestedSubcommand));
+    if let Some(s) = suggested {
+        line.push_str(&format!(" (did you mean {s}?)"));
+    } else if let Some(ContextValue::Strings(values)) = e.get(ContextKind::ValidValue) {
+        if !values.is_empty() {
+            line.push_str(&format!(" (possible values: {})", values.join(", ")));
+        }
+    }
+    match command {
+        Some(c) => line.push_str(&format!("; see blinn-phong {c} --help")),
+        None => line.push_str("; see blinn-phong --help"),
+    }
+    line
 }
 
 #[cfg(test)]

@@ -89,6 +89,7 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
             ));
         }
     };
+    check_output(args)?;
     let frontier = args.max_rmse.map(|_| frontier(args)).transpose()?;
     if args.timings {
         return timings(args, scene, frontier.as_ref(), device);
@@ -119,6 +120,29 @@ pub(crate) fn run(args: &RenderArgs, device: &DeviceSelector) -> Result<()> {
     renderer.draw(&gpu)?;
     let image = gpu.read_rgba8()?;
     output::write_png(&args.output, &image)
+}
+
+/// `-o`'s path, checked before anything is drawn: a single image is a `.png` (a `.gif` or
+/// `.apng` is a turntable, which `--frames N` draws), and its directory exists.
+fn check_output(args: &RenderArgs) -> Result<()> {
+    let path = &args.output;
+    if args.frames.is_none() {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        if let Some(ext @ ("gif" | "apng")) = ext.as_deref() {
+            return Err(Error::Image {
+                path: path.clone(),
+                message: format!(
+                    "a .{ext} is an animated turntable: add --frames N (e.g. --frames 36), \
+                     or write a .png for a single image"
+                ),
+            });
+        }
+        output::check_png_path(path)?;
+    }
+    output::check_output_dir(path)
 }
 
 /// `--verbose`: the fitted camera, as a scene file's tables.
