@@ -56,9 +56,21 @@ struct Pair {
 
 /// Returns whether the images are within the bounds.
 pub(crate) fn run(args: &CompareArgs, device: &DeviceSelector) -> Result<bool> {
+    let mut compared = None;
     let pair = match args.inputs.as_slice() {
         [a, b] if is_png(a) && is_png(b) => two_pngs(args, a, b)?,
-        [] | [_] => two_backends(args, args.inputs.first().map(PathBuf::as_path), device)?,
+        [] | [_] => {
+            let scene = args.inputs.first().map(PathBuf::as_path);
+            compared = Some(format!(
+                "{} (--backend) against {} (--against) on {}",
+                args.backend,
+                args.against,
+                scene.map_or("the bundled default scene".to_owned(), |p| p
+                    .display()
+                    .to_string())
+            ));
+            two_backends(args, scene, device)?
+        }
         _ => {
             return Err(Error::invalid(
                 "compare",
@@ -77,6 +89,10 @@ pub(crate) fn run(args: &CompareArgs, device: &DeviceSelector) -> Result<bool> {
     if args.json {
         println!("{}", metrics.to_json());
     } else {
+        // Which two images the numbers are about (the JSON stays one object).
+        if let Some(compared) = compared {
+            println!("{compared}:");
+        }
         print!("{}", metrics.to_table());
     }
     Ok(metrics.within(args.max_rmse, args.max_lsb))
