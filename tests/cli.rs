@@ -280,7 +280,7 @@ fn mesh_flag_file_missing() {
         &d,
         &["--mesh", "absent.obj", "--size", "16x16"],
         "out.png",
-        &["absent.obj", "no such file"],
+        &["--mesh absent.obj", "no such file"],
     );
 }
 
@@ -594,8 +594,22 @@ fn output_directory_missing() {
         &d,
         &["--size", "16x16"],
         "no-such-dir/out.png",
-        &["no-such-dir/out.png", "no such file"],
+        &[
+            "no-such-dir/out.png",
+            "directory no-such-dir does not exist",
+        ],
     );
+    // Two levels: the directory named is the whole missing path, with how to make it.
+    check_render_fails(
+        &d,
+        &["--size", "16x16"],
+        "nodir/sub/a.png",
+        &[
+            "the directory nodir/sub does not exist",
+            "mkdir -p nodir/sub",
+        ],
+    );
+    assert!(!d.join("nodir").exists());
 }
 
 #[test]
@@ -620,10 +634,73 @@ fn output_is_a_directory_without_extension() {
 }
 
 #[test]
+fn gif_or_apng_without_frames_asks_for_frames() {
+    let d = TempDir::new("out-gif");
+    for output in ["a.gif", "a.apng"] {
+        check_render_fails(
+            &d,
+            &["--size", "16x16"],
+            output,
+            &[output, "turntable", "--frames N"],
+        );
+    }
+}
+
+#[test]
 fn output_without_png_extension() {
     let d = TempDir::new("out-ext");
     check_render_fails(&d, &["--size", "16x16"], "out.jpg", &["out.jpg", ".png"]);
     check_render_fails(&d, &["--size", "16x16"], "out", &["out", ".png"]);
+}
+
+// ---------------------------------------------------------------------------------------
+// Command lines clap refuses: one line too, exit code 1; help and version exit 0
+
+#[test]
+fn mistyped_flag_is_one_line_with_the_suggestion() {
+    let d = TempDir::new("mistyped-flag");
+    check_render_fails(
+        &d,
+        &["--sise", "16x16"],
+        "out.png",
+        &["unexpected argument '--sise' (did you mean --size?); see blinn-phong render --help"],
+    );
+    check_render_fails(
+        &d,
+        &["--origin", "eye"],
+        "out.png",
+        &["'eye'", "--origin", "possible values: camera, world"],
+    );
+}
+
+#[test]
+fn mistyped_command_is_one_line() {
+    let d = TempDir::new("mistyped-command");
+    let args = ["rendr"];
+    let line = assert_error(&args, &run_in(d.path(), &args));
+    assert_mentions(&args, &line, &["'rendr'", "did you mean render?"]);
+}
+
+#[test]
+fn help_and_version_exit_0_on_stdout() {
+    let d = TempDir::new("help-version");
+    for args in [
+        &["--help"][..],
+        &["render", "--help"],
+        &["-V"],
+        &["--version"],
+    ] {
+        let out = run_in(d.path(), args);
+        let what = describe(args, &out);
+        assert_eq!(out.status.code(), Some(0), "{what}");
+        assert!(!out.stdout.is_empty() && out.stderr.is_empty(), "{what}");
+    }
+    let out = run_in(d.path(), &["render", "--help"]);
+    let help = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        help.contains("+y, -y, +z, -z, +x, -x"),
+        "--up's values:\n{help}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -726,15 +803,10 @@ fn origin_flag_far_from_the_origin() {
     assert!(camera >= 0.999, "camera-relative: {camera}");
     assert!(world < 0.99, "world coordinates at 1e6: {world}");
 
-    // A value that is not one is a usage error (clap's exit status 2), naming both.
+    // A value that is not one is refused in one line, exit status 1, naming both.
     let args = ["render", &near, "--origin", "eye", "-o", "bad.png"];
-    let run = run_in(d.path(), &args);
-    let stderr = String::from_utf8_lossy(&run.stderr);
-    assert_eq!(run.status.code(), Some(2), "{stderr}");
-    assert!(
-        stderr.contains("--origin") && stderr.contains("'eye'"),
-        "{stderr}"
-    );
+    let line = assert_error(&args, &run_in(d.path(), &args));
+    assert_mentions(&args, &line, &["--origin", "'eye'"]);
     assert!(!d.join("bad.png").exists());
 }
 
