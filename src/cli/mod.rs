@@ -337,10 +337,10 @@ fn usage_line(e: &clap::Error, command: Option<&str>) -> String {
         .or_else(|| one(ContextKind::SuggestedSubcommand));
     if let Some(s) = suggested {
         line.push_str(&format!(" (did you mean {s}?)"));
-    } else if let Some(ContextValue::Strings(values)) = e.get(ContextKind::ValidValue) {
-        if !values.is_empty() {
-            line.push_str(&format!(" (possible values: {})", values.join(", ")));
-        }
+    } else if let Some(ContextValue::Strings(values)) = e.get(ContextKind::ValidValue)
+        && !values.is_empty()
+    {
+        line.push_str(&format!(" (possible values: {})", values.join(", ")));
     }
     match command {
         Some(c) => line.push_str(&format!("; see blinn-phong {c} --help")),
