@@ -218,12 +218,12 @@ impl Program {
             }
             let mut uniforms = HashMap::new();
             for i in 0..gl.get_active_uniforms(raw) {
-                if let Some(u) = gl.get_active_uniform(raw, i) {
-                    if let Some(loc) = gl.get_uniform_location(raw, &u.name) {
-                        // Arrays are reported as `name[0]`; set them through the bare name.
-                        let base = u.name.strip_suffix("[0]").unwrap_or(&u.name).to_owned();
-                        uniforms.insert(base, loc);
-                    }
+                if let Some(u) = gl.get_active_uniform(raw, i)
+                    && let Some(loc) = gl.get_uniform_location(raw, &u.name)
+                {
+                    // Arrays are reported as `name[0]`; set them through the bare name.
+                    let base = u.name.strip_suffix("[0]").unwrap_or(&u.name).to_owned();
+                    uniforms.insert(base, loc);
                 }
             }
             super::count_objects(1, true);

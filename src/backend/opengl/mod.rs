@@ -173,10 +173,10 @@ impl Renderer {
     /// Whether `mesh` is closed ([`crate::scene::skip::is_closed`]), remembered per mesh.
     fn mesh_closed(&mut self, mesh: &Arc<crate::scene::mesh::Mesh>) -> bool {
         let key = Arc::as_ptr(mesh) as usize;
-        if let Some((weak, closed)) = self.closed.get(&key) {
-            if weak.upgrade().is_some_and(|m| Arc::ptr_eq(&m, mesh)) {
-                return *closed;
-            }
+        if let Some((weak, closed)) = self.closed.get(&key)
+            && weak.upgrade().is_some_and(|m| Arc::ptr_eq(&m, mesh))
+        {
+            return *closed;
         }
         self.closed.retain(|_, (w, _)| w.strong_count() > 0);
         let closed = crate::scene::skip::is_closed(mesh);

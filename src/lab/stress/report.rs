@@ -640,7 +640,7 @@ mod tests {
                 0 => vec![format!("made-up failure {i}")],
                 _ => Vec::new(),
             },
-            reference_failed: i % 17 == 0,
+            reference_failed: i.is_multiple_of(17),
             refused: (i % 19 == 3).then(|| format!("too much {i}")),
         }
     }

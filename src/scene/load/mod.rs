@@ -78,7 +78,7 @@ pub(crate) struct LoadTimes {
 
 impl LoadedScene {
     /// Loads every mesh and texture the scene names, then fits the camera to them when the
-    /// scene asks for it (`[camera] fit`, see [`crate::scene::fit`]).
+    /// scene asks for it (`[camera] fit`: the camera is fitted to the objects).
     ///
     /// All objects together are held to `[limits] max_triangles` (20 million by default,
     /// `DEFAULT_MAX_TRIANGLES`); a primitive's count is known from its parameters and

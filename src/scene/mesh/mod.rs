@@ -360,7 +360,7 @@ impl Mesh {
         {
             return fail(format!("{} colours for {n} vertices", c.len()));
         }
-        if self.indices.len() % 3 != 0 {
+        if !self.indices.len().is_multiple_of(3) {
             return fail(format!(
                 "{} indices is not a whole number of triangles",
                 self.indices.len()

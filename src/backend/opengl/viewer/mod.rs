@@ -387,10 +387,11 @@ impl App {
 
 impl ApplicationHandler for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
-        if self.gfx.is_none() && self.error.is_none() {
-            if let Err(e) = self.create_window(event_loop) {
-                self.fail(event_loop, e);
-            }
+        if self.gfx.is_none()
+            && self.error.is_none()
+            && let Err(e) = self.create_window(event_loop)
+        {
+            self.fail(event_loop, e);
         }
     }
 

@@ -174,7 +174,7 @@ fn generated(seed: u64, lines: usize, errors: bool) -> String {
                     let pick = |n: i64, k: u64| -> i64 {
                         if n == 0 || k == 0 {
                             (k as i64) - 1
-                        } else if k % 3 == 0 {
+                        } else if k.is_multiple_of(3) {
                             -((k as i64 % n) + 1)
                         } else {
                             (k as i64 % (n + 1)) + 1
