@@ -70,6 +70,8 @@ fn flicker_prints_a_table_and_refuses_zero_frames() {
 
 #[test]
 fn terms_are_refused_by_the_other_sets() {
+    let dir = TempDir::new("terms");
+    let png = dir.path().join("x.png");
     let out = run(&[
         "render",
         "--terms",
@@ -77,9 +79,10 @@ fn terms_are_refused_by_the_other_sets() {
         "--shaders",
         "corrected",
         "-o",
-        "/nonexistent-dir/x.png",
+        png.to_str().unwrap(),
     ]);
     assert_one_line_error(&out, "render.terms");
+    assert!(!png.exists(), "a refused render wrote its output");
 }
 
 #[test]
