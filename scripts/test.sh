@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The test command: installs the system packages the tests need when they are missing
-# (Mesa's EGL and drivers; Xvfb, xdotool and xwd for the viewer's test), then runs
+# The test command: lists the system packages the tests need and installs those missing
+# where that is allowed (.ci/install-deps, .ci/apt-install: root or passwordless sudo, and
+# BLINN_PHONG_NO_INSTALL unset; otherwise it stops with the apt-get line to run), then runs
 # `cargo test` with any arguments given.
 set -euo pipefail
 cd "$(dirname "$0")/.."
