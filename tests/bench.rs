@@ -106,6 +106,41 @@ fn quick_sweep_writes_its_files_and_a_frontier_that_render_uses() {
 }
 
 #[test]
+fn without_out_the_files_go_to_a_printed_temporary_folder_not_the_working_directory() {
+    let cwd = temp_dir("no-out");
+    let out = Command::new(BIN)
+        .args(["bench", "--quick"])
+        .current_dir(&cwd)
+        .output()
+        .unwrap();
+    ok(&out);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let line = stderr
+        .lines()
+        .find(|l| l.starts_with("bench: writing into "))
+        .unwrap_or_else(|| panic!("no folder named on stderr: {stderr}"));
+    let dir = PathBuf::from(
+        line.trim_start_matches("bench: writing into ")
+            .split(" (")
+            .next()
+            .unwrap(),
+    );
+    assert!(
+        dir.join("sweep.csv").is_file(),
+        "{} has no sweep.csv",
+        dir.display()
+    );
+    assert!(dir.starts_with(std::env::temp_dir()), "{}", dir.display());
+    let left: Vec<_> = std::fs::read_dir(&cwd).unwrap().collect();
+    assert!(
+        left.is_empty(),
+        "bench wrote into its working directory: {left:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&cwd);
+}
+
+#[test]
 fn scene_files_only_for_the_six_combinations() {
     let out = run(&["bench", "assets/scenes/torus.toml", "--suite", "sweep"]);
     one_line_error(&out, "--suite six");

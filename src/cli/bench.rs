@@ -27,8 +27,9 @@ pub(crate) struct BenchArgs {
     /// A small sweep (a few seconds) for CI.
     #[arg(long)]
     quick: bool,
-    /// Directory for the CSV, Markdown and PNG files (default `benchmarks`; for `--suite
-    /// meshes`, a new folder in the temporary directory, printed: its models take GBs).
+    /// Directory for the CSV, Markdown and PNG files (default: a new folder in the
+    /// temporary directory, printed; `--out benchmarks` updates the committed reports, as
+    /// `scripts/benchmarks.sh` does).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Where the sweep writes its frontier for `render --max-rmse` (default OUT/frontier.toml).
@@ -96,7 +97,15 @@ pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
     }
     let mut renderer = Renderer::new(device)?;
     let r = &mut renderer;
-    let out = &args.out.clone().unwrap_or_else(|| "benchmarks".into());
+    // Never into the repository unless asked: a fresh folder, said on stderr.
+    let out = &args.out.clone().unwrap_or_else(|| {
+        let dir = std::env::temp_dir().join(format!("blinn-phong-bench-{}", std::process::id()));
+        eprintln!(
+            "bench: writing into {} (--out DIR to choose)",
+            dir.display()
+        );
+        dir
+    });
     let quick = args.quick;
     match suite {
         Suite::Six => return six(args, r),
