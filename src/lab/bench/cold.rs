@@ -20,6 +20,16 @@ pub(crate) struct Phase {
     pub alongside: bool,
 }
 
+/// Adds the parts of the phase just timed, each beside it (`alongside`: not counted again
+/// in the total).
+fn of_which<const N: usize>(phases: &mut Vec<Phase>, parts: [(&'static str, Duration); N]) {
+    phases.extend(parts.map(|(name, time)| Phase {
+        name,
+        time,
+        alongside: true,
+    }));
+}
+
 /// Renders the scene `load` gives into the PNG `output` as `render` does, timing each
 /// phase in order: context creation (device enumeration included) with the scene and mesh
 /// loading on another thread meanwhile (timed there, apart), shader compilation (only the
@@ -52,18 +62,15 @@ pub(crate) fn timed_render(
         alongside: true,
     });
     let t = scene.times;
-    for (name, time) in [
-        ("  of which: meshes (read, parse, normals)", t.meshes),
-        ("  of which: textures (each file decoded once)", t.textures),
-        ("  of which: merging the parts drawn alike", t.merging),
-        ("  of which: fitting the camera", t.fitting),
-    ] {
-        phases.push(Phase {
-            name,
-            time,
-            alongside: true,
-        });
-    }
+    of_which(
+        &mut phases,
+        [
+            ("  of which: meshes (read, parse, normals)", t.meshes),
+            ("  of which: textures (each file decoded once)", t.textures),
+            ("  of which: merging the parts drawn alike", t.merging),
+            ("  of which: fitting the camera", t.fitting),
+        ],
+    );
     renderer.build_programs(&scene)?;
     lap("shader compilation", &mut phases);
     let gpu = renderer.upload(&scene, ColorFormat::Rgba8)?;
@@ -71,20 +78,17 @@ pub(crate) fn timed_render(
     // As `render` does: the meshes in memory go once they are on the GPU.
     drop(scene);
     let t = renderer.upload_times();
-    for (name, time) in [
-        ("  of which: closed-mesh test (back-face culling)", t.closed),
-        ("  of which: flat-shading copies", t.flat),
-        ("  of which: vertex and index buffers", t.buffers),
-        ("  of which: textures", t.textures),
-        ("  of which: bounds (frustum, occlusion)", t.bounds),
-        ("  of which: placing and sorting", t.placing),
-    ] {
-        phases.push(Phase {
-            name,
-            time,
-            alongside: true,
-        });
-    }
+    of_which(
+        &mut phases,
+        [
+            ("  of which: closed-mesh test (back-face culling)", t.closed),
+            ("  of which: flat-shading copies", t.flat),
+            ("  of which: vertex and index buffers", t.buffers),
+            ("  of which: textures", t.textures),
+            ("  of which: bounds (frustum, occlusion)", t.bounds),
+            ("  of which: placing and sorting", t.placing),
+        ],
+    );
     renderer.draw(&gpu)?;
     renderer.finish();
     lap("drawing", &mut phases);

@@ -19,7 +19,7 @@ pub(crate) mod primitives;
 mod sniff;
 mod stl;
 mod text;
-mod weld;
+pub(crate) mod weld;
 
 #[cfg(test)]
 pub(crate) use obj::load_obj;
@@ -259,22 +259,14 @@ impl Mesh {
     }
 
     /// Replaces the normals with smooth ones shared by all vertices at the same position
-    /// (bit for bit), whatever their other attributes: [`Mesh::compute_smooth_normals`]
+    /// (bit for bit, `-0.0` as `+0.0`: [`weld::weld_positions`]), whatever their other attributes: [`Mesh::compute_smooth_normals`]
     /// with the vertices grouped by position, so that a file of unshared corners (STL,
     /// a seam in the texcoords) is smooth across them. Texcoords and colours stay as
     /// they are.
     pub(crate) fn smooth_normals_by_position(&mut self) {
-        let mut groups = rustc_hash::FxHashMap::default();
-        groups.reserve(self.positions.len());
-        let group: Vec<usize> = self
-            .positions
-            .iter()
-            .map(|p| {
-                let next = groups.len();
-                *groups.entry(p.to_array().map(f32::to_bits)).or_insert(next)
-            })
-            .collect();
-        let mut sums = vec![Vec3::ZERO; groups.len()];
+        let (group, groups) = weld::weld_positions(&self.positions, self.positions.len() / 2);
+        let group: Vec<usize> = group.into_iter().map(|g| g as usize).collect();
+        let mut sums = vec![Vec3::ZERO; groups];
         for [a, b, c] in self.triangles() {
             let (p0, p1, p2) = (self.positions[a], self.positions[b], self.positions[c]);
             let n = (p1 - p0).cross(p2 - p0);

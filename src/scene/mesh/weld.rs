@@ -1,12 +1,14 @@
-//! Welding corners into shared vertices in linear time: an open-addressing hash table of
+//! Welding corners into shared vertices in linear time: open-addressing hash tables of
 //! vertex indices, keyed by the vertices' bits (`-0.0` taken as `+0.0`), so no key is
-//! stored twice.
+//! stored twice. One key and one hash for every weld: [`Welder`] as a loader reads,
+//! [`weld_positions`] over a whole mesh (the closed-mesh test, smooth normals by position),
+//! [`RecentWelder`] for vertices that carry a normal.
 
 use glam::Vec3;
 
 /// The bits of `v` as a key: equal keys exactly when the coordinates are equal (`-0.0` is
 /// `+0.0`; NaN never reaches here, the loaders refuse it first).
-pub(super) fn key(v: Vec3) -> [u32; 3] {
+pub(crate) fn key(v: Vec3) -> [u32; 3] {
     (v + Vec3::ZERO).to_array().map(f32::to_bits)
 }
 
@@ -147,6 +149,85 @@ impl RecentWelder {
         i
     }
 }
+
+/// Per position, the id of its distinct position (ids in first-seen order), and how many
+/// there are. An open-addressing table (linear probing, load at most 1/2) of slots
+/// `tag << 32 | id + 1` (0 is empty), sized for `expected` distinct positions and grown
+/// past them; the keys apart, by id, so a slot is 8 bytes and a key is read only when its
+/// 32-bit tag matches.
+pub(crate) fn weld_positions(positions: &[Vec3], expected: usize) -> (Vec<u32>, usize) {
+    let mut slots = vec![0u64; (expected.max(8) * 2).next_power_of_two()];
+    let mut mask = slots.len() - 1;
+    let mut keys: Vec<[u32; 3]> = Vec::with_capacity(expected);
+    let mut ids = Vec::with_capacity(positions.len());
+    // The last key seen per front slot (other hash bits than the table's), with its id:
+    // a cache of the recent keys (corners of one position come close together) that
+    // stays in the core's cache, where the table's slots are spread over many pages.
+    let mut front = vec![([0u32; 3], u32::MAX); FRONT];
+    // A block's keys, hashes and cache hits first, and a read of each key's first slot,
+    // all at once: the table's cache misses overlap instead of coming one after the other
+    // (reading only the slots of the keys the cache lacks measured no better).
+    let mut touched = 0u64;
+    for block in positions.chunks(BLOCK) {
+        let mut hashed = [([0u32; 3], 0u64, u32::MAX); BLOCK];
+        for (khf, &p) in hashed.iter_mut().zip(block) {
+            let k = key(p);
+            let h = hash(&k);
+            let f = front[(h >> 40) as usize & (FRONT - 1)];
+            let hit = if f.0 == k { f.1 } else { u32::MAX };
+            touched ^= slots[h as usize & mask];
+            *khf = (k, h, hit);
+        }
+        for &(k, h, hit) in &hashed[..block.len()] {
+            if hit != u32::MAX {
+                ids.push(hit);
+                continue;
+            }
+            let f = &mut front[(h >> 40) as usize & (FRONT - 1)];
+            if f.1 != u32::MAX && f.0 == k {
+                ids.push(f.1);
+                continue;
+            }
+            let tag = h >> 32;
+            let mut s = h as usize & mask;
+            let id = loop {
+                let slot = slots[s];
+                if slot == 0 {
+                    let id = keys.len() as u32;
+                    keys.push(k);
+                    slots[s] = tag << 32 | u64::from(id + 1);
+                    if keys.len() * 2 > slots.len() {
+                        slots = vec![0u64; slots.len() * 2];
+                        mask = slots.len() - 1;
+                        for (i, &k) in keys.iter().enumerate() {
+                            let h = hash(&k);
+                            let mut s = h as usize & mask;
+                            while slots[s] != 0 {
+                                s = (s + 1) & mask;
+                            }
+                            slots[s] = (h >> 32) << 32 | (i as u64 + 1);
+                        }
+                    }
+                    break id;
+                }
+                if slot >> 32 == tag && keys[(slot as u32 - 1) as usize] == k {
+                    break slot as u32 - 1;
+                }
+                s = (s + 1) & mask;
+            };
+            *f = (k, id);
+            ids.push(id);
+        }
+    }
+    std::hint::black_box(touched);
+    (ids, keys.len())
+}
+
+/// The positions [`weld_positions`] hashes ahead of looking them up.
+const BLOCK: usize = 16;
+
+/// The slots of [`weld_positions`]'s cache of recent keys (a power of two; 512 KiB).
+const FRONT: usize = 1 << 15;
 
 #[cfg(test)]
 mod tests {

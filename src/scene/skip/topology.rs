@@ -1,7 +1,6 @@
 //! Whether a mesh is closed: from its shape where that says, else from its edges. Back-face
 //! culling needs it (the inside of an open mesh can show).
 
-use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::Arc;
 use std::sync::atomic::AtomicU64;
@@ -49,7 +48,7 @@ pub(crate) fn is_closed(mesh: &Mesh) -> bool {
     // For a closed mesh the welded vertices are about half the triangles (Euler), whether
     // the file shares vertices or not: the table's first guess (it grows past it).
     let expected = (indices.len() / 6 + 16).min(mesh.positions.len());
-    let (weld, welded) = weld_positions(&mesh.positions, expected);
+    let (weld, welded) = crate::scene::mesh::weld::weld_positions(&mesh.positions, expected);
     let Some((start, corners)) = corner_runs(indices, &weld, welded) else {
         return false;
     };
@@ -182,102 +181,6 @@ fn vertex_closed(run: &[AtomicU64], scratch: &mut (Vec<u32>, Vec<u32>)) -> bool 
     nexts == prevs && nexts.windows(2).all(|w| w[0] != w[1])
 }
 
-/// The bits of a position as a weld key: equal exactly when the coordinates are (`-0.0`
-/// taken as `+0.0`).
-fn position_key(p: Vec3) -> [u32; 3] {
-    // + 0.0 turns -0.0 into 0.0, so that both weld.
-    [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits())
-}
-
-/// A 64-bit mix of a key (multiply-xorshift, as in `mesh::weld`).
-fn key_hash(k: [u32; 3]) -> u64 {
-    const M: u64 = 0xD6E8_FEB8_6659_FD93;
-    let mut h =
-        (0x9E37_79B9_7F4A_7C15 ^ (u64::from(k[0]) | (u64::from(k[1]) << 32))).wrapping_mul(M);
-    h ^= h >> 32;
-    h = (h ^ u64::from(k[2])).wrapping_mul(M);
-    h ^ (h >> 32)
-}
-
-/// Per position, the id of its distinct position (ids in first-seen order), and how many
-/// there are. An open-addressing table (linear probing, load at most 1/2) of slots
-/// `tag << 32 | id + 1` (0 is empty), sized for `expected` distinct positions and grown
-/// past them; the keys apart, by id, so a slot is 8 bytes and a key is read only when its
-/// 32-bit tag matches.
-fn weld_positions(positions: &[Vec3], expected: usize) -> (Vec<u32>, usize) {
-    let mut slots = vec![0u64; (expected.max(8) * 2).next_power_of_two()];
-    let mut mask = slots.len() - 1;
-    let mut keys: Vec<[u32; 3]> = Vec::with_capacity(expected);
-    let mut ids = Vec::with_capacity(positions.len());
-    // The last key seen per front slot (other hash bits than the table's), with its id:
-    // a cache of the recent keys (corners of one position come close together) that
-    // stays in the core's cache, where the table's slots are spread over many pages.
-    let mut front = vec![([0u32; 3], u32::MAX); FRONT];
-    // A block's keys, hashes and cache hits first, and a read of each key's first slot,
-    // all at once: the table's cache misses overlap instead of coming one after the other
-    // (reading only the slots of the keys the cache lacks measured no better).
-    let mut touched = 0u64;
-    for block in positions.chunks(BLOCK) {
-        let mut hashed = [([0u32; 3], 0u64, u32::MAX); BLOCK];
-        for (khf, &p) in hashed.iter_mut().zip(block) {
-            let k = position_key(p);
-            let h = key_hash(k);
-            let f = front[(h >> 40) as usize & (FRONT - 1)];
-            let hit = if f.0 == k { f.1 } else { u32::MAX };
-            touched ^= slots[h as usize & mask];
-            *khf = (k, h, hit);
-        }
-        for &(k, h, hit) in &hashed[..block.len()] {
-            if hit != u32::MAX {
-                ids.push(hit);
-                continue;
-            }
-            let f = &mut front[(h >> 40) as usize & (FRONT - 1)];
-            if f.1 != u32::MAX && f.0 == k {
-                ids.push(f.1);
-                continue;
-            }
-            let tag = h >> 32;
-            let mut s = h as usize & mask;
-            let id = loop {
-                let slot = slots[s];
-                if slot == 0 {
-                    let id = keys.len() as u32;
-                    keys.push(k);
-                    slots[s] = tag << 32 | u64::from(id + 1);
-                    if keys.len() * 2 > slots.len() {
-                        slots = vec![0u64; slots.len() * 2];
-                        mask = slots.len() - 1;
-                        for (i, &k) in keys.iter().enumerate() {
-                            let h = key_hash(k);
-                            let mut s = h as usize & mask;
-                            while slots[s] != 0 {
-                                s = (s + 1) & mask;
-                            }
-                            slots[s] = (h >> 32) << 32 | (i as u64 + 1);
-                        }
-                    }
-                    break id;
-                }
-                if slot >> 32 == tag && keys[(slot as u32 - 1) as usize] == k {
-                    break slot as u32 - 1;
-                }
-                s = (s + 1) & mask;
-            };
-            *f = (k, id);
-            ids.push(id);
-        }
-    }
-    std::hint::black_box(touched);
-    (ids, keys.len())
-}
-
-/// The positions [`weld_positions`] hashes ahead of looking them up.
-const BLOCK: usize = 16;
-
-/// The slots of [`weld_positions`]'s cache of recent keys (a power of two; 512 KiB).
-const FRONT: usize = 1 << 15;
-
 /// Per loaded object of `scene`, whether its mesh is closed, as back-face culling takes
 /// it: from the [`Shape`] of the scene object it came from ([`LoadedObject::source`],
 /// [`shape_is_closed`]) where that says, else from `mesh_closed` — [`is_closed`], or a
@@ -314,6 +217,7 @@ mod tests {
     use super::*;
     use crate::scene::mesh::{cube, plane, sphere, torus};
     use glam::Vec2;
+    use glam::Vec3;
 
     #[test]
     fn primitives_closed_or_open_as_the_shape_says() {
@@ -651,7 +555,8 @@ mod tests {
             );
             // The new one's phases.
             let t = std::time::Instant::now();
-            let (weld, welded) = weld_positions(&m.positions, m.indices.len() / 6 + 16);
+            let (weld, welded) =
+                crate::scene::mesh::weld::weld_positions(&m.positions, m.indices.len() / 6 + 16);
             let weld_time = t.elapsed();
             let t = std::time::Instant::now();
             let (start, corners) = corner_runs(&m.indices, &weld, welded).unwrap();
