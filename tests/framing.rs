@@ -119,6 +119,68 @@ fn a_bad_up_axis_is_one_line() {
 }
 
 #[test]
+fn the_up_axis_is_decided_per_model_and_said_and_up_overrides_it() {
+    let d = TempDir::new("framing-auto-up");
+    // A printer bed: 200 x 150 x 4 mm, Z-up, centred below 0 so that no ground plane and
+    // no format rule is what decides; written as OBJ (whose convention is Y-up).
+    let (x, y, z0, z1) = (100.0, 75.0, -6.0, -2.0);
+    let mut obj = String::new();
+    for i in 0..8 {
+        let px = if i & 1 == 1 { x } else { -x };
+        let py = if i & 2 == 2 { y } else { -y };
+        let pz = if i & 4 == 4 { z1 } else { z0 };
+        obj += &format!("v {px} {py} {pz}\n");
+    }
+    obj += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    d.write("bed.obj", &obj);
+    let args = ["render", "--mesh", "bed.obj", "--verbose", "-o", "auto.png"];
+    let stderr = ok(&args, &run_in(d.path(), &args));
+    assert!(
+        stderr.contains("# up: +z (decided: it lies flat"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("up = [0.0, 0.0, 1.0]"), "{stderr}");
+    let args = ["info", "bed.obj"];
+    let stdout = String::from_utf8_lossy(&run_in(d.path(), &args).stdout).into_owned();
+    assert!(stdout.contains("up: +z (decided: it lies flat"), "{stdout}");
+    // --up gives it: no decision is printed, and the picture differs.
+    let args = [
+        "render",
+        "--mesh",
+        "bed.obj",
+        "--verbose",
+        "--up",
+        "+y",
+        "-o",
+        "y.png",
+    ];
+    let stderr = ok(&args, &run_in(d.path(), &args));
+    assert!(!stderr.contains("# up:"), "{stderr}");
+    assert_ne!(
+        std::fs::read(d.join("auto.png")).unwrap(),
+        std::fs::read(d.join("y.png")).unwrap()
+    );
+    // `--up auto` on a camera that is not fitted, and `up = "auto"` without `fit`, are
+    // refused in one line.
+    let args = ["render", "--up", "auto", "-o", "x.png"];
+    let out = run_in(d.path(), &args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("--up") && stderr.contains("--mesh"),
+        "{stderr}"
+    );
+    d.write("s.toml", "[camera]\nup = \"auto\"\n");
+    let args = ["render", "s.toml", "-o", "x.png"];
+    let out = run_in(d.path(), &args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("fit = true"), "{stderr}");
+    assert!(!d.join("x.png").exists());
+}
+
+#[test]
 fn info_model_prints_what_was_read_without_rendering() {
     let d = TempDir::new("info-model");
     d.write(
@@ -148,7 +210,9 @@ fn info_model_prints_what_was_read_without_rendering() {
         "materials: 2 (red, skin)",
         "textures: 0 found, 1 missing",
         "bounds: min [0, 0, 0] max [2, 3, 1]",
-        "up: +y",
+        // Its lowest Y and Z are both 0; the body's quad lies in the lowest Z plane and covers
+        // its whole 2 x 3 cross-section: it stands on that base.
+        "up: +z (decided: it stands on a base",
         "warnings: 1",
     ] {
         assert!(stdout.contains(line), "no {line:?} in:\n{stdout}");

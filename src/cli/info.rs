@@ -92,8 +92,9 @@ fn describe(path: &Path, r: &ModelReport) -> String {
         v((lo + hi) * 0.5)
     );
     s += &format!(
-        "up: {} (a guess: {}; render with --up {} if it is)\n",
-        r.up.axis, r.up.reason, r.up.axis
+        "up: {} (decided: {}; render --up overrides)\n",
+        r.up.axis.name(),
+        r.up.reason
     );
     if r.warnings.is_empty() {
         s += "warnings: none\n";

@@ -135,10 +135,11 @@ struct OverrideArgs {
     /// Fit the camera to the model, seen from this side (implied by --mesh: three-quarter).
     #[arg(long, value_enum)]
     view: Option<View>,
-    /// The up direction (the model's, when the camera is fitted): STL and CAD files are +z.
-    /// [possible values: +y, -y, +z, -z, +x, -x]
+    /// The model's up axis, when the camera is fitted: auto (the default with --mesh)
+    /// decides it per model and says why under --verbose and in `info`.
+    /// [possible values: auto, +y, -y, +z, -z, +x, -x]
     #[arg(long, value_name = "AXIS", value_parser = values::up_axis, allow_hyphen_values = true)]
-    up: Option<[f32; 3]>,
+    up: Option<values::UpArg>,
 }
 
 impl OverrideArgs {
@@ -180,11 +181,26 @@ impl OverrideArgs {
             object.material = material;
             scene.objects = vec![object];
             scene.camera.fit = true;
+            // A model file says nothing of its up axis: decide it, unless --up gives it.
+            scene.camera.auto_up = true;
         }
-        set(&mut scene.camera.up, self.up);
+        match self.up {
+            Some(values::UpArg::Auto) => scene.camera.auto_up = true,
+            Some(values::UpArg::Axis(v)) => {
+                scene.camera.up = v;
+                scene.camera.auto_up = false;
+            }
+            None => {}
+        }
         if let Some(view) = self.view {
             scene.camera.view = view;
             scene.camera.fit = true;
+        }
+        if scene.camera.auto_up && !scene.camera.fit {
+            return Err(Error::invalid(
+                "--up",
+                "auto decides the up axis of a fitted camera: add --mesh or --view",
+            ));
         }
         scene.validate()?;
         // What the scene's shader set refuses, as any backend's check would.

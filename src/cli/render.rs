@@ -145,9 +145,17 @@ fn check_output(args: &RenderArgs) -> Result<()> {
     output::check_output_dir(path)
 }
 
-/// `--verbose`: the fitted camera, as a scene file's tables.
+/// `--verbose`: the up axis decided for the model, and the fitted camera, as a scene
+/// file's tables.
 fn print_fitted(args: &RenderArgs, loaded: &LoadedScene) {
     if args.verbose && loaded.fitted {
+        if let Some(up) = &loaded.up {
+            eprintln!(
+                "# up: {} (decided: {}; --up overrides)",
+                up.axis.name(),
+                up.reason
+            );
+        }
         eprint!(
             "# the fitted camera, as a scene file's tables\n{}",
             fit::camera_toml(&loaded.scene)

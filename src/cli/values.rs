@@ -45,8 +45,11 @@ pub(crate) fn size(s: &str) -> Result<(u32, u32)> {
 }
 
 /// `--up`: an axis, `+x`, `-x`, `+y`, `-y`, `+z` or `-z` (the sign may be left out for +).
-pub(crate) fn up_axis(text: &str) -> Result<[f32; 3]> {
+pub(crate) fn up_axis(text: &str) -> Result<UpArg> {
     let t = text.trim().to_ascii_lowercase();
+    if t == "auto" {
+        return Ok(UpArg::Auto);
+    }
     let (sign, axis) = match t.strip_prefix('-') {
         Some(rest) => (-1.0, rest),
         None => (1.0, t.strip_prefix('+').unwrap_or(&t)),
@@ -58,11 +61,20 @@ pub(crate) fn up_axis(text: &str) -> Result<[f32; 3]> {
         .ok_or_else(|| {
             Error::invalid(
                 "--up",
-                format!("expected an axis: +x, -x, +y, -y, +z or -z, got {text:?}"),
+                format!("expected auto or an axis: +x, -x, +y, -y, +z or -z, got {text:?}"),
             )
         })?;
     v[i] = sign;
-    Ok(v)
+    Ok(UpArg::Axis(v))
+}
+
+/// `--up`: decided per model, or an axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum UpArg {
+    /// `auto`: see `crate::scene::up`.
+    Auto,
+    /// `+x` ... `-z`.
+    Axis([f32; 3]),
 }
 
 /// `--background`: `R,G,B`, each 0-255.

@@ -1,6 +1,7 @@
 //! Framing, measured on an image: where the model's pixels (those not of the background
 //! colour) lie, how much of the image they cover, and whether that is "framed": the whole
-//! model inside the image, clear of its border, covering a reasonable share of it.
+//! model inside the image, clear of its border, covering a reasonable share of it (or, thin
+//! and long, spanning a reasonable share of its width or height).
 //!
 //! `blinn-phong framing IMAGE.png` prints it; `scripts/corpus.sh` and the framing tests use
 //! it on rendered models.
@@ -11,6 +12,10 @@ use image::RgbaImage;
 pub(crate) const MIN_SHARE: f64 = 0.10;
 /// The largest share of the image a framed model covers.
 pub(crate) const MAX_SHARE: f64 = 0.80;
+/// The share of the image's width or height that a framed model spans when it covers less
+/// than [`MIN_SHARE`]: a thin or long model (a rod, a wire, a wing seen from the front)
+/// covers few pixels however well it fills the frame, and is judged by its extent.
+pub(crate) const MIN_EXTENT: f64 = 0.5;
 
 /// The model's pixels in one image.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,12 +71,24 @@ impl Framing {
             .is_some_and(|(x0, y0, x1, y1)| x0 == 0 || y0 == 0 || x1 + 1 == w || y1 + 1 == h)
     }
 
-    /// Whether the model is framed: some pixels covered, none on the border, and a share of
-    /// [`MIN_SHARE`] to [`MAX_SHARE`] of the image.
+    /// Whether the model is framed: some pixels covered, none on the border, at most
+    /// [`MAX_SHARE`] of the image covered, and at least [`MIN_SHARE`] of it or (a thin model)
+    /// a bounding box spanning [`MIN_EXTENT`] of its width or height.
     pub(crate) fn is_framed(&self) -> bool {
-        self.covered > 0
-            && !self.touches_border()
-            && (MIN_SHARE..=MAX_SHARE).contains(&self.share())
+        self.covered > 0 && !self.touches_border() && self.share() <= MAX_SHARE && !self.too_small()
+    }
+
+    /// The larger of the bounding box's shares of the image's width and height, 0 to 1.
+    pub(crate) fn extent(&self) -> f64 {
+        let (w, h) = (f64::from(self.size.0), f64::from(self.size.1));
+        self.bbox.map_or(0.0, |(x0, y0, x1, y1)| {
+            (f64::from(x1 - x0 + 1) / w).max(f64::from(y1 - y0 + 1) / h)
+        })
+    }
+
+    /// Under [`MIN_SHARE`] covered and under [`MIN_EXTENT`] across.
+    fn too_small(&self) -> bool {
+        self.share() < MIN_SHARE && self.extent() < MIN_EXTENT
     }
 
     /// The bounding box's centre minus the image's centre, as fractions of the width and
@@ -97,7 +114,7 @@ impl Framing {
             "empty"
         } else if self.touches_border() {
             "touches the border"
-        } else if self.share() < MIN_SHARE {
+        } else if self.too_small() {
             "too small"
         } else {
             "too large"
@@ -163,6 +180,11 @@ mod tests {
         assert!(f.touches_border() && !f.is_framed());
         assert!(f.describe().ends_with("touches the border"));
         let f = Framing::of(&with_box(10, 10, (4, 4, 5, 5)), [0; 3]);
+        assert!(!f.is_framed() && f.describe().ends_with("too small"));
+        // A thin model: 2% covered, but across 80% of the width.
+        let f = Framing::of(&with_box(50, 50, (5, 24, 44, 24)), [0; 3]);
+        assert!(f.share() < MIN_SHARE && f.is_framed(), "{}", f.describe());
+        let f = Framing::of(&with_box(50, 50, (5, 24, 20, 24)), [0; 3]);
         assert!(!f.is_framed() && f.describe().ends_with("too small"));
         let f = Framing::of(&with_box(10, 10, (5, 5, 4, 4)), [0; 3]);
         assert_eq!((f.covered, f.bbox, f.centroid), (0, None, None));

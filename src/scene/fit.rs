@@ -5,18 +5,21 @@
 //! (GL, reference, analytic, legacy) or the viewer sees the scene: they all draw the same
 //! plain camera, the one [`camera_toml`] prints in the scene file's syntax.
 //!
-//! - The bounds are the skip layer's bounding spheres of the objects
-//!   ([`BoundingSphere::of_mesh`], moved by each model matrix, in f64), merged into one.
-//! - The eye looks at the sphere's centre from [`View`]'s direction, at the distance where the
-//!   sphere, grown by [`MARGIN`], touches the narrower of the vertical field of view
-//!   (`fovy_deg`) and the horizontal one (`2 atan(aspect tan(fovy / 2))`): the whole model is
-//!   in view at any aspect ratio.
-//! - `near` and `far` are the grown sphere's nearest and farthest distances from the eye, as
-//!   tight as containing it allows (the depth buffer's precision is spent on the model).
-//! - `up` is the model's up direction (`[camera] up`, `--up`); front, right and the views
+//! - What is fitted is every vertex a triangle uses, all objects together, in world space
+//!   and f64 ([`Drawn`]): not bounding spheres, so a model in many parts frames as the
+//!   same model in one, and a long or thin model fills the frame as a round one does.
+//! - The projection fills [`FILL`] (80%) of the image's width or height, whichever binds,
+//!   centred: [`fitted_camera`] solves for the distance and the point looked at exactly, in
+//!   one pass over the vertices, at any aspect ratio and field of view.
+//! - `near` and `far` are the nearest and farthest vertex's distances from the eye, with a
+//!   small margin ([`DEPTH_MARGIN`]): the depth buffer's precision is spent on the model.
+//! - `up` is the model's up direction (`[camera] up`, `--up`; `auto`, the default with
+//!   `--mesh`, decides it per model: [`crate::scene::up`]); front, right and the views
 //!   are taken about it (Y-up: the front is +Z; Z-up: the front is -Y, as CAD programs and
 //!   Blender have it). Top and bottom views look along it and put the model's back (top) or
-//!   front (bottom) at the top of the image.
+//!   front (bottom) at the top of the image. A model that lies flat about its up axis (a
+//!   plate, a bed, a terrain) is seen from higher up in the default view
+//!   ([`FLAT_ELEVATION_DEG`]), never edge-on.
 //! - A scene whose lights are the default ([`Scene::default_lights`]) gets its light moved to
 //!   the camera's key position: a point light above and to the right of the eye
 //!   ([`KEY_LIGHT`]), so a fitted model is lit from the front. Lights a scene gives stay.
@@ -27,13 +30,10 @@ use glam::DVec3;
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
+use crate::scene::drawn::Drawn;
 use crate::scene::load::LoadedObject;
-use crate::scene::skip::BoundingSphere;
-use crate::scene::{Camera, Light, LightSource, Scene};
-
-/// How much larger than the bounding sphere the fitted view is: 5% of the radius, a small
-/// margin between the model and the image's border.
-pub(crate) const MARGIN: f64 = 0.05;
+use crate::scene::up::{self, Convention, UpDecision};
+use crate::scene::{Camera, Light, LightSource, Scene, Shape};
 
 /// The key light's offset from the eye, in units of the eye's distance to the centre,
 /// along the camera's right and up axes: 35 degrees up and to the right, seen from the
@@ -107,12 +107,17 @@ impl ModelAxes {
         }
     }
 
-    /// The direction from the model to the eye, and the camera's up, for `view`.
-    fn view(&self, view: View) -> (DVec3, DVec3) {
+    /// The direction from the model to the eye, and the camera's up, for `view`; `flat`:
+    /// the model lies flat about its up axis (the three-quarter view looks down on it
+    /// more steeply, [`FLAT_ELEVATION_DEG`]).
+    fn view(&self, view: View, flat: bool) -> (DVec3, DVec3) {
         let ModelAxes { front, right, up } = *self;
         match view {
             View::ThreeQuarter => {
-                let (az, el) = THREE_QUARTER_DEG;
+                let (az, mut el) = THREE_QUARTER_DEG;
+                if flat {
+                    el = FLAT_ELEVATION_DEG;
+                }
                 let (az, el) = (az.to_radians(), el.to_radians());
                 let dir = el.cos() * (az.cos() * front + az.sin() * right) + el.sin() * up;
                 (dir, up)
@@ -128,53 +133,159 @@ impl ModelAxes {
     }
 }
 
-/// One sphere containing every object's bounding sphere (in world space, f64); `None` when
-/// no object has a vertex.
-pub(crate) fn bounds(objects: &[LoadedObject]) -> Option<BoundingSphere> {
-    let spheres: Vec<BoundingSphere> = objects
-        .iter()
-        .filter(|o| !o.mesh.positions.is_empty())
-        .map(|o| BoundingSphere::of_mesh(&o.mesh).transformed(&o.model))
-        .collect();
-    let lo = spheres
-        .iter()
-        .map(|s| s.centre - s.radius)
-        .reduce(DVec3::min)?;
-    let hi = spheres
-        .iter()
-        .map(|s| s.centre + s.radius)
-        .reduce(DVec3::max)?;
-    let centre = (lo + hi) * 0.5;
-    let radius = spheres
-        .iter()
-        .map(|s| (s.centre - centre).length() + s.radius)
-        .fold(0.0, f64::max);
-    Some(BoundingSphere { centre, radius })
-}
+/// The share of the image's width or height the fitted model's projection spans, along
+/// the side that binds (the other is less): a margin of 10% on each side.
+pub(crate) const FILL: f64 = 0.8;
 
-/// The camera of `camera` (its `up`, `fovy_deg` and `view`) fitted to `sphere` for an image
-/// of `aspect` (width / height).
-pub(crate) fn fitted_camera(camera: &Camera, sphere: BoundingSphere, aspect: f64) -> Camera {
-    let centre = sphere.centre;
-    // A point (or a mesh of zero size) still gets a camera: a sphere at the smallest radius
+/// The default view's elevation, in degrees, for a model that lies flat about its up axis
+/// (thinner along it than [`crate::scene::up::FLAT`] of both other extents): a plate or a
+/// terrain seen from above at an angle, never edge-on.
+const FLAT_ELEVATION_DEG: f64 = 40.0;
+
+/// The depth margin before the nearest and after the farthest drawn vertex, as a share of
+/// the model's half diagonal; and the least distance from the eye to the nearest vertex.
+const DEPTH_MARGIN: f64 = 0.05;
+
+/// The camera of `camera` (its `up`, `fovy_deg` and `view`) fitted to the vertices `drawn`
+/// holds for an image of `aspect` (width / height); `None` when nothing is drawn.
+///
+/// The view direction and the camera's up come from `view` about the model's axes. The
+/// camera's distance and the point it looks at solve, exactly, for the perspective
+/// projection: every vertex `p` (relative to the model's centre, at `a` along the camera's
+/// right, `b` along its up and `w` towards the eye) is inside the frustum shrunk to
+/// [`FILL`] when `|a - x| <= FILL tan(half_x) (D - w)` and likewise for `b`, for an eye at
+/// distance `D` shifted by `x` (and `y`) across the view. Each side's constraints are
+/// linear in `x` and `D`, so one pass over the vertices gives the least `D` for each
+/// side (the larger binds) and the `x` and `y` that centre the projection on the binding
+/// side. `near` and `far` are the nearest and farthest vertex's distance from the eye,
+/// less and more [`DEPTH_MARGIN`] of the model's half diagonal: the depth buffer's
+/// precision is spent on the model.
+pub(crate) fn fitted_camera(camera: &Camera, drawn: &Drawn, aspect: f64) -> Option<Camera> {
+    let axes = ModelAxes::about(glam::Vec3::from(camera.up).as_dvec3());
+    let basis = [axes.right, axes.up, axes.front];
+    let inf = f64::INFINITY;
+    let (lo, hi) = drawn.extents_along_world_axes(basis).unwrap_or_else(|| {
+        drawn.fold_along(
+            basis,
+            || ([inf; 3], [-inf; 3]),
+            |(lo, hi), d| {
+                for i in 0..3 {
+                    lo[i] = lo[i].min(d[i]);
+                    hi[i] = hi[i].max(d[i]);
+                }
+            },
+            |a, b| {
+                (
+                    std::array::from_fn(|i| a.0[i].min(b.0[i])),
+                    std::array::from_fn(|i| a.1[i].max(b.1[i])),
+                )
+            },
+        )
+    });
+    if lo[0].partial_cmp(&hi[0]).is_none_or(|o| o.is_gt()) {
+        return None;
+    }
+    let extent: [f64; 3] = std::array::from_fn(|i| hi[i] - lo[i]);
+    let centre: DVec3 = (0..3).map(|i| basis[i] * (0.5 * (lo[i] + hi[i]))).sum();
+    // A point (or a mesh of zero size) still gets a camera: a model of the smallest size
     // f64 resolves at that position, or 1e-9 about the origin.
     let floor = 1e-9 * centre.abs().max_element().max(1.0);
-    let radius = sphere.radius.max(floor) * (1.0 + MARGIN);
-    let half_y = f64::from(camera.fovy_deg).to_radians() * 0.5;
-    let half_x = (aspect * half_y.tan()).atan();
-    let distance = radius / half_y.min(half_x).sin();
-    let axes = ModelAxes::about(glam::Vec3::from(camera.up).as_dvec3());
-    let (dir, screen_up) = axes.view(camera.view);
-    Camera {
-        eye: (centre + dir * distance).to_array(),
-        target: centre.to_array(),
+    let radius = (0.5 * DVec3::from(extent).length()).max(floor);
+    let flat = extent[1] < crate::scene::up::FLAT * extent[0].min(extent[2]);
+    let (dir, screen_up) = axes.view(camera.view, flat);
+    let forward = -dir;
+    let right = forward.cross(screen_up).normalize();
+    let up = right.cross(forward);
+    let tan_y = (f64::from(camera.fovy_deg).to_radians() * 0.5).tan();
+    let (tx, ty) = (FILL * aspect * tan_y, FILL * tan_y);
+    // Per side, the largest `a + t w` and `-a + t w` (a along right, b along up); and the
+    // largest `w` and `-w`.
+    let at = [right, up, dir].map(|a| centre.dot(a));
+    let m = drawn.fold_along(
+        [right, up, dir],
+        || [-inf; 6],
+        |m, d| {
+            let (a, b, w) = (d[0] - at[0], d[1] - at[1], d[2] - at[2]);
+            for (k, v) in [a + tx * w, -a + tx * w, b + ty * w, -b + ty * w, w, -w]
+                .into_iter()
+                .enumerate()
+            {
+                m[k] = m[k].max(v);
+            }
+        },
+        |a, b| std::array::from_fn(|k| a[k].max(b[k])),
+    );
+    let distance = ((m[0] + m[1]) / (2.0 * tx))
+        .max((m[2] + m[3]) / (2.0 * ty))
+        .max(m[4] + 2.0 * DEPTH_MARGIN * radius);
+    // The shifts that centre the projection: exact on the binding side; on the other (which
+    // has room to spare at this distance), refined until its two extremes project equally
+    // far from the centre, to a 1e-5 of the model's size (a sixth of a pixel at 16384).
+    let mut shift = [0.5 * (m[0] - m[1]), 0.5 * (m[2] - m[3])];
+    for _ in 0..REFINE_PASSES {
+        let moved = centre_shifts(drawn, centre, [right, up], dir, distance, shift);
+        let change = (moved[0] - shift[0]).abs().max((moved[1] - shift[1]).abs());
+        shift = moved;
+        if change <= 1e-5 * radius {
+            break;
+        }
+    }
+    let target = centre + right * shift[0] + up * shift[1];
+    let (nearest, farthest) = (distance - m[4], distance + m[5]);
+    let margin = DEPTH_MARGIN * radius;
+    Some(Camera {
+        eye: (target + dir * distance).to_array(),
+        target: target.to_array(),
         up: screen_up.as_vec3().to_array(),
         fovy_deg: camera.fovy_deg,
-        near: (distance - radius) as f32,
-        far: (distance + radius) as f32,
+        near: (nearest - margin).max(0.5 * nearest) as f32,
+        far: (farthest + margin) as f32,
         fit: false,
+        auto_up: false,
         view: camera.view,
-    }
+    })
+}
+
+/// The most passes [`fitted_camera`] spends centring the side that does not bind.
+const REFINE_PASSES: usize = 4;
+
+/// One step of centring the projection across `axes` (the camera's right and up) for an
+/// eye at `distance` along `dir` from `centre`, shifted by `shift` along the axes: for
+/// each axis, the vertices that project farthest on either side at this shift, and the
+/// shift at which those two would project equally far (exact once they stay the
+/// extremes, which is what the next step checks).
+fn centre_shifts(
+    drawn: &Drawn,
+    centre: DVec3,
+    axes: [DVec3; 2],
+    dir: DVec3,
+    distance: f64,
+    shift: [f64; 2],
+) -> [f64; 2] {
+    // Per axis: (projected offset, a, depth) of the vertex farthest on each side.
+    type Extreme = (f64, f64, f64);
+    let none: Extreme = (f64::NEG_INFINITY, 0.0, 1.0);
+    let farther = |x: Extreme, y: Extreme| if y.0 > x.0 { y } else { x };
+    let at = [axes[0], axes[1], dir].map(|a| centre.dot(a));
+    let ext = drawn.fold_along(
+        [axes[0], axes[1], dir],
+        || [none; 4],
+        |e, d| {
+            let depth = distance - (d[2] - at[2]);
+            for k in 0..2 {
+                let a = d[k] - at[k];
+                let t = (a - shift[k]) / depth;
+                e[2 * k] = farther(e[2 * k], (t, a, depth));
+                e[2 * k + 1] = farther(e[2 * k + 1], (-t, a, depth));
+            }
+        },
+        |x, y| std::array::from_fn(|k| farther(x[k], y[k])),
+    );
+    std::array::from_fn(|k| {
+        let ((_, ai, di), (_, aj, dj)) = (ext[2 * k], ext[2 * k + 1]);
+        // (ai - x) / di = (x - aj) / dj
+        (ai * dj + aj * di) / (di + dj)
+    })
 }
 
 /// The key light for `camera` (a fitted one): `base`'s intensities at a point above and to
@@ -197,22 +308,41 @@ pub(crate) fn key_light(camera: &Camera, base: &Light) -> Light {
     }
 }
 
-/// Fits `scene`'s camera to `objects` (see the module's docs) and, when the scene's lights
-/// are the default, moves them to the key light. The scene is validated again: a model too
-/// far out or too large for the eye to stay within the coordinate limit is refused.
-pub(crate) fn fit(scene: &mut Scene, objects: &[LoadedObject]) -> Result<()> {
-    let sphere = bounds(objects).ok_or_else(|| {
+/// Fits `scene`'s camera to `objects` (see the module's docs), deciding the model's up axis
+/// first when the camera's is `auto` ([`crate::scene::up`]), and, when the scene's lights
+/// are the default, moves them to the key light. The scene is validated again: a model
+/// too far out or too large for the eye to stay within the coordinate limit is refused.
+/// Returns the up-axis decision, when one was taken.
+pub(crate) fn fit(scene: &mut Scene, objects: &[LoadedObject]) -> Result<Option<UpDecision>> {
+    let drawn = Drawn::of_objects(objects);
+    let nothing = || {
         Error::invalid(
             "camera.fit",
             "nothing to frame: the objects have no vertices",
         )
-    })?;
-    scene.camera = fitted_camera(&scene.camera, sphere, scene.output.aspect_f64());
+    };
+    let decision = if scene.camera.auto_up {
+        let convention = objects
+            .iter()
+            .find_map(|o| match &scene.objects.get(o.source)?.shape {
+                Shape::Mesh(path) => Some(Convention::of_path(path)),
+                _ => None,
+            })
+            .unwrap_or(Convention::YUp);
+        let d = up::decide(&drawn, convention).ok_or_else(nothing)?;
+        scene.camera.up = d.axis.vector();
+        Some(d)
+    } else {
+        None
+    };
+    scene.camera =
+        fitted_camera(&scene.camera, &drawn, scene.output.aspect_f64()).ok_or_else(nothing)?;
     if scene.default_lights {
         let base = scene.lights.first().copied().unwrap_or_default();
         scene.lights = vec![key_light(&scene.camera, &base)];
     }
-    scene.validate()
+    scene.validate()?;
+    Ok(decision)
 }
 
 /// The fitted camera, and the key light when the scene's lights are the default, in the

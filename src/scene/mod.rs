@@ -133,6 +133,7 @@
 //! resolved materials, textures) is [`load`]'s; the f64 frame uniforms are [`frame`]'s;
 //! what a frame may leave out, [`skip`]'s.
 
+pub(crate) mod drawn;
 pub(crate) mod fit;
 pub(crate) mod frame;
 pub(crate) mod lighting;
@@ -145,6 +146,7 @@ mod schema;
 /// files' messages).
 pub(crate) use raw::condense_toml_error;
 pub(crate) mod skip;
+pub(crate) mod up;
 mod validate;
 pub(crate) mod warnings;
 

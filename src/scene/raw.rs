@@ -109,7 +109,7 @@ struct RawCamera {
     #[serde(default)]
     target: Option<Spanned<[f64; 3]>>,
     #[serde(default)]
-    up: Option<[f32; 3]>,
+    up: Option<Spanned<RawUp>>,
     #[serde(default)]
     fovy_deg: Option<f32>,
     #[serde(default)]
@@ -120,6 +120,14 @@ struct RawCamera {
     fit: bool,
     #[serde(default)]
     view: Option<Spanned<View>>,
+}
+
+/// `[camera] up`: a vector, or `"auto"`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum RawUp {
+    Vector([f32; 3]),
+    Word(String),
 }
 
 impl RawCamera {
@@ -144,10 +152,31 @@ impl RawCamera {
                            give `eye` and `target`)";
             return Err(at(text, label, v.span(), message.into()));
         }
+        let (up, auto_up) = match self.up {
+            None => (d.up, false),
+            Some(u) => {
+                let span = u.span();
+                match u.into_inner() {
+                    RawUp::Vector(v) => (v, false),
+                    RawUp::Word(w) if w == "auto" && self.fit => (d.up, true),
+                    RawUp::Word(w) if w == "auto" => {
+                        let message = "camera.up: `\"auto\"` decides the up axis of a fitted \
+                                       camera; add `fit = true` (or give the up vector)";
+                        return Err(at(text, label, span, message.into()));
+                    }
+                    RawUp::Word(w) => {
+                        let message =
+                            format!("camera.up: expected [x, y, z] or \"auto\", got {w:?}");
+                        return Err(at(text, label, span, message));
+                    }
+                }
+            }
+        };
         Ok(Camera {
             eye: self.eye.map_or(d.eye, Spanned::into_inner),
             target: self.target.map_or(d.target, Spanned::into_inner),
-            up: self.up.unwrap_or(d.up),
+            up,
+            auto_up,
             fovy_deg: self.fovy_deg.unwrap_or(d.fovy_deg),
             near: self.near.map_or(d.near, Spanned::into_inner),
             far: self.far.map_or(d.far, Spanned::into_inner),

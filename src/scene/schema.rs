@@ -92,6 +92,9 @@ pub struct Camera {
     /// is drawn when the scene is loaded (`crate::scene::fit`), looking from `view` with
     /// `up` as the model's up direction.
     pub fit: bool,
+    /// `up = "auto"` (the default with `--mesh`): a fitted camera's `up` is decided per
+    /// model when the scene is loaded (`crate::scene::up`); only with `fit`.
+    pub auto_up: bool,
     /// Where a fitted camera looks from (`view`; only with `fit`).
     pub view: View,
 }
@@ -106,6 +109,7 @@ impl Default for Camera {
             near: 0.1,
             far: 100.0,
             fit: false,
+            auto_up: false,
             view: View::default(),
         }
     }

@@ -9,6 +9,7 @@ use glam::{DVec3, DVec4};
 
 use crate::backend::{Backend, Backends};
 use crate::lab::framing::Framing;
+use crate::scene::drawn::Drawn;
 use crate::scene::fit::{self, View};
 use crate::scene::load::LoadedScene;
 use crate::scene::{Camera, LightSource, Scene};
@@ -115,36 +116,67 @@ fn off_centre_huge_and_tiny_models_are_framed_whole() {
         let loaded = load(box_scene(&dir, lo, hi, ""));
         assert!(loaded.fitted);
         let camera = &loaded.scene.camera;
-        // Geometry: every corner inside the view volume, with room to spare at the sides,
-        // and the depth range not much deeper than the model (tight near/far planes).
+        // Geometry: every corner inside the view volume; the projection spans FILL (80%) of
+        // the binding side, centred; the depth range not much deeper than the model's (tight
+        // near/far planes). To 1e-4: the corners here are f64, the loaded vertices f32, which
+        // for the tiny box (2e-6 across at 1e-3) is a few 1e-5 of its size.
+        let drawn = Drawn::of_objects(&loaded.objects);
         for aspect in [64.0 / 48.0, 4.0, 0.25] {
             let c = fit::fitted_camera(
                 &Camera {
                     fit: true,
                     ..Camera::default()
                 },
-                fit::bounds(&loaded.objects).unwrap(),
+                &drawn,
                 aspect,
+            )
+            .unwrap();
+            let q: Vec<DVec3> = corners(lo, hi)
+                .into_iter()
+                .map(|p| ndc(&c, aspect, p))
+                .collect();
+            let (qlo, qhi) = (
+                q.iter().copied().reduce(DVec3::min).unwrap(),
+                q.iter().copied().reduce(DVec3::max).unwrap(),
             );
-            for p in corners(lo, hi) {
-                let q = ndc(&c, aspect, p);
-                assert!(
-                    q.x.abs() < 0.99 && q.y.abs() < 0.99 && q.z.abs() < 1.0,
-                    "{what}, aspect {aspect}: corner {p} at NDC {q}"
-                );
-            }
+            assert!(
+                qlo.z > -1.0 && qhi.z < 1.0,
+                "{what}, aspect {aspect}: depth {qlo} .. {qhi}"
+            );
+            let half = (qhi - qlo) * 0.5;
+            let mid = (qhi + qlo) * 0.5;
+            let fill = half.x.max(half.y);
+            assert!(
+                (fill - fit::FILL).abs() < 1e-4
+                    && half.x <= fit::FILL + 1e-4
+                    && half.y <= fit::FILL + 1e-4,
+                "{what}, aspect {aspect}: spans {half} of the half-image"
+            );
+            let binding_mid = if half.x > half.y { mid.x } else { mid.y };
+            assert!(
+                binding_mid.abs() < 1e-4 && mid.x.abs() < 1e-4 && mid.y.abs() < 1e-4,
+                "{what}, aspect {aspect}: centred at {mid}"
+            );
         }
-        let depth = f64::from(camera.far - camera.near);
+        let eye = DVec3::from(camera.eye);
+        let forward = (DVec3::from(camera.target) - eye).normalize();
+        let depths: Vec<f64> = corners(lo, hi)
+            .iter()
+            .map(|p| (*p - eye).dot(forward))
+            .collect();
+        let (d0, d1) = (
+            depths.iter().copied().fold(f64::INFINITY, f64::min),
+            depths.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        );
         let diagonal = (DVec3::from(hi) - DVec3::from(lo)).length();
+        let (near, far) = (f64::from(camera.near), f64::from(camera.far));
         assert!(
-            depth <= 1.2 * diagonal && depth >= diagonal,
-            "{what}: near {} far {} for a model {diagonal} across",
-            camera.near,
-            camera.far
+            near < d0 && far > d1 && (far - near) <= (d1 - d0) + 0.1 * diagonal,
+            "{what}: near {near} far {far} for a model from {d0} to {d1} deep, {diagonal} across"
         );
         let image = gl_image(&loaded);
         let f = assert_framed(what, &image);
-        assert!(f.share() > 0.15, "{what}: {}", f.describe());
+        assert!(f.share() > 0.25, "{what}: {}", f.describe());
     }
 }
 
@@ -172,12 +204,17 @@ fn the_up_axis_stands_a_z_up_model_upright() {
     assert!(w > 2 * h, "Y up: {w}x{h}, expected a post lying across");
 }
 
+/// The bundled cube scaled by `scale` and moved to `centre`, as the only mesh drawn.
+fn cube_at(centre: DVec3, scale: DVec3) -> (crate::scene::mesh::Mesh, glam::DMat4) {
+    let model = glam::DMat4::from_translation(centre) * glam::DMat4::from_scale(scale);
+    (crate::scene::mesh::cube(), model)
+}
+
 #[test]
 fn each_view_looks_from_the_side_it_names() {
-    let sphere = crate::scene::skip::BoundingSphere {
-        centre: DVec3::new(1.0, 2.0, 3.0),
-        radius: 2.0,
-    };
+    let centre = DVec3::new(1.0, 2.0, 3.0);
+    let (cube, model) = cube_at(centre, DVec3::splat(2.0));
+    let drawn = Drawn::new([(&cube, model)]);
     let dir = |up: [f32; 3], view: View| {
         let camera = Camera {
             up,
@@ -185,10 +222,15 @@ fn each_view_looks_from_the_side_it_names() {
             fit: true,
             ..Camera::default()
         };
-        let c = fit::fitted_camera(&camera, sphere, 1.0);
-        assert_eq!(DVec3::from(c.target), sphere.centre);
+        let c = fit::fitted_camera(&camera, &drawn, 1.0).unwrap();
+        let target = DVec3::from(c.target);
+        // Near the centre: centring the perspective projection moves it a little.
+        assert!(
+            (target - centre).length() < 0.7,
+            "{view}: looks at {target}"
+        );
         (
-            (DVec3::from(c.eye) - sphere.centre).normalize(),
+            (DVec3::from(c.eye) - target).normalize(),
             glam::Vec3::from(c.up).as_dvec3(),
         )
     };
@@ -215,6 +257,66 @@ fn each_view_looks_from_the_side_it_names() {
     // The default: from the front, turned towards the right, from above.
     let (d, _) = dir(y_up, View::ThreeQuarter);
     assert!(d.z > 0.7 && d.x > 0.3 && d.y > 0.3, "three-quarter: {d}");
+}
+
+#[test]
+fn a_flat_model_is_seen_from_higher_up_and_parts_frame_as_the_whole() {
+    // A plate lying in XZ (Y-up) is looked down on at 40 degrees in the default view; a
+    // cube at 25.
+    let elevation = |scale: DVec3| {
+        let (cube, model) = cube_at(DVec3::ZERO, scale);
+        let camera = Camera {
+            fit: true,
+            ..Camera::default()
+        };
+        let c = fit::fitted_camera(&camera, &Drawn::new([(&cube, model)]), 1.0).unwrap();
+        let d = (DVec3::from(c.eye) - DVec3::from(c.target)).normalize();
+        d.y.asin().to_degrees()
+    };
+    assert!((elevation(DVec3::new(4.0, 0.2, 3.0)) - 40.0).abs() < 1e-9);
+    assert!((elevation(DVec3::ONE) - 25.0).abs() < 1e-9);
+    // A cube whose 12 triangles are 12 meshes is framed exactly as the cube in one.
+    let cube = crate::scene::mesh::cube();
+    let parts: Vec<crate::scene::mesh::Mesh> = cube
+        .indices
+        .chunks_exact(3)
+        .map(|t| crate::scene::mesh::Mesh {
+            positions: t.iter().map(|&i| cube.positions[i as usize]).collect(),
+            normals: t.iter().map(|&i| cube.normals[i as usize]).collect(),
+            indices: vec![0, 1, 2],
+            ..Default::default()
+        })
+        .collect();
+    let camera = Camera {
+        fit: true,
+        ..Camera::default()
+    };
+    let whole = fit::fitted_camera(&camera, &Drawn::new([(&cube, glam::DMat4::IDENTITY)]), 1.5);
+    let split = fit::fitted_camera(
+        &camera,
+        &Drawn::new(parts.iter().map(|m| (m, glam::DMat4::IDENTITY))),
+        1.5,
+    );
+    let (whole, split) = (whole.unwrap(), split.unwrap());
+    let close = |a: [f64; 3], b: [f64; 3]| (DVec3::from(a) - DVec3::from(b)).length() < 1e-12;
+    assert!(close(whole.eye, split.eye) && close(whole.target, split.target));
+}
+
+#[test]
+fn a_long_thin_model_fills_the_frame() {
+    // A rod 20 long and 0.2 thick along X, and one along Z: the binding side of the
+    // picture is 80% covered, less the perspective and the pixel grid.
+    for (what, hi) in [("along x", [20.0, 0.2, 0.2]), ("along z", [0.2, 0.2, 20.0])] {
+        let dir = TempDir::new("framing-rod");
+        let image = gl_image(&load(box_scene(&dir, [0.0; 3], hi, "")));
+        let f = assert_framed(what, &image);
+        let (x0, y0, x1, y1) = f.bbox.unwrap();
+        let (w, h) = ((x1 - x0 + 1) as f64 / 64.0, (y1 - y0 + 1) as f64 / 48.0);
+        assert!(
+            w.max(h) > 0.75 && w.max(h) <= 0.82,
+            "{what}: spans {w} x {h}"
+        );
+    }
 }
 
 #[test]

@@ -1,13 +1,15 @@
 //! What a model file holds, without rendering it (`blinn-phong info MODEL`): its parts,
-//! triangles, materials, textures found and missing, bounds, a guess at its up axis, and
+//! triangles, materials, textures found and missing, bounds, the up axis `render` decides for it, and
 //! the loader's warnings.
 
 use std::path::{Path, PathBuf};
 
-use glam::DVec3;
+use glam::{DMat4, DVec3};
 
 use crate::error::Result;
+use crate::scene::drawn::Drawn;
 use crate::scene::load::{DEFAULT_MAX_TRIANGLES, load_mesh_file};
+use crate::scene::up::{self, Convention, UpAxis, UpDecision};
 use crate::scene::warnings::WarningKind;
 use crate::scene::{MeshNormals, mesh};
 
@@ -35,15 +37,6 @@ pub(crate) struct TextureReport {
     pub problem: Option<String>,
 }
 
-/// The up axis a model probably has, and why.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct UpGuess {
-    /// The axis, `+y` or `+z`.
-    pub axis: &'static str,
-    /// Why: what the guess rests on.
-    pub reason: String,
-}
-
 /// What [`inspect`] found.
 #[derive(Clone, Debug)]
 pub(crate) struct ModelReport {
@@ -55,8 +48,8 @@ pub(crate) struct ModelReport {
     pub textures: Vec<TextureReport>,
     /// The bounds `(min, max)` of every vertex, in the file's coordinates.
     pub bounds: (DVec3, DVec3),
-    /// The up-axis guess.
-    pub up: UpGuess,
+    /// The up axis `render --mesh` decides for it (`--up auto`), and why.
+    pub up: UpDecision,
     /// What the loader skipped or guessed, one line per kind.
     pub warnings: Vec<String>,
 }
@@ -77,8 +70,8 @@ pub(crate) fn inspect(path: &Path) -> Result<ModelReport> {
         materials: Vec::new(),
         textures: Vec::new(),
         bounds: (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-        up: UpGuess {
-            axis: "+y",
+        up: UpDecision {
+            axis: UpAxis::Y,
             reason: String::new(),
         },
         warnings: loaded.warnings.0.iter().map(|w| w.to_string()).collect(),
@@ -130,57 +123,14 @@ pub(crate) fn inspect(path: &Path) -> Result<ModelReport> {
             });
         }
     }
-    report.up = guess_up(path, report.bounds);
+    let drawn = Drawn::new(
+        loaded
+            .parts
+            .iter()
+            .map(|p| (&p.mesh, DMat4::from_translation(p.origin))),
+    );
+    if let Some(up) = up::decide(&drawn, Convention::of_path(path)) {
+        report.up = up;
+    }
     Ok(report)
-}
-
-/// The model's probable up axis: the one of Y and Z along which the model is flat (under a
-/// quarter of its largest extent, the other not: a plate, rim and all, lies on its floor);
-/// else the one of them whose lowest vertex is at 0 while the other's is not (a model
-/// resting on its ground plane); else the format's convention: STL files come from CAD
-/// programs, which are Z-up; OBJ and PLY files are mostly Y-up.
-pub(crate) fn guess_up(path: &Path, (lo, hi): (DVec3, DVec3)) -> UpGuess {
-    let extent = hi - lo;
-    let size = extent.max_element().max(f64::MIN_POSITIVE);
-    let flat = |v: f64| v < 0.25 * size;
-    let rests = |v: f64| v.abs() <= 1e-3 * size;
-    let stl = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
-    let (axis, reason) = match (flat(extent.y), flat(extent.z)) {
-        (true, false) => ("+y", "it is flat along Y (it lies in the XZ plane)"),
-        (false, true) => ("+z", "it is flat along Z (it lies in the XY plane)"),
-        _ => match (rests(lo.y), rests(lo.z)) {
-            (true, false) => ("+y", "its lowest Y is 0 (it rests on the XZ plane)"),
-            (false, true) => ("+z", "its lowest Z is 0 (it rests on the XY plane)"),
-            _ if stl => ("+z", "STL files are Z-up by convention (CAD)"),
-            _ => ("+y", "OBJ and PLY files are Y-up by convention"),
-        },
-    };
-    UpGuess {
-        axis,
-        reason: reason.into(),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_up_guess_takes_flatness_then_a_ground_plane_then_the_format() {
-        let b = |lo: [f64; 3], hi: [f64; 3]| (DVec3::from(lo), DVec3::from(hi));
-        let obj = Path::new("m.obj");
-        let stl = Path::new("m.STL");
-        let g = guess_up(obj, b([-1.0, -1.0, 0.0], [1.0, 1.0, 5.0]));
-        assert_eq!(g.axis, "+z", "{g:?}");
-        let g = guess_up(stl, b([-1.0, 0.0, -1.0], [1.0, 5.0, 1.0]));
-        assert_eq!(g.axis, "+y", "{g:?}");
-        assert_eq!(guess_up(stl, b([-1.0; 3], [1.0; 3])).axis, "+z");
-        assert_eq!(guess_up(obj, b([-1.0; 3], [1.0; 3])).axis, "+y");
-        assert_eq!(guess_up(obj, b([0.0; 3], [1.0; 3])).axis, "+y");
-        let g = guess_up(obj, b([-5.0, -5.0, -3.0], [5.0, 5.0, -2.0]));
-        assert_eq!(g.axis, "+z", "a plate in XY: {g:?}");
-    }
 }

@@ -56,6 +56,9 @@ pub struct LoadedScene {
     /// Whether `scene.camera` was fitted to the objects when loading (`[camera] fit`, see
     /// [`crate::scene::fit`]); the scene's camera is then the fitted one.
     pub(crate) fitted: bool,
+    /// The up axis decided for the model (`[camera] up = "auto"`, the default with
+    /// `--mesh`), and why; `None` when the up axis was given.
+    pub(crate) up: Option<crate::scene::up::UpDecision>,
     /// Where loading spent its time (`render --timings` prints it).
     pub(crate) times: LoadTimes,
 }
@@ -171,15 +174,18 @@ impl LoadedScene {
             lap(&mut times.merging);
         }
         let fitted = scene.camera.fit;
-        if fitted {
-            crate::scene::fit::fit(&mut scene, &objects)?;
-        }
+        let up = if fitted {
+            crate::scene::fit::fit(&mut scene, &objects)?
+        } else {
+            None
+        };
         lap(&mut times.fitting);
         Ok(LoadedScene {
             scene,
             objects,
             warnings,
             fitted,
+            up,
             times,
         })
     }
@@ -202,6 +208,7 @@ impl LoadedScene {
             objects,
             warnings: self.warnings.clone(),
             fitted: self.fitted,
+            up: self.up.clone(),
             times: self.times,
         })
     }
@@ -214,6 +221,7 @@ impl LoadedScene {
             objects: self.objects.clone(),
             warnings: self.warnings.clone(),
             fitted: self.fitted,
+            up: self.up.clone(),
             times: self.times,
         }
     }
