@@ -101,7 +101,8 @@ fetch() {
             ;;
         npm) (cd "$dl" && npm pack --quiet "$name@$version") >"$log" 2>&1 ;;
         esac || {
-            grep -v '^W: Download is performed unsandboxed' "$log" | tail -n 1
+            # The last error line (apt's E:, pip's ERROR:, npm's "npm error"), else the last line.
+            { grep -iE '^E:|error' "$log" | grep -v 'complete log' || cat "$log"; } | tail -n 1
             return 1
         }
         archive=$(find "$dl" -maxdepth 1 -iname "$pattern" | head -n 1)
@@ -144,6 +145,18 @@ model_file() {
     else
         echo "$root/$path"
     fi
+}
+
+# The up axis (+x ... -z) of the [camera] table in the output of `render --verbose` (read on
+# standard input), or its vector when it is not along an axis.
+camera_up() {
+    sed -n '/^\[camera\]/,/^$/s/^up = \[\(.*\)\]$/\1/p' | head -n 1 | awk -F', *' '{
+        for (i = 1; i <= 3; i++) {
+            if ($i > 0.99) { printf "+%s\n", substr("xyz", i, 1); exit }
+            if ($i < -0.99) { printf "-%s\n", substr("xyz", i, 1); exit }
+        }
+        if (NF == 3) printf "[%s]\n", $0
+    }'
 }
 
 declare -A registry version missing
@@ -190,12 +203,17 @@ while IFS=$'\t' read -r pkg path judged heldout reason; do
     fi
     model=yes
     if [ "$judged" = "-" ]; then model=no; fi
+    axis=no
+    if [ $model = yes ] && [ "$judged" != any ]; then axis=yes; fi
     for s in "${sets[@]}"; do
         bump "$s files"
         if [ $model = yes ]; then bump "$s models"; fi
+        if [ $axis = yes ]; then bump "$s axes"; fi
     done
     if [ -n "${missing[$pkg]:-}" ]; then
-        rows+=("| $n | $base$held | $source | - | - | ${judged//|/\\|} | not fetched: the package was not fetched | - | - |")
+        no="**no**"
+        if [ $model = no ]; then no=-; fi
+        rows+=("| $n | $base$held | $source | - | - | ${judged//|/\\|}: ${reason//|/\\|} | not fetched: the package was not fetched | $no | $no |")
         echo "$n $base: not fetched"
         continue
     fi
@@ -208,12 +226,20 @@ while IFS=$'\t' read -r pkg path judged heldout reason; do
     points=$(sed -n 's/^points: \([0-9]*\).*/\1/p' <<<"$info")
     if [ -n "$points" ]; then size_of="${size_of:-0} + $points points"; fi
     png=$(printf '%s/out/%03d-%s.png' "$cache" "$n" "${base%.*}")
-    args=(render --mesh "$file" --size "$size" -o "$png")
+    args=(render --mesh "$file" --size "$size" --verbose -o "$png")
     if [ $up_from_info = 1 ] && [ -n "$up" ]; then
         args+=(--up "$up")
     fi
+    shown="${up:--}${up_reason:+ (${up_reason//|/\\|})}"
     if err=$("$bin" "${args[@]}" 2>&1); then
         for s in "${sets[@]}"; do bump "$s rendered"; done
+        # The up axis render drew with: the fitted camera's up, which --verbose prints.
+        used=$(camera_up <<<"$err")
+        if [ -z "$used" ]; then
+            used=$up
+        elif [ "$used" != "$up" ]; then
+            shown="$used (what render drew; info: $shown)"
+        fi
         tiles+=("$n=$png")
         measure=$("$bin" framing "$png" | sed 's/^[^:]*: //') || true
         coverage=$(grep -oE '^coverage [0-9.]+%' <<<"$measure" || true)
@@ -237,9 +263,12 @@ while IFS=$'\t' read -r pkg path judged heldout reason; do
         esac
         if [ $model = no ]; then
             upright="-"
-        elif [ "$judged" = any ] || [[ " ${judged//,/ } " == *" $up "* ]]; then
+        elif [ "$judged" = any ] || [[ " ${judged//,/ } " == *" $used "* ]]; then
             upright=yes
-            for s in "${sets[@]}"; do bump "$s upright"; done
+            for s in "${sets[@]}"; do
+                bump "$s upright"
+                if [ $axis = yes ]; then bump "$s axis upright"; fi
+            done
         else
             upright="**no**"
         fi
@@ -265,8 +294,8 @@ while IFS=$'\t' read -r pkg path judged heldout reason; do
             fi
         done
     fi
-    rows+=("| $n | $base$held | $source | ${size_of:--} | ${up:--}${up_reason:+ (${up_reason//|/\\|})} | ${judged//|/\\|}: ${reason//|/\\|} | $framed | $upright | $lit |")
-    echo "$n $base: up ${up:--}, judged $judged; $framed; upright $upright; lit $lit"
+    rows+=("| $n | $base$held | $source | ${size_of:--} | $shown | ${judged//|/\\|}: ${reason//|/\\|} | $framed | $upright | $lit |")
+    echo "$n $base: up $shown, judged $judged; $framed; upright $upright; lit $lit"
 done <"$here/judged.tsv"
 
 # Contact sheets of 48 tiles (8 a row), and the judging pairs (4 files a row).
@@ -312,7 +341,8 @@ share() { # COUNT OF
     echo "  reversed winding shows. A model of dark colours that the light does reach can fall"
     echo "  below the quarter too: the contact sheets are looked at to tell the two apart."
     echo
-    echo "Upright and lit count the files that hold a model (judged other than \`-\`). The files"
+    echo "Upright and lit count the files that hold a model (judged other than \`-\`); a file whose"
+    echo "package could not be fetched counts as neither rendered, framed, upright nor lit. The files"
     echo "marked held out (whole packages: $(awk -F'\t' '$4 == "yes" {print $1}' "$here/judged.tsv" | sort -u | paste -sd, - | sed 's/,/, /g'))"
     echo "are kept apart to check that an up-axis rule tuned on the others generalizes."
     echo
@@ -323,6 +353,7 @@ share() { # COUNT OF
     echo "| rendered | $(share "all rendered" "all files") | $(share "heldout rendered" "heldout files") |"
     echo "| framed | $(share "all framed" "all files") | $(share "heldout framed" "heldout files") |"
     echo "| upright | $(share "all upright" "all models") | $(share "heldout upright" "heldout models") |"
+    echo "| upright, of those with an up (judged other than \`any\`) | $(share "all axis upright" "all axes") | $(share "heldout axis upright" "heldout axes") |"
     echo "| lit | $(share "all lit" "all models") | $(share "heldout lit" "heldout models") |"
     echo
     links=
