@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The corpus: real model files that nobody on this project wrote, from Debian, PyPI and npm
-# packages, each rendered with `blinn-phong render --mesh` (the fitted camera, the binary's
-# default up axis), measured from its PNG (framed: `blinn-phong framing`; lit:
-# scripts/corpus/lit.py) and compared with the up axis judged by eye
-# (scripts/corpus/judged.tsv), or refused with its reason. Writes CORPUS.md (the table) and
-# corpus-N.png (contact sheets of the rendered files, tiles numbered in the table's order).
+# packages, each rendered with `blinn-phong render --mesh --verbose` (the fitted camera, the
+# binary's default up axis, which the fitted camera's `up` shows) and measured from its PNG
+# with `blinn-phong framing`, or refused with its reason. scripts/corpus/report.py then
+# measures `lit` (scripts/corpus/lit.py), compares the up axis drawn with the one judged by eye
+# (scripts/corpus/judged.tsv) and writes CORPUS.md (the table) and corpus-N.png (contact
+# sheets of the rendered files, tiles numbered with their row in the table).
 #
 # The packages (scripts/corpus/packages.tsv, each pinned to one version) are fetched with
 # `apt-get download` (run `apt-get update` first on a fresh machine), `pip download` and
@@ -16,24 +17,32 @@
 #   BLINN_PHONG=path/to/binary scripts/corpus.sh --out DIR
 #
 # Options:
-#   --out DIR       write CORPUS.md and corpus-N.png into DIR (default: a new temporary folder, printed)
+#   --out DIR       write CORPUS.md and corpus-N.png into DIR (default: a new temporary folder,
+#                   printed); DIR, $CORPUS_CACHE and $BLINN_PHONG are relative to where it is run
 #   --up-from-info  render with `--up AXIS`, AXIS from the `up:` line of `blinn-phong info FILE`
-#                   (for a binary whose `render` does not apply its own decision); by default
-#                   no `--up` is given, and the `up:` line is what `render` is taken to use
+#                   (for a binary whose `render` does not apply that decision itself); by
+#                   default no `--up` is given
 #   --judge         also render every file with `--up +y` and with `--up +z` and tile them in
 #                   pairs (DIR/judge-N.png: tile "K +y" beside "K +z", K the table's row), to
-#                   judge the upright axis by eye
+#                   judge the upright axis by eye (not with --out docs: the sheets are not kept)
 set -euo pipefail
+caller=$PWD
 cd "$(dirname "$0")/.."
+# A path the caller gave, relative to the caller's directory.
+from_caller() { case $1 in /*) echo "$1" ;; *) echo "$caller/$1" ;; esac; }
 here=scripts/corpus
-cache=${CORPUS_CACHE:-target/corpus}
+cache=target/corpus
+if [ -n "${CORPUS_CACHE:-}" ]; then cache=$(from_caller "$CORPUS_CACHE"); fi
 out=
+out_arg=
+report_args=()
 up_from_info=0
 judge=0
 while [ $# -gt 0 ]; do
     case $1 in
     --out)
         out=${2:?--out needs a directory}
+        out_arg=$2
         shift 2
         ;;
     --up-from-info)
@@ -56,13 +65,16 @@ while [ $# -gt 0 ]; do
 done
 if [ -z "$out" ]; then
     out=$(mktemp -d "${TMPDIR:-/tmp}/corpus.XXXXXX")
+else
+    out=$(from_caller "$out")
 fi
 mkdir -p "$out"
 echo "corpus: writing into $out"
 if [ -z "${BLINN_PHONG:-}" ]; then
     cargo build --release --quiet
 fi
-bin=${BLINN_PHONG:-target/release/blinn-phong}
+bin=target/release/blinn-phong
+if [ -n "${BLINN_PHONG:-}" ]; then bin=$(from_caller "$BLINN_PHONG"); fi
 size=192x144
 start=$(date +%s)
 
@@ -159,11 +171,9 @@ camera_up() {
     }'
 }
 
-declare -A registry version missing
+declare -A missing
 while IFS=$'\t' read -r name reg ver wheel; do
     [[ -z $name || $name == '#'* ]] && continue
-    registry[$name]=$reg
-    version[$name]=$ver
     if ! why=$(fetch "$name" "$reg" "$ver" "$wheel"); then
         missing[$name]=$why
         echo "corpus: package $name $ver ($reg) not fetched: ${why:-no reason given}; its files are listed as not fetched" >&2
@@ -173,200 +183,71 @@ done <"$here/packages.tsv"
 fetched=$(date +%s)
 rm -rf "$cache/out"
 mkdir -p "$cache/out"
-source_name() {
-    case ${registry[$1]} in
-    debian) echo "Debian $1 ${version[$1]}" ;;
-    pypi-sdist) echo "PyPI $1 ${version[$1]} (sdist)" ;;
-    pypi-wheel) echo "PyPI $1 ${version[$1]} (wheel)" ;;
-    npm) echo "npm $1 ${version[$1]}" ;;
-    esac
-}
+results=$cache/out/results.tsv
 
-# One table row per file; counts for all files and for the held-out ones.
-declare -A count
-bump() { count[$1]=$((${count[$1]:-0} + 1)); }
-rows=()
-tiles=()
+# One row of results per file (the fields report.py reads; no tab inside a field).
 judge_tiles=()
 n=0
 while IFS=$'\t' read -r pkg path judged heldout reason; do
     [[ -z $pkg || $pkg == '#'* ]] && continue
     n=$((n + 1))
-    file=$(model_file "$pkg" "$path")
     base=$(basename "${path#*!}")
-    source="$(source_name "$pkg"), \`${path//!/\` → \`}\`"
-    sets=(all)
-    held=
-    if [ "$heldout" = yes ]; then
-        sets+=(heldout)
-        held=" (held out)"
-    fi
-    model=yes
-    if [ "$judged" = "-" ]; then model=no; fi
-    axis=no
-    if [ $model = yes ] && [ "$judged" != any ]; then axis=yes; fi
-    for s in "${sets[@]}"; do
-        bump "$s files"
-        if [ $model = yes ]; then bump "$s models"; fi
-        if [ $axis = yes ]; then bump "$s axes"; fi
-    done
+    state=rendered detail= triangles= up= up_reason= drawn= png=
     if [ -n "${missing[$pkg]:-}" ]; then
-        no="**no**"
-        if [ $model = no ]; then no=-; fi
-        rows+=("| $n | $base$held | $source | - | - | ${judged//|/\\|}: ${reason//|/\\|} | not fetched: the package was not fetched | $no | $no |")
-        echo "$n $base: not fetched"
-        continue
-    fi
-    info=$("$bin" info "$file" 2>&1) || true
-    up_line=$(sed -n 's/^up: //p' <<<"$info" | head -n 1)
-    up=$(grep -oE '^[+-][xyz]' <<<"$up_line" || true)
-    up_reason=$(sed -n 's/^[+-][xyz] *(\(.*\))$/\1/p' <<<"$up_line")
-    up_reason=$(sed 's/; render with --up [+-][xyz] if it is$//' <<<"$up_reason")
-    size_of=$(sed -n 's/^triangles: \([0-9]*\).*/\1/p' <<<"$info")
-    points=$(sed -n 's/^points: \([0-9]*\).*/\1/p' <<<"$info")
-    if [ -n "$points" ]; then size_of="${size_of:-0} + $points points"; fi
-    png=$(printf '%s/out/%03d-%s.png' "$cache" "$n" "${base%.*}")
-    args=(render --mesh "$file" --size "$size" --verbose -o "$png")
-    if [ $up_from_info = 1 ] && [ -n "$up" ]; then
-        args+=(--up "$up")
-    fi
-    shown="${up:--}${up_reason:+ (${up_reason//|/\\|})}"
-    if err=$("$bin" "${args[@]}" 2>&1); then
-        for s in "${sets[@]}"; do bump "$s rendered"; done
-        # The up axis render drew with: the fitted camera's up, which --verbose prints.
-        used=$(camera_up <<<"$err")
-        if [ -z "$used" ]; then
-            used=$up
-        elif [ "$used" != "$up" ]; then
-            shown="$used (what render drew; info: $shown)"
-        fi
-        tiles+=("$n=$png")
-        measure=$("$bin" framing "$png" | sed 's/^[^:]*: //') || true
-        coverage=$(grep -oE '^coverage [0-9.]+%' <<<"$measure" || true)
-        case "$measure" in
-        *": framed")
-            framed="yes, $coverage"
-            for s in "${sets[@]}"; do bump "$s framed"; done
-            ;;
-        *) framed="no: ${measure##*: }, $coverage" ;;
-        esac
-        lit_line=$(python3 "$here/lit.py" "$png")
-        bright=$(grep -oE 'bright [0-9]+%' <<<"$lit_line" || true)
-        case "$lit_line" in
-        *": lit")
-            lit="yes, $bright"
-            if [ $model = yes ]; then
-                for s in "${sets[@]}"; do bump "$s lit"; done
-            fi
-            ;;
-        *) lit="**no**, $bright" ;;
-        esac
-        if [ $model = no ]; then
-            upright="-"
-        elif [ "$judged" = any ] || [[ " ${judged//,/ } " == *" $used "* ]]; then
-            upright=yes
-            for s in "${sets[@]}"; do
-                bump "$s upright"
-                if [ $axis = yes ]; then bump "$s axis upright"; fi
-            done
-        else
-            upright="**no**"
-        fi
-        if [ $model = no ]; then lit="-"; fi
+        state=unfetched
+        detail=${missing[$pkg]}
     else
-        # The error line without its prefix and the cache's path.
-        err=$(grep -m 1 'error: ' <<<"$err" || head -n 1 <<<"$err")
-        err=${err#blinn-phong: error: }
-        err=${err//"$cache/root/$pkg/"/}
-        framed="refused: ${err//|/\\|}"
-        upright=-
-        lit=-
-        if [ $model = yes ]; then
-            upright="**no**"
-            lit="**no**"
+        file=$(model_file "$pkg" "$path")
+        info=$("$bin" info "$file" 2>&1) || true
+        up_line=$(sed -n 's/^up: //p' <<<"$info" | head -n 1)
+        up=$(grep -oE '^[+-][xyz]' <<<"$up_line" || true)
+        up_reason=$(sed -n 's/^[+-][xyz] *(\(.*\))$/\1/p' <<<"$up_line")
+        up_reason=$(sed 's/; render with --up [+-][xyz] if it is$//' <<<"$up_reason")
+        triangles=$(sed -n 's/^triangles: \([0-9]*\).*/\1/p' <<<"$info")
+        points=$(sed -n 's/^points: \([0-9]*\).*/\1/p' <<<"$info")
+        if [ -n "$points" ]; then triangles="${triangles:-0} + $points points"; fi
+        png=$(printf '%s/out/%03d-%s.png' "$cache" "$n" "${base%.*}")
+        args=(render --mesh "$file" --size "$size" --verbose -o "$png")
+        if [ $up_from_info = 1 ] && [ -n "$up" ]; then
+            args+=(--up "$up")
+        fi
+        if err=$("$bin" "${args[@]}" 2>&1); then
+            # The up axis render drew with: the fitted camera's, which --verbose prints.
+            drawn=$(camera_up <<<"$err")
+            detail=$("$bin" framing "$png" | sed 's/^[^:]*: //') || true
+        else
+            state=refused
+            # The error line without its prefix and the cache's path.
+            detail=$(grep -m 1 'error: ' <<<"$err" || head -n 1 <<<"$err")
+            detail=${detail#blinn-phong: error: }
+            detail=${detail//"$cache/root/$pkg/"/}
+            png=
+        fi
+        if [ $judge = 1 ]; then
+            for axis in +y +z; do
+                j=$(printf '%s/out/judge-%03d%s.png' "$cache" "$n" "${axis#+}")
+                if "$bin" render --mesh "$file" --size "$size" --up "$axis" -o "$j" >/dev/null 2>&1; then
+                    judge_tiles+=("$n $axis=$j")
+                fi
+            done
         fi
     fi
-    if [ $judge = 1 ]; then
-        for axis in +y +z; do
-            j=$(printf '%s/out/judge-%03d%s.png' "$cache" "$n" "${axis#+}")
-            if "$bin" render --mesh "$file" --size "$size" --up "$axis" -o "$j" >/dev/null 2>&1; then
-                judge_tiles+=("$n $axis=$j")
-            fi
-        done
-    fi
-    rows+=("| $n | $base$held | $source | ${size_of:--} | $shown | ${judged//|/\\|}: ${reason//|/\\|} | $framed | $upright | $lit |")
-    echo "$n $base: up $shown, judged $judged; $framed; upright $upright; lit $lit"
+    row=("$n" "$pkg" "$path" "$judged" "$heldout" "$reason" "$state" "$detail" "$triangles" "$up" "$up_reason" "${drawn:-$up}" "$png")
+    (IFS=$'\t' && echo "${row[*]//$'\t'/ }") >>"$results"
+    echo "$n $base: $state; up ${drawn:-${up:--}} (info: ${up:--}), judged $judged; ${detail:0:100}"
 done <"$here/judged.tsv"
 
-# Contact sheets of 48 tiles (8 a row), and the judging pairs (4 files a row).
-per_sheet=48
-sheets=()
-rm -f "$out"/corpus-*.png "$out"/judge-*.png
-for ((i = 0; i < ${#tiles[@]}; i += per_sheet)); do
-    k=$((i / per_sheet + 1))
-    python3 "$here/sheet.py" "$out/corpus-$k.png" 8 "${tiles[@]:i:per_sheet}"
-    sheets+=("corpus-$k.png")
-done
-for ((i = 0; i < ${#judge_tiles[@]}; i += per_sheet)); do
-    python3 "$here/sheet.py" "$out/judge-$((i / per_sheet + 1)).png" 8 "${judge_tiles[@]:i:per_sheet}"
-done
-seconds=$(($(date +%s) - start))
-fetch_seconds=$((fetched - start))
-
-share() { # COUNT OF
-    local c=${count[$1]:-0} of=${count[$2]:-0}
-    if [ "$of" -eq 0 ]; then echo "$c of 0"; else echo "$c of $of ($((100 * c / of))%)"; fi
-}
-{
-    echo "# The corpus: real models, framed, upright and lit"
-    echo
-    echo "Generated by \`scripts/corpus.sh --out docs$([ $up_from_info = 1 ] && echo " --up-from-info")\`: ${count[all files]} model files from $(grep -c '^[a-z]' "$here/packages.tsv") Debian, PyPI"
-    echo "and npm packages (none written on this project; each package pinned to a version in"
-    echo "\`scripts/corpus/packages.tsv\`), each rendered at $size with \`blinn-phong render --mesh FILE\`"
-    echo "(the camera fitted to the model)$([ $up_from_info = 1 ] && echo ", with \`--up\` set to the axis \`blinn-phong info FILE\` prints on its \`up:\` line")."
-    echo "This run took ${seconds} s on a 2-core machine: $fetch_seconds s to fetch and unpack the packages (nothing to"
-    echo "do when the cache holds them), $((seconds - fetch_seconds)) s to render and measure."
-    echo
-    echo "- **rendered**: \`render\` wrote a PNG; a refused file shows the one-line error it gives."
-    echo "- **framed**: \`blinn-phong framing\` on the PNG: the pixels that are not the background"
-    echo "  cover 10% to 80% of the image and none is on its border."
-    echo "- **upright**: rendered, and the up axis \`info\` prints (its \`up:\` line, with its reason) is one"
-    echo "  that a person judged right from renders with \`--up +y\` and \`--up +z\` side by side (\`--judge\`):"
-    echo "  the \`judged\` column, kept as data in \`scripts/corpus/judged.tsv\` with the reason (\`any\`: a"
-    echo "  model without a meaningful up, such as a sphere; \`-\`: a file with nothing to draw)."
-    echo "- **lit**: rendered, and \`scripts/corpus/lit.py\` on the PNG: at least a quarter of the model's"
-    echo "  pixels (those not the black background) are brighter than 40 in their largest channel."
-    echo "  A surface the light does not reach still gets the ambient term, 0.1 of its ambient"
-    echo "  colour: 26 on the default white material, and that is all a mesh with inward normals or"
-    echo "  reversed winding shows. A model of dark colours that the light does reach can fall"
-    echo "  below the quarter too: the contact sheets are looked at to tell the two apart."
-    echo
-    echo "Upright and lit count the files that hold a model (judged other than \`-\`); a file whose"
-    echo "package could not be fetched counts as neither rendered, framed, upright nor lit. The files"
-    echo "marked held out (whole packages: $(awk -F'\t' '$4 == "yes" {print $1}' "$here/judged.tsv" | sort -u | paste -sd, - | sed 's/,/, /g'))"
-    echo "are kept apart to check that an up-axis rule tuned on the others generalizes."
-    echo
-    echo "| | all files | held out |"
-    echo "|---|---|---|"
-    echo "| files | ${count[all files]:-0} | ${count[heldout files]:-0} |"
-    echo "| hold a model | ${count[all models]:-0} | ${count[heldout models]:-0} |"
-    echo "| rendered | $(share "all rendered" "all files") | $(share "heldout rendered" "heldout files") |"
-    echo "| framed | $(share "all framed" "all files") | $(share "heldout framed" "heldout files") |"
-    echo "| upright | $(share "all upright" "all models") | $(share "heldout upright" "heldout models") |"
-    echo "| upright, of those with an up (judged other than \`any\`) | $(share "all axis upright" "all axes") | $(share "heldout axis upright" "heldout axes") |"
-    echo "| lit | $(share "all lit" "all models") | $(share "heldout lit" "heldout models") |"
-    echo
-    links=
-    for s in "${sheets[@]}"; do links+="${links:+, }[$s]($s)"; done
-    echo "The rendered files are tiled in $links,"
-    echo "eight a row, each tile numbered with its row in the table:"
-    echo
-    for s in "${sheets[@]}"; do
-        echo "![the corpus, ${s%.png}]($s)"
+if [ $judge = 1 ]; then
+    # The judging pairs, 24 files a sheet: tile "K +y" beside "K +z".
+    rm -f "$out"/judge-*.png
+    for ((i = 0; i < ${#judge_tiles[@]}; i += 48)); do
+        python3 "$here/sheet.py" "$out/judge-$((i / 48 + 1)).png" 8 "${judge_tiles[@]:i:48}"
     done
-    echo
-    echo "| # | file | source (registry, package, version; path in it) | triangles | up (reason) | judged | framed | upright | lit |"
-    echo "|---:|---|---|---:|---|---|---|---|---|"
-    printf '%s\n' "${rows[@]}"
-} >"$out/CORPUS.md"
-echo "corpus: wrote $out/CORPUS.md and ${#sheets[@]} contact sheets in ${seconds} s: ${count[all rendered]:-0} of ${count[all files]} rendered, ${count[all framed]:-0} framed, ${count[all upright]:-0} upright, ${count[all lit]:-0} lit"
+fi
+command="scripts/corpus.sh${out_arg:+ --out $out_arg}"
+if [ $up_from_info = 1 ]; then
+    command+=" --up-from-info"
+    report_args=(--up-from-info)
+fi
+python3 "$here/report.py" --results "$results" --packages "$here/packages.tsv" --out "$out" \
+    --command "$command" --started "$start" --fetched "$fetched" --size "$size" "${report_args[@]}"

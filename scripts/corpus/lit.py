@@ -41,6 +41,11 @@ def measure(path, background):
     return count, (bright / count if count else 0.0)
 
 
+def is_lit(count, share):
+    """The verdict on one image's measure."""
+    return count > 0 and share >= MIN_SHARE
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--background", default="0,0,0", help="R,G,B (0-255)")
@@ -53,7 +58,7 @@ def main():
         except (OSError, png.PngError) as err:
             print(f"{path}: unreadable: {err}")
             continue
-        verdict = "lit" if count > 0 and share >= MIN_SHARE else "dark"
+        verdict = "lit" if is_lit(count, share) else "dark"
         print(f"{path}: pixels {count} bright {100 * share:.0f}%: {verdict}")
 
 

@@ -58,30 +58,34 @@ def label(tile, width, text):
                         tile[y][3 * x : 3 * x + 3] = b"\xff\xff\xff"
 
 
-def main():
-    if len(sys.argv) < 4:
-        sys.exit(__doc__)
-    out, columns = sys.argv[1], int(sys.argv[2])
-    tiles = []
-    for arg in sys.argv[3:]:
-        text, _, path = arg.partition("=")
+def write_sheet(out, columns, tiles):
+    """Tile (label, PNG path) pairs, COLUMNS a row, into the PNG OUT."""
+    images = []
+    for text, path in tiles:
         width, height, rows = png.read(path)
         rows = [bytearray(r) for r in rows]
-        label(rows, width, text)
-        tiles.append((width, height, rows))
-    tw = max(t[0] for t in tiles)
-    th = max(t[1] for t in tiles)
-    cols = min(columns, len(tiles))
-    nrows = (len(tiles) + cols - 1) // cols
+        label(rows, width, str(text))
+        images.append((width, height, rows))
+    tw = max(t[0] for t in images)
+    th = max(t[1] for t in images)
+    cols = min(columns, len(images))
+    nrows = (len(images) + cols - 1) // cols
     sw = cols * tw + (cols - 1) * GAP
     sh = nrows * th + (nrows - 1) * GAP
     sheet = [bytearray(bytes(GAP_RGB) * sw) for _ in range(sh)]
-    for i, (width, height, rows) in enumerate(tiles):
+    for i, (width, height, rows) in enumerate(images):
         x0 = (i % cols) * (tw + GAP)
         y0 = (i // cols) * (th + GAP)
         for y in range(height):
             sheet[y0 + y][3 * x0 : 3 * (x0 + width)] = rows[y]
     png.write(out, sw, sh, sheet)
+
+
+def main():
+    if len(sys.argv) < 4:
+        sys.exit(__doc__)
+    tiles = [arg.partition("=")[::2] for arg in sys.argv[3:]]
+    write_sheet(sys.argv[1], int(sys.argv[2]), tiles)
 
 
 if __name__ == "__main__":
