@@ -52,16 +52,27 @@ fn describe(path: &Path, r: &ModelReport) -> String {
     let v = |p: glam::DVec3| format!("[{}, {}, {}]", p.x, p.y, p.z);
     let mut s = format!("model: {}\nparts: {}\n", path.display(), r.parts.len());
     for p in &r.parts {
+        let primitives = if p.points > 0 {
+            format!("{} points (a point cloud, drawn as points)", p.points)
+        } else {
+            format!("{} triangles", p.triangles)
+        };
         s += &format!(
-            "  {}: {} triangles, {} vertices{}{}\n",
+            "  {}: {primitives}, {} vertices{}{}\n",
             p.name,
-            p.triangles,
             p.vertices,
             if p.texcoords { ", texcoords" } else { "" },
             p.material
                 .as_ref()
                 .map(|m| format!(", material {m:?}"))
                 .unwrap_or_default()
+        );
+    }
+    if r.points() > 0 {
+        s += &format!(
+            "points: {} (drawn as squares of [render] point_size pixels; a point counts as a \
+             triangle against the limit)\n",
+            r.points()
         );
     }
     s += &format!(

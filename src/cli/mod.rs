@@ -25,7 +25,7 @@ use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use crate::gl::{DEVICE_ENV, DeviceSelector};
 use crate::scene::lighting::{FlatMethod, Origin, ReflectionModel, ShaderSet, ShadingModel, Terms};
-use crate::scene::{MeshNormals, Object, Scene, Shape, View};
+use crate::scene::{MeshNormals, Object, PointSize, Scene, Shape, View};
 use crate::{Error, Result};
 
 #[derive(Parser)]
@@ -121,6 +121,10 @@ struct OverrideArgs {
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", value_parser = values::size)]
     size: Option<(u32, u32)>,
+    /// The side of a point cloud's squares, in pixels, 1 to 64 (`[render] point_size`;
+    /// 3 by default).
+    #[arg(long, value_name = "PIXELS", value_parser = values::point_size)]
+    point_size: Option<f32>,
     /// Render this model instead of the scene's objects (keeping the first object's
     /// material), with the camera fitted to it.
     #[arg(long, value_name = "PATH")]
@@ -163,6 +167,7 @@ impl OverrideArgs {
         scene.import.strict |= self.strict;
         set(&mut scene.import.normals, self.normals);
         set(&mut render.terms, self.terms);
+        set(&mut render.point_size, self.point_size.map(PointSize));
         if let Some((width, height)) = self.size {
             scene.output.width = width;
             scene.output.height = height;

@@ -44,6 +44,24 @@ pub(crate) fn size(s: &str) -> Result<(u32, u32)> {
     Ok((parse(w, "width")?, parse(h, "height")?))
 }
 
+/// `--point-size`: a number of pixels in `1..=64` ([`crate::scene::PointSize`]).
+pub(crate) fn point_size(text: &str) -> Result<f32> {
+    use crate::scene::PointSize;
+    let bad = |why: String| Error::invalid("--point-size", why);
+    let v: f32 = text
+        .trim()
+        .parse()
+        .map_err(|_| bad(format!("expected a number of pixels, got {text:?}")))?;
+    if !(PointSize::MIN..=PointSize::MAX).contains(&v) {
+        return Err(bad(format!(
+            "must be a number of pixels in {}..={}, got {text}",
+            PointSize::MIN,
+            PointSize::MAX
+        )));
+    }
+    Ok(v)
+}
+
 /// `--up`: an axis, `+x`, `-x`, `+y`, `-y`, `+z` or `-z` (the sign may be left out for +).
 pub(crate) fn up_axis(text: &str) -> Result<[f32; 3]> {
     let t = text.trim().to_ascii_lowercase();

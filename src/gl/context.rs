@@ -293,12 +293,11 @@ pub(crate) fn create_raw(
         .map_err(|e| ctx_err(what, e))?
         .make_current_surfaceless()
         .map_err(|e| ctx_err("making the context current", e))?;
+    let lookup =
+        |name: &str| CString::new(name).map_or(std::ptr::null(), |c| display.get_proc_address(&c));
     // SAFETY: the context is current on this thread; the loader returns its entry points.
-    let gl = unsafe {
-        glow::Context::from_loader_function(|name| {
-            CString::new(name).map_or(std::ptr::null(), |c| display.get_proc_address(&c))
-        })
-    };
+    let gl = unsafe { glow::Context::from_loader_function(lookup) };
+    super::state::load_point_size(lookup)?;
     Ok(RawContext {
         display,
         context,

@@ -11,13 +11,16 @@ use crate::error::{Error, Result};
 use crate::scene::mesh::Mesh;
 
 /// A mesh uploaded as separate attribute buffers plus an index buffer of 16-bit indices
-/// when every index fits, 32-bit otherwise.
+/// when every index fits, 32-bit otherwise; a point cloud without an index buffer.
 pub(crate) struct GpuMesh {
     gl: Arc<glow::Context>,
     vao: glow::VertexArray,
     buffers: Vec<glow::Buffer>,
+    /// Indices drawn (triangles), or points (a point cloud, `points`).
     index_count: i32,
     index_type: u32,
+    /// Drawn as `GL_POINTS` (every vertex, in order) rather than indexed triangles.
+    points: bool,
     bytes: usize,
 }
 
@@ -93,7 +96,13 @@ impl GpuMesh {
     /// without colours, attribute 3 stays disabled (only USE_VERTEX_COLOR variants read it,
     /// and only meshes with colours get them).
     pub(crate) fn new(gl: &Arc<glow::Context>, mesh: &Mesh) -> Result<Self> {
-        let index_count = i32::try_from(mesh.indices.len())
+        let points = mesh.is_points();
+        let count = if points {
+            mesh.positions.len()
+        } else {
+            mesh.indices.len()
+        };
+        let index_count = i32::try_from(count)
             .map_err(|_| Error::invalid("mesh", "more indices than OpenGL can draw at once"))?;
         let indices = Indices::of(mesh);
         // SAFETY: buffers are filled from slices of plain f32/u16/u32 data whose lengths are
@@ -106,6 +115,7 @@ impl GpuMesh {
                 buffers: Vec::new(),
                 index_count,
                 index_type: indices.gl_type(),
+                points,
                 bytes: 0,
             };
             super::count_objects(1, true);
@@ -119,13 +129,15 @@ impl GpuMesh {
             if let Some(c) = data.colors {
                 gpu.attribute(COLOR, 3, bytes_of_vec3(c))?;
             }
-            let ebo = gl.create_buffer().map_err(Error::Gl)?;
-            gpu.buffers.push(ebo);
-            super::count_objects(1, true);
-            gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ebo));
-            let bytes = indices.bytes();
-            gl.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, bytes, glow::STATIC_DRAW);
-            gpu.bytes += bytes.len();
+            if !points {
+                let ebo = gl.create_buffer().map_err(Error::Gl)?;
+                gpu.buffers.push(ebo);
+                super::count_objects(1, true);
+                gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ebo));
+                let bytes = indices.bytes();
+                gl.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, bytes, glow::STATIC_DRAW);
+                gpu.bytes += bytes.len();
+            }
             gl.bind_vertex_array(None);
             super::check_error(gl, "uploading a mesh")?;
             Ok(gpu)
@@ -148,13 +160,19 @@ impl GpuMesh {
         Ok(())
     }
 
-    /// Draws every triangle with the bound program.
+    /// Draws every triangle with the bound program; a point cloud's every vertex as a
+    /// point (`GL_POINTS`, of the size [`super::FrameState`] set).
     pub(crate) fn draw(&self) {
-        // SAFETY: the vertex array and its index buffer are alive and sized `index_count`.
+        // SAFETY: the vertex array and its index buffer are alive and sized `index_count`
+        // (a point cloud's attribute buffers hold `index_count` vertices).
         unsafe {
             self.gl.bind_vertex_array(Some(self.vao));
-            self.gl
-                .draw_elements(glow::TRIANGLES, self.index_count, self.index_type, 0);
+            if self.points {
+                self.gl.draw_arrays(glow::POINTS, 0, self.index_count);
+            } else {
+                self.gl
+                    .draw_elements(glow::TRIANGLES, self.index_count, self.index_type, 0);
+            }
         }
     }
 

@@ -1,6 +1,42 @@
 //! Fixed pipeline state for one frame: depth test, clear, culling.
 
+use std::ffi::c_void;
+use std::sync::OnceLock;
+
 use glow::HasContext;
+
+/// `glPointSize`, which glow does not wrap: loaded once from the first context's EGL
+/// display ([`load_point_size`]). EGL's entry points do not depend on the display or the
+/// context they were looked up with (EGL 1.4, section 3.10), so one serves every context.
+static POINT_SIZE: OnceLock<unsafe extern "system" fn(f32)> = OnceLock::new();
+
+/// Looks `glPointSize` up with `lookup` (the display's `get_proc_address`) unless it is
+/// already loaded; an error when the driver does not have it.
+pub(crate) fn load_point_size(lookup: impl Fn(&str) -> *const c_void) -> crate::Result<()> {
+    if POINT_SIZE.get().is_some() {
+        return Ok(());
+    }
+    let p = lookup("glPointSize");
+    if p.is_null() {
+        return Err(crate::Error::Context(
+            "the driver has no glPointSize entry point".into(),
+        ));
+    }
+    // SAFETY: a non-null `glPointSize` from the GL loader has this signature
+    // (`void glPointSize(GLfloat)`, the platform's system calling convention).
+    let f = unsafe { std::mem::transmute::<*const c_void, unsafe extern "system" fn(f32)>(p) };
+    let _ = POINT_SIZE.set(f);
+    Ok(())
+}
+
+/// `glPointSize(size)` on the current context (nothing before any context loaded it).
+fn set_point_size(size: f32) {
+    if let Some(f) = POINT_SIZE.get() {
+        // SAFETY: a plain state call on the current context; any size is accepted
+        // (GL clamps it to the implementation's range).
+        unsafe { f(size) }
+    }
+}
 
 /// The state a frame is drawn with.
 #[derive(Clone, Copy, Debug)]
@@ -9,6 +45,9 @@ pub(crate) struct FrameState {
     pub clear_color: [f32; 3],
     /// Cull back faces (counter-clockwise front faces).
     pub cull_back_faces: bool,
+    /// `glPointSize`: the side of a point's square in pixels (`[render] point_size`;
+    /// `GL_PROGRAM_POINT_SIZE` stays off, so no shader writes `gl_PointSize`).
+    pub point_size: f32,
 }
 
 impl FrameState {
@@ -20,7 +59,8 @@ impl FrameState {
     }
 
     /// The state that stays the same for every frame: depth test LESS, counter-clockwise
-    /// front faces, back faces culled when culling is on, and the clear values.
+    /// front faces, back faces culled when culling is on, the point size, and the clear
+    /// values.
     pub(crate) fn set_fixed(&self, gl: &glow::Context) {
         let [r, g, b] = self.clear_color;
         // SAFETY: plain state calls on the current context.
@@ -32,6 +72,7 @@ impl FrameState {
             gl.clear_color(r, g, b, 1.0);
             gl.clear_depth_f64(1.0);
         }
+        set_point_size(self.point_size);
     }
 }
 

@@ -102,6 +102,10 @@ impl WindowContext {
         // points (null for unknown names, which glow tolerates until they are called).
         let gl =
             unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) };
+        super::state::load_point_size(|name| {
+            std::ffi::CString::new(name).map_or(std::ptr::null(), |c| display.get_proc_address(&c))
+        })
+        .map_err(|e| err("loading glPointSize", &e))?;
         // SAFETY: plain state queries on the current context.
         let version = unsafe {
             (

@@ -27,6 +27,7 @@
 //! flat_method = "duplicate"         # duplicate | geometry
 //! origin = "camera"                 # camera | world: what the shaders' coordinates are relative to
 //! terms = "all"                     # ambient | ambient-diffuse | all (the tutorial set's steps)
+//! point_size = 3.0                  # pixels, 1..=64: the side of a point cloud's squares
 //!
 //! [lighting]                        # the fixed-function light model (see below)
 //! two_sided = false                 # GL_LIGHT_MODEL_TWO_SIDE
@@ -154,7 +155,7 @@ pub use fit::View;
 pub(crate) use load::{FaceMaterial, ResolvedMaterial};
 pub use schema::{
     BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Import, Light, LightSource, Lighting, Limits,
-    Material, MeshNormals, NormalMode, Object, Output, RenderOptions, Scene, Shape,
+    Material, MeshNormals, NormalMode, Object, Output, PointSize, RenderOptions, Scene, Shape,
 };
 pub use warnings::{LoadWarning, WarningKind, Warnings};
 
@@ -361,6 +362,7 @@ minor_radius = 0.5
                 flat_method: FlatMethod::Geometry,
                 origin: Origin::Camera,
                 terms: crate::scene::lighting::Terms::All,
+                point_size: PointSize::default(),
             }
         );
         assert_eq!(

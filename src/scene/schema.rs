@@ -232,6 +232,33 @@ pub struct RenderOptions {
     pub origin: Origin,
     /// Which components of the sum are lit (`terms`; the tutorial set's steps).
     pub terms: Terms,
+    /// The side of a point cloud's squares, in pixels (`point_size`).
+    pub point_size: PointSize,
+}
+
+/// The side, in pixels, of the square each point of a point cloud is drawn as
+/// (`[render] point_size`, `--point-size`): finite, in [`PointSize::MIN`]`..=`
+/// [`PointSize::MAX`] (checked by the scene's validation), 3 by default: the smallest odd
+/// size at which a point reads as a square (f3d's points are squares of a few pixels too),
+/// odd so that a point on a pixel centre covers a centred 3x3 block.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(transparent)]
+pub struct PointSize(pub f32);
+
+// Validated finite, so equality is reflexive.
+impl Eq for PointSize {}
+
+impl PointSize {
+    /// The smallest size: one pixel.
+    pub const MIN: f32 = 1.0;
+    /// The largest size: 64 pixels (llvmpipe draws up to 255; a point cloud needs a few).
+    pub const MAX: f32 = 64.0;
+}
+
+impl Default for PointSize {
+    fn default() -> Self {
+        PointSize(3.0)
+    }
 }
 
 impl Default for RenderOptions {
@@ -243,6 +270,7 @@ impl Default for RenderOptions {
             flat_method: FlatMethod::Duplicate,
             origin: Origin::Camera,
             terms: Terms::All,
+            point_size: PointSize::default(),
         }
     }
 }

@@ -23,6 +23,17 @@ impl Scene {
                 format!("must be in 1..={MAX_TRIANGLE_LIMIT}, got {t}"),
             ));
         }
+        let p = self.render.point_size.0;
+        if !(crate::scene::PointSize::MIN..=crate::scene::PointSize::MAX).contains(&p) {
+            return Err(Error::invalid(
+                "render.point_size",
+                format!(
+                    "must be a number of pixels in {}..={}, got {p}",
+                    crate::scene::PointSize::MIN,
+                    crate::scene::PointSize::MAX
+                ),
+            ));
+        }
         let n = self.lights.len();
         if n == 0 || n > MAX_LIGHTS {
             return Err(Error::invalid(

@@ -290,6 +290,7 @@ impl Pipeline {
             state: FrameState {
                 clear_color: s.output.background,
                 cull_back_faces: false,
+                point_size: s.render.point_size.0,
             },
         })
     }

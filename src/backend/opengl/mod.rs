@@ -299,6 +299,7 @@ impl Renderer {
         let state = FrameState {
             clear_color: s.output.background,
             cull_back_faces: false,
+            point_size: options.point_size.0,
         };
         static UPLOADS: AtomicU64 = AtomicU64::new(1);
         let mut gpu = GpuScene {

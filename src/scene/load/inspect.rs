@@ -18,6 +18,8 @@ pub(crate) struct PartReport {
     pub name: String,
     /// Its triangles.
     pub triangles: usize,
+    /// Its points, when it is a point cloud (drawn as points; no triangles then).
+    pub points: usize,
     /// Its vertices (after merging each distinct position/normal/texcoord combination).
     pub vertices: usize,
     /// Whether it has texcoords.
@@ -66,6 +68,11 @@ impl ModelReport {
     pub(crate) fn triangles(&self) -> usize {
         self.parts.iter().map(|p| p.triangles).sum()
     }
+
+    /// Points over all parts (those of point clouds).
+    pub(crate) fn points(&self) -> usize {
+        self.parts.iter().map(|p| p.points).sum()
+    }
 }
 
 /// Loads the model at `path` as a scene would (the same loaders, the same triangle budget)
@@ -105,6 +112,7 @@ pub(crate) fn inspect(path: &Path) -> Result<ModelReport> {
         report.parts.push(PartReport {
             name: part.name.clone(),
             triangles: part.mesh.triangle_count(),
+            points: part.mesh.point_count(),
             vertices: part.mesh.positions.len(),
             texcoords: part.mesh.texcoords.is_some(),
             material: material.map(|m| m.name.clone()),

@@ -35,6 +35,7 @@ fn alike(a: &LoadedObject, b: &LoadedObject) -> bool {
         }
         && a.mesh.texcoords.is_some() == b.mesh.texcoords.is_some()
         && a.mesh.colors.is_some() == b.mesh.colors.is_some()
+        && a.mesh.topology == b.mesh.topology
 }
 
 /// Merges the objects from `first` on (the parts of one scene object) that are alike
@@ -77,7 +78,7 @@ pub(super) fn merge_alike(objects: &mut Vec<LoadedObject>, first: usize) {
 }
 
 /// The meshes one after the other, each one's indices offset by the vertices before it.
-/// All have texcoords or none, all colours or none ([`alike`]).
+/// All have texcoords or none, all colours or none, all are points or none ([`alike`]).
 fn concatenate(meshes: &[&Mesh]) -> Mesh {
     let vertices: usize = meshes.iter().map(|m| m.positions.len()).sum();
     let indices: usize = meshes.iter().map(|m| m.indices.len()).sum();
@@ -93,6 +94,7 @@ fn concatenate(meshes: &[&Mesh]) -> Mesh {
             .as_ref()
             .map(|_| Vec::with_capacity(vertices)),
         indices: Vec::with_capacity(indices),
+        topology: meshes[0].topology,
     };
     for m in meshes {
         let offset = out.positions.len() as u32;
@@ -126,6 +128,7 @@ mod tests {
             texcoords: texcoords.then(|| vec![Vec2::ZERO, Vec2::X, Vec2::Y]),
             colors: None,
             indices: vec![0, 1, 2],
+            topology: crate::scene::mesh::Topology::Triangles,
         }
     }
 

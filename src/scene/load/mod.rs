@@ -129,13 +129,16 @@ impl LoadedScene {
                 });
             }
             let parts = &file.parts;
-            let triangles: usize = parts.iter().map(|p| p.mesh.triangle_count()).sum();
+            // A point counts as a triangle does.
+            let triangles: usize = parts.iter().map(|p| p.mesh.primitive_count()).sum();
+            let points = parts.iter().any(|p| p.mesh.is_points());
             // Only reachable with a cache (which loads a file against the whole limit).
             if triangles > budget {
+                let what = if points { "triangles and points" } else { "triangles" };
                 return Err(Error::invalid(
                     object.shape.describe(),
                     format!(
-                        "{triangles} triangles exceed the limit of {budget} left of {limit} for the whole scene \
+                        "{triangles} {what} exceed the limit of {budget} left of {limit} for the whole scene \
                          ([limits] max_triangles)"
                     ),
                 ));

@@ -198,13 +198,26 @@ pub(crate) fn unit_normal(n: Vec3) -> Vec3 {
     n.as_dvec3().normalize_or_zero().as_vec3()
 }
 
-/// An indexed triangle mesh in object space.
+/// What a mesh's vertices make: triangles (through `indices`) or points (every vertex).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub(crate) enum Topology {
+    /// Three indices per triangle.
+    #[default]
+    Triangles,
+    /// A point cloud: every position is one point, drawn as a square of
+    /// `[render] point_size` pixels; `indices` is empty. A point with a zero normal has
+    /// none (the file gave none) and is drawn unlit.
+    Points,
+}
+
+/// An indexed triangle mesh, or a point cloud ([`Topology::Points`]), in object space.
 ///
 /// Invariants (checked by [`Mesh::validate`], kept by every constructor in this module):
 /// `normals.len() == positions.len()`; `texcoords` and `colors`, when present, have the
 /// same length;
-/// `indices.len() % 3 == 0`; every index is `< positions.len()`. Triangles wind
-/// counter-clockwise seen from their front side.
+/// `indices.len() % 3 == 0`; every index is `< positions.len()`; a point cloud has no
+/// indices (all its positions are drawn). Triangles wind counter-clockwise seen from their
+/// front side.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct Mesh {
     /// Vertex positions.
@@ -217,14 +230,55 @@ pub(crate) struct Mesh {
     /// operation; drawn as the ambient and diffuse reflectance (see the scene format's
     /// "Vertex colours").
     pub colors: Option<Vec<Vec3>>,
-    /// Three indices per triangle, into the vertex arrays.
+    /// Three indices per triangle, into the vertex arrays (empty for a point cloud).
     pub indices: Vec<u32>,
+    /// Triangles or points.
+    pub topology: Topology,
 }
 
 impl Mesh {
-    /// The number of triangles (`indices.len() / 3`).
+    /// The number of triangles (`indices.len() / 3`; 0 for a point cloud).
     pub(crate) fn triangle_count(&self) -> usize {
         self.indices.len() / 3
+    }
+
+    /// Whether the mesh is a point cloud ([`Topology::Points`]).
+    pub(crate) fn is_points(&self) -> bool {
+        self.topology == Topology::Points
+    }
+
+    /// The points drawn: every position of a point cloud, none of a triangle mesh.
+    pub(crate) fn point_count(&self) -> usize {
+        if self.is_points() {
+            self.positions.len()
+        } else {
+            0
+        }
+    }
+
+    /// What the scene's budget (`[limits] max_triangles`) counts: triangles, or points
+    /// (a point is one primitive, as a triangle is).
+    pub(crate) fn primitive_count(&self) -> usize {
+        self.triangle_count() + self.point_count()
+    }
+
+    /// A point cloud of every position, with `normals` (zero where a point has none)
+    /// and the colours and texcoords given.
+    pub(crate) fn points(
+        positions: Vec<Vec3>,
+        normals: Option<Vec<Vec3>>,
+        texcoords: Option<Vec<Vec2>>,
+        colors: Option<Vec<Vec3>>,
+    ) -> Mesh {
+        let n = positions.len();
+        Mesh {
+            positions,
+            normals: normals.unwrap_or_else(|| vec![Vec3::ZERO; n]),
+            texcoords,
+            colors,
+            indices: Vec::new(),
+            topology: Topology::Points,
+        }
     }
 
     /// The triangles as index triples whose indices all address a vertex; triangles with an
@@ -245,8 +299,12 @@ impl Mesh {
     /// triangle, or whose sum is zero or not finite (e.g. only degenerate faces, or faces that
     /// cancel out), gets `Vec3::ZERO`. Vertices are smoothed only across faces that share the
     /// same vertex index: split vertices (e.g. at a texture seam) keep separate normals.
-    /// Triangles with an out-of-range index are ignored.
+    /// Triangles with an out-of-range index are ignored. A point cloud keeps its normals
+    /// (there are no faces to take them from).
     pub(crate) fn compute_smooth_normals(&mut self) {
+        if self.is_points() {
+            return;
+        }
         let mut sums = vec![Vec3::ZERO; self.positions.len()];
         for [a, b, c] in self.triangles() {
             let (p0, p1, p2) = (self.positions[a], self.positions[b], self.positions[c]);
@@ -262,8 +320,11 @@ impl Mesh {
     /// (bit for bit, `-0.0` as `+0.0`: [`weld::weld_positions`]), whatever their other attributes: [`Mesh::compute_smooth_normals`]
     /// with the vertices grouped by position, so that a file of unshared corners (STL,
     /// a seam in the texcoords) is smooth across them. Texcoords and colours stay as
-    /// they are.
+    /// they are. A point cloud keeps its normals.
     pub(crate) fn smooth_normals_by_position(&mut self) {
+        if self.is_points() {
+            return;
+        }
         let (group, groups) = weld::weld_positions(&self.positions, self.positions.len() / 2);
         let group: Vec<usize> = group.into_iter().map(|g| g as usize).collect();
         let mut sums = vec![Vec3::ZERO; groups];
@@ -284,7 +345,11 @@ impl Mesh {
     /// from) stays last. All three carry the face normal `normalize((p1 - p0) x (p2 - p0))`
     /// in object space (zero for a degenerate triangle). Texcoords, when present, are copied.
     /// The indices become `0..3n`. Triangles with an out-of-range index are dropped.
+    /// A point cloud is returned as it is: a point has one normal, flat or not.
     pub(crate) fn flat_shaded(&self) -> Mesh {
+        if self.is_points() {
+            return self.clone();
+        }
         let tris: Vec<[usize; 3]> = self.triangles().collect();
         let mut positions = Vec::with_capacity(tris.len() * 3);
         let mut normals = Vec::with_capacity(tris.len() * 3);
@@ -315,6 +380,7 @@ impl Mesh {
             texcoords,
             colors,
             indices,
+            topology: Topology::Triangles,
         }
     }
 
@@ -351,6 +417,12 @@ impl Mesh {
             && c.len() != n
         {
             return fail(format!("{} colours for {n} vertices", c.len()));
+        }
+        if self.is_points() && !self.indices.is_empty() {
+            return fail(format!(
+                "a point cloud has {} indices (its points are all its vertices)",
+                self.indices.len()
+            ));
         }
         if !self.indices.len().is_multiple_of(3) {
             return fail(format!(
@@ -506,6 +578,7 @@ mod tests {
             texcoords: None,
             colors: None,
             indices,
+            topology: Topology::Triangles,
         }
     }
 
@@ -551,6 +624,7 @@ mod tests {
             texcoords: None,
             colors: None,
             indices: vec![0, 1, 2, 0, 3, 4],
+            topology: Topology::Triangles,
         };
         m.compute_smooth_normals();
         let expect = Vec3::new(0.0, 1.0, 4.0) / 17f32.sqrt();
@@ -595,6 +669,7 @@ mod tests {
             texcoords: None,
             colors: None,
             indices: vec![0, 1, 2],
+            topology: Topology::Triangles,
         };
         let f = m.flat_shaded();
         assert_eq!(f.normals, vec![Vec3::ZERO; 3]);

@@ -338,7 +338,7 @@ fn build(
         sink.strip(k, &strip.indices.unwrap_or_default(), &mut warnings)?;
     }
     let indices = sink.indices;
-    finish(path, columns, indices, warnings)
+    finish(path, columns, indices, max_triangles, warnings)
 }
 
 /// The faces of a PLY file, triangulated into an index list as they come, with the
@@ -500,13 +500,46 @@ impl<'a> Faces<'a> {
     }
 }
 
-/// The part from the decoded vertices and the faces' indices.
+/// A file of vertices and no faces: every vertex a point, with the file's normals,
+/// colours and texcoords where every vertex has them (no normals: drawn unlit). Points
+/// count against `max_triangles` as triangles do.
+fn point_cloud(
+    path: &Path,
+    columns: Columns,
+    max_triangles: usize,
+    warnings: Warnings,
+) -> Result<MeshFile> {
+    let n = columns.positions.len();
+    if n > max_triangles {
+        return Err(over_budget(path, format_args!("{n} points"), max_triangles));
+    }
+    let mesh = Mesh::points(
+        columns.positions,
+        columns.normals,
+        columns.texcoords,
+        columns.colors,
+    );
+    mesh.validate(path)?;
+    Ok(MeshFile::single(path, "ply", mesh, columns.origin, warnings))
+}
+
+/// The part from the decoded vertices and the faces' indices (none: a point cloud, when
+/// the file has no faces to read).
 pub(super) fn finish(
     path: &Path,
     columns: Columns,
     indices: Vec<u32>,
+    max_triangles: usize,
     warnings: Warnings,
 ) -> Result<MeshFile> {
+    let faces_read = warnings
+        .0
+        .iter()
+        .any(|w| matches!(w.kind, WarningKind::InvalidFace | WarningKind::TriangleStrips));
+    if indices.is_empty() && !columns.positions.is_empty() && !faces_read {
+        // No face element, or one of zero faces: a point cloud.
+        return point_cloud(path, columns, max_triangles, warnings);
+    }
     if indices.is_empty() {
         return Err(file_error(
             path,
@@ -519,6 +552,7 @@ pub(super) fn finish(
         texcoords: columns.texcoords,
         colors: columns.colors,
         indices,
+        topology: super::Topology::Triangles,
     };
     if mesh.normals.is_empty() {
         mesh.compute_smooth_normals();

@@ -493,8 +493,8 @@ pub(super) fn load(
         }
     }
     progress.set(data.len() as u64);
-    let (columns, indices) = (columns?, indices?);
-    Some(finish(path, columns, indices, warnings))
+    let (columns, indices) = (columns?, indices.or_else(|| no_faces(header))?);
+    Some(finish(path, columns, indices, max_triangles, warnings))
 }
 
 /// The lines of ASCII data, each split into blank-separated tokens as `ply-rs-bw`'s data
@@ -571,6 +571,12 @@ impl<'a> Tokens<'a> {
 }
 
 /// The ASCII encoding's [`load`].
+/// The indices of a file with no face or strip element at all (a point cloud): none.
+fn no_faces(header: &Header) -> Option<Vec<u32>> {
+    let e = &header.elements;
+    (e.get("face").is_none() && e.get("tristrips").is_none()).then(Vec::new)
+}
+
 fn ascii(
     path: &Path,
     header: &Header,
@@ -669,8 +675,8 @@ fn ascii(
         }
     }
     progress.set(data.len() as u64);
-    let (columns, indices) = (columns?, indices?);
-    Some(finish(path, columns, indices, warnings))
+    let (columns, indices) = (columns?, indices.or_else(|| no_faces(header))?);
+    Some(finish(path, columns, indices, max_triangles, warnings))
 }
 
 /// For each property of `def`, whether it is the index list that `ops` found.

@@ -110,6 +110,7 @@ pub(crate) fn sphere(segments: u32, rings: u32) -> Result<Mesh> {
         texcoords: Some(texcoords),
         colors: None,
         indices,
+        topology: crate::scene::mesh::Topology::Triangles,
     })
 }
 
@@ -145,6 +146,7 @@ pub(crate) fn cube() -> Mesh {
         texcoords: Some(Vec::with_capacity(24)),
         colors: None,
         indices: Vec::with_capacity(36),
+        topology: crate::scene::mesh::Topology::Triangles,
     };
     for (f, [n, u, v]) in FACES.into_iter().enumerate() {
         for t in CORNERS {
@@ -198,6 +200,7 @@ pub(crate) fn plane(segments: u32) -> Result<Mesh> {
         texcoords: Some(texcoords),
         colors: None,
         indices,
+        topology: crate::scene::mesh::Topology::Triangles,
     })
 }
 
@@ -269,6 +272,7 @@ pub(crate) fn torus(
         texcoords: Some(texcoords),
         colors: None,
         indices,
+        topology: crate::scene::mesh::Topology::Triangles,
     })
 }
 

@@ -223,6 +223,7 @@ fn build(
     normals.shrink_to_fit();
     let mut mesh = Mesh {
         indices,
+        topology: crate::scene::mesh::Topology::Triangles,
         normals,
         positions,
         texcoords: None,

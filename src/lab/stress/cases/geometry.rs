@@ -204,6 +204,7 @@ fn slivers() -> Mesh {
         texcoords: None,
         colors: None,
         indices,
+        topology: crate::scene::mesh::Topology::Triangles,
     }
 }
 
@@ -237,6 +238,7 @@ fn tiny_triangles(s: f64) -> Mesh {
         texcoords: None,
         colors: None,
         indices,
+        topology: crate::scene::mesh::Topology::Triangles,
     }
 }
 

@@ -114,6 +114,7 @@ fn height_field(n: u32, f: impl Fn(f64, f64) -> (f64, DVec3)) -> Mesh {
         texcoords: Some(texcoords),
         colors: None,
         indices,
+        topology: crate::scene::mesh::Topology::Triangles,
     }
 }
 

@@ -147,6 +147,7 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
     let mut groups = Groups::new();
     let mut triangles = 0usize;
     let mut not_drawn = 0usize;
+    let mut point_statements = 0usize;
     for ci in 0..chunks.len() {
         let mut corners = std::mem::take(&mut chunks[ci].corners);
         let c = &chunks[ci];
@@ -223,6 +224,7 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
         }
         triangles = triangles.saturating_add(c.triangles);
         not_drawn += c.not_drawn;
+        point_statements += c.point_statements;
     }
     Parsed {
         label: opt.label,
@@ -236,6 +238,7 @@ pub(super) fn parse(text: &[u8], opt: &Options<'_>, warnings: Warnings) -> Resul
         triangles,
         max_triangles: opt.max_triangles,
         not_drawn,
+        point_statements,
         libraries,
     }
     .finish()
@@ -446,6 +449,8 @@ struct Chunk {
     extra: Vec<(WarningKind, usize)>,
     triangles: usize,
     not_drawn: usize,
+    /// `p` statements (among `not_drawn`).
+    point_statements: usize,
     /// The first error: the chunk was read up to its line.
     error: Option<Error>,
 }
@@ -667,6 +672,7 @@ impl ChunkParser<'_> {
             }
             "l" | "p" => {
                 self.out.not_drawn += 1;
+                self.out.point_statements += usize::from(kw == "p");
                 self.record()
                     .warn(WarningKind::LinesAndPoints, line, &String::new);
                 return Ok(());

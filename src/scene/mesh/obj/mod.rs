@@ -624,6 +624,8 @@ struct Parsed<'a> {
     max_triangles: usize,
     /// `l`, `p` and free-form statements: geometry that is not drawn.
     not_drawn: usize,
+    /// The `p` statements among them (a file with no faces draws its vertices as points).
+    point_statements: usize,
     libraries: mtl::Libraries,
 }
 
@@ -659,6 +661,7 @@ fn parse(
             triangles: 0,
             max_triangles,
             not_drawn: 0,
+            point_statements: 0,
             libraries: mtl::Libraries::default(),
         },
         any_color: false,
@@ -705,6 +708,7 @@ impl Parser<'_> {
             }
             "l" | "p" => {
                 self.out.not_drawn += 1;
+                self.out.point_statements += usize::from(kw == "p");
                 let kind = WarningKind::LinesAndPoints;
                 self.out.warnings.add(label, kind, Some(line), String::new);
                 return Ok(());
@@ -792,6 +796,18 @@ impl Parsed<'_> {
                 self.max_triangles,
             ));
         }
+        let invalid_faces = self
+            .warnings
+            .0
+            .iter()
+            .any(|w| w.kind == WarningKind::InvalidFace);
+        if self.groups.is_empty()
+            && !self.positions.is_empty()
+            && self.not_drawn == self.point_statements
+            && !invalid_faces
+        {
+            return self.point_cloud();
+        }
         if self.groups.is_empty() {
             let message = if self.not_drawn > 0 {
                 format!(
@@ -824,6 +840,45 @@ impl Parsed<'_> {
         }
         Ok(MeshFile {
             parts,
+            warnings: self.warnings,
+        })
+    }
+
+    /// A file of vertices and no faces (nor lines or curves; `p` statements at most): a
+    /// point cloud of every `v`, with the `vn` of the same number when there are as many
+    /// `vn` as `v` (as MeshLab writes a point cloud), else no normals (drawn unlit), and
+    /// the vertex colours. Its `p` statements draw nothing more (every vertex is a point
+    /// already), so their warnings go.
+    fn point_cloud(mut self) -> Result<MeshFile> {
+        let n = self.positions.len();
+        if n > self.max_triangles {
+            return Err(over_budget(
+                self.label,
+                format_args!("{n} points"),
+                self.max_triangles,
+            ));
+        }
+        self.warnings
+            .0
+            .retain(|w| w.kind != WarningKind::LinesAndPoints);
+        let normals = (self.normals.len() == n).then(|| std::mem::take(&mut self.normals));
+        let colors = (!self.colors.is_empty()).then(|| {
+            if self.colors.iter().any(Option::is_none) {
+                let kind = WarningKind::PartialColors;
+                self.warnings.add(self.label, kind, None, String::new);
+            }
+            self.colors.iter().map(|c| c.unwrap_or(Vec3::ONE)).collect()
+        });
+        let positions = std::mem::take(&mut self.positions);
+        let mesh = Mesh::points(positions, normals, None, colors);
+        mesh.validate(self.label)?;
+        Ok(MeshFile {
+            parts: vec![MeshPart {
+                name: "points".to_owned(),
+                mesh,
+                material: None,
+                origin: self.origin.unwrap_or(DVec3::ZERO),
+            }],
             warnings: self.warnings,
         })
     }
@@ -887,6 +942,7 @@ impl Parsed<'_> {
             texcoords,
             colors: self.part_colors(&corners),
             indices,
+            topology: super::Topology::Triangles,
         };
         if mesh.normals.is_empty() {
             mesh.compute_smooth_normals();
