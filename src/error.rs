@@ -224,6 +224,16 @@ pub enum Refusal {
         /// The backend.
         backend: &'static str,
     },
+    /// A point cloud without normals (drawn unlit) under a set that only lights.
+    #[error(
+        "the {set} shader set lights every point and this point cloud has no normals; use \
+         shaders = \"corrected\" (--shaders corrected) or the legacy backend, which draw it \
+         unlit"
+    )]
+    UnlitPoints {
+        /// The set.
+        set: ShaderSet,
+    },
 }
 
 fn normals_why(mode: &str) -> String {

@@ -16,6 +16,8 @@
 //  C6  USE_VERTEX_COLOR: the mesh's vertex colour replaces the material's ambient and
 //      diffuse reflectance (GL_COLOR_MATERIAL with GL_AMBIENT_AND_DIFFUSE); the callers
 //      pass it as `color` (white without the define, where it is not read).
+//  C7  UNLIT: a point cloud without normals is not lit; its colour is the diffuse
+//      reflectance (the vertex colour, or the material's), which the texture modulates.
 //
 // Specialisations that change no result (src/skip.rs): NO_SPECULAR where the specular
 // reflectance or every light's specular intensity is zero (the term is zero anyway);
@@ -119,6 +121,11 @@ vec3 directionToLight(int i, vec3 worldPosition)
 void lightingAt(vec3 worldPosition, vec3 normal, vec3 color, out vec3 ambientDiffuse,
                 out vec3 specular)
 {
+#if defined(UNLIT)
+    // C7: no normal to light with
+    ambientDiffuse = diffuseReflectance(color);
+    specular = vec3(0.0);
+#else
     vec3 N = safeNormalize(normal);
     vec3 V = safeNormalize(u_cameraPosition - worldPosition);
     ambientDiffuse = vec3(0.0);
@@ -131,4 +138,5 @@ void lightingAt(vec3 worldPosition, vec3 normal, vec3 color, out vec3 ambientDif
         specular += specularLighting(i, N, L, V);
 #endif
     }
+#endif
 }

@@ -67,6 +67,7 @@ const COLOR_ARRAY: u32 = 0x8076;
 const FRONT_AND_BACK: u32 = 0x0408;
 const AMBIENT_AND_DIFFUSE: u32 = 0x1602;
 const FLOAT: u32 = 0x1406;
+const POINT_SPRITE: u32 = 0x8861;
 
 type FnEnum = unsafe extern "system" fn(u32);
 type FnEnumPtr = unsafe extern "system" fn(u32, *const f32);
@@ -99,6 +100,7 @@ struct Entry {
     tex_env_i: FnEnumEnumInt,
     color_pointer: FnSizeTypeStridePtr,
     color_material: FnEnumEnum,
+    color_4fv: FnPtr,
 }
 
 impl Entry {
@@ -130,6 +132,7 @@ impl Entry {
             get("glTexEnvi"),
             get("glColorPointer"),
             get("glColorMaterial"),
+            get("glColor4fv"),
         ];
         if !missing.is_empty() {
             return Err(Error::Context(format!(
@@ -160,6 +163,7 @@ impl Entry {
                 tex_env_i: transmute::<*const c_void, FnEnumEnumInt>(p[14]),
                 color_pointer: transmute::<*const c_void, FnSizeTypeStridePtr>(p[15]),
                 color_material: transmute::<*const c_void, FnEnumEnum>(p[16]),
+                color_4fv: transmute::<*const c_void, FnPtr>(p[17]),
             })
         }
     }
@@ -518,6 +522,22 @@ impl FixedFunction {
         unsafe { (self.entry.shade_model)(mode) };
     }
 
+    /// `glColor4fv`: the current colour, which unlit geometry is drawn in (without a
+    /// colour array).
+    pub(crate) fn color(&self, c: [f32; 4]) {
+        // SAFETY: a plain state call on the current context with a pointer to 4 floats.
+        unsafe { (self.entry.color_4fv)(c.as_ptr()) }
+    }
+
+    /// `glEnable(GL_POINT_SPRITE)`: points rasterize as squares of the exact point size
+    /// whose covered pixels are those with centres inside (as in a core profile), not by
+    /// OpenGL 2.1's rule for non-sprite points (the size rounded to a whole number, the
+    /// square aligned to the pixel grid). Texture coordinates are not replaced
+    /// (`GL_COORD_REPLACE` stays off), so nothing else changes.
+    pub(crate) fn point_sprites(&self) {
+        self.set(POINT_SPRITE, true);
+    }
+
     /// `glEnable` or `glDisable(GL_LIGHTING)`; `GL_COLOR_MATERIAL` is disabled (a mesh with
     /// colours enables it for its own draw, [`LegacyMesh::draw`]).
     pub(crate) fn lighting(&self, on: bool) {
@@ -566,6 +586,9 @@ pub(crate) struct LegacyMesh {
     index_count: i32,
     /// `GL_UNSIGNED_SHORT` or `GL_UNSIGNED_INT` ([`Indices`]).
     index_type: u32,
+    /// A point cloud: `index_count` vertices drawn as `GL_POINTS` (its index buffer is
+    /// empty).
+    points: bool,
 }
 
 const POSITIONS: usize = 0;
@@ -576,7 +599,13 @@ impl LegacyMesh {
     /// Uploads `mesh`. Without texcoords the texcoord array stays disabled and the current
     /// texture coordinate, (0, 0, 0, 1), applies.
     pub(crate) fn new(gl: &Arc<glow::Context>, mesh: &Mesh) -> Result<Self> {
-        let index_count = i32::try_from(mesh.indices.len())
+        let points = mesh.is_points();
+        let count = if points {
+            mesh.positions.len()
+        } else {
+            mesh.indices.len()
+        };
+        let index_count = i32::try_from(count)
             .map_err(|_| Error::invalid("mesh", "more indices than OpenGL can draw at once"))?;
         // The arrays every backend uploads (unit normals included).
         let VertexData {
@@ -592,6 +621,7 @@ impl LegacyMesh {
             colors: None,
             index_count,
             index_type: glow::UNSIGNED_INT,
+            points,
         };
         let indices = Indices::of(mesh);
         out.index_type = indices.gl_type();
@@ -624,7 +654,8 @@ impl LegacyMesh {
         Ok(out)
     }
 
-    /// Draws every triangle through the vertex, normal and texcoord arrays; a mesh with
+    /// Draws every triangle (a point cloud's every vertex, as points) through the vertex,
+    /// normal and texcoord arrays; a mesh with
     /// colours draws them through the colour array with `GL_COLOR_MATERIAL` enabled and
     /// `glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)` (both disabled again
     /// after the draw, so the next object's `glMaterial` holds).
@@ -658,8 +689,12 @@ impl LegacyMesh {
                 (e.enable_client_state)(COLOR_ARRAY);
                 (e.color_pointer)(3, FLOAT, 0, std::ptr::null());
             }
-            gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(b[INDICES]));
-            gl.draw_elements(glow::TRIANGLES, self.index_count, self.index_type, 0);
+            if self.points {
+                gl.draw_arrays(glow::POINTS, 0, self.index_count);
+            } else {
+                gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(b[INDICES]));
+                gl.draw_elements(glow::TRIANGLES, self.index_count, self.index_type, 0);
+            }
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, None);
             gl.bind_buffer(glow::ARRAY_BUFFER, None);
             (e.disable_client_state)(VERTEX_ARRAY);

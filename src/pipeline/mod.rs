@@ -81,6 +81,18 @@ impl Shading {
         }
     }
 
+    /// From the scene's options, for `mesh`: a point cloud's flat shading is by the
+    /// duplicate method's variant (a point has one normal, and the geometry shader takes
+    /// triangles), drawn with the point's own vertex.
+    pub(crate) fn for_mesh(options: &RenderOptions, mesh: &crate::scene::mesh::Mesh) -> Self {
+        match Shading::new(options.shading, options.flat_method) {
+            Shading::Flat(FlatMethod::Geometry) if mesh.is_points() => {
+                Shading::Flat(FlatMethod::Duplicate)
+            }
+            s => s,
+        }
+    }
+
     /// The shading model.
     pub(crate) fn model(self) -> ShadingModel {
         match self {
@@ -525,6 +537,20 @@ impl ObjectUniforms {
 /// cannot draw of `scene` ([`check_scene`]), and the loaded values it cannot take (the
 /// fixed-function set's limits on MTL shininess).
 pub(crate) fn check(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
+    if set != ShaderSet::Corrected
+        && let Some(i) = scene.objects.iter().position(|o| o.mesh.unlit_points())
+    {
+        return Err(Error::refused(
+            format!("object[{}]", scene.objects[i].source),
+            Refusal::UnlitPoints { set },
+        ));
+    }
+    check_lights_and_state(scene, set)
+}
+
+/// [`check`] but for point clouds without normals: what the legacy backend, which draws
+/// those unlit itself, asks of the fixed-function set.
+pub(crate) fn check_lights_and_state(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
     check_scene(&scene.scene, set)?;
     match set {
         ShaderSet::FixedFunction => fixed_function::check_loaded(scene),

@@ -45,7 +45,8 @@ pub(crate) fn check_scene(scene: &LoadedScene) -> Result<()> {
     if scene.scene.render.shading == ShadingModel::Phong {
         return Err(Error::refused("render.shading", Refusal::PerFragment));
     }
-    crate::pipeline::check(scene, ShaderSet::FixedFunction)
+    // Point clouds without normals are drawn unlit here (`GL_LIGHTING` off).
+    crate::pipeline::check_lights_and_state(scene, ShaderSet::FixedFunction)
 }
 
 /// The fixed-function pipeline on a worker thread with its own compatibility-profile context.
@@ -197,6 +198,9 @@ struct UploadedObject {
     back: FaceMaterial,
     /// Drawn with back faces culled ([`crate::scene::skip::cull_decisions`]).
     cull: bool,
+    /// A point cloud without normals: drawn with `GL_LIGHTING` off, in its vertex
+    /// colours or the material's diffuse colour (`glColor`).
+    unlit: bool,
 }
 
 impl Pipeline {
@@ -272,6 +276,7 @@ impl Pipeline {
                 front: object.material.front(),
                 back: object.material.back,
                 cull,
+                unlit: object.mesh.unlit_points(),
             });
         }
         let matrices = FixedFunctionMatrices::new(&frame, &glam::DMat4::IDENTITY);
@@ -325,7 +330,7 @@ impl Pipeline {
         ff.light_model_two_side(m.two_sided);
         ff.light_model_separate_specular(m.separate_specular);
         ff.shade_model(up.shade);
-        ff.lighting(true);
+        ff.point_sprites();
         ff.normals(match m.normals {
             NormalMode::None => NormalHandling::None,
             NormalMode::Rescale => NormalHandling::Rescale,
@@ -342,6 +347,8 @@ impl Pipeline {
                 ff.material(face, Colour::Emission, rgba(mat.emission));
                 ff.material_shininess(face, mat.shininess);
             }
+            ff.lighting(!object.unlit);
+            ff.color(rgba(object.front.diffuse));
             match object.texture {
                 Some(t) => {
                     up.textures[t].bind(0);

@@ -159,6 +159,18 @@ pub(crate) fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<L
             .into_par_iter()
             .map(|i| program.vertex(&VertexInput::of(&mesh, i)))
             .collect();
+        if mesh.is_points() {
+            // GL_POINTS: every vertex a point, in order (no geometry stage: a point cloud's
+            // variants have none).
+            let size = f64::from(s.render.point_size.0);
+            let points: Vec<raster::Setup> = vertices
+                .par_iter()
+                .filter_map(|v| raster::setup_point(v, index, size, width, height))
+                .collect();
+            by_object.push(points);
+            programs.push(program);
+            continue;
+        }
         // Primitive assembly (GL_TRIANGLES), geometry stage, clipping, triangle setup;
         // `collect` keeps the drawing order.
         let pieces: Vec<Vec<raster::Setup>> = mesh

@@ -165,8 +165,9 @@ pub(crate) struct Setup {
     /// The screen-space barycentric coordinate of vertex k at (x, y) is
     /// `lambda[k][0] + lambda[k][1] * x + lambda[k][2] * y` (from unsnapped positions).
     lambda: [[f64; 3]; 3],
-    /// The three edges, oriented counter-clockwise.
-    edges: [Edge; 3],
+    /// Which pixel centres it covers: its three edges, oriented counter-clockwise, or a
+    /// point's square.
+    cover: Cover,
     /// Pixels whose centre may be inside: columns `x.start..x.end`, rows `y.start..y.end`.
     x: Range<u32>,
     y: Range<u32>,
@@ -313,7 +314,68 @@ fn setup_triangle(
         inv_w: v.map(|v| 1.0 / v.position.w),
         z: win.map(|p| p.z),
         lambda,
-        edges,
+        cover: Cover::Triangle(edges),
+        x,
+        y,
+    })
+}
+
+/// Which pixel centres a primitive covers, in fixed point.
+#[derive(Clone, Copy, Debug)]
+enum Cover {
+    /// Inside all three edges (with the fill rule).
+    Triangle([Edge; 3]),
+    /// Inside the square `x0 <= x < x1`, `y0 <= y < y1`: a point. A centre on its left or
+    /// bottom side is in, on its right or top side out, as the triangles' fill rule has it
+    /// in GL's y-up window coordinates.
+    Square { x0: i64, x1: i64, y0: i64, y1: i64 },
+}
+
+/// Sets up the point `v` (a vertex after the vertex stage) of `object`, drawn as a square
+/// of `size` pixels, as OpenGL 3.3 rasterizes a point (section 3.4, points are squares
+/// without multisampling): the point is discarded when its centre is outside the view
+/// volume (section 2.20: clipping passes a point unchanged if it is inside, else discards
+/// it); else it covers the pixels whose centres lie inside the square of side `size`
+/// centred on its window position, within the framebuffer. As llvmpipe (`lp_setup_point.c`)
+/// does, the centre and the side are snapped to 1/256 pixel (the side at least a pixel).
+/// Every fragment takes the vertex's varyings and depth: the barycentrics are `(1, 0, 0)`.
+pub(crate) fn setup_point(
+    v: &ClipVertex,
+    object: usize,
+    size: f64,
+    width: u32,
+    height: u32,
+) -> Option<Setup> {
+    let p = v.position;
+    if !p.is_finite() || !PLANES.iter().all(|d| d(p) >= 0.0) || p.w <= 0.0 {
+        return None;
+    }
+    let win = window(p, width, height);
+    if !win.is_finite() {
+        return None;
+    }
+    let side = snap(size).max(1 << SUBPIXEL_BITS);
+    let (x0, y0) = (snap(win.x) - side / 2, snap(win.y) - side / 2);
+    let (x1, y1) = (x0 + side, y0 + side);
+    // The pixels whose centres `(i << 8) + HALF` lie in `lo..hi`.
+    let range = |lo: i64, hi: i64, n: u32| -> Range<u32> {
+        let one = 1i64 << SUBPIXEL_BITS;
+        let first = (lo - HALF + one - 1).div_euclid(one).clamp(0, i64::from(n));
+        let end = (hi - HALF + one - 1).div_euclid(one).clamp(0, i64::from(n));
+        first as u32..end.max(first) as u32
+    };
+    let (x, y) = (range(x0, x1, width), range(y0, y1, height));
+    if x.is_empty() || y.is_empty() {
+        return None;
+    }
+    Some(Setup {
+        object,
+        flat: v.flat,
+        smooth: [v.smooth; 3],
+        inv_w: [1.0 / p.w; 3],
+        z: [win.z; 3],
+        lambda: [[1.0, 0.0, 0.0], [0.0; 3], [0.0; 3]],
+        cover: Cover::Square { x0, x1, y0, y1 },
         x,
         y,
     })
@@ -324,7 +386,12 @@ impl Setup {
     fn covers(&self, i: u32, j: u32) -> bool {
         let cx = (i64::from(i) << SUBPIXEL_BITS) + HALF;
         let cy = (i64::from(j) << SUBPIXEL_BITS) + HALF;
-        self.edges.iter().all(|e| e.contains(cx, cy))
+        match &self.cover {
+            Cover::Triangle(edges) => edges.iter().all(|e| e.contains(cx, cy)),
+            Cover::Square { x0, x1, y0, y1 } => {
+                (*x0..*x1).contains(&cx) && (*y0..*y1).contains(&cy)
+            }
+        }
     }
 
     /// Screen-space (linear) barycentric coordinates at the centre of pixel (i, j).

@@ -3,7 +3,7 @@
 //! so that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
 //!
 //! The `#define`s of the variant (SHADING_*, REFLECTION_*, FLAT_GEOMETRY, USE_TEXTURE,
-//! USE_VERTEX_COLOR, LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
+//! USE_VERTEX_COLOR, UNLIT, LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
 //! [`Program::lights`]); the uniforms are the fields of [`Program`], named after them.
 
 use glam::{DVec2, DVec3, DVec4};
@@ -34,6 +34,8 @@ pub(crate) struct Defines {
     pub use_texture: bool,
     /// USE_VERTEX_COLOR: `i_color` is the ambient and diffuse reflectance.
     pub use_vertex_color: bool,
+    /// UNLIT: a point cloud without normals, its colour the diffuse reflectance.
+    pub unlit: bool,
 }
 
 /// Light `i`'s uniforms: element `i` of each uniform array.
@@ -181,6 +183,10 @@ impl Program {
 
     /// GLSL: `lightingAt`; returns `(ambientDiffuse, specular)`.
     fn lighting_at(&self, world_position: DVec3, normal: DVec3, color: DVec3) -> (DVec3, DVec3) {
+        if self.defines.unlit {
+            // C7: no normal to light with.
+            return (self.diffuse_reflectance(color), DVec3::ZERO);
+        }
         let n = safe_normalize(normal);
         let v = safe_normalize(self.camera_position - world_position);
         let mut ambient_diffuse = DVec3::ZERO;
@@ -370,6 +376,7 @@ pub(crate) fn program(
             flat_geometry: key.shading == Shading::Flat(FlatMethod::Geometry),
             use_texture: key.textured,
             use_vertex_color: key.colored,
+            unlit: key.unlit,
         },
         matrices: matrices(frame, object, p),
         lights: frame

@@ -42,6 +42,10 @@ pub(crate) struct Key {
     /// material's unused. Only the general variant (8 lights, textured, point lights, with
     /// specular) has a coloured twin, so that colours add one program per shading.
     pub colored: bool,
+    /// UNLIT: a point cloud without normals, drawn in its diffuse reflectance (the vertex
+    /// colour or the material's) with no lighting. Only the general variant and its
+    /// coloured twin have an unlit twin.
+    pub unlit: bool,
 }
 
 impl Key {
@@ -56,12 +60,19 @@ impl Key {
         let all_directional = !lights.is_empty() && lights.iter().all(Light::is_directional);
         let no_specular =
             object.material.specular == [0.0; 3] || lights.iter().all(|l| l.specular == [0.0; 3]);
+        let shading = Shading::for_mesh(options, &object.mesh);
+        if object.mesh.unlit_points() {
+            return Ok(Key {
+                unlit: true,
+                colored: object.mesh.colors.is_some(),
+                ..Key::colored(shading, options.reflection)
+            });
+        }
         if object.mesh.colors.is_some() {
-            let shading = Shading::new(options.shading, options.flat_method);
             return Ok(Key::colored(shading, options.reflection));
         }
         Ok(Key {
-            shading: Shading::new(options.shading, options.flat_method),
+            shading,
             reflection: options.reflection,
             lights: if skips.specialise_light_count {
                 LightCount::new(lights.len())?
@@ -72,6 +83,7 @@ impl Key {
             directional: all_directional && skips.specialise_directional,
             specular: !(skips.specialise_specular && no_specular),
             colored: false,
+            unlit: false,
         })
     }
 
@@ -86,6 +98,7 @@ impl Key {
             directional: false,
             specular: true,
             colored: true,
+            unlit: false,
         }
     }
 
@@ -98,6 +111,7 @@ impl Key {
             Define::Bool("LIGHTS_DIRECTIONAL", self.directional),
             Define::Bool("NO_SPECULAR", !self.specular),
             Define::Bool("USE_VERTEX_COLOR", self.colored),
+            Define::Bool("UNLIT", self.unlit),
         ]);
         d
     }
@@ -118,12 +132,15 @@ impl Key {
         if self.colored {
             n += "-col";
         }
+        if self.unlit {
+            n += "-unlit";
+        }
         n
     }
 
     /// The keys of `shading` and `reflection`: 1 and [`MAX_LIGHTS`] lights x untextured and
     /// textured x point and directional x with and without specular; then the general key
-    /// with vertex colours.
+    /// with vertex colours; then the unlit general key, without and with vertex colours.
     pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
         [LightCount::ONE, LightCount::MAX]
             .into_iter()
@@ -138,23 +155,36 @@ impl Key {
                             directional,
                             specular,
                             colored: false,
+                            unlit: false,
                         })
                     })
                 })
             })
             .chain(std::iter::once(Key::colored(shading, reflection)))
+            .chain([false, true].map(move |colored| Key {
+                unlit: true,
+                colored,
+                ..Key::colored(shading, reflection)
+            }))
     }
 
     /// Every uniform with whether this key's program uses it: the texture only with
     /// USE_TEXTURE; under NO_SPECULAR neither the specular inputs nor the camera position
     /// (the view vector serves only the specular term); with vertex colours not the
-    /// material's ambient and diffuse reflectance.
+    /// material's ambient and diffuse reflectance. Unlit: the matrices that place the
+    /// point, the diffuse reflectance (without vertex colours) and the texture alone.
     pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         use Uniform as U;
         Uniform::ALL
             .iter()
             .map(|&u| {
                 let used = match u {
+                    _ if self.unlit => match u {
+                        U::ModelMat | U::ViewMat | U::ProjMat => true,
+                        U::MatDiffuse => !self.colored,
+                        U::DiffuseTexture => self.textured,
+                        _ => false,
+                    },
                     U::DiffuseTexture => self.textured,
                     U::MatAmbient | U::MatDiffuse => !self.colored,
                     U::CameraPosition | U::LightSpecular | U::MatSpecular | U::MatShininess => {

@@ -255,6 +255,7 @@ impl ExactShader {
             directional: false,
             specular: true,
             colored: false,
+            unlit: false,
         };
         ExactShader {
             program: corrected::cpu::program(&key, frame, object, Precision::Exact),

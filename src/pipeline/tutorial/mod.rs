@@ -48,7 +48,7 @@ impl Key {
         object: &LoadedObject,
     ) -> Key {
         Key {
-            shading: Shading::new(options.shading, options.flat_method),
+            shading: Shading::for_mesh(options, &object.mesh),
             reflection: options.reflection,
             directional: !lights.is_empty() && lights.iter().all(Light::is_directional),
             terms: options.terms,

@@ -247,6 +247,12 @@ impl Mesh {
         self.topology == Topology::Points
     }
 
+    /// Whether the mesh is a point cloud without normals (every normal zero: the file gave
+    /// none), which is drawn unlit, in its vertex colours or the material's diffuse colour.
+    pub(crate) fn unlit_points(&self) -> bool {
+        self.is_points() && self.normals.iter().all(|&n| n == Vec3::ZERO)
+    }
+
     /// The points drawn: every position of a point cloud, none of a triangle mesh.
     pub(crate) fn point_count(&self) -> usize {
         if self.is_points() {
