@@ -14,7 +14,7 @@ mod render_batch;
 mod shaders;
 mod stress;
 mod tutorial;
-mod values;
+pub(crate) mod values;
 mod view;
 
 use std::error::Error as _;

@@ -145,8 +145,12 @@ fn check_output(args: &RenderArgs) -> Result<()> {
     output::check_output_dir(path)
 }
 
-/// `--verbose`: the fitted camera, as a scene file's tables.
+/// `--verbose`: the point clouds and how they are drawn, then the fitted camera, as a
+/// scene file's tables.
 fn print_fitted(args: &RenderArgs, loaded: &LoadedScene) {
+    if args.verbose {
+        eprint!("{}", loaded.points_summary());
+    }
     if args.verbose && loaded.fitted {
         eprint!(
             "# the fitted camera, as a scene file's tables\n{}",

@@ -656,9 +656,10 @@ mod tests {
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
         // Tutorial 96 (4 shadings x 2 reflections x point/directional x 3 terms x without
-        // and with vertex colours), corrected 136 (8 x 16, and 8 coloured), fixed-function 48
-        // (24, each with OpenGL's default state and with every feature on).
-        assert_eq!(all.len(), 280);
+        // and with vertex colours), corrected 152 (8 x 16, 8 coloured, and 16 unlit for
+        // point clouds without normals, without and with colours), fixed-function 48 (24,
+        // each with OpenGL's default state and with every feature on).
+        assert_eq!(all.len(), 296);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

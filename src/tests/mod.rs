@@ -18,6 +18,7 @@ mod fuzz_loaders;
 mod legacy;
 mod loaders;
 mod pipeline;
+mod points;
 mod quality;
 mod quirks;
 mod reference;

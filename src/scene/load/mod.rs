@@ -134,7 +134,11 @@ impl LoadedScene {
             let points = parts.iter().any(|p| p.mesh.is_points());
             // Only reachable with a cache (which loads a file against the whole limit).
             if triangles > budget {
-                let what = if points { "triangles and points" } else { "triangles" };
+                let what = if points {
+                    "triangles and points"
+                } else {
+                    "triangles"
+                };
                 return Err(Error::invalid(
                     object.shape.describe(),
                     format!(
@@ -219,6 +223,26 @@ impl LoadedScene {
             fitted: self.fitted,
             times: self.times,
         }
+    }
+
+    /// One comment line per point cloud: its points, their size and how they are lit
+    /// (`render --verbose`). Empty when the scene has none.
+    pub(crate) fn points_summary(&self) -> String {
+        let size = self.scene.render.point_size.0;
+        let mut out = String::new();
+        for o in self.objects.iter().filter(|o| o.mesh.is_points()) {
+            let how = match (o.mesh.unlit_points(), o.mesh.colors.is_some()) {
+                (false, _) => "lit with the file's normals",
+                (true, true) => "unlit (no normals), in its vertex colours",
+                (true, false) => "unlit (no normals), in the material's diffuse colour",
+            };
+            out += &format!(
+                "# {}: a point cloud of {} points, drawn as {size}-pixel squares, {how}\n",
+                o.label,
+                o.mesh.positions.len()
+            );
+        }
+        out
     }
 
     /// Total triangles over all objects.

@@ -520,7 +520,13 @@ fn point_cloud(
         columns.colors,
     );
     mesh.validate(path)?;
-    Ok(MeshFile::single(path, "ply", mesh, columns.origin, warnings))
+    Ok(MeshFile::single(
+        path,
+        "ply",
+        mesh,
+        columns.origin,
+        warnings,
+    ))
 }
 
 /// The part from the decoded vertices and the faces' indices (none: a point cloud, when
@@ -532,10 +538,12 @@ pub(super) fn finish(
     max_triangles: usize,
     warnings: Warnings,
 ) -> Result<MeshFile> {
-    let faces_read = warnings
-        .0
-        .iter()
-        .any(|w| matches!(w.kind, WarningKind::InvalidFace | WarningKind::TriangleStrips));
+    let faces_read = warnings.0.iter().any(|w| {
+        matches!(
+            w.kind,
+            WarningKind::InvalidFace | WarningKind::TriangleStrips
+        )
+    });
     if indices.is_empty() && !columns.positions.is_empty() && !faces_read {
         // No face element, or one of zero faces: a point cloud.
         return point_cloud(path, columns, max_triangles, warnings);

@@ -68,7 +68,9 @@ fn obj_bad_inputs_are_clear_errors() {
     // Truncated: in a number, in a face, after the vertices.
     obj_error("v 0 0 0\nv 1 0 0\nv 0 1", "a vertex needs x y z");
     obj_error(&format!("{TRI}f 1 2"), "no triangles");
-    obj_error(TRI, "no triangles");
+    // Vertices alone are a point cloud (src/tests/points.rs), not an error.
+    let cloud = load_obj_str("cloud.obj", TRI, 1_000_000).expect("a point cloud");
+    assert!(cloud.parts[0].mesh.is_points());
     // Truncated faces, indices out of range, zero, relative past the start, repeated: the
     // face is skipped with a warning.
     let invalid = WarningKind::InvalidFace;

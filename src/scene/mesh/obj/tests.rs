@@ -314,11 +314,14 @@ fn empty_and_faceless_files_are_errors() {
         "",
         "\n\n",
         "# nothing\n",
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\n",
         "l 1 2\n",
+        "v 0 0 0\nv 1 0 0\nl 1 2\n",
     ] {
         assert!(str_err(text).contains("no triangles"), "{text:?}");
     }
+    // Vertices and no faces are a point cloud (src/tests/points.rs).
+    let cloud = load_obj_str("cloud.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", 100).unwrap();
+    assert!(cloud.parts[0].mesh.is_points());
 }
 
 #[test]
