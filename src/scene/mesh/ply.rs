@@ -183,7 +183,8 @@ pub(crate) fn check_budget(path: &Path, header: &PlyHeader, max_triangles: usize
 /// file's when every vertex has `nx ny nz`, else smooth; colours and texcoords are kept
 /// when every vertex has them. Errors name the file: a malformed header or payload, a
 /// vertex without `x y z` or with a non-finite one, no triangles, or more than
-/// `max_triangles`.
+/// `max_triangles`. A file with vertices and no face element (or zero faces) is a point
+/// cloud of every vertex.
 ///
 /// The common layouts are decoded straight from the bytes ([`super::ply_fast`]); anything
 /// that path does not take (odd property types, a malformed payload) is read by

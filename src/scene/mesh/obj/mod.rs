@@ -104,7 +104,9 @@ pub(crate) fn load_obj(path: &Path, max_triangles: usize) -> Result<MeshFile> {
 /// Errors are [`Error::Mesh`]
 /// naming the file and line: binary data, a malformed or non-finite number, a malformed
 /// face reference, no triangles at all (saying so when the file has only lines and
-/// points), or more than `max_triangles` triangles.
+/// points), or more than `max_triangles` triangles. A file of vertices and no faces (no
+/// `l` or free-form statements either; `p` at most) is a point cloud of every vertex
+/// ([`Parsed::point_cloud`]).
 pub(crate) fn load_obj_bytes(
     path: &Path,
     bytes: Vec<u8>,
