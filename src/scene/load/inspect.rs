@@ -20,6 +20,8 @@ pub(crate) struct PartReport {
     pub name: String,
     /// Its triangles.
     pub triangles: usize,
+    /// Its points, when it is a point cloud (drawn as points; no triangles then).
+    pub points: usize,
     /// Its vertices (after merging each distinct position/normal/texcoord combination).
     pub vertices: usize,
     /// Whether it has texcoords.
@@ -58,6 +60,11 @@ impl ModelReport {
     /// Triangles over all parts.
     pub(crate) fn triangles(&self) -> usize {
         self.parts.iter().map(|p| p.triangles).sum()
+    }
+
+    /// Points over all parts (those of point clouds).
+    pub(crate) fn points(&self) -> usize {
+        self.parts.iter().map(|p| p.points).sum()
     }
 }
 
@@ -98,6 +105,7 @@ pub(crate) fn inspect(path: &Path) -> Result<ModelReport> {
         report.parts.push(PartReport {
             name: part.name.clone(),
             triangles: part.mesh.triangle_count(),
+            points: part.mesh.point_count(),
             vertices: part.mesh.positions.len(),
             texcoords: part.mesh.texcoords.is_some(),
             material: material.map(|m| m.name.clone()),
