@@ -224,6 +224,16 @@ pub enum Refusal {
         /// The backend.
         backend: &'static str,
     },
+    /// A cut-out texture (alpha below 255, a cutoff above 0) where there is no alpha test.
+    #[error(
+        "{by} has no alpha test for a cut-out texture (a texture with alpha); use shaders = \
+         \"corrected\" or \"fixed-function\" on the gl, reference or legacy backend, or set \
+         alpha_cutoff = 0.0 in [object.material] to draw it opaque"
+    )]
+    CutOut {
+        /// What refuses: `the tutorial shader set`, `the analytic backend`.
+        by: &'static str,
+    },
 }
 
 fn normals_why(mode: &str) -> String {

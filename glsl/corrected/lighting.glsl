@@ -121,6 +121,11 @@ void lightingAt(vec3 worldPosition, vec3 normal, vec3 color, out vec3 ambientDif
 {
     vec3 N = safeNormalize(normal);
     vec3 V = safeNormalize(u_cameraPosition - worldPosition);
+#if defined(ALPHA_TEST)
+    // a cut-out surface (a leaf) is seen from both sides: lit on the side the camera sees
+    if (dot(N, V) < 0.0)
+        N = -N;
+#endif
     ambientDiffuse = vec3(0.0);
     specular = vec3(0.0);
     for (int i = 0; i < LIGHT_COUNT; ++i)

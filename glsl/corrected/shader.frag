@@ -1,6 +1,8 @@
 // Corrected fragment shader: SHADING_PHONG lights here from the interpolated world
 // position and normal; Gouraud and flat shading receive the lit parts. The texture
 // modulates ambient + diffuse; specular is added on top. The framebuffer clamps on write.
+// ALPHA_TEST (a cut-out texture: foliage, fences) discards the fragments whose texture
+// alpha is below u_alphaCutoff, as glAlphaFunc(GL_GEQUAL, cutoff) keeps the others.
 
 #if defined(SHADING_PHONG)
 in vec3 v_worldPosition;
@@ -20,11 +22,24 @@ flat in vec3 v_specular;
 in vec2 v_texcoord;
 uniform sampler2D u_diffuseTexture;
 #endif
+#if defined(ALPHA_TEST)
+uniform float u_alphaCutoff;
+#endif
 
 out vec4 resultingColor;
 
 void main(void)
 {
+#if defined(USE_TEXTURE)
+    vec4 texel = texture(u_diffuseTexture, v_texcoord);
+#else
+    vec4 texel = vec4(1.0);
+#endif
+#if defined(ALPHA_TEST)
+    if (texel.a < u_alphaCutoff)
+        discard;
+#endif
+
 #if defined(SHADING_PHONG)
     vec3 ambientDiffuse;
     vec3 specular;
@@ -39,11 +54,6 @@ void main(void)
     vec3 specular = v_specular;
 #endif
 
-#if defined(USE_TEXTURE)
-    vec3 diffuseColor = texture(u_diffuseTexture, v_texcoord).rgb;
-#else
-    vec3 diffuseColor = vec3(1.0);
-#endif
-
+    vec3 diffuseColor = texel.rgb;
     resultingColor = vec4(diffuseColor * ambientDiffuse + specular, 1.0);
 }

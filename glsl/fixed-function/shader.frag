@@ -4,7 +4,9 @@
 // term, so that the texture multiplies it too). Under two-sided lighting (TWO_SIDED) back
 // faces take the back colours. SHADING_PHONG evaluates the same
 // equation per fragment from the interpolated eye position and renormalized normal (no
-// fixed-function pipeline does that; the legacy backend refuses it).
+// fixed-function pipeline does that; the legacy backend refuses it). ALPHA_TEST (a cut-out
+// texture) discards the fragments whose textured alpha is below u_alphaCutoff, as
+// glAlphaFunc(GL_GEQUAL, cutoff) with GL_ALPHA_TEST does.
 
 #if defined(SHADING_FLAT)
 #define SHADED flat
@@ -34,6 +36,9 @@ SHADED in vec3 v_backSecondary;
 #if defined(USE_TEXTURE)
 in vec2 v_texcoord;
 uniform sampler2D u_diffuseTexture;
+#endif
+#if defined(ALPHA_TEST)
+uniform float u_alphaCutoff;
 #endif
 
 out vec4 resultingColor;
@@ -80,6 +85,10 @@ void main(void)
     vec4 color = primary * texture(u_diffuseTexture, v_texcoord);
 #else
     vec4 color = primary;
+#endif
+#if defined(ALPHA_TEST)
+    if (color.a < u_alphaCutoff)
+        discard;
 #endif
 #if defined(SEPARATE_SPECULAR)
     color.rgb += secondary;

@@ -339,8 +339,8 @@ pub(crate) fn silhouette_mask(hits: &[Option<Hit>], width: usize, height: usize)
 }
 
 /// What the analytic backend refuses: it lights with the corrected set's equations whatever
-/// `shaders` says, so the fixed-function set, and what the corrected set refuses
-/// ([`crate::pipeline::check`]).
+/// `shaders` says, so the fixed-function set, cut-out textures (it has no alpha test), and
+/// what the corrected set refuses ([`crate::pipeline::check`]).
 pub(crate) fn check(scene: &LoadedScene) -> Result<()> {
     if scene.scene.render.shaders == ShaderSet::FixedFunction {
         return Err(Error::refused(
@@ -350,6 +350,8 @@ pub(crate) fn check(scene: &LoadedScene) -> Result<()> {
             },
         ));
     }
+    // A ray that passes a cut-out's hole would have to go on to what is behind it.
+    crate::pipeline::check_no_cutout(scene, "the analytic backend")?;
     crate::pipeline::check(scene, ShaderSet::Corrected).map_err(|e| e.by_backend("analytic"))
 }
 

@@ -67,6 +67,8 @@ const COLOR_ARRAY: u32 = 0x8076;
 const FRONT_AND_BACK: u32 = 0x0408;
 const AMBIENT_AND_DIFFUSE: u32 = 0x1602;
 const FLOAT: u32 = 0x1406;
+const ALPHA_TEST: u32 = 0x0BC0;
+const GEQUAL: u32 = 0x0206;
 
 type FnEnum = unsafe extern "system" fn(u32);
 type FnEnumPtr = unsafe extern "system" fn(u32, *const f32);
@@ -78,6 +80,7 @@ type FnPtr = unsafe extern "system" fn(*const f32);
 type FnSizeTypeStridePtr = unsafe extern "system" fn(i32, u32, i32, *const c_void);
 type FnTypeStridePtr = unsafe extern "system" fn(u32, i32, *const c_void);
 type FnEnumEnum = unsafe extern "system" fn(u32, u32);
+type FnEnumFloat = unsafe extern "system" fn(u32, f32);
 
 /// The fixed-function entry points, loaded once per context.
 #[derive(Clone, Copy)]
@@ -99,6 +102,7 @@ struct Entry {
     tex_env_i: FnEnumEnumInt,
     color_pointer: FnSizeTypeStridePtr,
     color_material: FnEnumEnum,
+    alpha_func: FnEnumFloat,
 }
 
 impl Entry {
@@ -130,6 +134,7 @@ impl Entry {
             get("glTexEnvi"),
             get("glColorPointer"),
             get("glColorMaterial"),
+            get("glAlphaFunc"),
         ];
         if !missing.is_empty() {
             return Err(Error::Context(format!(
@@ -160,6 +165,7 @@ impl Entry {
                 tex_env_i: transmute::<*const c_void, FnEnumEnumInt>(p[14]),
                 color_pointer: transmute::<*const c_void, FnSizeTypeStridePtr>(p[15]),
                 color_material: transmute::<*const c_void, FnEnumEnum>(p[16]),
+                alpha_func: transmute::<*const c_void, FnEnumFloat>(p[17]),
             })
         }
     }
@@ -539,6 +545,16 @@ impl FixedFunction {
         self.set(TEXTURE_2D, on);
         // SAFETY: as above.
         unsafe { (self.entry.tex_env_i)(TEXTURE_ENV, TEXTURE_ENV_MODE, MODULATE as i32) };
+    }
+
+    /// `glEnable(GL_ALPHA_TEST)` with `glAlphaFunc(GL_GEQUAL, cutoff)` (a fragment is kept
+    /// where its alpha after texturing is at least `cutoff`), or `glDisable(GL_ALPHA_TEST)`.
+    pub(crate) fn alpha_test(&self, cutoff: Option<f32>) {
+        self.set(ALPHA_TEST, cutoff.is_some());
+        if let Some(c) = cutoff {
+            // SAFETY: as above; the reference value is clamped to [0, 1] by GL.
+            unsafe { (self.entry.alpha_func)(GEQUAL, c) };
+        }
     }
 
     fn set(&self, cap: u32, on: bool) {

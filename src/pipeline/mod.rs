@@ -485,6 +485,8 @@ pub(crate) struct ObjectUniforms {
     pub specular: [f32; 3],
     /// `u_matShininess`.
     pub shininess: f32,
+    /// `u_alphaCutoff` (set where the variant has ALPHA_TEST; 0 for an opaque object).
+    pub alpha_cutoff: f32,
     /// The fixed-function set's extras: transforms, emission and the back material.
     pub fixed: Option<fixed_function::ObjectExtras>,
 }
@@ -506,6 +508,7 @@ impl ObjectUniforms {
             diffuse: m.diffuse,
             specular: m.specular,
             shininess: m.shininess,
+            alpha_cutoff: object.alpha_cutoff.unwrap_or(0.0),
             fixed: (set == ShaderSet::FixedFunction)
                 .then(|| fixed_function::ObjectExtras::new(frame, m, model)),
         }
@@ -523,12 +526,26 @@ impl ObjectUniforms {
 
 /// The one check every backend calls before drawing: refuses, naming the key, what `set`
 /// cannot draw of `scene` ([`check_scene`]), and the loaded values it cannot take (the
-/// fixed-function set's limits on MTL shininess).
+/// fixed-function set's limits on MTL shininess, a cut-out texture on the tutorial set).
 pub(crate) fn check(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
     check_scene(&scene.scene, set)?;
     match set {
         ShaderSet::FixedFunction => fixed_function::check_loaded(scene),
-        ShaderSet::Tutorial | ShaderSet::Corrected => Ok(()),
+        // Its shaders are the tutorial's, with no alpha test.
+        ShaderSet::Tutorial => check_no_cutout(scene, "the tutorial shader set"),
+        ShaderSet::Corrected => Ok(()),
+    }
+}
+
+/// Refuses, naming the first such object, a cut-out object ([`LoadedObject::alpha_cutoff`])
+/// where `by` has no alpha test.
+pub(crate) fn check_no_cutout(scene: &LoadedScene, by: &'static str) -> Result<()> {
+    match scene.objects.iter().find(|o| o.alpha_cutoff.is_some()) {
+        Some(o) => Err(Error::refused(
+            format!("{}: material", o.label),
+            Refusal::CutOut { by },
+        )),
+        None => Ok(()),
     }
 }
 
@@ -630,9 +647,10 @@ mod tests {
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
         // Tutorial 96 (4 shadings x 2 reflections x point/directional x 3 terms x without
-        // and with vertex colours), corrected 136 (8 x 16, and 8 coloured), fixed-function 48
-        // (24, each with OpenGL's default state and with every feature on).
-        assert_eq!(all.len(), 280);
+        // and with vertex colours), corrected 208 (8 x 24: untextured, textured and cut out
+        // x 8; and 8 x 2 coloured, opaque and cut out), fixed-function 72 (24, each with
+        // OpenGL's default state and with every feature on; and the 24 textured cut out).
+        assert_eq!(all.len(), 376);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

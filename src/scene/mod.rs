@@ -68,6 +68,7 @@
 //! shininess = 64.0                  # u_matShininess
 //! emission = [0.0, 0.0, 0.0]        # u_matEmission (GL_EMISSION)
 //! # texture = "../textures/checker.png"   # u_diffuseTexture, relative to the scene file
+//! alpha_cutoff = 0.5                # u_alphaCutoff: cut out where the texture's alpha is below
 //! # [object.material.back]          # two-sided lighting's back faces: ambient, diffuse,
 //! #                                 # specular, emission, shininess; unset = the front's
 //! ```
@@ -389,6 +390,7 @@ minor_radius = 0.5
                 texture: Some(PathBuf::from("/scenes/../textures/checker.png")),
                 emission: None,
                 back: None,
+                alpha_cutoff: None,
             }
         );
         assert_eq!(

@@ -556,6 +556,10 @@ pub struct Material {
     pub emission: Option<[f32; 3]>,
     /// The back faces' material under two-sided lighting (`[object.material.back]`).
     pub back: Option<BackMaterial>,
+    /// The cut-out test's threshold: a fragment whose texture alpha is below it is
+    /// discarded (`u_alphaCutoff`, glTF's `alphaCutoff`), in `[0, 1]`; unset: 0.5. Applies
+    /// only where the texture has a texel with alpha under 255; 0 draws it opaque.
+    pub alpha_cutoff: Option<f32>,
 }
 
 /// The `[object.material.back]` table: the material of back faces under two-sided

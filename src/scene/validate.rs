@@ -226,6 +226,13 @@ fn validate_object(key: &str, object: &Object) -> Result<()> {
         let side = [b.ambient, b.diffuse, b.specular, b.emission];
         check_side(&format!("{key}.back"), side, b.shininess)?;
     }
+    if let Some(c) = m.alpha_cutoff {
+        let k = format!("{key}.alpha_cutoff");
+        check_finite(&k, c)?;
+        if !(0.0..=1.0).contains(&c) {
+            return Err(Error::invalid(k, format!("must be in [0, 1], got {c}")));
+        }
+    }
     Ok(())
 }
 
@@ -436,6 +443,13 @@ mod tests {
         assert_eq!(what, "object[0].material.shininess");
         assert!(message.contains(">= 0"), "{message}");
         assert!(parse(&format!("{CUBE}[object.material]\nshininess = 0.0\n")).is_ok());
+        for bad in ["-0.1", "1.5", "nan"] {
+            let text = format!("{CUBE}[object.material]\nalpha_cutoff = {bad}\n");
+            assert_eq!(invalid_what(&text).0, "object[0].material.alpha_cutoff", "{bad}");
+        }
+        for good in ["0.0", "0.25", "1.0"] {
+            assert!(parse(&format!("{CUBE}[object.material]\nalpha_cutoff = {good}\n")).is_ok());
+        }
         let (what, _) = invalid_what(&format!(
             "{CUBE}[[object]]\nprimitive = \"cube\"\n[object.material]\nspecular = [0.0, 0.0, -0.5]\n"
         ));

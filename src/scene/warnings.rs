@@ -23,7 +23,7 @@ pub enum WarningKind {
     UnknownMaterial,
     /// A `newmtl` without a name: its statements are ignored.
     UnnamedMaterial,
-    /// MTL statements this renderer does not use (`Ni`, `d`, `illum`, `map_Bump`...).
+    /// MTL statements this renderer does not use (`Ni`, `illum`, `map_Bump`...).
     IgnoredStatement,
     /// Texture options (`-s`, `-o`, `-bm`...) before a texture's file name: ignored.
     TextureOptions,
@@ -69,6 +69,13 @@ pub enum WarningKind {
     TriangleStrips,
     /// A mesh whose triangles all have zero area: it draws nothing.
     ZeroAreaTriangles,
+    /// MTL `d` (dissolve) below 1 or `Tr` above 0: a constant opacity is not drawn (no
+    /// blending; many exporters write `d 0` or `Tr 1` on opaque materials), the material
+    /// is opaque where its texture's alpha keeps it.
+    ConstantDissolveIgnored,
+    /// An MTL `map_d` whose size differs from `map_Kd`'s: resampled (bilinear, repeat) to
+    /// `map_Kd`'s size to become its alpha channel.
+    AlphaMapResampled,
 }
 
 impl WarningKind {
@@ -122,6 +129,13 @@ impl WarningKind {
             }
             WarningKind::TriangleStrips => "triangle strips read as triangles",
             WarningKind::ZeroAreaTriangles => "triangles of zero area (nothing to draw)",
+            WarningKind::ConstantDissolveIgnored => {
+                "constant dissolve (`d` below 1, `Tr` above 0) ignored; the material is opaque \
+                 where its texture's alpha does not cut it out"
+            }
+            WarningKind::AlphaMapResampled => {
+                "map_d's size differs from map_Kd's; resampled to map_Kd's as its alpha"
+            }
         }
     }
 }

@@ -12,6 +12,7 @@ mod batch;
 mod bench;
 pub(crate) mod common;
 mod context;
+mod cutout;
 pub(crate) mod formats;
 mod framing;
 mod fuzz_loaders;

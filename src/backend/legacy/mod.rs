@@ -8,7 +8,9 @@
 //! (`glLightModelfv(GL_LIGHT_MODEL_AMBIENT)`, `GL_LIGHT_MODEL_LOCAL_VIEWER`,
 //! `GL_LIGHT_MODEL_TWO_SIDE`, `GL_LIGHT_MODEL_COLOR_CONTROL`), `glShadeModel`,
 //! `GL_NORMALIZE` / `GL_RESCALE_NORMAL`. Per object: the modelview `view * model`, the front
-//! and back materials (`glMaterialfv`), the diffuse texture under `GL_MODULATE`, and the
+//! and back materials (`glMaterialfv`), the diffuse texture under `GL_MODULATE`, for a
+//! cut-out object `GL_ALPHA_TEST` with `glAlphaFunc(GL_GEQUAL, cutoff)` and two-sided
+//! lighting (`GL_LIGHT_MODEL_TWO_SIDE`: the back of a leaf lit as its own side), and the
 //! mesh through vertex arrays (`glVertexPointer`, `glNormalPointer`, `glTexCoordPointer`).
 //! The image is drawn into a framebuffer object and read back top row first.
 //!
@@ -197,6 +199,8 @@ struct UploadedObject {
     back: FaceMaterial,
     /// Drawn with back faces culled ([`crate::scene::skip::cull_decisions`]).
     cull: bool,
+    /// The alpha test's cutoff for a cut-out object.
+    alpha_cutoff: Option<f32>,
 }
 
 impl Pipeline {
@@ -272,6 +276,7 @@ impl Pipeline {
                 front: object.material.front(),
                 back: object.material.back,
                 cull,
+                alpha_cutoff: object.alpha_cutoff,
             });
         }
         let matrices = FixedFunctionMatrices::new(&frame, &glam::DMat4::IDENTITY);
@@ -333,6 +338,8 @@ impl Pipeline {
         self.ctx.check_error("setting the fixed-function lights")?;
         for object in &up.objects {
             crate::gl::set_back_face_culling(gl, object.cull);
+            ff.alpha_test(object.alpha_cutoff);
+            ff.light_model_two_side(m.two_sided || object.alpha_cutoff.is_some());
             ff.load_matrix(MatrixMode::ModelView, &object.modelview);
             for (face, mat) in [(Face::Front, &object.front), (Face::Back, &object.back)] {
                 ff.material(face, Colour::Ambient, rgba(mat.ambient));

@@ -191,10 +191,15 @@ pub(crate) fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<L
         .collect();
 
     // Rasterization, depth test, fragment stage.
-    let gl_rows = raster::draw(&setups, width, height, |setup, i, j| {
+    let shade = |setup: &raster::Setup, i, j| {
         let smooth = setup.interpolate(i, j);
         programs[setup.object].fragment(&smooth, &setup.flat)
-    });
+    };
+    let kept = |setup: &raster::Setup, i, j| {
+        let program = &programs[setup.object];
+        !program.may_discard() || program.kept(&setup.interpolate(i, j), &setup.flat)
+    };
+    let gl_rows = raster::draw(&setups, width, height, shade, kept);
 
     // GL's row 0 is the bottom; the image's is the top.
     let background = s.output.background.map(f64::from);

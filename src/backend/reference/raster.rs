@@ -372,12 +372,20 @@ impl Setup {
 ///
 /// Shading only the winner is the same as shading every fragment and letting the depth
 /// test discard the losers: the fragment shaders have no side effects and do not write
-/// depth. The image is cut into bands of rows that are drawn in parallel; each band draws
+/// depth. A fragment that `kept` rejects (the fragment shader's `discard`) neither wins nor
+/// writes depth, as in GL. The image is cut into bands of rows that are drawn in parallel; each band draws
 /// every triangle touching it in the order given, so the depth test sees the same
 /// sequence as GL's.
-pub(crate) fn draw<F>(setups: &[Setup], width: u32, height: u32, shade: F) -> Vec<Option<DVec3>>
+pub(crate) fn draw<F, K>(
+    setups: &[Setup],
+    width: u32,
+    height: u32,
+    shade: F,
+    kept: K,
+) -> Vec<Option<DVec3>>
 where
     F: Fn(&Setup, u32, u32) -> DVec3 + Sync,
+    K: Fn(&Setup, u32, u32) -> bool + Sync,
 {
     let w = width as usize;
     let mut out = vec![None; w * height as usize];
@@ -407,7 +415,7 @@ where
                     }
                     let d = s.depth(i, j);
                     let k = row + i as usize;
-                    if d < depth[k] {
+                    if d < depth[k] && kept(s, i, j) {
                         depth[k] = d;
                         winner[k] = n;
                     }
@@ -597,7 +605,14 @@ mod tests {
             let poly = clip_triangle(&tri(z));
             setup_polygon(&poly, [0.0; 6], n, false, 4, 4, &mut setups);
         }
-        let img = draw(&setups, 4, 4, |s, _, _| DVec3::splat(s.object as f64));
+        let img = draw(&setups, 4, 4, |s, _, _| DVec3::splat(s.object as f64), |_, _, _| true);
         assert!(img.iter().all(|p| *p == Some(DVec3::ONE)));
+        // The nearer triangle discarded: it writes no depth, so the third (as near) wins.
+        let shade = |s: &Setup, _, _| DVec3::splat(s.object as f64);
+        let img = draw(&setups, 4, 4, shade, |s, _, _| s.object != 1);
+        assert!(img.iter().all(|p| *p == Some(DVec3::splat(2.0))));
+        // All discarded: nothing written.
+        let img = draw(&setups, 4, 4, shade, |_, _, _| false);
+        assert!(img.iter().all(Option::is_none));
     }
 }

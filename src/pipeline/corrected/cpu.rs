@@ -3,7 +3,7 @@
 //! so that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
 //!
 //! The `#define`s of the variant (SHADING_*, REFLECTION_*, FLAT_GEOMETRY, USE_TEXTURE,
-//! USE_VERTEX_COLOR, LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
+//! USE_VERTEX_COLOR, ALPHA_TEST, LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
 //! [`Program::lights`]); the uniforms are the fields of [`Program`], named after them.
 
 use glam::{DVec2, DVec3, DVec4};
@@ -34,6 +34,8 @@ pub(crate) struct Defines {
     pub use_texture: bool,
     /// USE_VERTEX_COLOR: `i_color` is the ambient and diffuse reflectance.
     pub use_vertex_color: bool,
+    /// ALPHA_TEST: the cut-out test, and the normal turned toward the viewer.
+    pub alpha_test: bool,
 }
 
 /// Light `i`'s uniforms: element `i` of each uniform array.
@@ -69,6 +71,8 @@ pub(crate) struct Program {
     pub mat_shininess: f64,
     /// `u_diffuseTexture` (sampled only with USE_TEXTURE).
     pub diffuse_texture: Texture,
+    /// `u_alphaCutoff` (ALPHA_TEST only).
+    pub alpha_cutoff: f64,
 }
 
 /// Where each stage's `out` variables live in [`Varyings`] / [`FlatVaryings`].
@@ -181,8 +185,11 @@ impl Program {
 
     /// GLSL: `lightingAt`; returns `(ambientDiffuse, specular)`.
     fn lighting_at(&self, world_position: DVec3, normal: DVec3, color: DVec3) -> (DVec3, DVec3) {
-        let n = safe_normalize(normal);
+        let mut n = safe_normalize(normal);
         let v = safe_normalize(self.camera_position - world_position);
+        if self.defines.alpha_test && n.dot(v) < 0.0 {
+            n = -n;
+        }
         let mut ambient_diffuse = DVec3::ZERO;
         let mut specular = DVec3::ZERO;
         for i in 0..self.lights.len() {
@@ -277,37 +284,37 @@ impl Shader for Program {
         })
     }
 
+    fn may_discard(&self) -> bool {
+        self.defines.alpha_test
+    }
+
+    /// GLSL: shader.frag `main`'s `discard` under ALPHA_TEST.
+    fn kept(&self, smooth: &Varyings, _flat: &FlatVaryings) -> bool {
+        self.kept_at(get2(smooth, self.texcoord_slot()))
+    }
+
     /// GLSL: shader.frag `main`, reading the varyings.
     fn fragment(&self, smooth: &Varyings, flat: &FlatVaryings) -> DVec3 {
-        let (input, texcoord_slot) = match self.defines.shading {
-            ShadingModel::Phong => (
-                FragmentInput::Phong {
-                    world_position: get3(smooth, slot::V_WORLD_POSITION),
-                    normal: get3(smooth, slot::V_NORMAL),
-                    color: if self.defines.use_vertex_color {
-                        get3(smooth, slot::V_COLOR)
-                    } else {
-                        DVec3::ONE
-                    },
+        let input = match self.defines.shading {
+            ShadingModel::Phong => FragmentInput::Phong {
+                world_position: get3(smooth, slot::V_WORLD_POSITION),
+                normal: get3(smooth, slot::V_NORMAL),
+                color: if self.defines.use_vertex_color {
+                    get3(smooth, slot::V_COLOR)
+                } else {
+                    DVec3::ONE
                 },
-                slot::V_TEXCOORD,
-            ),
-            ShadingModel::Gouraud => (
-                FragmentInput::Lit {
-                    ambient_diffuse: get3(smooth, slot::V_AMBIENT_DIFFUSE),
-                    specular: get3(smooth, slot::V_SPECULAR),
-                },
-                slot::V_TEXCOORD,
-            ),
-            ShadingModel::Flat => (
-                FragmentInput::Lit {
-                    ambient_diffuse: get3(flat, slot::V_AMBIENT_DIFFUSE),
-                    specular: get3(flat, slot::V_SPECULAR),
-                },
-                slot::V_TEXCOORD_FLAT,
-            ),
+            },
+            ShadingModel::Gouraud => FragmentInput::Lit {
+                ambient_diffuse: get3(smooth, slot::V_AMBIENT_DIFFUSE),
+                specular: get3(smooth, slot::V_SPECULAR),
+            },
+            ShadingModel::Flat => FragmentInput::Lit {
+                ambient_diffuse: get3(flat, slot::V_AMBIENT_DIFFUSE),
+                specular: get3(flat, slot::V_SPECULAR),
+            },
         };
-        self.fragment_main(input, get2(smooth, texcoord_slot))
+        self.fragment_main(input, get2(smooth, self.texcoord_slot()))
     }
 }
 
@@ -332,7 +339,27 @@ pub(crate) enum FragmentInput {
 }
 
 impl Program {
-    /// GLSL: shader.frag `main`, on its inputs.
+    /// Where `v_texcoord` is among the fragment stage's varyings.
+    fn texcoord_slot(&self) -> usize {
+        match self.defines.shading {
+            ShadingModel::Flat => slot::V_TEXCOORD_FLAT,
+            ShadingModel::Gouraud | ShadingModel::Phong => slot::V_TEXCOORD,
+        }
+    }
+
+    /// GLSL: shader.frag `main`'s `if (texel.a < u_alphaCutoff) discard;` (ALPHA_TEST),
+    /// false where it discards. A NaN alpha is kept, as the comparison is false.
+    pub(crate) fn kept_at(&self, v_texcoord: DVec2) -> bool {
+        let use_texture = self.defines.use_texture;
+        let alpha = if use_texture {
+            self.diffuse_texture.sample_alpha(v_texcoord)
+        } else {
+            1.0
+        };
+        !(self.defines.alpha_test && alpha < self.alpha_cutoff)
+    }
+
+    /// GLSL: shader.frag `main`, on its inputs (for a fragment [`Program::kept_at`] keeps).
     pub(crate) fn fragment_main(&self, input: FragmentInput, v_texcoord: DVec2) -> DVec3 {
         let (ambient_diffuse, specular) = match input {
             FragmentInput::Phong {
@@ -370,6 +397,7 @@ pub(crate) fn program(
             flat_geometry: key.shading == Shading::Flat(FlatMethod::Geometry),
             use_texture: key.textured,
             use_vertex_color: key.colored,
+            alpha_test: key.cutout,
         },
         matrices: matrices(frame, object, p),
         lights: frame
@@ -389,6 +417,7 @@ pub(crate) fn program(
         mat_specular_reflectance: reflectance(m.specular),
         mat_shininess: f64::from(m.shininess),
         diffuse_texture: diffuse_texture(object),
+        alpha_cutoff: f64::from(object.alpha_cutoff.unwrap_or(0.0)),
     }
 }
 

@@ -1,6 +1,7 @@
 //! The corrected set: per-fragment L and V, guarded normalization, clamped terms, 1 to
 //! [`MAX_LIGHTS`] lights; variants specialised to the object (texture, specular term, light
-//! count, directional lights) as the skips allow.
+//! count, directional lights) as the skips allow; a cut-out object (a texture with alpha)
+//! gets ALPHA_TEST.
 
 pub(crate) mod cpu;
 
@@ -42,6 +43,10 @@ pub(crate) struct Key {
     /// material's unused. Only the general variant (8 lights, textured, point lights, with
     /// specular) has a coloured twin, so that colours add one program per shading.
     pub colored: bool,
+    /// ALPHA_TEST: a cut-out object ([`LoadedObject::alpha_cutoff`]): fragments whose
+    /// texture alpha is below `u_alphaCutoff` are discarded, and the surface is lit on the
+    /// side the camera sees (the normal turned toward the viewer). Only with USE_TEXTURE.
+    pub cutout: bool,
 }
 
 impl Key {
@@ -56,9 +61,10 @@ impl Key {
         let all_directional = !lights.is_empty() && lights.iter().all(Light::is_directional);
         let no_specular =
             object.material.specular == [0.0; 3] || lights.iter().all(|l| l.specular == [0.0; 3]);
+        let cutout = object.alpha_cutoff.is_some();
         if object.mesh.colors.is_some() {
             let shading = Shading::new(options.shading, options.flat_method);
-            return Ok(Key::colored(shading, options.reflection));
+            return Ok(Key::colored(shading, options.reflection, cutout));
         }
         Ok(Key {
             shading: Shading::new(options.shading, options.flat_method),
@@ -68,16 +74,17 @@ impl Key {
             } else {
                 LightCount::MAX
             },
-            textured: object.texture.is_some() || !skips.specialise_texture,
+            textured: cutout || object.texture.is_some() || !skips.specialise_texture,
             directional: all_directional && skips.specialise_directional,
             specular: !(skips.specialise_specular && no_specular),
             colored: false,
+            cutout,
         })
     }
 
     /// The key of a mesh with vertex colours: the unspecialised one (which every object
-    /// could be drawn with) with USE_VERTEX_COLOR.
-    fn colored(shading: Shading, reflection: ReflectionModel) -> Key {
+    /// could be drawn with) with USE_VERTEX_COLOR, and ALPHA_TEST where `cutout`.
+    fn colored(shading: Shading, reflection: ReflectionModel, cutout: bool) -> Key {
         Key {
             shading,
             reflection,
@@ -86,6 +93,7 @@ impl Key {
             directional: false,
             specular: true,
             colored: true,
+            cutout,
         }
     }
 
@@ -98,6 +106,7 @@ impl Key {
             Define::Bool("LIGHTS_DIRECTIONAL", self.directional),
             Define::Bool("NO_SPECULAR", !self.specular),
             Define::Bool("USE_VERTEX_COLOR", self.colored),
+            Define::Bool("ALPHA_TEST", self.cutout),
         ]);
         d
     }
@@ -118,37 +127,44 @@ impl Key {
         if self.colored {
             n += "-col";
         }
+        if self.cutout {
+            n += "-cutout";
+        }
         n
     }
 
     /// The keys of `shading` and `reflection`: 1 and [`MAX_LIGHTS`] lights x untextured and
-    /// textured x point and directional x with and without specular; then the general key
-    /// with vertex colours.
+    /// textured x point and directional x with and without specular, the textured ones
+    /// also cut out; then the general key with vertex colours, without and with ALPHA_TEST.
     pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
         [LightCount::ONE, LightCount::MAX]
             .into_iter()
             .flat_map(move |lights| {
-                [false, true].into_iter().flat_map(move |textured| {
-                    [false, true].into_iter().flat_map(move |directional| {
-                        [true, false].into_iter().map(move |specular| Key {
-                            shading,
-                            reflection,
-                            lights,
-                            textured,
-                            directional,
-                            specular,
-                            colored: false,
+                [(false, false), (true, false), (true, true)]
+                    .into_iter()
+                    .flat_map(move |(textured, cutout)| {
+                        [false, true].into_iter().flat_map(move |directional| {
+                            [true, false].into_iter().map(move |specular| Key {
+                                shading,
+                                reflection,
+                                lights,
+                                textured,
+                                directional,
+                                specular,
+                                colored: false,
+                                cutout,
+                            })
                         })
                     })
-                })
             })
-            .chain(std::iter::once(Key::colored(shading, reflection)))
+            .chain([false, true].map(|cutout| Key::colored(shading, reflection, cutout)))
     }
 
     /// Every uniform with whether this key's program uses it: the texture only with
     /// USE_TEXTURE; under NO_SPECULAR neither the specular inputs nor the camera position
-    /// (the view vector serves only the specular term); with vertex colours not the
-    /// material's ambient and diffuse reflectance.
+    /// (the view vector serves only the specular term, and ALPHA_TEST's turn of the normal
+    /// toward the viewer); with vertex colours not the material's ambient and diffuse
+    /// reflectance; the cutoff only with ALPHA_TEST.
     pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         use Uniform as U;
         Uniform::ALL
@@ -157,9 +173,9 @@ impl Key {
                 let used = match u {
                     U::DiffuseTexture => self.textured,
                     U::MatAmbient | U::MatDiffuse => !self.colored,
-                    U::CameraPosition | U::LightSpecular | U::MatSpecular | U::MatShininess => {
-                        self.specular
-                    }
+                    U::CameraPosition => self.specular || self.cutout,
+                    U::LightSpecular | U::MatSpecular | U::MatShininess => self.specular,
+                    U::AlphaCutoff => self.cutout,
                     _ => true,
                 };
                 (u, used)
@@ -206,6 +222,8 @@ uniform_table! {
         MatShininess => "u_matShininess",
         /// `u_diffuseTexture` (USE_TEXTURE only).
         DiffuseTexture => "u_diffuseTexture",
+        /// `u_alphaCutoff` (ALPHA_TEST only).
+        AlphaCutoff => "u_alphaCutoff",
     }
 }
 
@@ -245,6 +263,7 @@ pub(super) fn set_object_uniforms(program: &Program, u: &ObjectUniforms) {
     program.set_vec3(U::MatDiffuse, u.diffuse);
     program.set_vec3(U::MatSpecular, u.specular);
     program.set_f32(U::MatShininess, u.shininess);
+    program.set_f32(U::AlphaCutoff, u.alpha_cutoff);
 }
 
 const _: () = assert!(MAX_LIGHTS <= u8::MAX as usize);

@@ -89,6 +89,16 @@ pub(crate) trait Shader: Send + Sync {
     fn geometry(&self, input: &[ClipVertex; 3]) -> [ClipVertex; 3];
     /// The fragment shader's `main`: the colour written to the framebuffer.
     fn fragment(&self, smooth: &Varyings, flat: &FlatVaryings) -> DVec3;
+    /// Whether the program can `discard` (the ALPHA_TEST variants); only then does the
+    /// rasterizer ask [`Shader::kept`].
+    fn may_discard(&self) -> bool {
+        false
+    }
+    /// Whether the fragment shader's `main` keeps the fragment (no `discard`): a discarded
+    /// fragment writes neither colour nor depth.
+    fn kept(&self, _smooth: &Varyings, _flat: &FlatVaryings) -> bool {
+        true
+    }
 }
 
 /// A vertex's attributes, as the vertex shader reads them.
@@ -255,6 +265,8 @@ impl ExactShader {
             directional: false,
             specular: true,
             colored: false,
+            // The analytic backend refuses cut-out objects (`pipeline::check`).
+            cutout: false,
         };
         ExactShader {
             program: corrected::cpu::program(&key, frame, object, Precision::Exact),

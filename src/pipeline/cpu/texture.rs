@@ -26,8 +26,10 @@ use glam::{DVec2, DVec3};
 pub(crate) struct Texture {
     width: usize,
     height: usize,
-    /// RGB of each texel (alpha is never read by the shaders), GL's row order.
+    /// RGB of each texel, GL's row order.
     texels: Vec<DVec3>,
+    /// Alpha of each texel, the same order (read by the ALPHA_TEST variants only).
+    alphas: Vec<f64>,
 }
 
 impl Texture {
@@ -36,6 +38,7 @@ impl Texture {
     pub(crate) fn new(image: &image::RgbaImage) -> Self {
         let (width, height) = (image.width() as usize, image.height() as usize);
         let mut texels = Vec::with_capacity(width * height);
+        let mut alphas = Vec::with_capacity(width * height);
         for j in 0..height {
             // GL row j (from the bottom) is the decoded image's row height - 1 - j.
             let row = (height - 1 - j) as u32;
@@ -46,12 +49,14 @@ impl Texture {
                     f64::from(p[1]) / 255.0,
                     f64::from(p[2]) / 255.0,
                 ));
+                alphas.push(f64::from(p[3]) / 255.0);
             }
         }
         Texture {
             width,
             height,
             texels,
+            alphas,
         }
     }
 
@@ -62,14 +67,16 @@ impl Texture {
             width: 1,
             height: 1,
             texels: vec![DVec3::ONE],
+            alphas: vec![1.0],
         }
     }
 
-    /// The texel at integer coordinates `(i, j)` (j counted from t = 0) after `GL_REPEAT`.
-    fn texel(&self, i: i64, j: i64) -> DVec3 {
+    /// The index of the texel at integer coordinates `(i, j)` (j counted from t = 0) after
+    /// `GL_REPEAT`.
+    fn texel(&self, i: i64, j: i64) -> usize {
         let i = i.rem_euclid(self.width as i64) as usize;
         let j = j.rem_euclid(self.height as i64) as usize;
-        self.texels[j * self.width + i]
+        j * self.width + i
     }
 
     /// GLSL `texture(u_diffuseTexture, uv).rgb` with `GL_LINEAR` and `GL_REPEAT`.
@@ -80,6 +87,23 @@ impl Texture {
         if !uv.is_finite() {
             return DVec3::NAN;
         }
+        self.filter(uv, |k| self.texels[k])
+    }
+
+    /// GLSL `texture(u_diffuseTexture, uv).a`: the alpha channel filtered exactly as
+    /// [`Texture::sample`] filters the colour (the same four texels and weights).
+    pub(crate) fn sample_alpha(&self, uv: DVec2) -> f64 {
+        if !uv.is_finite() {
+            return f64::NAN;
+        }
+        self.filter(uv, |k| self.alphas[k])
+    }
+
+    /// The `GL_LINEAR` filter over the texel values `value(index)` at `uv`.
+    fn filter<T>(&self, uv: DVec2, value: impl Fn(usize) -> T) -> T
+    where
+        T: Copy + PartialEq + std::ops::Mul<f64, Output = T> + std::ops::Add<Output = T>,
+    {
         let u = uv.x * self.width as f64 - 0.5;
         let v = uv.y * self.height as f64 - 0.5;
         let (fu, fv) = (u.floor(), v.floor());
@@ -89,10 +113,10 @@ impl Texture {
         let (i0, j0) = (fu.clamp(-1e15, 1e15) as i64, fv.clamp(-1e15, 1e15) as i64);
         let (i1, j1) = (i0 + 1, j0 + 1);
         let t = [
-            self.texel(i0, j0),
-            self.texel(i1, j0),
-            self.texel(i0, j1),
-            self.texel(i1, j1),
+            value(self.texel(i0, j0)),
+            value(self.texel(i1, j0)),
+            value(self.texel(i0, j1)),
+            value(self.texel(i1, j1)),
         ];
         if t[1] == t[0] && t[2] == t[0] && t[3] == t[0] {
             // Four equal texels filter to that texel exactly (as any hardware filter does);
@@ -142,6 +166,22 @@ mod tests {
         let a = t.sample(DVec2::new(0.3, 0.6));
         let b = t.sample(DVec2::new(-2.7, 5.6));
         assert!((a - b).abs().max_element() < 1e-12);
+    }
+
+    #[test]
+    fn alpha_is_filtered_like_the_colour() {
+        // Alpha 0 on the left column, 255 on the right: halfway between the centres is 1/2.
+        let mut img = image::RgbaImage::from_pixel(2, 2, image::Rgba([255, 255, 255, 255]));
+        img.put_pixel(0, 0, image::Rgba([255, 255, 255, 0]));
+        img.put_pixel(0, 1, image::Rgba([255, 255, 255, 0]));
+        let t = Texture::new(&img);
+        assert_eq!(t.sample_alpha(DVec2::new(0.25, 0.25)), 0.0);
+        assert_eq!(t.sample_alpha(DVec2::new(0.75, 0.75)), 1.0);
+        assert!((t.sample_alpha(DVec2::new(0.5, 0.6)) - 0.5).abs() < 1e-15);
+        // A quarter of the way from the left centre to the right one.
+        assert!((t.sample_alpha(DVec2::new(0.375, 0.3)) - 0.25).abs() < 1e-15);
+        assert!(t.sample_alpha(DVec2::new(f64::NAN, 0.0)).is_nan());
+        assert_eq!(Texture::white().sample_alpha(DVec2::new(0.3, 0.7)), 1.0);
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //!
 //! The `#define`s of the variant (SHADING_*, USE_TEXTURE, USE_VERTEX_COLOR, USE_SPOT,
 //! USE_ATTENUATION, LOCAL_VIEWER, TWO_SIDED, SEPARATE_SPECULAR, NORMALIZE, RESCALE_NORMAL,
-//! LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
+//! ALPHA_TEST, LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
 //! [`Program::lights`]); the uniforms are the fields of [`Program`], named after them, with
 //! the f32 values the GL renderer sends.
 //!
@@ -50,6 +50,8 @@ pub(crate) struct Defines {
     pub separate_specular: bool,
     /// NORMALIZE (`NormalMode::Normalize`), RESCALE_NORMAL (`NormalMode::Rescale`).
     pub normals: NormalMode,
+    /// ALPHA_TEST: the cut-out test on the textured alpha.
+    pub alpha_test: bool,
 }
 
 /// Light `i`'s uniforms: element `i` of each uniform array.
@@ -114,6 +116,8 @@ pub(crate) struct Program {
     pub back: Material,
     /// `u_diffuseTexture` (sampled only with USE_TEXTURE).
     pub diffuse_texture: Texture,
+    /// `u_alphaCutoff` (ALPHA_TEST only).
+    pub alpha_cutoff: f64,
 }
 
 /// Where each stage's `out` variables live in [`Varyings`] / [`FlatVaryings`].
@@ -164,6 +168,7 @@ pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -
             two_sided: key.two_sided,
             separate_specular: key.separate_specular,
             normals: key.normals,
+            alpha_test: key.cutout,
         },
         model_view: DMat4::from_cols_array(&m.modelview.map(f64::from)),
         mvp: DMat4::from_cols_array(&m.mvp.map(f64::from)),
@@ -189,6 +194,7 @@ pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -
         front: side(&material),
         back: side(&object.material.back),
         diffuse_texture: crate::pipeline::cpu::diffuse_texture(object),
+        alpha_cutoff: f64::from(object.alpha_cutoff.unwrap_or(0.0)),
     }
 }
 
@@ -421,6 +427,22 @@ impl Shader for Program {
 
     fn geometry(&self, input: &[ClipVertex; 3]) -> [ClipVertex; 3] {
         self.two_sided_colours(input)
+    }
+
+    fn may_discard(&self) -> bool {
+        self.defines.alpha_test
+    }
+
+    /// GLSL: shader.frag `main`'s `discard` under ALPHA_TEST: the alpha of `primary *
+    /// texture(...)`, the primary colour's alpha being 1 (`vec4(..., 1.0)`).
+    fn kept(&self, smooth: &Varyings, _flat: &FlatVaryings) -> bool {
+        let alpha = if self.defines.use_texture {
+            self.diffuse_texture
+                .sample_alpha(get2(smooth, slot::V_TEXCOORD))
+        } else {
+            1.0
+        };
+        !(self.defines.alpha_test && alpha < self.alpha_cutoff)
     }
 
     /// GLSL: shader.frag `main`, reading the varyings.

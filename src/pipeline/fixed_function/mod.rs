@@ -58,6 +58,11 @@ pub(crate) struct Key {
     pub separate_specular: bool,
     /// NORMALIZE or RESCALE_NORMAL (neither for [`NormalMode::None`]).
     pub normals: NormalMode,
+    /// ALPHA_TEST: a cut-out object ([`LoadedObject::alpha_cutoff`]): the fragments whose
+    /// textured alpha is below `u_alphaCutoff` are discarded (`glAlphaFunc(GL_GEQUAL,
+    /// cutoff)` keeps the others). A cut-out object is lit two-sided (TWO_SIDED), whatever
+    /// the light model says, so that the back of a leaf is lit as its own side.
+    pub cutout: bool,
 }
 
 impl Key {
@@ -70,6 +75,7 @@ impl Key {
         object: &LoadedObject,
     ) -> Result<Key> {
         let model = FixedFunctionModel::new(lighting);
+        let cutout = object.alpha_cutoff.is_some();
         Ok(Key {
             shading: options.shading,
             lights: LightCount::new(lights.len())?,
@@ -80,9 +86,10 @@ impl Key {
                 .iter()
                 .any(|l| !l.is_directional() && l.is_attenuated()),
             local_viewer: model.local_viewer,
-            two_sided: model.two_sided,
+            two_sided: model.two_sided || cutout,
             separate_specular: model.separate_specular,
             normals: model.normals,
+            cutout,
         })
     }
 
@@ -100,6 +107,7 @@ impl Key {
             Define::Bool("SEPARATE_SPECULAR", self.separate_specular),
             Define::Bool("NORMALIZE", self.normals == NormalMode::Normalize),
             Define::Bool("RESCALE_NORMAL", self.normals == NormalMode::Rescale),
+            Define::Bool("ALPHA_TEST", self.cutout),
         ]
     }
 
@@ -125,6 +133,7 @@ impl Key {
             (self.separate_specular, "-sep"),
             (self.normals == NormalMode::Normalize, "-normalize"),
             (self.normals == NormalMode::Rescale, "-rescale"),
+            (self.cutout, "-cutout"),
         ] {
             if on {
                 n += tag;
@@ -137,9 +146,9 @@ impl Key {
     /// vertex colours, each with the state of OpenGL's defaults (no spot, no attenuation,
     /// infinite viewer, one side, single colour, normals as transformed) and with every
     /// feature on (normalized with 8 lights, rescaled with 1), so that both sides of every
-    /// `#if` compile in each combination.
+    /// `#if` compile in each combination; then each textured one cut out (two-sided).
     pub(crate) fn all() -> impl Iterator<Item = Key> {
-        Self::bases().flat_map(|base| {
+        let plain = Self::bases().flat_map(|base| {
             let normals = if base.lights == LightCount::MAX {
                 NormalMode::Normalize
             } else {
@@ -155,7 +164,15 @@ impl Key {
                 ..base
             };
             [base, general]
-        })
+        });
+        let cut = |k: Key| Key {
+            cutout: true,
+            two_sided: true,
+            ..k
+        };
+        let plain: Vec<Key> = plain.collect();
+        let cutouts: Vec<Key> = plain.iter().filter(|k| k.textured).copied().map(cut).collect();
+        plain.into_iter().chain(cutouts)
     }
 
     /// [`Key::all`]'s combinations with OpenGL's default state.
@@ -182,6 +199,7 @@ impl Key {
                             two_sided: false,
                             separate_specular: false,
                             normals: NormalMode::None,
+                            cutout: false,
                         })
                     })
                 })
@@ -210,6 +228,7 @@ impl Key {
                     U::LightAttenuation => self.attenuation,
                     U::LightHalfVector => !self.local_viewer,
                     U::NormalScale => self.normals == NormalMode::Rescale,
+                    U::AlphaCutoff => self.cutout,
                     _ => true,
                 };
                 (u, used)
@@ -336,6 +355,8 @@ uniform_table! {
         BackMatShininess => "u_backMatShininess",
         /// `u_diffuseTexture` (USE_TEXTURE only).
         DiffuseTexture => "u_diffuseTexture",
+        /// `u_alphaCutoff` (ALPHA_TEST only).
+        AlphaCutoff => "u_alphaCutoff",
     }
 }
 
@@ -415,6 +436,7 @@ pub(super) fn set_object_uniforms(program: &Program, u: &ObjectUniforms) {
     program.set_vec3(U::MatDiffuse, u.diffuse);
     program.set_vec3(U::MatSpecular, u.specular);
     program.set_f32(U::MatShininess, u.shininess);
+    program.set_f32(U::AlphaCutoff, u.alpha_cutoff);
     let Some(fixed) = &u.fixed else {
         return;
     };

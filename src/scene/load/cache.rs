@@ -22,6 +22,7 @@ use crate::scene::MeshNormals;
 pub(crate) struct LoadCache {
     meshes: Memo<MeshKey, SharedFile>,
     textures: Memo<PathBuf, image::RgbaImage>,
+    alpha_maps: Memo<PathBuf, image::GrayImage>,
 }
 
 /// A mesh file by canonical path and the normals it was loaded with, or the bundled bunny
@@ -59,6 +60,15 @@ impl LoadCache {
         load: impl FnOnce() -> Result<image::RgbaImage>,
     ) -> Result<Arc<image::RgbaImage>> {
         self.textures.get(canonical(path), load)
+    }
+
+    /// The alpha map (MTL `map_d`) at `path`, decoded by `load` the first time.
+    pub(crate) fn alpha_map(
+        &self,
+        path: &Path,
+        load: impl FnOnce() -> Result<image::GrayImage>,
+    ) -> Result<Arc<image::GrayImage>> {
+        self.alpha_maps.get(canonical(path), load)
     }
 
     /// How many distinct mesh files (the bunny counted as one) and textures are held.

@@ -25,6 +25,9 @@ pub(crate) struct FaceMaterial {
     pub shininess: f32,
 }
 
+/// The cut-out test's default threshold, glTF's `alphaCutoff` default.
+pub(crate) const DEFAULT_ALPHA_CUTOFF: f32 = 0.5;
+
 /// A material with every value decided: what the shaders receive.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct ResolvedMaterial {
@@ -42,11 +45,16 @@ pub(crate) struct ResolvedMaterial {
     pub emission: [f32; 3],
     /// The back faces' material under two-sided lighting (the front's where unset).
     pub back: FaceMaterial,
+    /// The alpha texture (MTL `map_d`): its alpha, or luminance, replaces the diffuse
+    /// texture's alpha.
+    pub alpha_texture: Option<PathBuf>,
+    /// `u_alphaCutoff`: the cut-out test's threshold, used where the texture has alpha.
+    pub alpha_cutoff: f32,
 }
 
 impl Default for ResolvedMaterial {
     /// White ambient, diffuse and specular reflectance, shininess 64, no texture, no
-    /// emission, the same material on the back.
+    /// emission, the same material on the back, alpha cutoff 0.5.
     fn default() -> Self {
         let mut m = ResolvedMaterial {
             ambient: [1.0; 3],
@@ -62,6 +70,8 @@ impl Default for ResolvedMaterial {
                 emission: [0.0; 3],
                 shininess: 0.0,
             },
+            alpha_texture: None,
+            alpha_cutoff: DEFAULT_ALPHA_CUTOFF,
         };
         m.back = m.front();
         m
@@ -101,6 +111,8 @@ impl Material {
             texture: self.texture.clone().or_else(|| m.diffuse_texture.clone()),
             emission: self.emission.unwrap_or(d.emission),
             back: d.back,
+            alpha_texture: m.alpha_texture.clone(),
+            alpha_cutoff: self.alpha_cutoff.unwrap_or(d.alpha_cutoff),
         };
         let front = r.front();
         let b = self.back.clone().unwrap_or_default();
@@ -152,6 +164,7 @@ mod tests {
             texture: None,
             emission: None,
             back: None,
+            alpha_cutoff: None,
         };
         let mtl = ObjMaterial {
             name: "m".into(),
@@ -160,6 +173,7 @@ mod tests {
             specular: None,
             shininess: Some(100.0),
             diffuse_texture: Some(PathBuf::from("/m/kd.png")),
+            alpha_texture: None,
         };
         let r = scene.resolve(Some(&mtl));
         assert_eq!(r.ambient, [0.1; 3]); // scene
@@ -199,6 +213,8 @@ mod tests {
                     emission: [0.0; 3],
                     shininess: 64.0,
                 },
+                alpha_texture: None,
+                alpha_cutoff: 0.5,
             }
         );
     }

@@ -139,7 +139,7 @@ mod tests {
             source: 0,
             mesh: Arc::new(mesh),
             material,
-            texture: None,
+            texture: None,            alpha_cutoff: None,
             model: DMat4::IDENTITY,
         }
     }

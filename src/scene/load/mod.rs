@@ -37,8 +37,14 @@ pub(crate) struct LoadedObject {
     pub mesh: Arc<Mesh>,
     /// Material after applying scene > MTL > default precedence.
     pub material: ResolvedMaterial,
-    /// The diffuse texture, when the material has one (rows top-first as decoded).
+    /// The diffuse texture, when the material has one (rows top-first as decoded), its
+    /// alpha replaced by the material's alpha map (MTL `map_d`) where it has one (a white
+    /// texture with that alpha where it has no diffuse texture).
     pub texture: Option<Arc<image::RgbaImage>>,
+    /// `u_alphaCutoff` where the object is drawn cut out (the ALPHA_TEST variants, the
+    /// legacy pipeline's `GL_ALPHA_TEST`): its texture has a texel with alpha below 255 and
+    /// its material's cutoff is above 0. `None`: drawn opaque, as before cut-outs existed.
+    pub alpha_cutoff: Option<f32>,
     /// The model matrix, composed in f64.
     pub model: DMat4,
 }
@@ -160,12 +166,14 @@ impl LoadedScene {
                     mesh: drawn,
                     material,
                     texture: None,
+                    alpha_cutoff: None,
                     // The part's positions are relative to its file's local origin.
                     model: model * DMat4::from_translation(part.origin),
                 });
             }
             lap(&mut times.meshes);
-            times.textures_decoded += attach_textures(&mut objects[first..], textures)?;
+            times.textures_decoded +=
+                attach_textures(&mut objects[first..], textures, &mut warnings)?;
             lap(&mut times.textures);
             merge::merge_alike(&mut objects, first);
             lap(&mut times.merging);
@@ -225,33 +233,52 @@ impl LoadedScene {
 }
 
 /// Gives each of `objects` the texture its material names: every distinct file decoded
-/// once (through `cache`), the files on all cores at once. A file that fails gives the
+/// once (through `cache`), the files on all cores at once; an alpha map (`map_d`) becomes
+/// its texture's alpha channel ([`with_alpha`]), and an object whose texture then has alpha
+/// below 255 is drawn cut out ([`LoadedObject::alpha_cutoff`]). A file that fails gives the
 /// error of the first object that names it, in the objects' order.
 /// Returns how many files it decoded (none that `cache` already held).
-fn attach_textures(objects: &mut [LoadedObject], cache: &LoadCache) -> Result<usize> {
+fn attach_textures(
+    objects: &mut [LoadedObject],
+    cache: &LoadCache,
+    warnings: &mut Warnings,
+) -> Result<usize> {
     use rayon::prelude::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
-    // Each distinct path, in the order first named, and each object's index into them.
-    let mut index: HashMap<PathBuf, usize> = HashMap::new();
-    let mut paths: Vec<PathBuf> = Vec::new();
-    let which: Vec<Option<usize>> = objects
+    // Each distinct path, in the order first named, and whether it is an alpha map.
+    let mut index: HashMap<(PathBuf, bool), usize> = HashMap::new();
+    let mut files: Vec<(PathBuf, bool)> = Vec::new();
+    let mut file = |p: &PathBuf, alpha: bool| {
+        *index.entry((p.clone(), alpha)).or_insert_with(|| {
+            files.push((p.clone(), alpha));
+            files.len() - 1
+        })
+    };
+    let which: Vec<(Option<usize>, Option<usize>)> = objects
         .iter()
         .map(|o| {
-            o.material.texture.as_ref().map(|p| {
-                *index.entry(p.clone()).or_insert_with(|| {
-                    paths.push(p.clone());
-                    paths.len() - 1
-                })
-            })
+            let m = &o.material;
+            (
+                m.texture.as_ref().map(|p| file(p, false)),
+                m.alpha_texture.as_ref().map(|p| file(p, true)),
+            )
         })
         .collect();
     let decodes = AtomicUsize::new(0);
-    let decoded: Vec<Result<Arc<image::RgbaImage>>> = paths
+    let count = || decodes.fetch_add(1, Ordering::Relaxed);
+    let decoded: Vec<Result<Decoded>> = files
         .par_iter()
-        .map(|p| {
-            cache.texture(p, || {
-                decodes.fetch_add(1, Ordering::Relaxed);
-                mesh::load_texture(p)
+        .map(|(p, alpha)| {
+            Ok(if *alpha {
+                Decoded::Alpha(cache.alpha_map(p, || {
+                    count();
+                    mesh::load_alpha_map(p)
+                })?)
+            } else {
+                Decoded::Colour(cache.texture(p, || {
+                    count();
+                    mesh::load_texture(p)
+                })?)
             })
         })
         .collect();
@@ -259,10 +286,107 @@ fn attach_textures(objects: &mut [LoadedObject], cache: &LoadCache) -> Result<us
     for d in decoded {
         images.push(d?);
     }
-    for (o, k) in objects.iter_mut().zip(which) {
-        o.texture = k.map(|k| images[k].clone());
+    // Each (texture, alpha map) pair combined once, shared by the objects that name it,
+    // with whether any texel's alpha is below 255.
+    let mut combined: HashMap<(Option<usize>, Option<usize>), (Arc<image::RgbaImage>, bool)> =
+        HashMap::new();
+    for (o, (colour, alpha)) in objects.iter_mut().zip(which) {
+        if colour.is_none() && alpha.is_none() {
+            continue;
+        }
+        let (image, translucent) = combined
+            .entry((colour, alpha))
+            .or_insert_with(|| {
+                let colour = colour.and_then(|k| images[k].colour());
+                let image = match alpha.and_then(|k| images[k].alpha()) {
+                    Some(mask) => {
+                        let path = o.material.alpha_texture.as_deref().unwrap_or(Path::new(""));
+                        Arc::new(with_alpha(colour.as_deref(), mask, path, warnings))
+                    }
+                    None => colour.unwrap_or_else(|| {
+                        Arc::new(image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])))
+                    }),
+                };
+                let translucent = image.pixels().any(|p| p.0[3] < 255);
+                (image, translucent)
+            })
+            .clone();
+        let cutoff = o.material.alpha_cutoff;
+        o.alpha_cutoff = (translucent && cutoff > 0.0).then_some(cutoff);
+        o.texture = Some(image);
     }
     Ok(decodes.into_inner())
+}
+
+/// A decoded texture file: a colour texture or an alpha map.
+enum Decoded {
+    Colour(Arc<image::RgbaImage>),
+    Alpha(Arc<image::GrayImage>),
+}
+
+impl Decoded {
+    fn colour(&self) -> Option<Arc<image::RgbaImage>> {
+        match self {
+            Decoded::Colour(c) => Some(c.clone()),
+            Decoded::Alpha(_) => None,
+        }
+    }
+
+    fn alpha(&self) -> Option<&image::GrayImage> {
+        match self {
+            Decoded::Alpha(a) => Some(a),
+            Decoded::Colour(_) => None,
+        }
+    }
+}
+
+/// `colour` (white where there is none: the alpha map's size) with its alpha channel
+/// replaced by `mask`, the alpha map at `path`. A mask of another size is resampled to
+/// the colour texture's as `GL_LINEAR` and `GL_REPEAT` would sample it at each texel's
+/// centre, with a warning.
+fn with_alpha(
+    colour: Option<&image::RgbaImage>,
+    mask: &image::GrayImage,
+    path: &Path,
+    warnings: &mut Warnings,
+) -> image::RgbaImage {
+    let mut out = match colour {
+        Some(c) => c.clone(),
+        None => image::RgbaImage::from_pixel(mask.width(), mask.height(), image::Rgba([255; 4])),
+    };
+    let (w, h) = out.dimensions();
+    let (mw, mh) = mask.dimensions();
+    if (w, h) != (mw, mh) {
+        let kind = crate::scene::warnings::WarningKind::AlphaMapResampled;
+        warnings.add(path, kind, None, || format!("{mw}x{mh} to {w}x{h}"));
+    }
+    for (x, y, p) in out.enumerate_pixels_mut() {
+        p.0[3] = if (w, h) == (mw, mh) {
+            mask.get_pixel(x, y).0[0]
+        } else {
+            resample(mask, (f64::from(x) + 0.5) / f64::from(w), (f64::from(y) + 0.5) / f64::from(h))
+        };
+    }
+    out
+}
+
+/// `mask` at `(s, t)` (from its top-left corner, in [0, 1]) filtered bilinearly with
+/// repeat wrap, rounded to 8 bits.
+fn resample(mask: &image::GrayImage, s: f64, t: f64) -> u8 {
+    let (w, h) = (i64::from(mask.width()), i64::from(mask.height()));
+    let (u, v) = (s * w as f64 - 0.5, t * h as f64 - 0.5);
+    let (fu, fv) = (u.floor(), v.floor());
+    let (a, b) = (u - fu, v - fv);
+    let at = |i: i64, j: i64| {
+        let p = mask.get_pixel(i.rem_euclid(w) as u32, j.rem_euclid(h) as u32);
+        f64::from(p.0[0])
+    };
+    let (i, j) = (fu as i64, fv as i64);
+    let value = at(i, j) * (1.0 - a) * (1.0 - b)
+        + at(i + 1, j) * a * (1.0 - b)
+        + at(i, j + 1) * (1.0 - a) * b
+        + at(i + 1, j + 1) * a * b;
+    value.round().clamp(0.0, 255.0) as u8
 }
 
 /// The triangles a primitive will have (None for meshes: counted while loading).

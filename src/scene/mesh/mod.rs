@@ -402,6 +402,28 @@ pub(crate) const MAX_TEXTURE_BYTES: u64 = 256 << 20;
 /// checked against the header before the image is allocated, so that a small file claiming
 /// a huge image is refused instead of allocating it.
 pub(crate) fn load_texture(path: &Path) -> Result<image::RgbaImage> {
+    Ok(decode_texture(path)?.to_rgba8())
+}
+
+/// The alpha map (MTL `map_d`) at `path`, held to the limits of [`load_texture`]: the
+/// image's alpha channel where it has one, else its luminance (the image crate's, Rec. 709
+/// weights `0.2126 R + 0.7152 G + 0.0722 B`; a grey image's grey), as the MTL format reads a
+/// scalar texture by default (`-imfchan l`).
+pub(crate) fn load_alpha_map(path: &Path) -> Result<image::GrayImage> {
+    let image = decode_texture(path)?;
+    if image.color().has_alpha() {
+        let rgba = image.to_rgba8();
+        let (w, h) = rgba.dimensions();
+        Ok(image::GrayImage::from_fn(w, h, |x, y| {
+            image::Luma([rgba.get_pixel(x, y).0[3]])
+        }))
+    } else {
+        Ok(image.to_luma8())
+    }
+}
+
+/// The image at `path`, decoded within the texture limits.
+fn decode_texture(path: &Path) -> Result<image::DynamicImage> {
     let open = || {
         image::ImageReader::open(path)
             .and_then(|r| r.with_guessed_format())
@@ -444,7 +466,7 @@ pub(crate) fn load_texture(path: &Path) -> Result<image::RgbaImage> {
             message: "the image is empty".into(),
         });
     }
-    Ok(image.to_rgba8())
+    Ok(image)
 }
 
 /// Test helpers shared by this module's test suites.

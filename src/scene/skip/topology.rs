@@ -188,9 +188,11 @@ fn vertex_closed(run: &[AtomicU64], scratch: &mut (Vec<u32>, Vec<u32>)) -> bool 
 /// the scene's objects (one added by hand) is judged by its mesh.
 ///
 /// With `skips.cull_back_faces` off nothing is culled whatever the answer, so no mesh is
-/// looked at and every object counts as open.
+/// looked at and every object counts as open. An object drawn cut out
+/// ([`LoadedObject::alpha_cutoff`]) counts as open: its back faces show through its holes.
 ///
 /// [`LoadedObject::source`]: crate::scene::load::LoadedObject::source
+/// [`LoadedObject::alpha_cutoff`]: crate::scene::load::LoadedObject::alpha_cutoff
 pub(crate) fn closed_objects(
     scene: &LoadedScene,
     skips: &Skips,
@@ -204,6 +206,10 @@ pub(crate) fn closed_objects(
         .objects
         .iter()
         .map(|o| {
+            // A cut-out surface shows its back through its holes: never culled.
+            if o.alpha_cutoff.is_some() {
+                return false;
+            }
             shapes
                 .get(o.source)
                 .and_then(|s| shape_is_closed(&s.shape))

@@ -56,6 +56,8 @@ fn mtl_quirks_are_warnings() {
         b"newmtl crate\nillum 2\nd 1\n",
         WarningKind::IgnoredStatement,
     );
+    mtl_warning(b"newmtl crate\nd 0\n", WarningKind::ConstantDissolveIgnored);
+    mtl_warning(b"newmtl crate\nTr 1\n", WarningKind::ConstantDissolveIgnored);
     mtl_warning(
         b"newmtl\nKd 1 0 0\nnewmtl crate\n",
         WarningKind::UnnamedMaterial,
@@ -69,6 +71,8 @@ fn mtl_bad_inputs_are_clear_errors() {
     mtl_error(b"newmtl crate\nNs nan\n", "not finite");
     mtl_error(b"newmtl crate\nKs 1e308 0 0\n", "not finite");
     mtl_error(b"newmtl crate\nNs 1 2\n", "Ns needs one number");
+    mtl_error(b"newmtl crate\nd 1 2\n", "d needs one number");
+    mtl_error(b"newmtl crate\nTr nan\n", "not finite");
     mtl_error(b"Kd 1 1 1\nnewmtl crate\n", "before any newmtl");
     mtl_error(&garbage(2000), "binary data");
 }

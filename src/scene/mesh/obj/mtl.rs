@@ -1,8 +1,10 @@
 //! MTL material libraries, and finding the textures they name.
 //!
-//! Read: `newmtl`, `Ka`, `Kd`, `Ks` (`r g b`, or one value for grey), `Ns`, `map_Kd`.
-//! Accepted with a warning: a `newmtl` without a name (its statements ignored), every
-//! other statement (`Ni`, `d`, `illum`, `map_Bump`, PBR extensions...; ignored), texture
+//! Read: `newmtl`, `Ka`, `Kd`, `Ks` (`r g b`, or one value for grey), `Ns`, `map_Kd`,
+//! `map_d` (the alpha of a cut-out texture). Accepted with a warning: a `newmtl` without a
+//! name (its statements ignored), `d` below 1 and `Tr` above 0 (a constant opacity, which a
+//! cut-out test cannot draw and exporters often write wrongly; drawn opaque), every other
+//! statement (`Ni`, `illum`, `map_Bump`, PBR extensions...; ignored), texture
 //! options before a file name (`-s 1 1 1`, ignored), and texture paths that need a guess:
 //! Windows separators (`.\tex\a.jpg`), an absolute path from another machine (the file
 //! name beside the MTL is used), another letter case. A texture found nowhere is a warning
@@ -30,6 +32,9 @@ pub(crate) struct ObjMaterial {
     pub shininess: Option<f32>,
     /// Diffuse texture (`map_Kd`), found relative to the MTL file's directory.
     pub diffuse_texture: Option<PathBuf>,
+    /// Alpha texture (`map_d`), found like `map_Kd`: its alpha channel, or its luminance
+    /// where it has none, replaces the diffuse texture's alpha.
+    pub alpha_texture: Option<PathBuf>,
 }
 
 /// The materials of every library an OBJ names, in the order read.
@@ -119,7 +124,9 @@ fn parse(path: &Path, text: &str, dir: &Path, warnings: &mut Warnings) -> Result
             in_material = true;
             continue;
         }
-        let used = matches!(kw, "Ka" | "Kd" | "Ks" | "Ns" | "map_Kd");
+        // Read since cut-out textures; before any newmtl still ignored, as they were.
+        let alpha = matches!(kw, "map_d" | "d" | "Tr");
+        let used = matches!(kw, "Ka" | "Kd" | "Ks" | "Ns" | "map_Kd") || (alpha && in_material);
         if !used {
             warnings.add(path, WarningKind::IgnoredStatement, Some(line), || {
                 kw.to_owned()
@@ -149,9 +156,27 @@ fn parse(path: &Path, text: &str, dir: &Path, warnings: &mut Warnings) -> Result
                 };
                 m.shininess = Some(ns);
             }
+            "d" | "Tr" => {
+                // `d -halo 0.5`: the halo form is a dissolve too.
+                let value = rest.strip_prefix("-halo").unwrap_or(rest);
+                let v = numbers(value, kw).map_err(err)?;
+                let [x] = v[..] else {
+                    return Err(err(format!("{kw} needs one number ({} given)", v.len())));
+                };
+                let opacity = if kw == "d" { x } else { 1.0 - x };
+                if opacity != 1.0 {
+                    let kind = WarningKind::ConstantDissolveIgnored;
+                    warnings.add(path, kind, Some(line), || format!("{kw} {x}"));
+                }
+            }
             _ => {
                 let file = texture_file(rest, path, line, warnings).map_err(err)?;
-                m.diffuse_texture = find_texture(dir, &file, path, line, warnings);
+                let found = find_texture(dir, &file, path, line, warnings);
+                if kw == "map_d" {
+                    m.alpha_texture = found;
+                } else {
+                    m.diffuse_texture = found;
+                }
             }
         }
     }
@@ -208,7 +233,7 @@ fn texture_file(
         });
     }
     if i >= tokens.len() {
-        return Err("map_Kd without a file name".into());
+        return Err("texture statement without a file name".into());
     }
     Ok(tokens[i..].join(" "))
 }
