@@ -445,7 +445,11 @@ mod tests {
         assert!(parse(&format!("{CUBE}[object.material]\nshininess = 0.0\n")).is_ok());
         for bad in ["-0.1", "1.5", "nan"] {
             let text = format!("{CUBE}[object.material]\nalpha_cutoff = {bad}\n");
-            assert_eq!(invalid_what(&text).0, "object[0].material.alpha_cutoff", "{bad}");
+            assert_eq!(
+                invalid_what(&text).0,
+                "object[0].material.alpha_cutoff",
+                "{bad}"
+            );
         }
         for good in ["0.0", "0.25", "1.0"] {
             assert!(parse(&format!("{CUBE}[object.material]\nalpha_cutoff = {good}\n")).is_ok());

@@ -222,7 +222,11 @@ fn the_cutoff_is_a_material_parameter() {
     leaf(100).save(&texture).unwrap();
     let text = |material: &str| scene_text(&texture, "corrected", "phong", true, false, material);
     // Default 0.5 and 1.0 (only alpha 255 passes): cut out; 0.3: the hole's texels pass.
-    for (material, cut) in [("", true), ("alpha_cutoff = 1.0\n", true), ("alpha_cutoff = 0.3\n", false)] {
+    for (material, cut) in [
+        ("", true),
+        ("alpha_cutoff = 1.0\n", true),
+        ("alpha_cutoff = 0.3\n", false),
+    ] {
         let (gl, reference) = gl_and_reference(&text(material));
         assert_eq!(cut_out(&gl), cut, "GL: {material}");
         assert_eq!(cut_out(&reference), cut, "reference: {material}");
@@ -240,7 +244,13 @@ fn the_cutoff_is_a_material_parameter() {
 }
 
 fn variant_of(loaded: &LoadedScene) -> Variant {
-    Variant::for_object(&loaded.scene.render, loaded, &loaded.objects[0], &Skips::ALL).unwrap()
+    Variant::for_object(
+        &loaded.scene.render,
+        loaded,
+        &loaded.objects[0],
+        &Skips::ALL,
+    )
+    .unwrap()
 }
 
 /// An OBJ quad [-1, 1]^2 at z = 0 facing +Z, texcoords (x + 1) / 2, (y + 1) / 2, with
@@ -250,7 +260,10 @@ const QUAD_OBJ: &str = "mtllib m.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\n\
 
 fn obj_scene(dir: &TempDir, mtl: &str) -> String {
     dir.write("m.obj", QUAD_OBJ);
-    dir.write("m.mtl", format!("newmtl leaf\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\n{mtl}"));
+    dir.write(
+        "m.mtl",
+        format!("newmtl leaf\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\n{mtl}"),
+    );
     format!(
         "[output]\nwidth = {SIZE}\nheight = {SIZE}\nbackground = [0.0, 1.0, 0.0]\n\
          [camera]\neye = [0.0, 0.0, {EYE}]\nfovy_deg = 45.0\n\
@@ -273,9 +286,11 @@ fn mtl_map_d_is_the_alpha_by_its_alpha_channel_or_luminance() {
     let dir = TempDir::new("map-d");
     red_rgb(&dir);
     // A grey mask: its luminance is the alpha.
-    GrayImage::from_fn(TEXELS, TEXELS, |i, j| Luma([if in_hole(i, j) { 0 } else { 255 }]))
-        .save(dir.join("grey.png"))
-        .unwrap();
+    GrayImage::from_fn(TEXELS, TEXELS, |i, j| {
+        Luma([if in_hole(i, j) { 0 } else { 255 }])
+    })
+    .save(dir.join("grey.png"))
+    .unwrap();
     // White RGB with the hole in its alpha channel: the alpha is used, not the luminance
     // (which is 255 everywhere).
     RgbaImage::from_fn(TEXELS, TEXELS, |i, j| {
@@ -301,14 +316,19 @@ fn mtl_map_d_is_the_alpha_by_its_alpha_channel_or_luminance() {
     assert_eq!(t.get_pixel(0, 0).0, [255; 4]);
     assert_eq!(t.get_pixel(12, 12).0, [255, 255, 255, 0]);
     // A mask of another size is resampled to the colour texture's, with a warning.
-    GrayImage::from_fn(16, 16, |i, j| Luma([if in_hole(2 * i, 2 * j) { 0 } else { 255 }]))
-        .save(dir.join("small.png"))
-        .unwrap();
+    GrayImage::from_fn(16, 16, |i, j| {
+        Luma([if in_hole(2 * i, 2 * j) { 0 } else { 255 }])
+    })
+    .save(dir.join("small.png"))
+    .unwrap();
     let loaded = load_text(&obj_scene(&dir, "map_Kd red.png\nmap_d small.png\n"));
     assert!(loaded.warnings.has(WarningKind::AlphaMapResampled));
     let t = loaded.objects[0].texture.as_ref().unwrap();
     // Texel 7's centre is 1/4 of the way from mask texel 3 (255) to 4 (0); texel 8's 3/4.
-    let alpha: Vec<u8> = [0, 7, 8, 16].iter().map(|&i| t.get_pixel(i, 16).0[3]).collect();
+    let alpha: Vec<u8> = [0, 7, 8, 16]
+        .iter()
+        .map(|&i| t.get_pixel(i, 16).0[3])
+        .collect();
     assert_eq!(alpha, [255, 191, 64, 0]);
 }
 
@@ -330,7 +350,10 @@ fn constant_dissolve_is_ignored_with_a_warning_and_solid_stays_solid() {
             let gl = common::renderer().render(&loaded).unwrap();
             let want = if texture.is_empty() { [204; 3] } else { RED };
             let centre = common::rgb(&gl, 128, 128);
-            assert!(common::channel_diff(centre, want) <= 2, "{statement}: {centre:?}");
+            assert!(
+                common::channel_diff(centre, want) <= 2,
+                "{statement}: {centre:?}"
+            );
         }
     }
     // `d 1` and `Tr 0` say opaque: no warning.
@@ -355,12 +378,19 @@ fn a_texture_without_alpha_is_drawn_as_before() {
         let loaded = load_text(&text);
         assert_eq!(loaded.objects[0].alpha_cutoff, None, "{file}");
         let v = variant_of(&loaded);
-        assert!(!v.defines().iter().any(|d| d.to_string() == "ALPHA_TEST"), "{file}");
+        assert!(
+            !v.defines().iter().any(|d| d.to_string() == "ALPHA_TEST"),
+            "{file}"
+        );
         images.push(common::renderer().render(&loaded).unwrap());
     }
     assert_eq!(common::max_abs_diff(&images[0], &images[1]), 0);
     // Whole: red everywhere, the blue quad hidden behind it.
-    assert!(images[0].pixels().all(|p| common::channel_diff([p[0], p[1], p[2]], RED) <= 2));
+    assert!(
+        images[0]
+            .pixels()
+            .all(|p| common::channel_diff([p[0], p[1], p[2]], RED) <= 2)
+    );
 }
 
 #[test]
@@ -371,7 +401,9 @@ fn cut_out_objects_are_never_back_face_culled() {
     let opaque = dir.join("opaque.png");
     leaf(255).save(&opaque).unwrap();
     let cube = |t: &Path| {
-        format!("[[object]]\nprimitive = \"cube\"\nscale = [0.5, 0.5, 0.5]\n[object.material]\ntexture = {t:?}\n")
+        format!(
+            "[[object]]\nprimitive = \"cube\"\nscale = [0.5, 0.5, 0.5]\n[object.material]\ntexture = {t:?}\n"
+        )
     };
     let loaded = load_text(&format!("{}{}", cube(&texture), cube(&opaque)));
     let frame = crate::scene::frame::FrameUniforms::new(&loaded.scene);
@@ -403,6 +435,13 @@ fn the_tutorial_set_and_the_analytic_backend_refuse_cut_outs_by_name() {
         }
     );
     // Drawn opaque with alpha_cutoff = 0, the tutorial set draws it.
-    let opaque = scene_text(&texture, "tutorial", "phong", true, false, "alpha_cutoff = 0.0\n");
+    let opaque = scene_text(
+        &texture,
+        "tutorial",
+        "phong",
+        true,
+        false,
+        "alpha_cutoff = 0.0\n",
+    );
     crate::backend::reference::render(&load_text(&opaque)).unwrap();
 }

@@ -605,7 +605,13 @@ mod tests {
             let poly = clip_triangle(&tri(z));
             setup_polygon(&poly, [0.0; 6], n, false, 4, 4, &mut setups);
         }
-        let img = draw(&setups, 4, 4, |s, _, _| DVec3::splat(s.object as f64), |_, _, _| true);
+        let img = draw(
+            &setups,
+            4,
+            4,
+            |s, _, _| DVec3::splat(s.object as f64),
+            |_, _, _| true,
+        );
         assert!(img.iter().all(|p| *p == Some(DVec3::ONE)));
         // The nearer triangle discarded: it writes no depth, so the third (as near) wins.
         let shade = |s: &Setup, _, _| DVec3::splat(s.object as f64);

@@ -171,7 +171,12 @@ impl Key {
             ..k
         };
         let plain: Vec<Key> = plain.collect();
-        let cutouts: Vec<Key> = plain.iter().filter(|k| k.textured).copied().map(cut).collect();
+        let cutouts: Vec<Key> = plain
+            .iter()
+            .filter(|k| k.textured)
+            .copied()
+            .map(cut)
+            .collect();
         plain.into_iter().chain(cutouts)
     }
 

@@ -139,7 +139,8 @@ mod tests {
             source: 0,
             mesh: Arc::new(mesh),
             material,
-            texture: None,            alpha_cutoff: None,
+            texture: None,
+            alpha_cutoff: None,
             model: DMat4::IDENTITY,
         }
     }

@@ -364,7 +364,11 @@ fn with_alpha(
         p.0[3] = if (w, h) == (mw, mh) {
             mask.get_pixel(x, y).0[0]
         } else {
-            resample(mask, (f64::from(x) + 0.5) / f64::from(w), (f64::from(y) + 0.5) / f64::from(h))
+            resample(
+                mask,
+                (f64::from(x) + 0.5) / f64::from(w),
+                (f64::from(y) + 0.5) / f64::from(h),
+            )
         };
     }
     out

@@ -57,7 +57,10 @@ fn mtl_quirks_are_warnings() {
         WarningKind::IgnoredStatement,
     );
     mtl_warning(b"newmtl crate\nd 0\n", WarningKind::ConstantDissolveIgnored);
-    mtl_warning(b"newmtl crate\nTr 1\n", WarningKind::ConstantDissolveIgnored);
+    mtl_warning(
+        b"newmtl crate\nTr 1\n",
+        WarningKind::ConstantDissolveIgnored,
+    );
     mtl_warning(
         b"newmtl\nKd 1 0 0\nnewmtl crate\n",
         WarningKind::UnnamedMaterial,

@@ -198,7 +198,8 @@ fn depth_scene(near: f32, far: f32) -> Result<LoadedScene> {
         source: scene.scene.objects.len(),
         mesh: Arc::new(crate::scene::mesh::cube()),
         material: scene.objects[0].material.clone(),
-        texture: None,        alpha_cutoff: None,
+        texture: None,
+        alpha_cutoff: None,
         model: DMat4::from_translation(DVec3::new(0.0, 0.0, -1.3))
             * DMat4::from_scale(DVec3::new(3.0, 3.0, 0.1)),
     };
