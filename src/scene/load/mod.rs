@@ -288,8 +288,7 @@ fn attach_textures(
     }
     // Each (texture, alpha map) pair combined once, shared by the objects that name it,
     // with whether any texel's alpha is below 255.
-    let mut combined: HashMap<(Option<usize>, Option<usize>), (Arc<image::RgbaImage>, bool)> =
-        HashMap::new();
+    let mut combined: HashMap<(Option<usize>, Option<usize>), Combined> = HashMap::new();
     for (o, (colour, alpha)) in objects.iter_mut().zip(which) {
         if colour.is_none() && alpha.is_none() {
             continue;
@@ -317,6 +316,9 @@ fn attach_textures(
     }
     Ok(decodes.into_inner())
 }
+
+/// A texture as drawn, with whether any texel's alpha is below 255.
+type Combined = (Arc<image::RgbaImage>, bool);
 
 /// A decoded texture file: a colour texture or an alpha map.
 enum Decoded {
