@@ -281,6 +281,16 @@ impl Variant {
         }
     }
 
+    /// Whether the program has the cut-out test (ALPHA_TEST; never the tutorial set).
+    #[cfg(test)]
+    pub(crate) fn cutout(&self) -> bool {
+        match self {
+            Variant::Tutorial(_) => false,
+            Variant::Corrected(k) => k.cutout,
+            Variant::FixedFunction(k) => k.cutout,
+        }
+    }
+
     /// Whether a geometry shader stage is part of the program (never for the
     /// fixed-function set).
     pub(crate) fn uses_geometry_shader(&self) -> bool {

@@ -14,8 +14,8 @@ fn every_fixed_function_variant_compiles_with_its_uniforms() {
         .filter(|v| v.set() == ShaderSet::FixedFunction)
         .collect();
     // 3 shading models x 1 and 8 lights x texture x vertex colours, each with OpenGL's
-    // default state and with every feature on.
-    assert_eq!(variants.len(), 48);
+    // default state and with every feature on; then the 24 textured ones cut out.
+    assert_eq!(variants.len(), 72);
     let mut failures = Vec::new();
     for v in &variants {
         assert!(!v.uses_geometry_shader() && !v.needs_face_normals());
@@ -68,6 +68,7 @@ fn every_fixed_function_variant_compiles_with_its_uniforms() {
             ("u_lightHalfVector", !key.local_viewer),
             ("u_normalScale", key.normals == NormalMode::Rescale),
             ("u_diffuseTexture", v.textured()),
+            ("u_alphaCutoff", key.cutout),
             // The light model and normal mode are defines, not uniforms.
             ("u_localViewer", false),
             ("u_twoSided", false),

@@ -47,13 +47,28 @@ fn test_every_shader_variant_compiles_and_links() {
                 if samples {
                     want.push("u_diffuseTexture");
                 }
-                // NO_SPECULAR: no specular term, so neither its inputs nor the view vector.
-                let unspecular = [
-                    "u_cameraPosition",
-                    "u_lightSpecularIntensity",
-                    "u_matSpecularReflectance",
-                    "u_matShininess",
-                ];
+                // ALPHA_TEST: the cutoff.
+                if v.cutout() {
+                    want.push("u_alphaCutoff");
+                } else if p.has_uniform("u_alphaCutoff") {
+                    missing.push("(u_alphaCutoff should be inactive)");
+                }
+                // NO_SPECULAR: no specular term, so neither its inputs nor the view vector
+                // (which ALPHA_TEST still needs, to turn the normal toward the viewer).
+                let unspecular: &[&str] = if v.cutout() {
+                    &[
+                        "u_lightSpecularIntensity",
+                        "u_matSpecularReflectance",
+                        "u_matShininess",
+                    ]
+                } else {
+                    &[
+                        "u_cameraPosition",
+                        "u_lightSpecularIntensity",
+                        "u_matSpecularReflectance",
+                        "u_matShininess",
+                    ]
+                };
                 if !v.specular() {
                     want.retain(|u| !unspecular.contains(u));
                     missing.extend(
@@ -122,13 +137,14 @@ fn test_every_shader_variant_compiles_and_links() {
     // The list covers what it claims: 2 sets x (flat duplicate, flat geometry, Gouraud,
     // Phong) x 2 reflection models, times the tutorial's point/directional x 3 terms x
     // without/with vertex colours (12) and the corrected set's light counts {1, 8} x
-    // untextured/textured x point/directional x with/without specular (16) and its one
-    // coloured (general) variant: 96 + 136; then the fixed-function set's 3 shading models
-    // x {1, 8} lights x untextured/textured x without/with vertex colours, each with
-    // OpenGL's default state and with every feature on: 48.
+    // untextured/textured/cut out x point/directional x with/without specular (24) and its
+    // coloured (general) variant, opaque and cut out: 96 + 208; then the fixed-function
+    // set's 3 shading models x {1, 8} lights x untextured/textured x without/with vertex
+    // colours, each with OpenGL's default state and with every feature on (48), and the 24
+    // textured ones cut out: 72.
     let names: HashSet<String> = all.iter().map(Variant::name).collect();
     assert_eq!(names.len(), all.len(), "variant names are not unique");
-    assert_eq!(all.len(), 232 + 48, "{names:?}");
+    assert_eq!(all.len(), 304 + 72, "{names:?}");
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (shading, method) in [
             (ShadingModel::Flat, FlatMethod::Duplicate),
@@ -146,7 +162,7 @@ fn test_every_shader_variant_compiles_and_links() {
                             && (shading != ShadingModel::Flat || v.flat_method() == Some(method))
                     })
                     .count();
-                let want = if set == ShaderSet::Tutorial { 12 } else { 17 };
+                let want = if set == ShaderSet::Tutorial { 12 } else { 26 };
                 assert_eq!(n, want, "{set:?} {shading:?} {method:?} {reflection:?}");
             }
         }

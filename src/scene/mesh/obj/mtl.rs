@@ -170,7 +170,7 @@ fn parse(path: &Path, text: &str, dir: &Path, warnings: &mut Warnings) -> Result
                 }
             }
             _ => {
-                let file = texture_file(rest, path, line, warnings).map_err(err)?;
+                let file = texture_file(kw, rest, path, line, warnings).map_err(err)?;
                 let found = find_texture(dir, &file, path, line, warnings);
                 if kw == "map_d" {
                     m.alpha_texture = found;
@@ -201,9 +201,10 @@ fn colour(kw: &str, rest: &str) -> std::result::Result<[f32; 3], String> {
     }
 }
 
-/// The file name of `map_Kd rest`, after any options (`-o 0 0 0`, `-clamp on`, ...),
-/// which are skipped with a warning. The name may contain spaces.
+/// The file name of `kw rest` (`map_Kd`, `map_d`), after any options (`-o 0 0 0`,
+/// `-clamp on`, ...), which are skipped with a warning. The name may contain spaces.
 fn texture_file(
+    kw: &str,
     rest: &str,
     mtl: &Path,
     line: usize,
@@ -233,7 +234,7 @@ fn texture_file(
         });
     }
     if i >= tokens.len() {
-        return Err("texture statement without a file name".into());
+        return Err(format!("{kw} without a file name"));
     }
     Ok(tokens[i..].join(" "))
 }

@@ -534,6 +534,7 @@ fn malformed_mtl_files_are_errors_naming_them() {
         ("newmtl a\nNs high\n", "not a number"),
         ("Kd 1 1 1\n", "before any newmtl"),
         ("newmtl a\nmap_Kd\n", "map_Kd without"),
+        ("newmtl a\nmap_d\n", "map_d without"),
     ] {
         std::fs::write(&mtl, body).unwrap();
         let msg = mesh_err(load_obj(&obj, MAX), &mtl);
