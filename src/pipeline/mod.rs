@@ -293,6 +293,16 @@ impl Variant {
         }
     }
 
+    /// Whether the program has the cut-out test (ALPHA_TEST; never the tutorial set).
+    #[cfg(test)]
+    pub(crate) fn cutout(&self) -> bool {
+        match self {
+            Variant::Tutorial(_) => false,
+            Variant::Corrected(k) => k.cutout,
+            Variant::FixedFunction(k) => k.cutout,
+        }
+    }
+
     /// Whether a geometry shader stage is part of the program (never for the
     /// fixed-function set).
     pub(crate) fn uses_geometry_shader(&self) -> bool {
@@ -497,6 +507,8 @@ pub(crate) struct ObjectUniforms {
     pub specular: [f32; 3],
     /// `u_matShininess`.
     pub shininess: f32,
+    /// `u_alphaCutoff` (set where the variant has ALPHA_TEST; 0 for an opaque object).
+    pub alpha_cutoff: f32,
     /// The fixed-function set's extras: transforms, emission and the back material.
     pub fixed: Option<fixed_function::ObjectExtras>,
 }
@@ -518,6 +530,7 @@ impl ObjectUniforms {
             diffuse: m.diffuse,
             specular: m.specular,
             shininess: m.shininess,
+            alpha_cutoff: object.alpha_cutoff.unwrap_or(0.0),
             fixed: (set == ShaderSet::FixedFunction)
                 .then(|| fixed_function::ObjectExtras::new(frame, m, model)),
         }
@@ -535,7 +548,7 @@ impl ObjectUniforms {
 
 /// The one check every backend calls before drawing: refuses, naming the key, what `set`
 /// cannot draw of `scene` ([`check_scene`]), and the loaded values it cannot take (the
-/// fixed-function set's limits on MTL shininess).
+/// fixed-function set's limits on MTL shininess, a cut-out texture on the tutorial set).
 pub(crate) fn check(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
     if set != ShaderSet::Corrected
         && let Some(i) = scene.objects.iter().position(|o| o.mesh.unlit_points())
@@ -554,7 +567,21 @@ pub(crate) fn check_lights_and_state(scene: &LoadedScene, set: ShaderSet) -> Res
     check_scene(&scene.scene, set)?;
     match set {
         ShaderSet::FixedFunction => fixed_function::check_loaded(scene),
-        ShaderSet::Tutorial | ShaderSet::Corrected => Ok(()),
+        // Its shaders are the tutorial's, with no alpha test.
+        ShaderSet::Tutorial => check_no_cutout(scene, "the tutorial shader set"),
+        ShaderSet::Corrected => Ok(()),
+    }
+}
+
+/// Refuses, naming the first such object, a cut-out object ([`LoadedObject::alpha_cutoff`])
+/// where `by` has no alpha test.
+pub(crate) fn check_no_cutout(scene: &LoadedScene, by: &'static str) -> Result<()> {
+    match scene.objects.iter().find(|o| o.alpha_cutoff.is_some()) {
+        Some(o) => Err(Error::refused(
+            format!("{}: material", o.label),
+            Refusal::CutOut { by },
+        )),
+        None => Ok(()),
     }
 }
 
@@ -656,10 +683,11 @@ mod tests {
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
         // Tutorial 96 (4 shadings x 2 reflections x point/directional x 3 terms x without
-        // and with vertex colours), corrected 152 (8 x 16, 8 coloured, and 16 unlit for
-        // point clouds without normals, without and with colours), fixed-function 48 (24,
-        // each with OpenGL's default state and with every feature on).
-        assert_eq!(all.len(), 296);
+        // and with vertex colours), corrected 224 (8 x 28: untextured, textured and cut out
+        // x 8; 2 coloured, opaque and cut out; and 2 unlit for point clouds without normals,
+        // without and with colours), fixed-function 72 (24, each with OpenGL's default state
+        // and with every feature on; and the 24 textured cut out).
+        assert_eq!(all.len(), 392);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

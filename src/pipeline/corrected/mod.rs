@@ -1,6 +1,7 @@
 //! The corrected set: per-fragment L and V, guarded normalization, clamped terms, 1 to
 //! [`MAX_LIGHTS`] lights; variants specialised to the object (texture, specular term, light
-//! count, directional lights) as the skips allow.
+//! count, directional lights) as the skips allow; a cut-out object (a texture with alpha)
+//! gets ALPHA_TEST.
 
 pub(crate) mod cpu;
 
@@ -46,6 +47,10 @@ pub(crate) struct Key {
     /// colour or the material's) with no lighting. Only the general variant and its
     /// coloured twin have an unlit twin.
     pub unlit: bool,
+    /// ALPHA_TEST: a cut-out object ([`LoadedObject::alpha_cutoff`]): fragments whose
+    /// texture alpha is below `u_alphaCutoff` are discarded, and the surface is lit on the
+    /// side the camera sees (the normal turned toward the viewer). Only with USE_TEXTURE.
+    pub cutout: bool,
 }
 
 impl Key {
@@ -61,15 +66,17 @@ impl Key {
         let no_specular =
             object.material.specular == [0.0; 3] || lights.iter().all(|l| l.specular == [0.0; 3]);
         let shading = Shading::for_mesh(options, &object.mesh);
+        let cutout = object.alpha_cutoff.is_some();
         if object.mesh.unlit_points() {
+            // Points are not cut out: a point has one texel.
             return Ok(Key {
                 unlit: true,
                 colored: object.mesh.colors.is_some(),
-                ..Key::colored(shading, options.reflection)
+                ..Key::colored(shading, options.reflection, false)
             });
         }
         if object.mesh.colors.is_some() {
-            return Ok(Key::colored(shading, options.reflection));
+            return Ok(Key::colored(shading, options.reflection, cutout));
         }
         Ok(Key {
             shading,
@@ -79,17 +86,18 @@ impl Key {
             } else {
                 LightCount::MAX
             },
-            textured: object.texture.is_some() || !skips.specialise_texture,
+            textured: cutout || object.texture.is_some() || !skips.specialise_texture,
             directional: all_directional && skips.specialise_directional,
             specular: !(skips.specialise_specular && no_specular),
             colored: false,
             unlit: false,
+            cutout,
         })
     }
 
     /// The key of a mesh with vertex colours: the unspecialised one (which every object
-    /// could be drawn with) with USE_VERTEX_COLOR.
-    fn colored(shading: Shading, reflection: ReflectionModel) -> Key {
+    /// could be drawn with) with USE_VERTEX_COLOR, and ALPHA_TEST where `cutout`.
+    fn colored(shading: Shading, reflection: ReflectionModel, cutout: bool) -> Key {
         Key {
             shading,
             reflection,
@@ -99,6 +107,7 @@ impl Key {
             specular: true,
             colored: true,
             unlit: false,
+            cutout,
         }
     }
 
@@ -112,6 +121,7 @@ impl Key {
             Define::Bool("NO_SPECULAR", !self.specular),
             Define::Bool("USE_VERTEX_COLOR", self.colored),
             Define::Bool("UNLIT", self.unlit),
+            Define::Bool("ALPHA_TEST", self.cutout),
         ]);
         d
     }
@@ -135,43 +145,51 @@ impl Key {
         if self.unlit {
             n += "-unlit";
         }
+        if self.cutout {
+            n += "-cutout";
+        }
         n
     }
 
     /// The keys of `shading` and `reflection`: 1 and [`MAX_LIGHTS`] lights x untextured and
-    /// textured x point and directional x with and without specular; then the general key
-    /// with vertex colours; then the unlit general key, without and with vertex colours.
+    /// textured x point and directional x with and without specular, the textured ones
+    /// also cut out; then the general key with vertex colours, without and with ALPHA_TEST;
+    /// then the unlit general key, without and with vertex colours.
     pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
         [LightCount::ONE, LightCount::MAX]
             .into_iter()
             .flat_map(move |lights| {
-                [false, true].into_iter().flat_map(move |textured| {
-                    [false, true].into_iter().flat_map(move |directional| {
-                        [true, false].into_iter().map(move |specular| Key {
-                            shading,
-                            reflection,
-                            lights,
-                            textured,
-                            directional,
-                            specular,
-                            colored: false,
-                            unlit: false,
+                [(false, false), (true, false), (true, true)]
+                    .into_iter()
+                    .flat_map(move |(textured, cutout)| {
+                        [false, true].into_iter().flat_map(move |directional| {
+                            [true, false].into_iter().map(move |specular| Key {
+                                shading,
+                                reflection,
+                                lights,
+                                textured,
+                                directional,
+                                specular,
+                                colored: false,
+                                unlit: false,
+                                cutout,
+                            })
                         })
                     })
-                })
             })
-            .chain(std::iter::once(Key::colored(shading, reflection)))
+            .chain([false, true].map(move |cutout| Key::colored(shading, reflection, cutout)))
             .chain([false, true].map(move |colored| Key {
                 unlit: true,
                 colored,
-                ..Key::colored(shading, reflection)
+                ..Key::colored(shading, reflection, false)
             }))
     }
 
     /// Every uniform with whether this key's program uses it: the texture only with
     /// USE_TEXTURE; under NO_SPECULAR neither the specular inputs nor the camera position
-    /// (the view vector serves only the specular term); with vertex colours not the
-    /// material's ambient and diffuse reflectance. Unlit: the matrices that place the
+    /// (the view vector serves only the specular term, and ALPHA_TEST's turn of the normal
+    /// toward the viewer); with vertex colours not the material's ambient and diffuse
+    /// reflectance; the cutoff only with ALPHA_TEST. Unlit: the matrices that place the
     /// point, the diffuse reflectance (without vertex colours) and the texture alone.
     pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         use Uniform as U;
@@ -187,9 +205,9 @@ impl Key {
                     },
                     U::DiffuseTexture => self.textured,
                     U::MatAmbient | U::MatDiffuse => !self.colored,
-                    U::CameraPosition | U::LightSpecular | U::MatSpecular | U::MatShininess => {
-                        self.specular
-                    }
+                    U::CameraPosition => self.specular || self.cutout,
+                    U::LightSpecular | U::MatSpecular | U::MatShininess => self.specular,
+                    U::AlphaCutoff => self.cutout,
                     _ => true,
                 };
                 (u, used)
@@ -236,6 +254,8 @@ uniform_table! {
         MatShininess => "u_matShininess",
         /// `u_diffuseTexture` (USE_TEXTURE only).
         DiffuseTexture => "u_diffuseTexture",
+        /// `u_alphaCutoff` (ALPHA_TEST only).
+        AlphaCutoff => "u_alphaCutoff",
     }
 }
 
@@ -275,6 +295,7 @@ pub(super) fn set_object_uniforms(program: &Program, u: &ObjectUniforms) {
     program.set_vec3(U::MatDiffuse, u.diffuse);
     program.set_vec3(U::MatSpecular, u.specular);
     program.set_f32(U::MatShininess, u.shininess);
+    program.set_f32(U::AlphaCutoff, u.alpha_cutoff);
 }
 
 const _: () = assert!(MAX_LIGHTS <= u8::MAX as usize);

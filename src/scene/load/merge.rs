@@ -143,6 +143,7 @@ mod tests {
             mesh: Arc::new(mesh),
             material,
             texture: None,
+            alpha_cutoff: None,
             model: DMat4::IDENTITY,
         }
     }

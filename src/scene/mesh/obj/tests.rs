@@ -510,6 +510,7 @@ fn materials_are_read_and_textures_resolved_from_the_mtl_directory() {
             specular: Some([1.0, 1.0, 1.0]),
             shininess: Some(64.0),
             diffuse_texture: Some(dir.join("mats").join("tex/red.png")),
+            alpha_texture: None,
         }
     );
     let plain = parts[2].material.as_ref().unwrap();
@@ -536,6 +537,7 @@ fn malformed_mtl_files_are_errors_naming_them() {
         ("newmtl a\nNs high\n", "not a number"),
         ("Kd 1 1 1\n", "before any newmtl"),
         ("newmtl a\nmap_Kd\n", "map_Kd without"),
+        ("newmtl a\nmap_d\n", "map_d without"),
     ] {
         std::fs::write(&mtl, body).unwrap();
         let msg = mesh_err(load_obj(&obj, MAX), &mtl);
