@@ -293,6 +293,12 @@ impl Variant {
         }
     }
 
+    /// Whether the program draws unlit points (UNLIT: the corrected set's point clouds
+    /// without normals).
+    pub(crate) fn unlit(&self) -> bool {
+        matches!(self, Variant::Corrected(k) if k.unlit)
+    }
+
     /// Whether the program has the cut-out test (ALPHA_TEST; never the tutorial set).
     #[cfg(test)]
     pub(crate) fn cutout(&self) -> bool {

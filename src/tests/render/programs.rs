@@ -47,6 +47,34 @@ fn test_every_shader_variant_compiles_and_links() {
                 if samples {
                     want.push("u_diffuseTexture");
                 }
+                // UNLIT (C7): the matrices that place the point, the diffuse reflectance
+                // (the vertex colour replaces it) and the texture; nothing of the lights.
+                if v.unlit() {
+                    want = vec!["u_modelMat", "u_viewMat", "u_projMat"];
+                    if !v.colored() {
+                        want.push("u_matDiffuseReflectance");
+                    }
+                    if samples {
+                        want.push("u_diffuseTexture");
+                    }
+                    for u in want {
+                        if !p.has_uniform(u) {
+                            missing.push(u);
+                        }
+                    }
+                    let lit = ["u_normalMat", "u_cameraPosition", "u_lightPosition"];
+                    if lit.iter().any(|u| p.has_uniform(u)) {
+                        missing.push("(lighting uniforms should be inactive)");
+                    }
+                    if !missing.is_empty() {
+                        failures.push(format!(
+                            "{}: uniforms not as expected: {missing:?}; active: {:?}",
+                            v.name(),
+                            p.uniform_names()
+                        ));
+                    }
+                    continue;
+                }
                 // ALPHA_TEST: the cutoff.
                 if v.cutout() {
                     want.push("u_alphaCutoff");
@@ -138,13 +166,14 @@ fn test_every_shader_variant_compiles_and_links() {
     // Phong) x 2 reflection models, times the tutorial's point/directional x 3 terms x
     // without/with vertex colours (12) and the corrected set's light counts {1, 8} x
     // untextured/textured/cut out x point/directional x with/without specular (24) and its
-    // coloured (general) variant, opaque and cut out: 96 + 208; then the fixed-function
+    // coloured (general) variant, opaque and cut out, and its unlit twins for point clouds
+    // without normals, without and with colours (28): 96 + 224; then the fixed-function
     // set's 3 shading models x {1, 8} lights x untextured/textured x without/with vertex
     // colours, each with OpenGL's default state and with every feature on (48), and the 24
     // textured ones cut out: 72.
     let names: HashSet<String> = all.iter().map(Variant::name).collect();
     assert_eq!(names.len(), all.len(), "variant names are not unique");
-    assert_eq!(all.len(), 304 + 72, "{names:?}");
+    assert_eq!(all.len(), 320 + 72, "{names:?}");
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (shading, method) in [
             (ShadingModel::Flat, FlatMethod::Duplicate),
