@@ -128,8 +128,8 @@ struct OverrideArgs {
     /// Refuse a mesh file when its loader skips or guesses anything (`[import] strict`).
     #[arg(long)]
     strict: bool,
-    /// Which normals mesh files get: the file's (STL facet normals), smooth or faceted
-    /// (`[import] normals`).
+    /// Which normals mesh files get: the file's checked against the winding and corrected
+    /// (auto, the default), the file's as given, smooth or faceted (`[import] normals`).
     #[arg(long, value_enum)]
     normals: Option<MeshNormals>,
     /// Fit the camera to the model, seen from this side (implied by --mesh: three-quarter).

@@ -187,9 +187,15 @@ impl Default for Import {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum MeshNormals {
-    /// The file's: OBJ `vn` and PLY `nx ny nz` (smooth ones computed where the file has
-    /// none), STL facet normals.
+    /// The file's normals, checked against the winding and corrected where they disagree,
+    /// each correction warned with its share: STL facet normals more than 60 degrees from
+    /// their triangle's winding are recomputed from it; vertex normals that point into a
+    /// closed mesh are flipped; a closed mesh wound inside out has its winding reversed.
+    /// Open meshes keep their vertex normals (see `src/scene/mesh/orient.rs`).
     #[default]
+    Auto,
+    /// The file's exactly as given: OBJ `vn` and PLY `nx ny nz` (smooth ones computed where
+    /// the file has none), STL facet normals, and the winding as written.
     File,
     /// Area-weighted smooth normals, computed (STL corners at equal positions merged).
     Smooth,

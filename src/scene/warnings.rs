@@ -53,8 +53,9 @@ pub enum WarningKind {
     FacetNormalComputed,
     /// PLY elements and properties this loader does not read: ignored.
     IgnoredProperty,
-    /// STL facet normals that point against their triangle's winding or at right angles
-    /// to it: kept with `[import] normals = "file"`, else the winding's normal is used.
+    /// STL facet normals more than 60 degrees from their triangle's winding (against it,
+    /// or at right angles to it): the winding's normal is used; kept with
+    /// `[import] normals = "file"`.
     FacetNormalDisagrees,
     /// A PLY magic line in another letter case (`PLY`): read as `ply`.
     PlyMagicCase,
@@ -69,6 +70,13 @@ pub enum WarningKind {
     TriangleStrips,
     /// A mesh whose triangles all have zero area: it draws nothing.
     ZeroAreaTriangles,
+    /// Vertex normals that point into their closed mesh (against the winding made outward
+    /// by the enclosed volume's sign): flipped; kept with `[import] normals = "file"`.
+    VertexNormalsInward,
+    /// A closed mesh wound inside out (its enclosed volume negative): every triangle's
+    /// winding reversed, so that back-face culling keeps the outside; kept with
+    /// `[import] normals = "file"`.
+    InsideOutWinding,
 }
 
 impl WarningKind {
@@ -109,9 +117,9 @@ impl WarningKind {
                 "non-convex polygon too large for ear clipping; triangulated as a fan"
             }
             WarningKind::FacetNormalDisagrees => {
-                "STL facet normals disagree with their triangles' winding (against it or \
-                 at right angles); kept with [import] normals = \"file\", else the winding's \
-                 normal is used"
+                "STL facet normals disagree with their triangles' winding (more than 60 \
+                 degrees off: against it or at right angles); recomputed from the winding \
+                 (kept as given with [import] normals = \"file\")"
             }
             WarningKind::PlyMagicCase => "PLY magic line not in lower case; read as `ply`",
             WarningKind::RepeatedCorner => {
@@ -122,6 +130,14 @@ impl WarningKind {
             }
             WarningKind::TriangleStrips => "triangle strips read as triangles",
             WarningKind::ZeroAreaTriangles => "triangles of zero area (nothing to draw)",
+            WarningKind::VertexNormalsInward => {
+                "vertex normals point into the closed mesh; flipped (kept as given with \
+                 [import] normals = \"file\")"
+            }
+            WarningKind::InsideOutWinding => {
+                "closed mesh wound inside out; every triangle's winding reversed (kept as \
+                 given with [import] normals = \"file\")"
+            }
         }
     }
 }

@@ -148,7 +148,7 @@ fn one_mesh_as_obj_stl_and_ply_renders_the_same() {
     }
     let mut backends = Backends::new(device());
     for backend in [Backend::Gl, Backend::Reference] {
-        for normals in ["file", "smooth", "faceted"] {
+        for normals in ["auto", "file", "smooth", "faceted"] {
             let expect = render(&mut backends, backend, scene(&dir, "obj.mesh", normals));
             let drawn = coverage(&expect, [0, 0, 0]).iter().filter(|&&c| c).count();
             assert!(drawn > 300, "{drawn} pixels drawn");

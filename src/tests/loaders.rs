@@ -169,7 +169,7 @@ fn the_import_table_parses_and_names_bad_values() {
     let d = scene(&dir, "m.obj", "");
     assert_eq!(d.import, crate::scene::Import::default());
     assert!(!d.import.strict);
-    assert_eq!(d.import.normals, crate::scene::MeshNormals::File);
+    assert_eq!(d.import.normals, crate::scene::MeshNormals::Auto);
     let e = Scene::from_toml_str(
         "[import]\nnormals = \"round\"\n",
         dir.path(),

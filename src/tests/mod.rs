@@ -17,6 +17,7 @@ mod framing;
 mod fuzz_loaders;
 mod legacy;
 mod loaders;
+mod normals;
 mod pipeline;
 mod quality;
 mod quirks;

@@ -12,6 +12,7 @@ use glam::{Vec2, Vec3};
 use crate::error::{Error, Result};
 
 mod obj;
+pub(crate) mod orient;
 mod ply;
 mod ply_fast;
 mod polygon;
@@ -117,13 +118,16 @@ pub(crate) fn load_mesh_file(
     } else {
         obj::load_obj_bytes(path, bytes, max_triangles)?
     };
+    let mut corrections = Vec::new();
     for part in &mut file.parts {
         match normals {
+            MeshNormals::Auto => corrections.push(orient::correct(&mut part.mesh)),
             MeshNormals::File => {}
             MeshNormals::Smooth => part.mesh.smooth_normals_by_position(),
             MeshNormals::Faceted => part.mesh = part.mesh.flat_shaded(),
         }
     }
+    orient::warn(path, &corrections, &mut file.warnings);
     warn_zero_area(path, &mut file);
     Ok(file)
 }

@@ -10,6 +10,9 @@
 //! - `File`: each corner carries its facet normal; corners equal in position *and* normal
 //!   that come close together share a vertex ([`weld::RecentWelder`]), which welds the flat
 //!   faces of CAD files and changes nothing drawn.
+//! - `Auto` (the default): as `File`, but a facet normal more than 60 degrees from its
+//!   triangle's winding is replaced by the winding's, and a closed mesh wound inside out
+//!   is read with every winding reversed first (see [`build`]).
 //! - `Smooth`: corners at equal positions are welded into one vertex ([`weld::Welder`],
 //!   linear time), and the welded mesh gets smooth normals: about 6 times fewer vertices,
 //!   one surface for smooth shading and the closed-mesh test.
@@ -61,9 +64,10 @@ type Facet = ([f32; 3], [[f32; 3]; 3]);
 /// `normals` asked for already applied (see the module documentation).
 ///
 /// A zero or non-finite facet normal is replaced by the triangle's own, with a warning;
-/// facet normals that disagree with their triangle's winding (pointing against it, or
-/// less than 60 degrees from right angles to it) are counted in one warning and kept
-/// only in `File` mode. Positions are relative to the file's local origin, as OBJ's.
+/// facet normals that disagree with their triangle's winding (more than 60 degrees from
+/// it: pointing against it, or at right angles to it) are counted in one warning with
+/// their share, and kept only in `File` mode (`Auto` uses the winding's normal; `Smooth`
+/// and `Faceted` compute theirs anyway). Positions are relative to the file's local origin, as OBJ's.
 /// Errors name the file: a truncated or malformed file, a non-finite coordinate, no
 /// triangles, or more than `max_triangles`.
 pub(crate) fn load_stl(
@@ -129,7 +133,10 @@ pub(crate) fn load_stl(
     build(path, triangles.len(), |k| triangles[k], normals, progress)
 }
 
-/// The part from the `n` triangles that `facet` gives.
+/// The part from the `n` triangles that `facet` gives. With `Auto`, a closed mesh wound
+/// inside out (its enclosed volume negative) is read again with every triangle's winding
+/// reversed, so that its facet normals are judged against the outward winding; that
+/// costs a second pass only for such a file.
 fn build(
     path: &Path,
     n: usize,
@@ -141,6 +148,37 @@ fn build(
         return Err(file_error(path, "no triangles"));
     }
     let origin = local_origin(DVec3::from(facet(0).1[0].map(f64::from)));
+    let (mut mesh, mut warnings, volume6) =
+        corners(path, n, &facet, origin, mode, false, progress)?;
+    if mode == MeshNormals::Auto && volume6 < 0.0 && crate::scene::skip::is_closed(&mesh) {
+        (mesh, warnings, _) = corners(path, n, &facet, origin, mode, true, progress)?;
+        warnings.0.push(LoadWarning {
+            file: path.to_path_buf(),
+            kind: WarningKind::InsideOutWinding,
+            count: n,
+            first_line: None,
+            detail: format!("all {n} triangles; enclosed volume {:.4e}", volume6 / 6.0),
+        });
+    }
+    if mode == MeshNormals::Smooth {
+        mesh.compute_smooth_normals();
+    }
+    mesh.validate(path)?;
+    Ok(MeshFile::single(path, "stl", mesh, origin, warnings))
+}
+
+/// The mesh of the `n` triangles that `facet` gives, each wound the other way when
+/// `reverse`, with the normals `mode` asks for (none yet for `Smooth`), the warnings, and
+/// (for `Auto` only, else 0) six times the enclosed volume the winding gives.
+fn corners(
+    path: &Path,
+    n: usize,
+    facet: &impl Fn(usize) -> Facet,
+    origin: DVec3,
+    mode: MeshNormals,
+    reverse: bool,
+    progress: &Progress,
+) -> Result<(Mesh, Warnings, f64)> {
     let mut warnings = Warnings::default();
     let (mut positions, mut normals) = (Vec::new(), Vec::new());
     let mut indices = Vec::with_capacity(3 * n);
@@ -153,39 +191,55 @@ fn build(
         normals.reserve(corners);
     }
     let mut welder = (mode == MeshNormals::Smooth).then(|| weld::Welder::with_capacity(n / 2));
-    let mut recent = (mode == MeshNormals::File).then(weld::RecentWelder::new);
+    let mut recent =
+        matches!(mode, MeshNormals::File | MeshNormals::Auto).then(weld::RecentWelder::new);
     let (mut disagree, mut first_disagree) = (0usize, 0usize);
+    let mut volume6 = 0.0f64;
     for k in 0..n {
         if k % 65536 == 0 {
             progress.set((BINARY_HEADER + 50 * k) as u64);
         }
-        let (stored, corners) = facet(k);
+        let (stored, mut corners) = facet(k);
         if corners.iter().flatten().any(|c| !c.is_finite()) {
             return Err(file_error(
                 path,
                 format!("triangle {}: a vertex coordinate is not finite", k + 1),
             ));
         }
+        if reverse {
+            corners.swap(1, 2);
+        }
         let q = corners.map(|c| (DVec3::from(c.map(f64::from)) - origin).as_vec3());
+        if mode == MeshNormals::Auto {
+            let [a, b, c] = q.map(|p| p.as_dvec3());
+            volume6 += a.dot(b.cross(c));
+        }
         let own = (q[1] - q[0]).cross(q[2] - q[0]).normalize_or_zero();
         let stored = Vec3::from(stored);
         let normal = if stored.is_finite() && stored != Vec3::ZERO {
-            // A degenerate triangle has no winding to disagree with.
+            // A degenerate triangle has no winding to disagree with. More than 60 degrees
+            // off is no rounding: the files seen are at right angles or reversed.
             if own != Vec3::ZERO && stored.normalize_or_zero().dot(own) < 0.5 {
                 if disagree == 0 {
                     first_disagree = k + 1;
                 }
                 disagree += 1;
+                if mode == MeshNormals::Auto {
+                    own
+                } else {
+                    stored
+                }
+            } else {
+                stored
             }
-            stored
         } else {
             let kind = WarningKind::FacetNormalComputed;
             warnings.add(path, kind, None, || format!("triangle {}", k + 1));
             own
         };
         match mode {
-            MeshNormals::File => {
-                let recent = recent.as_mut().expect("made for File");
+            MeshNormals::File | MeshNormals::Auto => {
+                let recent = recent.as_mut().expect("made for File and Auto");
                 for p in q {
                     indices.push(recent.index(p, normal, &mut positions, &mut normals));
                 }
@@ -214,25 +268,21 @@ fn build(
             count: disagree,
             first_line: None,
             detail: format!(
-                "{:.1}% of {n} triangles, first triangle {first_disagree}",
+                "{disagree} of {n} facet normals ({:.1}%), first triangle {first_disagree}",
                 100.0 * disagree as f64 / n as f64
             ),
         });
     }
     positions.shrink_to_fit();
     normals.shrink_to_fit();
-    let mut mesh = Mesh {
+    let mesh = Mesh {
         indices,
         normals,
         positions,
         texcoords: None,
         colors: None,
     };
-    if mode == MeshNormals::Smooth {
-        mesh.compute_smooth_normals();
-    }
-    mesh.validate(path)?;
-    Ok(MeshFile::single(path, "stl", mesh, origin, warnings))
+    Ok((mesh, warnings, volume6))
 }
 
 #[cfg(test)]
@@ -316,13 +366,22 @@ mod tests {
         tris[0].1 = -tris[0].1; // against the winding
         tris[3].1 = tris[3].0[1] - tris[3].0[0]; // in the triangle's plane: at right angles
         tris[5].1 *= 7.0; // not unit, but agreeing
-        for mode in [MeshNormals::File, MeshNormals::Smooth, MeshNormals::Faceted] {
+        for mode in [
+            MeshNormals::Auto,
+            MeshNormals::File,
+            MeshNormals::Smooth,
+            MeshNormals::Faceted,
+        ] {
             let file = load(binary(&tris), mode).unwrap();
             let w = &file.warnings.0;
             assert_eq!(w.len(), 1, "{mode:?}: {}", file.warnings);
             assert_eq!(w[0].kind, WarningKind::FacetNormalDisagrees);
             assert_eq!(w[0].count, 2);
-            assert!(w[0].detail.contains("16.7% of 12"), "{}", w[0].detail);
+            assert!(
+                w[0].detail.contains("2 of 12 facet normals (16.7%)"),
+                "{}",
+                w[0].detail
+            );
             let m = &file.parts[0].mesh;
             let n0 = m.normals[m.indices[0] as usize];
             if mode == MeshNormals::File {
