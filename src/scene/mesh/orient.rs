@@ -22,13 +22,14 @@
 //! are judged by the larger. Normals that the winding alone made (a file without any) are
 //! flipped with it and not warned as the file's.
 //!
-//! Cost: one pass over the triangles (the sums and the volume) and one over the vertices;
-//! the closed-mesh test (a weld of the positions) only when that pass finds something to
-//! correct.
+//! Cost: one parallel pass over the triangles (the volume, and each corner's normal
+//! against its triangle's winding) when nothing is to be corrected; the per-vertex sums
+//! and the closed-mesh test (a weld of the positions) only when that pass finds something.
 
 use std::path::Path;
 
 use glam::{DVec3, Vec3};
+use rayon::prelude::*;
 
 use super::Mesh;
 use crate::scene::skip::is_closed;
@@ -54,42 +55,86 @@ pub(crate) struct Correction {
     pub own: bool,
     /// The vertex normals that pointed into the closed mesh, and so were flipped.
     pub flipped: usize,
-    /// The vertices judged: a nonzero normal and a nonzero winding normal, in a mesh that
-    /// is closed or has nothing to correct (an open mesh judges none).
+    /// The vertex normals judged (the nonzero ones) in a mesh that is closed or has
+    /// nothing to correct (an open mesh judges none): the share's denominator.
     pub judged: usize,
+}
+
+/// Six times the enclosed volume (f64, the corners relative to the first vertex: the same
+/// sum from any point for a closed mesh, with less cancellation) and how many of the
+/// triangles' corners carry a normal against the triangle's winding; in parallel over
+/// blocks of triangles, summed in order.
+fn survey(mesh: &Mesh) -> (f64, usize) {
+    let (p, normals) = (&mesh.positions, &mesh.normals);
+    let o = p.first().map_or(DVec3::ZERO, |v| v.as_dvec3());
+    let whole = &mesh.indices[..mesh.indices.len() / 3 * 3];
+    let blocks: Vec<(f64, usize)> = whole
+        .par_chunks(3 * 8192)
+        .map(|block| {
+            let (mut volume6, mut against) = (0.0f64, 0usize);
+            for t in block.chunks_exact(3) {
+                let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
+                let (Some(&p0), Some(&p1), Some(&p2)) = (p.get(a), p.get(b), p.get(c)) else {
+                    continue;
+                };
+                let w = (p1 - p0).cross(p2 - p0);
+                let [q0, q1, q2] = [p0, p1, p2].map(|v| v.as_dvec3() - o);
+                volume6 += q0.dot(q1.cross(q2));
+                against += [a, b, c]
+                    .iter()
+                    .filter(|&&i| normals.get(i).is_some_and(|n| n.dot(w) < 0.0))
+                    .count();
+            }
+            (volume6, against)
+        })
+        .collect();
+    blocks
+        .iter()
+        .fold((0.0, 0), |(v, n), &(bv, bn)| (v + bv, n + bn))
 }
 
 /// Checks `mesh`'s winding and vertex normals against its outside and corrects them (see
 /// the module documentation).
+///
+/// First one parallel pass ([`survey`]): when the volume is positive and no corner's
+/// normal is against its triangle, no vertex normal is against the sum of its triangles
+/// either, and nothing is done. Otherwise each vertex's area-weighted winding normal is
+/// summed and the mesh tested for closedness.
 pub(crate) fn correct(mesh: &mut Mesh) -> Correction {
     let n = mesh.positions.len();
+    if mesh.normals.len() != n {
+        return Correction::default();
+    }
+    let (volume6, against) = survey(mesh);
+    if !(volume6.is_finite() && volume6 != 0.0) {
+        return Correction::default();
+    }
+    let judged = mesh
+        .normals
+        .par_iter()
+        .filter(|v| **v != Vec3::ZERO)
+        .count();
+    if against == 0 && volume6 > 0.0 {
+        return Correction {
+            judged,
+            ..Correction::default()
+        };
+    }
     let mut sums = vec![Vec3::ZERO; n];
-    let o = mesh.positions.first().map_or(DVec3::ZERO, |p| p.as_dvec3());
-    let mut volume6 = 0.0f64;
     for [a, b, c] in mesh.triangles() {
         let (p0, p1, p2) = (mesh.positions[a], mesh.positions[b], mesh.positions[c]);
         let w = (p1 - p0).cross(p2 - p0);
         sums[a] += w;
         sums[b] += w;
         sums[c] += w;
-        let [q0, q1, q2] = [p0, p1, p2].map(|p| p.as_dvec3() - o);
-        volume6 += q0.dot(q1.cross(q2));
-    }
-    if !(volume6.is_finite() && volume6 != 0.0) || mesh.normals.len() != n {
-        return Correction::default();
     }
     let out = if volume6 > 0.0 { 1.0f32 } else { -1.0 };
     // The vertices whose normal points against the outside, and whether every normal is
     // the winding's own smooth one (bit for bit what compute_smooth_normals gives).
     let mut inward = Vec::new();
-    let mut judged = 0usize;
     let mut own = true;
     for (i, (&nv, &s)) in mesh.normals.iter().zip(&sums).enumerate() {
         own &= nv == s.normalize_or_zero();
-        if nv == Vec3::ZERO || s == Vec3::ZERO {
-            continue;
-        }
-        judged += 1;
         if nv.dot(s) * out < 0.0 {
             inward.push(i as u32);
         }
@@ -168,5 +213,59 @@ pub(crate) fn warn(path: &Path, done: &[Correction], warnings: &mut Warnings) {
                 100.0 * flipped as f64 / judged as f64
             ),
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lab::bench::meshgen::{Format, SphereGrid, write_sphere};
+    use crate::scene::mesh::{MeshNormals, load_mesh_file};
+    use std::time::{Duration, Instant};
+
+    /// `cargo test --release --lib -- --ignored auto_normals_timings --nocapture`: what the
+    /// check costs on the 2,000,000-triangle sphere of `bench --suite meshes` (outward
+    /// normals: nothing to correct), as PLY, STL and OBJ: the load with `file` and with
+    /// `auto` taking turns, best of 5 each, and the check alone on the loaded mesh.
+    #[test]
+    #[ignore]
+    fn auto_normals_timings() {
+        let dir = super::super::test_util::temp_dir("auto-timings");
+        let sphere = SphereGrid::for_triangles(2_000_000);
+        for format in Format::ALL {
+            let path = dir.join(format!("sphere-2m.{}", format.ext()));
+            write_sphere(&path, sphere, format).unwrap();
+            let time = |mode| {
+                let t = Instant::now();
+                let file = load_mesh_file(&path, 1 << 24, mode).unwrap();
+                (t.elapsed(), file)
+            };
+            let (mut file_best, mut auto_best) = (Duration::MAX, Duration::MAX);
+            for _ in 0..5 {
+                file_best = file_best.min(time(MeshNormals::File).0);
+                let (t, loaded) = time(MeshNormals::Auto);
+                auto_best = auto_best.min(t);
+                assert!(loaded.warnings.is_empty(), "{}", loaded.warnings);
+            }
+            let mesh = time(MeshNormals::File).1.parts[0].mesh.clone();
+            // STL's check rides on its reading (stl.rs): only the others call `correct`.
+            let check = (0..if format == Format::Stl { 0 } else { 5 })
+                .map(|_| {
+                    let mut m = mesh.clone();
+                    let t = Instant::now();
+                    assert_eq!(correct(&mut m).flipped, 0);
+                    t.elapsed()
+                })
+                .min()
+                .unwrap_or_default();
+            println!(
+                "{format}: {} triangles, {} vertices: load file {file_best:.1?}, auto \
+                 {auto_best:.1?}; the check alone {check:.1?}",
+                mesh.triangle_count(),
+                mesh.positions.len()
+            );
+            let _ = std::fs::remove_file(&path);
+        }
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -169,7 +169,10 @@ fn build(
 
 /// The mesh of the `n` triangles that `facet` gives, each wound the other way when
 /// `reverse`, with the normals `mode` asks for (none yet for `Smooth`), the warnings, and
-/// (for `Auto` only, else 0) six times the enclosed volume the winding gives.
+/// (for `Auto` only, else 0) six times the enclosed volume the winding gives. Inlined
+/// into its caller, as the loop was before it had two: measured 100 ms slower on a
+/// 2M-triangle file as a function of its own.
+#[inline(always)]
 fn corners(
     path: &Path,
     n: usize,
