@@ -480,7 +480,13 @@ fn stl_and_ply_render_with_mesh_and_normals() {
          property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
          -1 -1 0\n1 -1 0\n0 1 0\n3 0 1 2\n",
     );
-    for (mesh, normals) in [("t.stl", "file"), ("t.stl", "smooth"), ("t.ply", "faceted")] {
+    for (mesh, normals) in [
+        ("t.stl", "file"),
+        ("t.stl", "smooth"),
+        ("t.ply", "faceted"),
+        ("t.stl", "auto"),
+        ("t.ply", "auto"),
+    ] {
         let args = [
             "render",
             "--mesh",
@@ -502,6 +508,54 @@ fn stl_and_ply_render_with_mesh_and_normals() {
             "{}",
             describe(&args, &out)
         );
+    }
+}
+
+#[test]
+fn inward_normals_are_warned_once_with_their_share() {
+    // A closed tetrahedron wound outward, its four vertex normals pointing at its centre.
+    let d = TempDir::new("inward-normals");
+    d.write(
+        "t.ply",
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+         property float z\nproperty float nx\nproperty float ny\nproperty float nz\n\
+         element face 4\nproperty list uchar int vertex_indices\nend_header\n\
+         0 0 0 1 1 1\n1 0 0 -1 1 1\n0 1 0 1 -1 1\n0 0 1 1 1 -1\n\
+         3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+    );
+    for (normals, expect) in [
+        (
+            "auto",
+            vec!["t.ply: vertex normals point into the closed mesh; flipped"],
+        ),
+        ("file", vec![]),
+    ] {
+        let args = [
+            "render",
+            "--mesh",
+            "t.ply",
+            "--normals",
+            normals,
+            "--size",
+            "16x16",
+            "-o",
+            "o.png",
+        ];
+        let out = run_in(d.path(), &args);
+        assert_eq!(out.status.code(), Some(0), "{}", describe(&args, &out));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let lines: Vec<&str> = stderr.lines().collect();
+        assert_eq!(lines.len(), expect.len(), "{}", describe(&args, &out));
+        for (line, want) in lines.iter().zip(&expect) {
+            assert!(
+                line.starts_with("warning: ") && line.contains(want),
+                "{line}"
+            );
+            assert!(
+                line.ends_with("(4 times: 4 of 4 vertex normals (100.0%))"),
+                "{line}"
+            );
+        }
     }
 }
 
