@@ -12,7 +12,7 @@ use glam::{Vec2, Vec3};
 use crate::error::{Error, Result};
 
 mod obj;
-pub(crate) mod orient;
+mod orient;
 mod ply;
 mod ply_fast;
 mod polygon;

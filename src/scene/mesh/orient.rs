@@ -36,7 +36,7 @@ use crate::scene::skip::is_closed;
 use crate::scene::warnings::{LoadWarning, WarningKind, Warnings};
 
 /// Reverses every triangle's winding (its second and third corners swapped).
-pub(crate) fn reverse_winding(indices: &mut [u32]) {
+fn reverse_winding(indices: &mut [u32]) {
     for t in indices.chunks_exact_mut(3) {
         t.swap(1, 2);
     }
