@@ -18,6 +18,7 @@ mod framing;
 mod fuzz_loaders;
 mod legacy;
 mod loaders;
+mod normals;
 mod pipeline;
 mod points;
 mod quality;

@@ -71,7 +71,7 @@ impl ModelReport {
 /// Loads the model at `path` as a scene would (the same loaders, the same triangle budget)
 /// and reports what it holds. A file a scene could not load is the same error here.
 pub(crate) fn inspect(path: &Path) -> Result<ModelReport> {
-    let loaded = load_mesh_file(path, DEFAULT_MAX_TRIANGLES, MeshNormals::File)?;
+    let loaded = load_mesh_file(path, DEFAULT_MAX_TRIANGLES, MeshNormals::Auto)?;
     let mut report = ModelReport {
         parts: Vec::new(),
         materials: Vec::new(),
