@@ -295,6 +295,7 @@ impl Variant {
 
     /// Whether the program draws unlit points (UNLIT: the corrected set's point clouds
     /// without normals).
+    #[cfg(test)]
     pub(crate) fn unlit(&self) -> bool {
         matches!(self, Variant::Corrected(k) if k.unlit)
     }

@@ -191,7 +191,7 @@ fn test_every_shader_variant_compiles_and_links() {
                             && (shading != ShadingModel::Flat || v.flat_method() == Some(method))
                     })
                     .count();
-                let want = if set == ShaderSet::Tutorial { 12 } else { 26 };
+                let want = if set == ShaderSet::Tutorial { 12 } else { 28 };
                 assert_eq!(n, want, "{set:?} {shading:?} {method:?} {reflection:?}");
             }
         }
