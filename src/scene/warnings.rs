@@ -84,6 +84,13 @@ pub enum WarningKind {
     /// winding reversed, so that back-face culling keeps the outside; kept with
     /// `[import] normals = "file"`.
     InsideOutWinding,
+    /// ASCII STL keywords not in lower case (`ENDLOOP`, `FACET NORMAL`): STL keywords are
+    /// read in any letter case.
+    StlKeywordCase,
+    /// An ASCII STL `facet normal` without its three numbers: the winding's normal is used.
+    StlFacetNormalMissing,
+    /// An ASCII STL facet whose loop has more than 3 vertices: triangulated as a fan.
+    StlPolygonFacet,
 }
 
 impl WarningKind {
@@ -152,6 +159,11 @@ impl WarningKind {
                 "closed mesh wound inside out; every triangle's winding reversed (kept as \
                  given with [import] normals = \"file\")"
             }
+            WarningKind::StlKeywordCase => "STL keywords not in lower case; read in any case",
+            WarningKind::StlFacetNormalMissing => {
+                "facet normal without numbers; the winding's normal is used"
+            }
+            WarningKind::StlPolygonFacet => "facets of more than 3 vertices; triangulated as a fan",
         }
     }
 }

@@ -19,6 +19,7 @@ mod polygon;
 pub(crate) mod primitives;
 mod sniff;
 mod stl;
+mod stl_ascii;
 mod text;
 pub(crate) mod weld;
 

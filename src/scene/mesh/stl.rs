@@ -1,9 +1,10 @@
 //! STL files: binary ones decoded here in bulk from the byte slice (50-byte records at fixed
-//! offsets), ASCII ones through `stl_io`.
+//! offsets), ASCII ones by [`super::stl_ascii`] (leniently: any letter case, a missing
+//! facet normal, loops of more than 3 vertices).
 //!
 //! Which encoding a file is, is decided here from its content: a binary STL is exactly
 //! `84 + 50 n` bytes for the `n` its header states (many binary files start with `solid`
-//! too, which `stl_io`'s own probe would take for ASCII), an ASCII one starts with `solid`.
+//! too, which a probe of the first word would take for ASCII), an ASCII one starts with `solid`.
 //!
 //! STL has no shared vertices; how the corners become a mesh depends on the
 //! [`MeshNormals`] asked for, and every mode gives the picture the unshared corners gave:
@@ -18,12 +19,12 @@
 //!   one surface for smooth shading and the closed-mesh test.
 //! - `Faceted`: each triangle its own three corners with the winding's normal.
 
-use std::io::Cursor;
 use std::path::Path;
 
 use glam::{DVec3, Vec3};
 
 use super::obj::local_origin;
+use super::stl_ascii::Facet;
 use super::{Mesh, MeshFile, MeshNormals, file_error, over_budget, weld};
 use crate::error::Result;
 use crate::progress::Progress;
@@ -53,12 +54,9 @@ pub(crate) fn is_binary(bytes: &[u8]) -> bool {
 /// `endsolid` in the first kilobyte.
 pub(crate) fn is_ascii(bytes: &[u8]) -> bool {
     let head = &bytes[..bytes.len().min(1024)];
-    let text = String::from_utf8_lossy(head);
+    let text = String::from_utf8_lossy(head).to_ascii_lowercase();
     text.trim_start().starts_with("solid") && (text.contains("facet") || text.contains("endsolid"))
 }
-
-/// One triangle as the file has it: the facet normal, then the three corners.
-type Facet = ([f32; 3], [[f32; 3]; 3]);
 
 /// Loads the STL in `bytes` (read from `path`) as one part named after the file, with the
 /// `normals` asked for already applied (see the module documentation).
@@ -72,7 +70,7 @@ type Facet = ([f32; 3], [[f32; 3]; 3]);
 /// triangles, or more than `max_triangles`.
 pub(crate) fn load_stl(
     path: &Path,
-    mut bytes: Vec<u8>,
+    bytes: Vec<u8>,
     max_triangles: usize,
     normals: MeshNormals,
     progress: &Progress,
@@ -101,36 +99,11 @@ pub(crate) fn load_stl(
             "not an STL file (neither a binary STL of 84 + 50 n bytes nor text starting with `solid`)",
         ));
     }
-    // `stl_io` wants `solid ` (with a space) at the very start.
-    let start = bytes
-        .iter()
-        .position(|b| !b.is_ascii_whitespace())
-        .unwrap_or(0);
-    bytes.drain(..start);
-    if bytes.get(5) != Some(&b' ') {
-        bytes.insert(5, b' ');
-    }
-    let mut cursor = Cursor::new(bytes);
-    let reader = stl_io::create_stl_reader(&mut cursor)
-        .map_err(|e| file_error(path, format!("invalid STL: {e}")))?;
-    let mut triangles: Vec<Facet> = Vec::new();
-    for t in reader {
-        let t = t.map_err(|e| {
-            file_error(
-                path,
-                format!("invalid STL (triangle {}): {e}", triangles.len() + 1),
-            )
-        })?;
-        if triangles.len() == max_triangles {
-            return Err(over_budget(
-                path,
-                format_args!("more than {max_triangles} triangles"),
-                max_triangles,
-            ));
-        }
-        triangles.push((t.normal.0, t.vertices.map(|v| v.0)));
-    }
-    build(path, triangles.len(), |k| triangles[k], normals, progress)
+    let (triangles, ascii_warnings) = super::stl_ascii::parse(path, &bytes, max_triangles)?;
+    let mut file = build(path, triangles.len(), |k| triangles[k], normals, progress)?;
+    let later = std::mem::replace(&mut file.warnings, ascii_warnings);
+    file.warnings.extend(later);
+    Ok(file)
 }
 
 /// The part from the `n` triangles that `facet` gives. With `Auto`, a closed mesh wound
