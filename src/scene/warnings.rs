@@ -91,6 +91,15 @@ pub enum WarningKind {
     StlFacetNormalMissing,
     /// An ASCII STL facet whose loop has more than 3 vertices: triangulated as a fan.
     StlPolygonFacet,
+    /// A PLY header line that starts with no keyword (an exporter's name without
+    /// `comment`): read as a comment.
+    PlyHeaderLineWithoutKeyword,
+    /// ASCII PLY rows that stop before their element's trailing list properties (a
+    /// `vertex_indices` list declared on the vertices): the lists read as absent.
+    PlyRowsWithoutLists,
+    /// A binary PLY whose data ends before the counts its header declares: the complete
+    /// elements are read (faces only where every index is present).
+    PlyTruncated,
 }
 
 impl WarningKind {
@@ -164,6 +173,15 @@ impl WarningKind {
                 "facet normal without numbers; the winding's normal is used"
             }
             WarningKind::StlPolygonFacet => "facets of more than 3 vertices; triangulated as a fan",
+            WarningKind::PlyHeaderLineWithoutKeyword => {
+                "PLY header lines without a keyword; read as comments"
+            }
+            WarningKind::PlyRowsWithoutLists => {
+                "PLY rows without their trailing list properties; the lists read as absent"
+            }
+            WarningKind::PlyTruncated => {
+                "PLY data ends before the counts its header declares; the complete elements read"
+            }
         }
     }
 }

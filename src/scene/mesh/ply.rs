@@ -12,7 +12,7 @@ use std::path::Path;
 
 use glam::{DVec3, Vec2, Vec3};
 use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::{Header, Property, PropertyAccess};
+use ply_rs_bw::ply::{ElementDef, Encoding, Header, Property, PropertyAccess, PropertyType};
 
 use super::obj::local_origin;
 use super::{Mesh, MeshFile, file_error, over_budget, polygon};
@@ -133,16 +133,29 @@ pub(crate) struct PlyHeader {
     pub data_start: usize,
     /// Whether the magic line was not `ply` in lower case (`PLY`).
     pub odd_case: bool,
+    /// The header lines (numbered from 1) with no keyword, read as comments.
+    pub stray_lines: Vec<usize>,
 }
 
 /// Parses the PLY header at the start of `bytes` (a file's first bytes, or all of it).
 pub(crate) fn read_header(path: &Path, bytes: &[u8]) -> Result<PlyHeader> {
     let odd_case = bytes.len() >= 3 && &bytes[..3] != b"ply";
+    let (stray, added) = stray_lines(bytes);
     let patched;
-    let bytes = if odd_case && is_ply(bytes) {
-        // `ply-rs-bw` wants `ply`: read the header from a copy with the magic lowered.
+    let bytes = if (odd_case && is_ply(bytes)) || !stray.is_empty() {
+        // `ply-rs-bw` wants `ply`, and a keyword on every line: read the header from a copy
+        // with the magic lowered and each stray line made a comment.
         let end = bytes.len().min(HEADER_SEARCH);
-        patched = [b"ply", &bytes[3..end]].concat();
+        let mut copy = Vec::with_capacity(end + added);
+        copy.extend_from_slice(b"ply");
+        let mut at = 3;
+        for &(start, _) in &stray {
+            copy.extend_from_slice(&bytes[at..start]);
+            copy.extend_from_slice(b"comment ");
+            at = start;
+        }
+        copy.extend_from_slice(&bytes[at..end]);
+        patched = copy;
         &patched[..]
     } else {
         bytes
@@ -153,9 +166,44 @@ pub(crate) fn read_header(path: &Path, bytes: &[u8]) -> Result<PlyHeader> {
         .map_err(|e| file_error(path, format!("invalid PLY header: {e}")))?;
     Ok(PlyHeader {
         header,
-        data_start: bytes.len() - reader.len(),
+        data_start: bytes.len() - reader.len() - added,
         odd_case,
+        stray_lines: stray.iter().map(|&(_, line)| line).collect(),
     })
+}
+
+/// The header lines of `bytes` (before `end_header`) that start with no PLY keyword (an
+/// exporter's name without `comment`), as (offset, line number), and the bytes making
+/// each a comment adds.
+fn stray_lines(bytes: &[u8]) -> (Vec<(usize, usize)>, usize) {
+    const KEYWORDS: &[&[u8]] = &[
+        b"ply",
+        b"format",
+        b"comment",
+        b"obj_info",
+        b"element",
+        b"property",
+        b"end_header",
+    ];
+    let mut stray = Vec::new();
+    let mut at = 0;
+    let head = &bytes[..bytes.len().min(HEADER_SEARCH)];
+    for (k, line) in head.split(|&b| b == b'\n').enumerate() {
+        let start = at;
+        at += line.len() + 1;
+        let word = line
+            .split(|b| b.is_ascii_whitespace())
+            .next()
+            .unwrap_or_default();
+        if word == b"end_header" || at > head.len() {
+            break;
+        }
+        if k > 0 && !word.is_empty() && !KEYWORDS.iter().any(|w| w.eq_ignore_ascii_case(word)) {
+            stray.push((start, k + 1));
+        }
+    }
+    let added = stray.len() * b"comment ".len();
+    (stray, added)
 }
 
 /// How far into a file its PLY header is looked for before the data is read.
@@ -225,6 +273,14 @@ pub(super) fn header_warnings(path: &Path, header: &PlyHeader) -> Warnings {
     if header.odd_case {
         warnings.add(path, WarningKind::PlyMagicCase, Some(1), String::new);
     }
+    for &line in &header.stray_lines {
+        warnings.add(
+            path,
+            WarningKind::PlyHeaderLineWithoutKeyword,
+            Some(line),
+            String::new,
+        );
+    }
     for (name, def) in &header.header.elements {
         let used = matches!(name.as_str(), "vertex" | "face" | "tristrips");
         if !used {
@@ -254,10 +310,50 @@ pub(crate) fn load_generic(
     let mut vertices = Vec::new();
     let mut faces = Vec::new();
     let mut strips = Vec::new();
+    let mut warnings = warnings;
+    // Where a binary file's data ends early: each element's count read and declared.
+    let mut truncated: Option<Vec<String>> = None;
+    let mut faces_declared = 0;
     for (name, def) in &header.elements {
-        let elements = parser
-            .read_payload_for_element(&mut reader, def, header)
-            .map_err(|e| file_error(path, format!("invalid PLY {name} data: {e}")))?;
+        if matches!(name.as_str(), "face" | "tristrips") {
+            faces_declared += def.count;
+        }
+        if let Some(counts) = &mut truncated {
+            counts.push(format!("{name} 0 of {}", def.count));
+            continue;
+        }
+        let start = reader;
+        let elements = match parser.read_payload_for_element(&mut reader, def, header) {
+            Ok(elements) => elements,
+            Err(_) if header.encoding != Encoding::Ascii => {
+                // Binary data ends only by running out: keep the complete elements.
+                reader = start;
+                let mut one = def.clone();
+                one.count = 1;
+                let mut read = Vec::new();
+                while read.len() < def.count {
+                    match parser.read_payload_for_element(&mut reader, &one, header) {
+                        Ok(mut e) => read.append(&mut e),
+                        Err(_) => break,
+                    }
+                }
+                truncated = Some(vec![format!("{name} {} of {}", read.len(), def.count)]);
+                read
+            }
+            Err(e) => match without_trailing_lists(def) {
+                // ASCII rows that stop before their element's trailing lists.
+                Some((trimmed, lists)) => {
+                    reader = start;
+                    let elements = parser
+                        .read_payload_for_element(&mut reader, &trimmed, header)
+                        .map_err(|_| file_error(path, format!("invalid PLY {name} data: {e}")))?;
+                    let kind = WarningKind::PlyRowsWithoutLists;
+                    warnings.add(path, kind, None, || format!("{name} rows lack {lists}"));
+                    elements
+                }
+                None => return Err(file_error(path, format!("invalid PLY {name} data: {e}"))),
+            },
+        };
         match name.as_str() {
             "vertex" => vertices = elements,
             "face" => faces = elements,
@@ -265,7 +361,33 @@ pub(crate) fn load_generic(
             _ => {}
         }
     }
+    if let Some(counts) = truncated {
+        if faces_declared > 0 && faces.is_empty() && strips.is_empty() {
+            return Err(file_error(
+                path,
+                format!(
+                    "invalid PLY: the data ends early ({}), before any face",
+                    counts.join(", ")
+                ),
+            ));
+        }
+        let kind = WarningKind::PlyTruncated;
+        warnings.add(path, kind, None, || counts.join(", "));
+    }
     build(path, &vertices, faces, strips, max_triangles, warnings)
+}
+
+/// `def` without its trailing list properties, and their names, where it ends in lists
+/// after at least one scalar.
+fn without_trailing_lists(def: &ElementDef) -> Option<(ElementDef, String)> {
+    let mut trimmed = def.clone();
+    let mut names = Vec::new();
+    while let Some((_, p)) = trimmed.properties.last()
+        && matches!(p.data_type, PropertyType::List(..))
+    {
+        names.push(trimmed.properties.pop().map(|(n, _)| n).unwrap_or_default());
+    }
+    (!names.is_empty() && !trimmed.properties.is_empty()).then(|| (trimmed, names.join(", ")))
 }
 
 /// A vertex element decoded: positions relative to `origin`, and the attributes every
