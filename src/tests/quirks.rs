@@ -215,3 +215,250 @@ fn files_in_formats_not_read_are_refused_by_name() {
         .to_string();
     assert!(!e.contains("3DS"), "{e}");
 }
+
+/// Loads the scene of the one mesh `name` in `dir` plain and with `[import] strict`: the
+/// plain load warns `kind` once (one entry, whatever its count), the strict one is refused
+/// naming the file. Returns the plain load's warning.
+fn warned_and_refused_when_strict(
+    dir: &TempDir,
+    name: &str,
+    kind: WarningKind,
+) -> crate::scene::LoadWarning {
+    use crate::scene::Scene;
+    use crate::scene::load::LoadedScene;
+    let load = |extra: &str| {
+        let toml = format!(
+            "{extra}\n[[light]]\nambient = [1.0, 1.0, 1.0]\n[[object]]\nmesh = \"{name}\"\n"
+        );
+        Scene::from_toml_str(&toml, dir.path(), std::path::Path::new("<quirk scene>"))
+            .and_then(LoadedScene::load)
+    };
+    let loaded = load("").unwrap_or_else(|e| panic!("{name}: {e}"));
+    let w: Vec<_> = loaded
+        .warnings
+        .0
+        .iter()
+        .filter(|w| w.kind == kind)
+        .collect();
+    assert_eq!(w.len(), 1, "{name}: {kind:?} in {}", loaded.warnings);
+    let e = load("[import]\nstrict = true\n")
+        .err()
+        .unwrap_or_else(|| panic!("{name}: read under strict"))
+        .to_string();
+    assert!(e.contains(name) && e.contains("strict"), "{name}: {e}");
+    w[0].clone()
+}
+
+/// The triangles of the mesh file at `path` (read with the file's normals), each with its
+/// corners (the part's origin added back) and the normal of its first corner.
+fn triangles(path: &std::path::Path) -> Vec<([Vec3; 3], Vec3)> {
+    let file = load_mesh_file(path, 1000, MeshNormals::File).unwrap();
+    let m = &file.parts[0].mesh;
+    let o = file.parts[0].origin.as_vec3();
+    m.indices
+        .chunks(3)
+        .map(|t| {
+            let p = [0, 1, 2].map(|k| m.positions[t[k] as usize] + o);
+            (p, m.normals[t[0] as usize])
+        })
+        .collect()
+}
+
+fn area(t: &[Vec3; 3]) -> f32 {
+    0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length()
+}
+
+/// The unit square in z = 0 as two ASCII STL facets wound towards +Z, `normal` after each
+/// `facet normal`.
+fn square_stl(normal: &str) -> String {
+    let facet = |a: &str, b: &str, c: &str| {
+        format!(
+            "facet normal{normal}\nouter loop\nvertex {a}\nvertex {b}\nvertex {c}\nendloop\n\
+             endfacet\n"
+        )
+    };
+    format!(
+        "solid square\n{}{}endsolid square\n",
+        facet("0 0 0", "1 0 0", "1 1 0"),
+        facet("0 0 0", "1 1 0", "0 1 0")
+    )
+}
+
+#[test]
+fn ascii_stl_keywords_are_read_in_any_case() {
+    let dir = TempDir::new("stl-case");
+    // Upper case from the second facet on, as HalfDonut.stl has it.
+    let text = square_stl(" 0 0 1");
+    let (first, rest) = text.split_at(text.find("endfacet").unwrap() + 9);
+    let path = dir.write("upper.stl", format!("{first}{}", rest.to_uppercase()));
+    let tris = triangles(&path);
+    assert_eq!(tris.len(), 2);
+    let total: f32 = tris.iter().map(|(t, _)| area(t)).sum();
+    assert!((total - 1.0).abs() < 1e-6, "area {total}");
+    let w = warned_and_refused_when_strict(&dir, "upper.stl", WarningKind::StlKeywordCase);
+    assert_eq!(w.first_line, Some(9), "{w}");
+    assert!(w.detail == "FACET", "{w}");
+    // All lower case: nothing to say.
+    let path = dir.write("lower.stl", &text);
+    let file = load_mesh_file(&path, 1000, MeshNormals::File).unwrap();
+    assert!(file.warnings.is_empty(), "{}", file.warnings);
+}
+
+#[test]
+fn a_facet_normal_without_numbers_is_the_windings() {
+    let dir = TempDir::new("stl-normal");
+    // The first facet's normal is missing, the second's is given (and agrees).
+    let text = square_stl(" 0 0 1").replacen("facet normal 0 0 1", "facet normal", 1);
+    let path = dir.write("missing.stl", &text);
+    let tris = triangles(&path);
+    assert_eq!(tris.len(), 2);
+    for (t, n) in &tris {
+        assert!((*n - Vec3::Z).length() < 1e-6, "{t:?}: {n}");
+    }
+    let w = warned_and_refused_when_strict(&dir, "missing.stl", WarningKind::StlFacetNormalMissing);
+    assert_eq!((w.count, w.first_line), (1, Some(2)), "{w}");
+    // A normal of two numbers is no normal: an error naming the line.
+    let bad = square_stl(" 0 0 1").replacen("facet normal 0 0 1", "facet normal 0 0", 1);
+    let path = dir.write("two.stl", bad);
+    let e = load_mesh_file(&path, 1000, MeshNormals::File)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("two.stl") && e.contains("line 3"), "{e}");
+}
+
+#[test]
+fn an_stl_loop_of_more_than_3_vertices_is_a_fan() {
+    let dir = TempDir::new("stl-quad");
+    let quad = "solid q\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
+                vertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid q\n";
+    let path = dir.write("quad.stl", quad);
+    let tris = triangles(&path);
+    assert_eq!(tris.len(), 2);
+    let corners = |t: &[Vec3; 3]| t.map(|p| [p.x, p.y]);
+    assert_eq!(corners(&tris[0].0), [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]);
+    assert_eq!(corners(&tris[1].0), [[0.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
+    let w = warned_and_refused_when_strict(&dir, "quad.stl", WarningKind::StlPolygonFacet);
+    assert!(w.detail.contains("facet 1 has 4 vertices"), "{w}");
+    // Fewer than 3 vertices is an error, not a guess.
+    let path = dir.write("two.stl", quad.replace("vertex 1 1 0\nvertex 0 1 0\n", ""));
+    let e = load_mesh_file(&path, 1000, MeshNormals::File)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("a facet of 2 vertices"), "{e}");
+}
+
+/// The unit square in z = 0 as a PLY of 4 vertices and two triangles, header lines
+/// `extra` after the format line.
+fn square_ply(extra: &str) -> String {
+    format!(
+        "ply\nformat ascii 1.0\n{extra}element vertex 4\nproperty float x\nproperty float y\n\
+         property float z\nelement face 2\nproperty list uchar int vertex_indices\n\
+         end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n"
+    )
+}
+
+#[test]
+fn a_ply_header_line_without_a_keyword_is_a_comment() {
+    let dir = TempDir::new("ply-stray");
+    let path = dir.write(
+        "stray.ply",
+        square_ply("Created by Blender3D 247 - www.blender.org, source file: \n"),
+    );
+    let tris = triangles(&path);
+    assert_eq!(tris.len(), 2);
+    let total: f32 = tris.iter().map(|(t, _)| area(t)).sum();
+    assert!((total - 1.0).abs() < 1e-6, "area {total}");
+    let w =
+        warned_and_refused_when_strict(&dir, "stray.ply", WarningKind::PlyHeaderLineWithoutKeyword);
+    assert_eq!(w.first_line, Some(3), "{w}");
+    // With `comment`, or `obj_info`, nothing to say.
+    for extra in ["comment Created by Blender\n", "obj_info by Blender\n"] {
+        let path = dir.write("kept.ply", square_ply(extra));
+        let file = load_mesh_file(&path, 1000, MeshNormals::File).unwrap();
+        assert!(file.warnings.is_empty(), "{extra}: {}", file.warnings);
+    }
+}
+
+#[test]
+fn ply_rows_without_their_trailing_list_read_without_it() {
+    let dir = TempDir::new("ply-rows");
+    // Vertices that declare a face list they do not have (issue623.ply), and no faces.
+    let text = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+                property float z\nproperty list uchar uint vertex_indices\nend_header\n\
+                0 0 0\n1 0 0\n0 2 0\n";
+    let path = dir.write("rows.ply", text);
+    let file = load_mesh_file(&path, 1000, MeshNormals::File).unwrap();
+    let m = &file.parts[0].mesh;
+    assert!(m.is_points());
+    let o = file.parts[0].origin.as_vec3();
+    let got: Vec<Vec3> = m.positions.iter().map(|&p| p + o).collect();
+    assert_eq!(got, [Vec3::ZERO, Vec3::X, 2.0 * Vec3::Y]);
+    let w = warned_and_refused_when_strict(&dir, "rows.ply", WarningKind::PlyRowsWithoutLists);
+    assert!(w.detail.contains("vertex rows lack vertex_indices"), "{w}");
+    // Rows with a token missing that is not a trailing list: still an error.
+    let bad = text
+        .replace("0 2 0\n", "0 2\n")
+        .replace("property list uchar uint vertex_indices\n", "");
+    let path = dir.write("short.ply", bad);
+    let e = load_mesh_file(&path, 1000, MeshNormals::File)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("invalid PLY vertex data"), "{e}");
+}
+
+/// A binary little-endian PLY of `points` (x y z floats) and `faces` (uchar int lists).
+fn binary_ply(points: &[[f32; 3]], faces: &[[i32; 3]]) -> Vec<u8> {
+    let mut b = format!(
+        "ply\nformat binary_little_endian 1.0\nelement vertex {}\nproperty float x\n\
+         property float y\nproperty float z\nelement face {}\n\
+         property list uchar int vertex_indices\nend_header\n",
+        points.len(),
+        faces.len()
+    )
+    .into_bytes();
+    points
+        .iter()
+        .flatten()
+        .for_each(|c| b.extend(c.to_le_bytes()));
+    for f in faces {
+        b.push(3);
+        f.iter().for_each(|i| b.extend(i.to_le_bytes()));
+    }
+    b
+}
+
+#[test]
+fn a_truncated_binary_ply_reads_its_complete_elements() {
+    let dir = TempDir::new("ply-cut");
+    let square = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ];
+    let whole = binary_ply(&square, &[[0, 1, 2], [0, 2, 3]]);
+    // In the second face (13 bytes each): the first face read.
+    let path = dir.write("face.ply", &whole[..whole.len() - 5]);
+    let tris = triangles(&path);
+    assert_eq!(tris.len(), 1);
+    assert_eq!(tris[0].0, [0, 1, 2].map(|k| Vec3::from(square[k])));
+    let w = warned_and_refused_when_strict(&dir, "face.ply", WarningKind::PlyTruncated);
+    assert_eq!(w.detail, "face 1 of 2", "{w}");
+    // A point cloud cut in its fourth vertex (as pond.0.ply): three points.
+    let cloud = binary_ply(&square, &[]);
+    let path = dir.write("cloud.ply", &cloud[..cloud.len() - 4]);
+    let file = load_mesh_file(&path, 1000, MeshNormals::File).unwrap();
+    assert!(file.parts[0].mesh.is_points());
+    assert_eq!(file.parts[0].mesh.positions.len(), 3);
+    let w = warned_and_refused_when_strict(&dir, "cloud.ply", WarningKind::PlyTruncated);
+    assert_eq!(w.detail, "vertex 3 of 4", "{w}");
+    // Cut in the vertices of a file that has faces: no face to draw, an error.
+    let path = dir.write("vertices.ply", &whole[..whole.len() - 30]);
+    let e = load_mesh_file(&path, 1000, MeshNormals::File)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("the data ends early (vertex 3 of 4, face 0 of 2), before any face"),
+        "{e}"
+    );
+}

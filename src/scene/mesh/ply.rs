@@ -186,6 +186,9 @@ fn stray_lines(bytes: &[u8]) -> (Vec<(usize, usize)>, usize) {
         b"end_header",
     ];
     let mut stray = Vec::new();
+    if !is_ply(bytes) {
+        return (stray, 0);
+    }
     let mut at = 0;
     let head = &bytes[..bytes.len().min(HEADER_SEARCH)];
     for (k, line) in head.split(|&b| b == b'\n').enumerate() {
@@ -319,7 +322,9 @@ pub(crate) fn load_generic(
             faces_declared += def.count;
         }
         if let Some(counts) = &mut truncated {
-            counts.push(format!("{name} 0 of {}", def.count));
+            if def.count > 0 {
+                counts.push(format!("{name} 0 of {}", def.count));
+            }
             continue;
         }
         let start = reader;
