@@ -144,8 +144,7 @@ pub(super) fn parse(
         }
         _ => return Err(r.error(format_args!("expected `solid`"))),
     }
-    loop {
-        let Some(t) = r.t.next() else { break };
+    while let Some(t) = r.t.next() {
         if r.is(t, "endsolid") {
             r.t.skip_line();
             // Another solid may follow.
