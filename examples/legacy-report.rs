@@ -1,10 +1,11 @@
-//! Writes LEGACY.md and its images (docs/legacy/): how the tutorial and corrected shader
-//! sets differ from the fixed-function pipeline, the fixed-function set's parity with it,
-//! and their frame times. From anywhere in the repository:
+//! Updates the committed LEGACY.md, its images (docs/legacy/) and its frame times
+//! (benchmarks/legacy-frame-time.md): how the tutorial and corrected shader sets differ from
+//! the fixed-function pipeline, the fixed-function set's parity with it, and their frame
+//! times. From anywhere in the repository:
 //!
 //!     cargo run --release --example legacy-report
 //!
-//! It is `blinn-phong legacy-report` with the repository's paths; `BLINN_PHONG_DEVICE`
+//! It is `blinn-phong legacy-report --out REPOSITORY --scenes REPOSITORY/assets/scenes`; `BLINN_PHONG_DEVICE`
 //! selects the device, as for the binary.
 
 use std::ffi::OsString;
@@ -15,8 +16,8 @@ fn main() -> ExitCode {
     let args = [
         OsString::from("blinn-phong"),
         "legacy-report".into(),
-        "--output".into(),
-        root.join("LEGACY.md").into(),
+        "--out".into(),
+        root.into(),
         "--scenes".into(),
         root.join("assets/scenes").into(),
     ];

@@ -3,16 +3,55 @@
 # frontier assets/frontier.toml that `render --max-rmse` builds in: the issue's targets,
 # end-to-end wall time of `render` of the default scene (process start to PNG written),
 # the six combinations on the bunny, the time-against-error sweep, every skip before and
-# after, scaling, and turntable throughput. About five minutes on 2 cores.
-# Usage: scripts/benchmarks.sh [RUNS]
+# after, scaling, and turntable throughput. Each stage says how long it took, and
+# BENCHMARKS.md the whole run's time; measured: MEASURED_TOTAL.
+#
+#   scripts/benchmarks.sh [--out DIR] [RUNS]
+#
+# DIR is laid out as the repository (DIR/BENCHMARKS.md, DIR/benchmarks/,
+# DIR/assets/frontier.toml), relative to the caller's directory; without --out, a new
+# temporary folder, printed. `--out .` at the repository's root updates the committed
+# reports. RUNS: end-to-end runs of `render` (default 15).
+# BLINN_PHONG: the binary to use (default: the release build, built first).
 set -euo pipefail
+caller=$PWD
 cd "$(dirname "$0")/.."
-runs=${1:-15}
-out=benchmarks
-cargo build --release --quiet
-bin=target/release/blinn-phong
+root=""
+runs=15
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --out) root=${2:?--out needs a folder}; shift 2 ;;
+        --out=*) root=${1#--out=}; shift ;;
+        [0-9]*) runs=$1; shift ;;
+        *) echo "usage: scripts/benchmarks.sh [--out DIR] [RUNS]" >&2; exit 1 ;;
+    esac
+done
+if [ -z "$root" ]; then
+    root=$(mktemp -d "${TMPDIR:-/tmp}/blinn-phong-benchmarks.XXXXXX")
+    echo "benchmarks: writing into $root (--out DIR to choose; --out . updates the repository's)" >&2
+fi
+[[ $root == /* ]] || root=$caller/$root
+out=$root/benchmarks
+mkdir -p "$out" "$root/assets"
+if [ -n "${BLINN_PHONG:-}" ]; then
+    bin=$BLINN_PHONG
+    [[ $bin == /* || $bin != */* ]] || bin=$caller/$bin
+else
+    cargo build --release --quiet
+    bin=$PWD/target/release/blinn-phong
+fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+started=$(date +%s)
+# stage NAME COMMAND...: runs the command (its stdout discarded), then says how long it took.
+stage() {
+    local name=$1 t0
+    shift
+    echo "benchmarks: $name" >&2
+    t0=$(date +%s)
+    "$@" >/dev/null
+    echo "benchmarks: $name took $(( $(date +%s) - t0 )) s" >&2
+}
 load_start=$(cut -d' ' -f1-3 /proc/loadavg)
 
 "$bin" render -o "$tmp/warm.png" # warm the page cache and the shader disk cache
@@ -31,29 +70,26 @@ renderer=$("$bin" info | sed -n 's/^  GL_RENDERER: //p')
 version=$("$bin" info | sed -n 's/^  GL_VERSION: //p')
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')
 frames=$("$bin" bench --suite six --size 1024x768 --frames 60 --warmup 10)
-echo "benchmarks: targets" >&2
-"$bin" bench --suite targets --out "$out" >/dev/null
-echo "benchmarks: sweep (about two minutes)" >&2
-"$bin" bench --suite sweep --out "$out" --frontier assets/frontier.toml >/dev/null
-echo "benchmarks: quality picker on unseen scenes (about twenty minutes)" >&2
-"$bin" bench --suite quality --out "$out" >/dev/null
-echo "benchmarks: skips" >&2
-"$bin" bench --suite skips --out "$out" >/dev/null
-echo "benchmarks: scaling" >&2
-"$bin" bench --suite scaling --out "$out" >/dev/null
-echo "benchmarks: turntable" >&2
-"$bin" bench --suite turntable --out "$out" >/dev/null
+stage targets "$bin" bench --suite targets --out "$out"
+stage sweep "$bin" bench --suite sweep --out "$out" --frontier "$root/assets/frontier.toml"
+stage "quality picker on unseen scenes" "$bin" bench --suite quality --out "$out"
+stage skips "$bin" bench --suite skips --out "$out"
+stage scaling "$bin" bench --suite scaling --out "$out"
+stage turntable "$bin" bench --suite turntable --out "$out"
 echo "benchmarks: cold start" >&2
 cold=$(scripts/cold-start.sh "$runs")
 load_end=$(cut -d' ' -f1-3 /proc/loadavg)
+took=$(( $(date +%s) - started ))
+took="$(( took / 60 )) min $(( took % 60 )) s"
 
 ms() { awk -v us="$1" 'BEGIN { printf "%.1f", us / 1000 }'; }
 verdict=$(awk -v us="$median_us" 'BEGIN { print (us < 300000 ? "met" : "missed") }')
-cat > BENCHMARKS.md <<MD
+cat > "$root/BENCHMARKS.md" <<MD
 # Benchmarks
 
-Produced by \`scripts/benchmarks.sh\` on $(date -u +%Y-%m-%d). Timings are wall clock;
-compare numbers only within one run of the script. Tables and charts: \`${out}/\`.
+Produced by \`scripts/benchmarks.sh --out .\` on $(date -u +%Y-%m-%d), in ${took} (the
+release build already built). Timings are wall clock; compare numbers only within one run
+of the script. Tables and charts: \`benchmarks/\`.
 
 - Machine: ${cpu}, $(nproc) threads visible, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo)
 - Driver: ${renderer}, ${version} (LP_NUM_THREADS=${LP_NUM_THREADS:-default}: llvmpipe rasterizes on $(nproc) threads)
@@ -113,7 +149,7 @@ ${cold}
 \`scripts/peers.sh\` (installs f3d, Xvfb and pyrender where missing; minutes) is run apart
 from this script; its last output is kept in \`benchmarks/peers.md\`:
 
-$(cat "$out/peers.md" 2>/dev/null || echo "(not measured yet: run scripts/peers.sh > benchmarks/peers.md)")
+$(cat benchmarks/peers.md 2>/dev/null || echo "(not measured yet: run scripts/peers.sh > benchmarks/peers.md)")
 
 ## How the throughput targets were worked
 
@@ -121,4 +157,4 @@ $(cat "$out/peers.md" 2>/dev/null || echo "(not measured yet: run scripts/peers.
 before and after, the fixed-function floor, the GIF profile, the cold start's phases and
 causes.
 MD
-echo "wrote BENCHMARKS.md, ${out}/ and assets/frontier.toml"
+echo "wrote $root/BENCHMARKS.md, $out/ and $root/assets/frontier.toml in ${took}"

@@ -2,16 +2,42 @@
 # Regenerates the pictures the README shows, with the project's own commands: the six
 # combinations of shading and reflection model on the default scene, one PNG each (the
 # README lays them out in a labelled table), and the same six tiled by `grid`.
+#
+#   scripts/pictures.sh [--out DIR]
+#
+# DIR is laid out as the repository (DIR/docs/*.png), relative to the caller's directory;
+# without --out, a new temporary folder, printed. `--out .` at the repository's root updates
+# the committed pictures; the same binary writes the same bytes (tests/installed.rs).
+# BLINN_PHONG: the binary to use (default: the release build, built first).
 set -euo pipefail
+caller=$PWD
 cd "$(dirname "$0")/.."
-cargo build --release --quiet
-bin=target/release/blinn-phong
+out=""
+case "${1:-}" in
+    --out) out=${2:?--out needs a folder} ;;
+    --out=*) out=${1#--out=} ;;
+    "") ;;
+    *) echo "usage: scripts/pictures.sh [--out DIR]" >&2; exit 1 ;;
+esac
+if [ -z "$out" ]; then
+    out=$(mktemp -d "${TMPDIR:-/tmp}/blinn-phong-pictures.XXXXXX")
+    echo "pictures: writing into $out (--out DIR to choose; --out . updates the repository's)" >&2
+fi
+[[ $out == /* ]] || out=$caller/$out
+if [ -n "${BLINN_PHONG:-}" ]; then
+    bin=$BLINN_PHONG
+    [[ $bin == /* || $bin != */* ]] || bin=$caller/$bin
+else
+    cargo build --release --quiet
+    bin=$PWD/target/release/blinn-phong
+fi
+mkdir -p "$out/docs"
 for reflection in phong blinn-phong; do
     for shading in flat gouraud phong; do
         "$bin" render --size 320x240 --shading "$shading" --reflection "$reflection" \
-            -o "docs/$shading-$reflection.png"
+            -o "$out/docs/$shading-$reflection.png"
     done
 done
-"$bin" grid --size 320x240 -o docs/six-combinations.png
+"$bin" grid --size 320x240 -o "$out/docs/six-combinations.png"
 
-echo "wrote docs/*.png docs/*.gif"
+echo "wrote $out/docs/*.png"

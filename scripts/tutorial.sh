@@ -5,12 +5,39 @@
 # corrected sets, and the driver's output on the tutorial's printed shaders. The outputs
 # are spliced into TUTORIAL.md between its `<!-- BEGIN name -->` / `<!-- END name -->`
 # markers.
+#
+#   scripts/tutorial.sh [--out DIR]
+#
+# DIR is laid out as the repository (DIR/docs/tutorial/, DIR/TUTORIAL.md: the repository's
+# TUTORIAL.md, spliced), relative to the caller's directory; without --out, a new temporary
+# folder, printed. `--out .` at the repository's root updates the committed files; the same
+# binary writes the same bytes (tests/installed.rs).
+# BLINN_PHONG: the binary to use (default: the release build, built first).
 set -euo pipefail
+caller=$PWD
 cd "$(dirname "$0")/.."
-cargo build --release --quiet
-bin=target/release/blinn-phong
-out=docs/tutorial
+root=""
+case "${1:-}" in
+    --out) root=${2:?--out needs a folder} ;;
+    --out=*) root=${1#--out=} ;;
+    "") ;;
+    *) echo "usage: scripts/tutorial.sh [--out DIR]" >&2; exit 1 ;;
+esac
+if [ -z "$root" ]; then
+    root=$(mktemp -d "${TMPDIR:-/tmp}/blinn-phong-tutorial.XXXXXX")
+    echo "tutorial: writing into $root (--out DIR to choose; --out . updates the repository's)" >&2
+fi
+[[ $root == /* ]] || root=$caller/$root
+if [ -n "${BLINN_PHONG:-}" ]; then
+    bin=$BLINN_PHONG
+    [[ $bin == /* || $bin != */* ]] || bin=$caller/$bin
+else
+    cargo build --release --quiet
+    bin=$PWD/target/release/blinn-phong
+fi
+out=$root/docs/tutorial
 mkdir -p "$out"
+[ "$(realpath "$root")" = "$(realpath .)" ] || cp TUTORIAL.md "$root/TUTORIAL.md"
 
 for scene in assets/scenes/tutorial/[0-9]*.toml; do
     "$bin" render "$scene" -o "$out/$(basename "$scene" .toml).png"
@@ -33,10 +60,10 @@ done
 
 "$bin" tutorial verbatim >"$out/verbatim.txt"
 
-python3 - "$out" <<'PY'
+python3 - "$out" "$root/TUTORIAL.md" <<'PY'
 import pathlib, re, sys
 out = pathlib.Path(sys.argv[1])
-doc = pathlib.Path("TUTORIAL.md")
+doc = pathlib.Path(sys.argv[2])
 text = doc.read_text()
 for name, fence in [("verbatim", "text"), ("flicker", None), ("large-triangle-compare", "text")]:
     ext = "md" if fence is None else "txt"
@@ -49,4 +76,4 @@ for name, fence in [("verbatim", "text"), ("flicker", None), ("large-triangle-co
     text = pattern.sub(lambda m: m.group(1) + body + "\n" + m.group(2), text)
 doc.write_text(text)
 PY
-echo "wrote $out/ and TUTORIAL.md"
+echo "wrote $out/ and $root/TUTORIAL.md"

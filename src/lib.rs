@@ -46,6 +46,7 @@
 #![deny(unsafe_code)]
 
 mod backend;
+mod bundled;
 mod cli;
 mod error;
 mod files;

@@ -5,7 +5,9 @@
 //! A loader makes one [`Progress`] per file with the total it will count to (bytes read or
 //! parsed) and calls [`Progress::set`] as it goes; `set` takes `&self` and is cheap (an
 //! atomic store and, at most once a frame, a redraw), so the threads of a parallel parse
-//! can share one. The bar disappears when the value is dropped.
+//! can share one. The bar disappears when the value is dropped. A command that works through
+//! a list of steps (scenes, combinations, frames) makes one with [`Progress::steps`] and
+//! calls [`Progress::step`] after each.
 
 use std::io::IsTerminal;
 use std::sync::OnceLock;
@@ -17,10 +19,19 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 /// How long work runs before its bar appears.
 const DELAY: Duration = Duration::from_secs(1);
 
+/// What a [`Progress`] counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Unit {
+    Bytes,
+    Steps,
+}
+
 /// The progress of one long piece of work (see the module documentation).
 pub(crate) struct Progress {
     label: String,
     total: u64,
+    /// What is counted: bytes of a file, or steps of a command.
+    unit: Unit,
     start: Instant,
     done: AtomicU64,
     /// Whether a bar may be drawn at all (stderr is a terminal).
@@ -35,12 +46,26 @@ impl Progress {
         Progress {
             label: label.into(),
             total,
+            unit: Unit::Bytes,
             start: Instant::now(),
             done: AtomicU64::new(0),
             enabled: std::io::stderr().is_terminal(),
             bar: OnceLock::new(),
             finished: AtomicBool::new(false),
         }
+    }
+
+    /// Progress over `total` steps of a command (`label` says what: "accuracy: GL against
+    /// the reference"); [`Progress::step`] counts one.
+    pub(crate) fn steps(label: impl Into<String>, total: u64) -> Self {
+        let mut p = Self::bytes(label, total);
+        p.unit = Unit::Steps;
+        p
+    }
+
+    /// Records one more step done.
+    pub(crate) fn step(&self) {
+        self.add(1);
     }
 
     /// Progress that never draws (tests, and callers that report in their own way).
@@ -85,13 +110,21 @@ impl Progress {
     fn make_bar(&self) -> ProgressBar {
         let bar =
             ProgressBar::with_draw_target(Some(self.total), ProgressDrawTarget::stderr_with_hz(10));
-        let style = ProgressStyle::with_template(
-            "{msg} [{bar:30}] {bytes}/{total_bytes} ({bytes_per_sec}, {eta} left)",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
+        let (template, message) = match self.unit {
+            Unit::Bytes => (
+                "{msg} [{bar:30}] {bytes}/{total_bytes} ({bytes_per_sec}, {eta} left)",
+                format!("loading {}", self.label),
+            ),
+            Unit::Steps => (
+                "{msg} [{bar:30}] {pos}/{len} ({elapsed} so far, {eta} left)",
+                self.label.clone(),
+            ),
+        };
+        let style = ProgressStyle::with_template(template)
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> ");
         bar.set_style(style);
-        bar.set_message(format!("loading {}", self.label));
+        bar.set_message(message);
         bar
     }
 }
@@ -117,6 +150,21 @@ mod tests {
         p.set(3); // an older value from another worker does not move it back
         assert_eq!(p.done(), 15);
         assert!(!p.shown());
+    }
+
+    #[test]
+    fn steps_count_one_at_a_time_and_draw_after_the_delay() {
+        let mut p = Progress::steps("accuracy", 3);
+        p.enabled = true;
+        p.step();
+        assert_eq!(p.done(), 1);
+        assert!(!p.shown(), "a bar appeared before a second had passed");
+        p.start -= DELAY;
+        p.step();
+        assert_eq!(p.done(), 2);
+        assert!(p.shown(), "no bar after the delay on a terminal");
+        assert_eq!(p.bar.get().and_then(ProgressBar::length), Some(3));
+        assert_eq!(p.bar.get().map(ProgressBar::position), Some(2));
     }
 
     #[test]

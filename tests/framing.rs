@@ -219,3 +219,46 @@ fn info_model_prints_what_was_read_without_rendering() {
     }
     assert_eq!(d.listing(), ["m.mtl", "m.obj"], "info wrote a file");
 }
+
+#[test]
+fn framing_reads_a_coloured_background_from_the_corners() {
+    // The same fitted block on a blue background: framed without --background, as on black;
+    // with the old default (black) every pixel would count as covered.
+    let d = TempDir::new("framing-background");
+    d.write("block.obj", L_BLOCK);
+    d.write(
+        "scene.toml",
+        SCENE.replace(
+            "height = 48\n",
+            "height = 48\nbackground = [0.25, 0.5, 0.75]\n",
+        ),
+    );
+    let args = [
+        "render",
+        "scene.toml",
+        "--mesh",
+        "block.obj",
+        "-o",
+        "blue.png",
+    ];
+    ok(&args, &run_in(d.path(), &args));
+    let args = ["framing", "blue.png"];
+    let out = run_in(d.path(), &args);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success() && stdout.contains(": framed"),
+        "{stdout}{stderr}"
+    );
+    // 0.25, 0.5, 0.75 as the framebuffer stores them: round(255 x).
+    assert!(
+        stderr.contains("background 64,128,191, read from the image's corners"),
+        "{stderr}"
+    );
+    // Given black, the blue counts as the model: 100% covered, on the border.
+    let args = ["framing", "blue.png", "--background", "0,0,0"];
+    let out = run_in(d.path(), &args);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("coverage 100.0%"), "{stdout}");
+}

@@ -24,7 +24,7 @@ pub(crate) struct BenchArgs {
     /// scene file or an override is given, else `sweep`.
     #[arg(long, value_enum)]
     suite: Option<Suite>,
-    /// A small sweep (a few seconds) for CI.
+    /// A small sweep for CI (under a second).
     #[arg(long)]
     quick: bool,
     /// Directory for the CSV, Markdown and PNG files (default: a new folder in the

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::lab::framing::{Framing, contact_sheet};
+use crate::lab::framing::{Framing, contact_sheet, corner_background};
 use crate::{Result, output};
 
 use super::values;
@@ -15,9 +15,11 @@ pub(crate) struct FramingArgs {
     /// The PNG files to measure.
     #[arg(required = true)]
     images: Vec<PathBuf>,
-    /// The background colour R,G,B (0-255): the pixels of that colour are uncovered.
-    #[arg(long, value_name = "R,G,B", value_parser = values::rgb, default_value = "0,0,0")]
-    background: [u8; 3],
+    /// The background colour R,G,B (0-255): the pixels of that colour are uncovered
+    /// (default: read from each image's corners, the colour of at least three of the four;
+    /// an image whose corners do not agree needs this flag).
+    #[arg(long, value_name = "R,G,B", value_parser = values::rgb)]
+    background: Option<[u8; 3]>,
     /// Also write the images tiled in one PNG (a contact sheet), in the order given.
     #[arg(long, value_name = "OUT.png")]
     sheet: Option<PathBuf>,
@@ -32,9 +34,36 @@ pub(crate) fn run(args: &FramingArgs) -> Result<bool> {
     let mut images = Vec::new();
     for path in &args.images {
         let image = crate::scene::mesh::load_texture(path)?;
-        let f = Framing::of(&image, args.background);
-        all &= f.is_framed();
-        println!("{}: {}", path.display(), f.describe());
+        let background = match args.background {
+            Some(b) => Some(b),
+            None => {
+                let b = corner_background(&image);
+                // Black was the default before the corners were read: say when they differ.
+                if let Some(c @ [r, g, b]) = b
+                    && c != [0, 0, 0]
+                {
+                    eprintln!(
+                        "framing: {}: background {r},{g},{b}, read from the image's corners",
+                        path.display()
+                    );
+                }
+                b
+            }
+        };
+        match background {
+            Some(background) => {
+                let f = Framing::of(&image, background);
+                all &= f.is_framed();
+                println!("{}: {}", path.display(), f.describe());
+            }
+            None => {
+                all = false;
+                println!(
+                    "{}: background unknown (no three corners have one colour): give --background R,G,B",
+                    path.display()
+                );
+            }
+        }
         if args.sheet.is_some() {
             images.push(image);
         }

@@ -14,9 +14,10 @@ use crate::{Error, Result};
 
 #[derive(Args)]
 pub(crate) struct StressArgs {
-    /// Where to write the report.
-    #[arg(short, long, default_value = "STABILITY.md")]
-    output: PathBuf,
+    /// Where to write the report (default: STABILITY.md in a new folder of the temporary
+    /// directory, printed; `-o STABILITY.md` in the repository updates the committed one).
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<PathBuf>,
     /// Print this case's samples instead of writing the report (repeatable).
     #[arg(long = "case", value_name = "NAME")]
     cases: Vec<String>,
@@ -43,13 +44,23 @@ pub(crate) fn run(args: &StressArgs, device: &DeviceSelector) -> Result<bool> {
     if !args.cases.is_empty() {
         return cases(backends.gl()?, &args.cases, args.dump.as_deref());
     }
-    let report = stress::write_stability(&mut backends, &args.output)?;
+    let output = match &args.output {
+        Some(p) => p.clone(),
+        None => {
+            let dir =
+                std::env::temp_dir().join(format!("blinn-phong-stress-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+            eprintln!("stress: writing into {} (-o FILE to choose)", dir.display());
+            dir.join("STABILITY.md")
+        }
+    };
+    let report = stress::write_stability(&mut backends, &output)?;
     for f in &report.failures {
         eprintln!("blinn-phong stress: FAIL {f}");
     }
     println!(
         "wrote {} ({} failures)",
-        args.output.display(),
+        output.display(),
         report.failures.len()
     );
     Ok(report.failures.is_empty())
@@ -97,8 +108,10 @@ fn random_scenes(n: usize, device: &DeviceSelector) -> Result<bool> {
     let mut failed = 0;
     let mut worst = 0;
     let (mut tie_scenes, mut most_ties) = (0, 0);
+    let progress = crate::progress::Progress::steps("stress: random scenes", n as u64);
     for p in stress::random_params(0xC0FFEE, n) {
         let s = stress::check_random(&mut renderer, &p)?;
+        progress.step();
         worst = worst.max(s.metrics.max_abs_lsb);
         tie_scenes += usize::from(s.silhouette_ties > 0);
         most_ties = most_ties.max(s.silhouette_ties);

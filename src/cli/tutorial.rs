@@ -1,15 +1,17 @@
 //! `blinn-phong tutorial verbatim`: the tutorial's shaders as printed, compiled on the
 //! driver, corrected one error at a time until they link.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
 
 use crate::backend::opengl::Renderer;
+use crate::bundled::Bundled;
 use crate::gl::{DeviceSelector, HeadlessContext};
 use crate::lab::flicker;
 use crate::pipeline::tutorial::verbatim::{self, CORRECTIONS};
+use crate::progress::Progress;
 use crate::scene::Scene;
 use crate::scene::lighting::ShadingModel;
 use crate::scene::load::LoadedScene;
@@ -35,7 +37,7 @@ enum TutorialCommand {
 #[derive(Args)]
 struct FlickerArgs {
     /// The scenes (default: assets/scenes/tutorial/flicker-coarse.toml and
-    /// flicker-fine.toml).
+    /// flicker-fine.toml, built into the binary).
     scenes: Vec<PathBuf>,
     /// Frames per turn.
     #[arg(long, default_value_t = 36)]
@@ -49,7 +51,7 @@ pub(crate) fn run(args: &TutorialArgs, device: &DeviceSelector) -> Result<ExitCo
     }
 }
 
-/// The flicker scenes of `assets/scenes/tutorial/`.
+/// The flicker scenes of `assets/scenes/tutorial/` (bundled: [`crate::bundled`]).
 pub(crate) const FLICKER_SCENES: [&str; 2] = [
     "assets/scenes/tutorial/flicker-coarse.toml",
     "assets/scenes/tutorial/flicker-fine.toml",
@@ -59,26 +61,38 @@ fn run_flicker(args: &FlickerArgs, device: &DeviceSelector) -> Result<()> {
     if args.frames == 0 {
         return Err(Error::invalid("--frames", "must be at least 1"));
     }
-    let scenes: Vec<PathBuf> = if args.scenes.is_empty() {
-        FLICKER_SCENES.iter().map(PathBuf::from).collect()
+    // (label, file): the bundled scenes are named by their repository paths.
+    let bundled;
+    let scenes: Vec<(String, PathBuf)> = if args.scenes.is_empty() {
+        bundled = Bundled::extract()?;
+        FLICKER_SCENES
+            .iter()
+            .map(|p| ((*p).to_owned(), bundled.path(p)))
+            .collect()
     } else {
-        args.scenes.clone()
+        args.scenes
+            .iter()
+            .map(|p| (p.display().to_string(), p.clone()))
+            .collect()
     };
     let mut renderer = Renderer::new(device)?;
     let mut rows = Vec::new();
-    for path in &scenes {
+    let progress = Progress::steps("tutorial flicker", 2 * scenes.len() as u64);
+    for (label, path) in &scenes {
         let scene = Scene::load(path)?;
         for shading in [ShadingModel::Gouraud, ShadingModel::Phong] {
             let mut s = scene.clone();
             s.render.shading = shading;
-            let loaded = LoadedScene::load(s).map_err(|e| e.in_file(path))?;
+            let loaded = LoadedScene::load(s).map_err(|e| e.in_file(Path::new(label)))?;
             rows.push(flicker::Row {
-                scene: path.display().to_string(),
+                scene: label.clone(),
                 shading,
                 peaks: flicker::peaks(&mut renderer, &loaded, args.frames)?,
             });
+            progress.step();
         }
     }
+    drop(progress);
     print!("{}", flicker::table(&rows));
     Ok(())
 }

@@ -49,12 +49,14 @@ fn light_toml(directional: bool) -> &'static str {
     }
 }
 
-/// A scene of the GL-vs-reference matrix, `size` pixels square.
+/// A scene of the GL-vs-reference matrix, `size` pixels square; its mesh paths resolve
+/// against `root` (the bundled files' folder, [`crate::bundled`]).
 pub(crate) fn matrix_scene(
     object: &str,
     directional: bool,
     textured: bool,
     size: u32,
+    root: &Path,
 ) -> Result<Scene> {
     let texture = if textured {
         ""
@@ -66,11 +68,7 @@ pub(crate) fn matrix_scene(
          [camera]\neye = [0.0, 0.4, 3.2]\n{}\n[[object]]\n{object}{texture}\n",
         light_toml(directional)
     );
-    Scene::from_toml_str(
-        &text,
-        Path::new(env!("CARGO_MANIFEST_DIR")),
-        Path::new("accuracy matrix"),
-    )
+    Scene::from_toml_str(&text, root, Path::new("accuracy matrix"))
 }
 
 /// A lit sphere of `segments` x `segments / 2` for the tessellation sweep, with a sharp
@@ -85,11 +83,7 @@ pub(crate) fn sphere_scene(segments: u32, shading: ShadingModel, size: u32) -> R
          [object.material]\ndiffuse = [0.7, 0.5, 0.4]\nspecular = [1.0, 1.0, 1.0]\nshininess = 128.0\n",
         (segments / 2).max(2)
     );
-    Scene::from_toml_str(
-        &text,
-        Path::new(env!("CARGO_MANIFEST_DIR")),
-        Path::new("tessellation sweep"),
-    )
+    Scene::from_toml_str(&text, Path::new("."), Path::new("tessellation sweep"))
 }
 
 /// One row of the GL-vs-reference table.
@@ -111,15 +105,25 @@ pub(crate) struct MatrixRow {
     pub metrics: Metrics,
 }
 
-/// GL against the reference for every combination, on the three models.
-pub(crate) fn gl_vs_reference(backends: &mut Backends, size: u32) -> Result<Vec<MatrixRow>> {
+/// The comparisons [`gl_vs_reference`] makes (its `progress` steps).
+pub(crate) const MATRIX_STEPS: u64 = (MODELS.len() * 2 * 2 * SHADINGS.len() * 2) as u64;
+
+/// GL against the reference for every combination, on the three models (the crate from
+/// the files built into the binary).
+pub(crate) fn gl_vs_reference(
+    backends: &mut Backends,
+    size: u32,
+    progress: &crate::progress::Progress,
+) -> Result<Vec<MatrixRow>> {
+    let bundled = crate::bundled::Bundled::extract()?;
     let mut rows = Vec::new();
     for (model, object, textured) in MODELS {
         for directional in [false, true] {
             for shaders in [ShaderSet::Tutorial, ShaderSet::Corrected] {
                 for shading in SHADINGS {
                     for reflection in [ReflectionModel::Phong, ReflectionModel::BlinnPhong] {
-                        let mut scene = matrix_scene(object, directional, textured, size)?;
+                        let mut scene =
+                            matrix_scene(object, directional, textured, size, bundled.root())?;
                         scene.render.shaders = shaders;
                         scene.render.shading = shading.0;
                         scene.render.flat_method = shading.1;
@@ -145,6 +149,7 @@ pub(crate) fn gl_vs_reference(backends: &mut Backends, size: u32) -> Result<Vec<
                             textured,
                             metrics,
                         });
+                        progress.step();
                     }
                 }
             }
@@ -169,6 +174,7 @@ pub(crate) fn tessellation_sweep(
     backends: &mut Backends,
     segments: &[u32],
     size: u32,
+    progress: &crate::progress::Progress,
 ) -> Result<Vec<SweepRow>> {
     let mut rows = Vec::new();
     for &s in segments {
@@ -196,6 +202,7 @@ pub(crate) fn tessellation_sweep(
                 shading,
                 metrics: compare(&image, &exact, &opts)?,
             });
+            progress.step();
         }
     }
     Ok(rows)

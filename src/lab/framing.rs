@@ -131,6 +131,24 @@ impl Framing {
     }
 }
 
+/// The background colour as the image's corners give it: the RGB of at least three of its four
+/// corner pixels. A model that covers one corner touches the border, so it is not framed
+/// whichever colour is taken; `None` when no three corners agree (give the colour instead).
+pub(crate) fn corner_background(image: &RgbaImage) -> Option<[u8; 3]> {
+    let (w, h) = image.dimensions();
+    if w == 0 || h == 0 {
+        return None;
+    }
+    let corners = [(0, 0), (w - 1, 0), (0, h - 1), (w - 1, h - 1)].map(|(x, y)| {
+        let p = image.get_pixel(x, y);
+        [p[0], p[1], p[2]]
+    });
+    corners
+        .iter()
+        .find(|c| corners.iter().filter(|d| d == c).count() >= 3)
+        .copied()
+}
+
 /// The images tiled in rows of `columns`, in order, each cell the size of the largest image
 /// with a 4-pixel grey gutter around it (a contact sheet). `None` when there is no image.
 pub(crate) fn contact_sheet(images: &[RgbaImage], columns: u32) -> Option<RgbaImage> {
@@ -189,6 +207,36 @@ mod tests {
         let f = Framing::of(&with_box(10, 10, (5, 5, 4, 4)), [0; 3]);
         assert_eq!((f.covered, f.bbox, f.centroid), (0, None, None));
         assert!(f.describe().ends_with("empty"));
+    }
+
+    #[test]
+    fn the_background_is_the_colour_of_three_corners_or_none() {
+        let blue = image::Rgba([64, 128, 191, 255]);
+        let red = image::Rgba([255, 0, 0, 255]);
+        let mut img = RgbaImage::from_pixel(8, 6, blue);
+        assert_eq!(corner_background(&img), Some([64, 128, 191]));
+        // A model over one corner: the other three still say blue.
+        img.put_pixel(7, 5, red);
+        assert_eq!(corner_background(&img), Some([64, 128, 191]));
+        // Two and two: no colour is the corners'.
+        img.put_pixel(0, 5, red);
+        assert_eq!(corner_background(&img), None);
+        assert_eq!(corner_background(&RgbaImage::new(0, 0)), None);
+        // Framed on its own background: the same box on blue and on black measures alike.
+        let on_blue = {
+            let mut i = RgbaImage::from_pixel(40, 30, blue);
+            for y in 10..20 {
+                for x in 12..28 {
+                    i.put_pixel(x, y, red);
+                }
+            }
+            i
+        };
+        let bg = corner_background(&on_blue).unwrap();
+        let f = Framing::of(&on_blue, bg);
+        assert_eq!(f.covered, 16 * 10);
+        assert!(f.is_framed(), "{}", f.describe());
+        assert!(!Framing::of(&on_blue, [0, 0, 0]).is_framed());
     }
 
     #[test]

@@ -563,6 +563,8 @@ pub(crate) fn run(
         }
     };
     let start = Instant::now();
+    // A bar on a terminal, a step per frame written (long turntables take seconds).
+    let progress = crate::progress::Progress::steps("render: frames", frames as u64);
     // The frames the palette is learnt from are drawn first and kept: the loops below
     // take them from here instead of drawing them again.
     let mut drawn = BTreeMap::new();
@@ -581,6 +583,7 @@ pub(crate) fn run(
                 }
             };
             finisher.add(i, encode(encoding, jobs.job(i, image))?)?;
+            progress.step();
         }
         finisher.finish()?;
         return Ok(Stats {
@@ -620,6 +623,7 @@ pub(crate) fn run(
             let mut first_error = None;
             for (i, r) in done_rx {
                 let r = r.and_then(|e| finisher.add(i, e));
+                progress.step();
                 if let Err(e) = r {
                     first_error.get_or_insert(e);
                 }

@@ -186,7 +186,10 @@ pub(crate) fn hit_rate(
         let start = Instant::now();
         let c = frontier.apply(&mut scene, u.budget);
         let pick_ms = start.elapsed().as_secs_f64() * 1e3;
-        let Some(c) = c else { continue };
+        let Some(c) = c else {
+            progress();
+            continue;
+        };
         predicted.push(Outcome {
             budget: u.budget,
             rmse: exact.rmse(&draw(renderer, scene.clone())?)?,
@@ -201,7 +204,10 @@ pub(crate) fn hit_rate(
         let start = Instant::now();
         let p = pick(renderer, &mut scene, u.budget, frontier, opts)?;
         let pick_ms = start.elapsed().as_secs_f64() * 1e3;
-        let Some(p) = p else { continue };
+        let Some(p) = p else {
+            progress();
+            continue;
+        };
         measured.push(Outcome {
             budget: u.budget,
             rmse: exact.rmse(&draw(renderer, scene.clone())?)?,

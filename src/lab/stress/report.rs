@@ -77,9 +77,15 @@ pub(crate) fn measure(backends: &mut Backends) -> Result<Measurements> {
     let info = backends.gl()?.info();
     let renderer = format!("{} ({})", info.renderer, info.version);
     let mut failures = Vec::new();
-    let cases = measure_cases(backends, &mut failures)?;
+    // On a terminal, a bar: a step per case and set, per legacy case, the random scenes, far.
+    let steps = cases().len() * (SETS.len() + 1) + 2;
+    let progress = crate::progress::Progress::steps("stress", steps as u64);
+    let cases = measure_cases(backends, &mut failures, &progress)?;
     let (random, random_skipped) = measure_random(backends, &mut failures)?;
+    progress.step();
     let far = far::measure_all(backends)?;
+    progress.step();
+    drop(progress);
     failures.extend(far::failures(&far));
     Ok(Measurements {
         renderer,
@@ -93,7 +99,11 @@ pub(crate) fn measure(backends: &mut Backends) -> Result<Measurements> {
 
 /// Every case with every set, then on the legacy pipeline; failures appended in that
 /// order.
-fn measure_cases(backends: &mut Backends, failures: &mut Vec<String>) -> Result<Vec<CaseSamples>> {
+fn measure_cases(
+    backends: &mut Backends,
+    failures: &mut Vec<String>,
+    progress: &crate::progress::Progress,
+) -> Result<Vec<CaseSamples>> {
     let renderer = backends.gl()?;
     let mut all = Vec::new();
     for case in cases() {
@@ -106,6 +116,7 @@ fn measure_cases(backends: &mut Backends, failures: &mut Vec<String>) -> Result<
                 }
             }
             by_set.push((set, samples));
+            progress.step();
         }
         all.push(CaseSamples {
             case,
@@ -122,6 +133,7 @@ fn measure_cases(backends: &mut Backends, failures: &mut Vec<String>) -> Result<
                 failures.push(format!("{} legacy {}: {f}", s.case, s.combo));
             }
         }
+        progress.step();
     }
     Ok(all)
 }
