@@ -4,7 +4,11 @@
 # end-to-end wall time of `render` of the default scene (process start to PNG written),
 # the six combinations on the bunny, the time-against-error sweep, every skip before and
 # after, scaling, and turntable throughput. Each stage says how long it took, and
-# BENCHMARKS.md the whole run's time; measured: MEASURED_TOTAL.
+# BENCHMARKS.md the whole run's time. Measured on 2026-12-18 on this project's machine (an
+# Intel Xeon, 2 threads, 24 GiB, llvmpipe), shared with other builds (load average 1.7 at
+# the start, up to 5.9): 15 min 17 s, of which targets 89 s, sweep 109 s, quality 426 s,
+# skips 50 s, scaling 14 s, turntable 11 s, and 218 s the end-to-end renders, the six
+# combinations and the cold start (`time scripts/benchmarks.sh`, the release build built).
 #
 #   scripts/benchmarks.sh [--out DIR] [RUNS]
 #

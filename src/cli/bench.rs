@@ -97,13 +97,17 @@ pub(crate) fn run(args: &BenchArgs, device: &DeviceSelector) -> Result<()> {
     }
     let mut renderer = Renderer::new(device)?;
     let r = &mut renderer;
+    // The suites that write files; `six` and `fixed-function` print their table only.
+    let writes = !matches!(suite, Suite::Six | Suite::FixedFunction);
     // Never into the repository unless asked: a fresh folder, said on stderr.
     let out = &args.out.clone().unwrap_or_else(|| {
         let dir = std::env::temp_dir().join(format!("blinn-phong-bench-{}", std::process::id()));
-        eprintln!(
-            "bench: writing into {} (--out DIR to choose)",
-            dir.display()
-        );
+        if writes {
+            eprintln!(
+                "bench: writing into {} (--out DIR to choose)",
+                dir.display()
+            );
+        }
         dir
     });
     let quick = args.quick;
