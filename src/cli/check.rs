@@ -265,7 +265,10 @@ fn render_scenes(scenes: &[PathBuf], device: &DeviceSelector) -> Result<Vec<(Ren
     };
     let mut out = Vec::with_capacity(scenes.len());
     let mut last = Instant::now();
+    // The lines come once every scene is drawn: until then, a bar on a terminal.
+    let progress = crate::progress::Progress::steps("check", scenes.len() as u64);
     batch::render_scenes(scenes, device, &options, prepare, |r| {
+        progress.step();
         eprint!("{}", r.warnings);
         let rendered = r.image.map(|image| {
             let background = lock(&backgrounds).get(&r.path).copied().unwrap_or([0; 3]);
