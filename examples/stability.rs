@@ -1,5 +1,5 @@
 //! Writes STABILITY.md: every hazard of the stress suite on every backend; the same as
-//! `blinn-phong stress`, whose flags add the studies the report's notes quote.
+//! `blinn-phong stress -o STABILITY.md`, whose flags add the studies the report's notes quote.
 //!
 //! `cargo run --release --example stability [-- --output PATH] [--case NAME...] [--dump DIR]`
 //! `cargo run --release --example stability -- --random N` or `-- --far`
