@@ -64,6 +64,14 @@ impl UpAxis {
         }
     }
 
+    /// The axis's letter, upper case.
+    fn letter(self) -> char {
+        match self {
+            UpAxis::Y => 'Y',
+            UpAxis::Z => 'Z',
+        }
+    }
+
     fn index(self) -> usize {
         match self {
             UpAxis::Y => 1,
@@ -129,47 +137,36 @@ pub(crate) fn decide_from(
     let size = e.max_element().max(f64::MIN_POSITIVE);
     let decision = |axis: UpAxis, reason: String| UpDecision { axis, reason };
     let pct = |v: f64| format!("{:.0}%", 100.0 * v);
-    // 1. Flat along Y or Z: under FLAT of both other extents.
-    let thin = |a: usize, b: usize, c: usize| e[a] < FLAT * e[b].min(e[c]);
-    match (thin(1, 0, 2), thin(2, 0, 1)) {
-        (true, false) => {
-            let share = e.y / e.x.min(e.z);
+    // 1. Flat along Y or Z: under FLAT of both other extents (at most one can be).
+    for axis in [UpAxis::Y, UpAxis::Z] {
+        let i = axis.index();
+        let across = (0..3)
+            .filter(|&j| j != i)
+            .map(|j| e[j])
+            .fold(f64::INFINITY, f64::min);
+        if e[i] < FLAT * across {
             return decision(
-                UpAxis::Y,
+                axis,
                 format!(
-                    "it lies flat: its height along Y is {} of its narrower side across",
-                    pct(share)
+                    "it lies flat: its height along {} is {} of its narrower side across",
+                    axis.letter(),
+                    pct(e[i] / across)
                 ),
             );
         }
-        (false, true) => {
-            let share = e.z / e.x.min(e.y);
-            return decision(
-                UpAxis::Z,
-                format!(
-                    "it lies flat: its height along Z is {} of its narrower side across",
-                    pct(share)
-                ),
-            );
-        }
-        _ => {}
     }
-    // 2. Resting on a ground plane at 0.
-    let at_zero = |v: f64| v.abs() <= PLANE_TOLERANCE * size;
-    match (at_zero(lo.y), at_zero(lo.z)) {
-        (true, false) => {
+    // 2. Resting on a ground plane at 0, along one of the axes only.
+    let at_zero = |axis: UpAxis| lo[axis.index()].abs() <= PLANE_TOLERANCE * size;
+    for (axis, other) in [(UpAxis::Y, UpAxis::Z), (UpAxis::Z, UpAxis::Y)] {
+        if at_zero(axis) && !at_zero(other) {
             return decision(
-                UpAxis::Y,
-                "it rests on the ground plane: its lowest Y is 0".into(),
+                axis,
+                format!(
+                    "it rests on the ground plane: its lowest {} is 0",
+                    axis.letter()
+                ),
             );
         }
-        (false, true) => {
-            return decision(
-                UpAxis::Z,
-                "it rests on the ground plane: its lowest Z is 0".into(),
-            );
-        }
-        _ => {}
     }
     // 3. Standing on a base.
     let base = base();
@@ -181,12 +178,12 @@ pub(crate) fn decide_from(
     let (y, z) = (cross(UpAxis::Y), cross(UpAxis::Z));
     for (axis, mine, other) in [(UpAxis::Y, y, z), (UpAxis::Z, z, y)] {
         if mine >= BASE && mine >= BASE_RATIO * other {
-            let name = &axis.name()[1..].to_ascii_uppercase();
             return decision(
                 axis,
                 format!(
-                    "it stands on a base: the faces at its lowest {name} cover {} of its \
+                    "it stands on a base: the faces at its lowest {} cover {} of its \
                      cross-section (the other axis's {})",
+                    axis.letter(),
                     pct(mine),
                     pct(other)
                 ),
