@@ -30,20 +30,11 @@ while [ $# -gt 0 ]; do
         *) echo "usage: scripts/benchmarks.sh [--out DIR] [RUNS]" >&2; exit 1 ;;
     esac
 done
-if [ -z "$root" ]; then
-    root=$(mktemp -d "${TMPDIR:-/tmp}/blinn-phong-benchmarks.XXXXXX")
-    echo "benchmarks: writing into $root (--out DIR to choose; --out . updates the repository's)" >&2
-fi
-[[ $root == /* ]] || root=$caller/$root
+. scripts/output.sh
+root=$(out_root benchmarks "$root")
 out=$root/benchmarks
 mkdir -p "$out" "$root/assets"
-if [ -n "${BLINN_PHONG:-}" ]; then
-    bin=$BLINN_PHONG
-    [[ $bin == /* || $bin != */* ]] || bin=$caller/$bin
-else
-    cargo build --release --quiet
-    bin=$PWD/target/release/blinn-phong
-fi
+bin=$(release_binary)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 started=$(date +%s)

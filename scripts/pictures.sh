@@ -19,18 +19,9 @@ case "${1:-}" in
     "") ;;
     *) echo "usage: scripts/pictures.sh [--out DIR]" >&2; exit 1 ;;
 esac
-if [ -z "$out" ]; then
-    out=$(mktemp -d "${TMPDIR:-/tmp}/blinn-phong-pictures.XXXXXX")
-    echo "pictures: writing into $out (--out DIR to choose; --out . updates the repository's)" >&2
-fi
-[[ $out == /* ]] || out=$caller/$out
-if [ -n "${BLINN_PHONG:-}" ]; then
-    bin=$BLINN_PHONG
-    [[ $bin == /* || $bin != */* ]] || bin=$caller/$bin
-else
-    cargo build --release --quiet
-    bin=$PWD/target/release/blinn-phong
-fi
+. scripts/output.sh
+out=$(out_root pictures "$out")
+bin=$(release_binary)
 mkdir -p "$out/docs"
 for reflection in phong blinn-phong; do
     for shading in flat gouraud phong; do

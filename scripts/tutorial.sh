@@ -23,18 +23,9 @@ case "${1:-}" in
     "") ;;
     *) echo "usage: scripts/tutorial.sh [--out DIR]" >&2; exit 1 ;;
 esac
-if [ -z "$root" ]; then
-    root=$(mktemp -d "${TMPDIR:-/tmp}/blinn-phong-tutorial.XXXXXX")
-    echo "tutorial: writing into $root (--out DIR to choose; --out . updates the repository's)" >&2
-fi
-[[ $root == /* ]] || root=$caller/$root
-if [ -n "${BLINN_PHONG:-}" ]; then
-    bin=$BLINN_PHONG
-    [[ $bin == /* || $bin != */* ]] || bin=$caller/$bin
-else
-    cargo build --release --quiet
-    bin=$PWD/target/release/blinn-phong
-fi
+. scripts/output.sh
+root=$(out_root tutorial "$root")
+bin=$(release_binary)
 out=$root/docs/tutorial
 mkdir -p "$out"
 [ "$(realpath "$root")" = "$(realpath .)" ] || cp TUTORIAL.md "$root/TUTORIAL.md"
