@@ -327,6 +327,20 @@ pub(crate) fn load_generic(
             }
             continue;
         }
+        if def.properties.is_empty() {
+            // Rows of nothing: no data to read, and reading a count of them (which the
+            // header may put in the billions) would loop that often for nothing.
+            if name == "vertex" && def.count > 0 {
+                return Err(file_error(
+                    path,
+                    format!(
+                        "invalid PLY: its {} vertices have no properties (no x, y, z)",
+                        def.count
+                    ),
+                ));
+            }
+            continue;
+        }
         let start = reader;
         let elements = match parser.read_payload_for_element(&mut reader, def, header) {
             Ok(elements) => elements,

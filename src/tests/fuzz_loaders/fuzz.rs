@@ -121,3 +121,63 @@ proptest! {
         prop_assert!(r.is_ok(), "{}", r.err().unwrap_or_default());
     }
 }
+
+/// Found by `fuzz_stl_and_ply_files`: a binary PLY whose header gives an element a count in
+/// the billions and no properties read that many rows of nothing, growing a vector until
+/// the machine ran out of memory (a 150-byte file took 24 GB). Each now returns at once.
+#[test]
+fn ply_elements_without_properties_are_not_read_row_by_row() {
+    let dir = TempDir::new("ply-empty-rows");
+    let data: Vec<u8> = [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+        .iter()
+        .flat_map(|f| f.to_le_bytes())
+        .chain([3u8])
+        .chain([0i32, 1, 2].iter().flat_map(|i| i.to_le_bytes()))
+        .collect();
+    let xyz = "property float x\nproperty float y\nproperty float z\n";
+    let face = "element face 1\nproperty list uchar int vertex_indices\n";
+    for (name, elements, expect) in [
+        (
+            "vertex.ply",
+            format!("element vertex 1000000000\n{face}"),
+            Err("1000000000 vertices have no properties"),
+        ),
+        (
+            "junk.ply",
+            format!("element vertex 3\n{xyz}element junk 4000000000\n{face}"),
+            Ok(1),
+        ),
+        (
+            "junk-ascii.ply",
+            format!("element vertex 3\n{xyz}element junk 4000000000\n{face}"),
+            Ok(1),
+        ),
+    ] {
+        let ascii = name.contains("ascii");
+        let mut bytes = format!(
+            "ply\nformat {} 1.0\n{elements}end_header\n",
+            if ascii {
+                "ascii"
+            } else {
+                "binary_little_endian"
+            }
+        )
+        .into_bytes();
+        if ascii {
+            bytes.extend_from_slice(b"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+        } else {
+            bytes.extend_from_slice(&data);
+        }
+        let path = dir.write(name, &bytes);
+        let r = must_return(describe(&bytes), move || {
+            load_mesh_file(&path, 100, MeshNormals::File)
+                .map(|f| f.parts[0].mesh.triangle_count())
+                .map_err(|e| e.to_string())
+        });
+        match (r, expect) {
+            (Ok(Ok(n)), Ok(want)) => assert_eq!(n, want, "{name}"),
+            (Ok(Err(e)), Err(want)) => assert!(e.contains(want), "{name}: {e}"),
+            (r, _) => panic!("{name}: {r:?}"),
+        }
+    }
+}

@@ -1,6 +1,12 @@
 //! The three properties every loader call must have: it returns (no panic), within
 //! [`TIME_LIMIT`], and without an allocation above [`ALLOC_LIMIT`]; with the allocator
 //! that watches the allocations.
+//!
+//! A loader that runs away (a loop that never ends and keeps growing a vector) would go on
+//! after its call is reported as a hang, until it took the machine's memory and the test
+//! binary were killed without a word. So the input is printed the moment its call is late,
+//! and a watched thread that asks for one allocation above [`RUNAWAY_LIMIT`] stops the
+//! process there, naming its input ([`bounded`]).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -18,15 +24,60 @@ pub(crate) const ALLOC_LIMIT: usize = 64 << 20;
 /// loader's limit, and no more.
 pub(crate) const TEXTURE_ALLOC_LIMIT: usize = crate::scene::mesh::MAX_TEXTURE_BYTES as usize;
 
+/// One allocation above this, by a thread that runs a loader call, is a runaway: the
+/// process is stopped, naming the input (four times the texture limit, the largest any
+/// call may reach and be reported).
+pub(crate) const RUNAWAY_LIMIT: usize = 4 * TEXTURE_ALLOC_LIMIT;
+
 /// The system allocator, recording the largest single allocation of each thread.
 struct Watched;
 
 thread_local! {
     static LARGEST: Cell<usize> = const { Cell::new(0) };
+    /// What the thread's loader call reads (set by [`bounded`]; empty elsewhere).
+    static INPUT: std::cell::RefCell<String> = const { std::cell::RefCell::new(String::new()) };
 }
 
 fn note(size: usize) {
     let _ = LARGEST.try_with(|l| l.set(l.get().max(size)));
+    if size > RUNAWAY_LIMIT {
+        stop_a_runaway(size);
+    }
+}
+
+/// Stops the process where a loader call's thread asks for `size` bytes at once, naming
+/// its input. Nothing here allocates: the message goes out through `write(2)`.
+fn stop_a_runaway(size: usize) {
+    let _ = INPUT.try_with(|input| {
+        let Ok(input) = input.try_borrow() else {
+            return;
+        };
+        if input.is_empty() {
+            return;
+        }
+        let mut digits = [0u8; 20];
+        let mut at = digits.len();
+        let mut n = size;
+        loop {
+            at -= 1;
+            digits[at] = b'0' + (n % 10) as u8;
+            n /= 10;
+            if n == 0 {
+                break;
+            }
+        }
+        for part in [
+            b"\nfuzz: a loader asked for ".as_slice(),
+            &digits[at..],
+            b" bytes at once (a runaway) on ",
+            input.as_bytes(),
+            b"\n",
+        ] {
+            // SAFETY: writes `part`, a live byte slice, to standard error.
+            unsafe { libc::write(2, part.as_ptr().cast(), part.len()) };
+        }
+        std::process::abort();
+    });
 }
 
 // SAFETY: forwards to the system allocator unchanged; `note` does not allocate.
@@ -72,7 +123,9 @@ pub(crate) fn bounded<T: Send + 'static>(
     f: impl FnOnce() -> T + Send + 'static,
 ) -> Result<Outcome<T>, String> {
     let (tx, rx) = std::sync::mpsc::channel();
+    let input = what.to_owned();
     std::thread::spawn(move || {
+        INPUT.with(|i| *i.borrow_mut() = input);
         LARGEST.with(|l| l.set(0));
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
         let largest_alloc = LARGEST.with(Cell::get);
@@ -91,7 +144,11 @@ pub(crate) fn bounded<T: Send + 'static>(
                 .unwrap_or_default();
             Err(format!("panicked ({message}) on {what}"))
         }
-        Err(_) => Err(format!("no answer within {TIME_LIMIT:?} on {what}")),
+        Err(_) => {
+            // Said now: the call goes on, and may yet stop the process.
+            eprintln!("fuzz: no answer within {TIME_LIMIT:?} on {what}");
+            Err(format!("no answer within {TIME_LIMIT:?} on {what}"))
+        }
     }
 }
 
