@@ -69,7 +69,7 @@ impl Bundled {
 
     /// Where the bundled file at `path` (a repository path, as in [`FILES`]) lies.
     pub(crate) fn path(&self, path: &str) -> PathBuf {
-        debug_assert!(
+        assert!(
             FILES.iter().any(|(p, _)| *p == path),
             "{path} is not bundled"
         );

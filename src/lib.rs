@@ -65,6 +65,7 @@ pub use backend::{Backend, Backends};
 pub use cli::main as run_cli;
 pub use error::{Error, Refusal, Result};
 pub use gl::live_objects as live_gl_objects;
+pub use gl::terminate_displays as terminate_egl_displays;
 pub use gl::{ColorFormat, DEVICE_ENV, DeviceSelector, GlInfo, ShaderError, UniformMismatch};
 pub use lab::compare::{CompareOptions, Metrics, compare, difference_map};
 pub use output::write_png;

@@ -3,7 +3,10 @@
 //! window itself shows, with xwd.
 //!
 //! These tests need Xvfb, xdotool and xwd (`.ci/viewer-deps` installs them); without them
-//! they fail, naming the script. They never skip.
+//! they fail, naming the script. They never skip: they are built with the cargo feature
+//! `viewer` (`scripts/test.sh --features viewer`, as CI runs them); a build without it
+//! has tests/viewer_not_built.rs instead: `view` says how to get the viewer.
+#![cfg(feature = "viewer")]
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};

@@ -73,7 +73,8 @@ enum Command {
     /// Regenerate LEGACY.md and its images (docs/legacy/): the shader sets against OpenGL's
     /// fixed-function pipeline.
     LegacyReport(legacy_report::LegacyReportArgs),
-    /// Show a scene in a window: drag to orbit, wheel to zoom, keys 1/2/3 B T arrows R S Esc.
+    /// Show a scene in a window: drag to orbit, wheel to zoom, keys 1/2/3 B T arrows R S Esc
+    /// (in a build with the cargo feature `viewer`).
     View(view::ViewArgs),
     /// Time the six combinations on a scene (median frame time, wall clock around glFinish).
     Bench(bench::BenchArgs),

@@ -253,6 +253,53 @@ pub(crate) fn gl_info(gl: &glow::Context) -> GlInfo {
     }
 }
 
+/// The EGL displays this process opened, each with its `eglTerminate` (as addresses):
+/// [`terminate_displays`] ends them when the process is done.
+static OPENED: std::sync::Mutex<Vec<(usize, usize)>> = std::sync::Mutex::new(Vec::new());
+
+/// Records `display` and its `eglTerminate` for [`terminate_displays`], once.
+fn remember(display: &Display) {
+    use glutin::display::{AsRawDisplay, RawDisplay};
+    #[allow(irrefutable_let_patterns)]
+    let RawDisplay::Egl(raw) = display.raw_display() else {
+        return;
+    };
+    let terminate = display.get_proc_address(c"eglTerminate");
+    if raw.is_null() || terminate.is_null() {
+        return;
+    }
+    let mut opened = OPENED
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if !opened.iter().any(|&(d, _)| d == raw as usize) {
+        opened.push((raw as usize, terminate as usize));
+    }
+}
+
+/// Terminates every EGL display this process opened. Mesa writes its shader cache from a
+/// thread of its own, and terminating a display waits for that thread: a process that
+/// ends at once (`_exit`, as the command line does) would otherwise lose the entries
+/// still queued, and the next run would compile those shaders again. Call it only when
+/// the process is done with OpenGL: every context of a display ends with it.
+#[allow(unsafe_code)]
+pub fn terminate_displays() {
+    let opened = std::mem::take(
+        &mut *OPENED
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner),
+    );
+    for (display, terminate) in opened {
+        // SAFETY: `terminate` is the address eglGetProcAddress gave for eglTerminate, whose
+        // signature this is; `display` is a display that EGL gave this process. The caller
+        // uses no context afterwards.
+        unsafe {
+            let terminate: extern "system" fn(*const std::ffi::c_void) -> u32 =
+                std::mem::transmute(terminate);
+            terminate(display as *const std::ffi::c_void);
+        }
+    }
+}
+
 /// A current, surfaceless context on one device, as EGL made it: the display, the context
 /// and its glow function table. Each context type (core, compatibility) wraps one.
 pub(crate) struct RawContext {
@@ -275,6 +322,7 @@ pub(crate) fn create_raw(
     // is kept alive by the returned value for as long as the context.
     let display =
         unsafe { Display::with_device(device, None) }.map_err(|e| ctx_err("EGL display", e))?;
+    remember(&display);
     let template = ConfigTemplateBuilder::new()
         .with_surface_type(ConfigSurfaceTypes::empty())
         .with_api(glutin::config::Api::OPENGL)

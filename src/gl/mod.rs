@@ -14,10 +14,11 @@ mod readback;
 mod state;
 mod texture;
 mod timer;
+#[cfg(feature = "viewer")]
 mod window;
 
 pub(crate) use context::gl_info;
-pub use context::{DEVICE_ENV, DeviceSelector, GlInfo};
+pub use context::{DEVICE_ENV, DeviceSelector, GlInfo, terminate_displays};
 pub(crate) use context::{HeadlessContext, list_devices};
 pub use framebuffer::ColorFormat;
 pub(crate) use framebuffer::Framebuffer;
@@ -34,6 +35,7 @@ pub(crate) use state::{
 };
 pub(crate) use texture::{Texture, TextureSet};
 pub(crate) use timer::{TimerQuery, timer_queries_valid};
+#[cfg(feature = "viewer")]
 pub(crate) use window::WindowContext;
 
 static LIVE_OBJECTS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);

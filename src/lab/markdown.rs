@@ -58,7 +58,7 @@ impl Table {
     /// Adds a row; it must have one cell per column.
     pub(crate) fn row<S: Into<String>>(&mut self, cells: impl IntoIterator<Item = S>) -> &mut Self {
         let row: Vec<String> = cells.into_iter().map(Into::into).collect();
-        debug_assert_eq!(row.len(), self.header.len(), "cells of {row:?}");
+        assert_eq!(row.len(), self.header.len(), "cells of {row:?}");
         self.rows.push(row);
         self
     }
@@ -106,7 +106,7 @@ impl Doc {
     }
 
     fn block(&mut self, text: String) -> &mut Self {
-        debug_assert!(!text.ends_with('\n'), "a block ends without a newline");
+        assert!(!text.ends_with('\n'), "a block ends without a newline");
         self.blocks.push(text);
         self
     }

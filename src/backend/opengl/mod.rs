@@ -3,6 +3,7 @@
 
 mod palette;
 pub(crate) mod turntable;
+#[cfg(feature = "viewer")]
 pub(crate) mod viewer;
 
 use std::collections::HashMap;
