@@ -18,6 +18,10 @@
 //      pass it as `color` (white without the define, where it is not read).
 //  C7  UNLIT: a point cloud without normals is not lit; its colour is the diffuse
 //      reflectance (the vertex colour, or the material's), which the texture modulates.
+//  C8  TWO_SIDED: an open surface (a mesh that is not closed; every cut-out, whose
+//      variant has it with ALPHA_TEST) is lit on the side the camera sees: the normal is turned toward the
+//      viewer where it points away. A closed mesh shows only its outside and keeps its
+//      normal as given (near a silhouette a smooth normal may point slightly away).
 //
 // Specialisations that change no result (src/skip.rs): NO_SPECULAR where the specular
 // reflectance or every light's specular intensity is zero (the term is zero anyway);
@@ -128,8 +132,9 @@ void lightingAt(vec3 worldPosition, vec3 normal, vec3 color, out vec3 ambientDif
 #else
     vec3 N = safeNormalize(normal);
     vec3 V = safeNormalize(u_cameraPosition - worldPosition);
-#if defined(ALPHA_TEST)
-    // a cut-out surface (a leaf) is seen from both sides: lit on the side the camera sees
+#if defined(TWO_SIDED)
+    // C8: an open surface (a bed, a cloth, a leaf) is seen from both sides: lit on the
+    // side the camera sees
     if (dot(N, V) < 0.0)
         N = -N;
 #endif

@@ -372,10 +372,15 @@ pub(crate) fn shade(scene: &LoadedScene, hits: &[Option<Hit>]) -> Result<image::
         ));
     }
     let frame = FrameUniforms::new(s);
+    // Open primitives (the plane) are lit two-sided, as the corrected set lights them.
+    let closed = crate::scene::skip::closed_objects(scene, |m| crate::scene::skip::is_closed(m));
     let shaders: Vec<_> = scene
         .objects
         .iter()
-        .map(|o| crate::pipeline::cpu::ExactShader::new(&frame, o, s.render.reflection))
+        .zip(closed)
+        .map(|(o, closed)| {
+            crate::pipeline::cpu::ExactShader::new(&frame, o, s.render.reflection, closed)
+        })
         .collect();
     let background = s.output.background.map(f64::from);
     let (w, h) = (s.output.width, s.output.height);

@@ -201,22 +201,25 @@ struct Family {
 
 impl Variant {
     /// The variant that draws `object` of `scene` under `options` with the specialisations
-    /// `skips` allows (each set's `Key::for_object`). Fails for a light count no program of
-    /// the set is built for ([`check`] refuses those first).
+    /// `skips` allows (each set's `Key::for_object`); `closed` is whether the object's
+    /// surface is closed ([`crate::scene::skip::closed_objects`]: the corrected set lights
+    /// an open one two-sided). Fails for a light count no program of the set is built for
+    /// ([`check`] refuses those first).
     pub(crate) fn for_object(
         options: &RenderOptions,
         scene: &LoadedScene,
         object: &LoadedObject,
         skips: &Skips,
+        closed: bool,
     ) -> Result<Variant> {
         let lights = &scene.scene.lights;
         Ok(match options.shaders {
             ShaderSet::Tutorial => {
                 Variant::Tutorial(tutorial::Key::for_object(options, lights, object))
             }
-            ShaderSet::Corrected => {
-                Variant::Corrected(corrected::Key::for_object(options, lights, object, skips)?)
-            }
+            ShaderSet::Corrected => Variant::Corrected(corrected::Key::for_object(
+                options, lights, object, skips, closed,
+            )?),
             ShaderSet::FixedFunction => Variant::FixedFunction(fixed_function::Key::for_object(
                 options,
                 lights,
@@ -298,6 +301,17 @@ impl Variant {
     #[cfg(test)]
     pub(crate) fn unlit(&self) -> bool {
         matches!(self, Variant::Corrected(k) if k.unlit)
+    }
+
+    /// Whether the program lights both sides (TWO_SIDED: the corrected set's open and
+    /// cut-out objects, the fixed-function set's two-sided light model or cut-outs).
+    #[cfg(test)]
+    pub(crate) fn two_sided(&self) -> bool {
+        match self {
+            Variant::Tutorial(_) => false,
+            Variant::Corrected(k) => k.two_sided,
+            Variant::FixedFunction(k) => k.two_sided,
+        }
     }
 
     /// Whether the program has the cut-out test (ALPHA_TEST; never the tutorial set).
@@ -690,11 +704,12 @@ mod tests {
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
         // Tutorial 96 (4 shadings x 2 reflections x point/directional x 3 terms x without
-        // and with vertex colours), corrected 224 (8 x 28: untextured, textured and cut out
-        // x 8; 2 coloured, opaque and cut out; and 2 unlit for point clouds without normals,
-        // without and with colours), fixed-function 72 (24, each with OpenGL's default state
-        // and with every feature on; and the 24 textured cut out).
-        assert_eq!(all.len(), 392);
+        // and with vertex colours), corrected 360 (8 x 45: untextured and textured each
+        // one- and two-sided, and cut out, x 8; 3 coloured, one-sided, two-sided and cut
+        // out; and 2 unlit for point clouds without normals, without and with colours),
+        // fixed-function 72 (24, each with OpenGL's default state and with every feature
+        // on; and the 24 textured cut out).
+        assert_eq!(all.len(), 528);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

@@ -249,6 +249,7 @@ fn variant_of(loaded: &LoadedScene) -> Variant {
         loaded,
         &loaded.objects[0],
         &Skips::ALL,
+        crate::scene::skip::closed_per_object(loaded)[0],
     )
     .unwrap()
 }

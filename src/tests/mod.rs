@@ -31,3 +31,4 @@ mod skips;
 mod snapshots;
 mod stress;
 mod tutorial;
+mod two_sided;

@@ -103,6 +103,7 @@ fn fixed_function_key(edit: fn(&mut crate::Scene)) -> (fixed_function::Key, Load
         &loaded,
         &loaded.objects[0],
         &Skips::default(),
+        true,
     )
     .unwrap();
     let Variant::FixedFunction(key) = v else {

@@ -202,8 +202,9 @@ impl Renderer {
     pub(crate) fn build_programs(&mut self, scene: &LoadedScene) -> Result<()> {
         let options = scene.scene.render;
         crate::pipeline::check(scene, options.shaders)?;
-        for object in &scene.objects {
-            let variant = Variant::for_object(&options, scene, object, &self.skips)?;
+        let closed = crate::scene::skip::closed_objects(scene, |m| self.mesh_closed(m));
+        for (object, closed) in scene.objects.iter().zip(closed) {
+            let variant = Variant::for_object(&options, scene, object, &self.skips, closed)?;
             self.program(variant)?;
         }
         Ok(())
@@ -254,13 +255,14 @@ impl Renderer {
             *into += now - clock;
             clock = now;
         };
-        // The shape, or the mesh (checked once per mesh); the reference asks the same.
-        let closed = crate::scene::skip::closed_objects(scene, &skips, |m| self.mesh_closed(m));
+        // The shape, or the mesh (checked once per mesh); the reference asks the same. It
+        // decides culling (with the skip) and two-sided lighting.
+        let closed = crate::scene::skip::closed_objects(scene, |m| self.mesh_closed(m));
         lap(&mut times.closed);
         let mut objects = Vec::with_capacity(scene.objects.len());
         let mut textures = crate::gl::TextureSet::default();
         for (object, closed) in scene.objects.iter().zip(closed) {
-            let variant = Variant::for_object(&options, scene, object, &skips)?;
+            let variant = Variant::for_object(&options, scene, object, &skips, closed)?;
             let mesh = if variant.needs_face_normals() {
                 let flat = object.mesh.flat_shaded();
                 lap(&mut times.flat);

@@ -140,12 +140,15 @@ pub(crate) fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<L
     crate::pipeline::check(scene, s.render.shaders)?;
     let (width, height) = (s.output.width, s.output.height);
     let frame = FrameUniforms::new(s);
-    let culled = crate::scene::skip::cull_decisions(scene, skips, &frame);
+    // Closedness decides culling (with the skip) and two-sided lighting (whatever the
+    // skips), as on the GL renderer.
+    let closed = crate::scene::skip::closed_per_object(scene);
+    let culled = crate::scene::skip::cull_decisions_of(scene, skips, &frame, &closed);
 
     let mut programs: Vec<Box<dyn Shader>> = Vec::with_capacity(scene.objects.len());
     let mut by_object = Vec::with_capacity(scene.objects.len());
     for (index, object) in scene.objects.iter().enumerate() {
-        let variant = Variant::for_object(&s.render, scene, object, &Skips::ALL)?;
+        let variant = Variant::for_object(&s.render, scene, object, &Skips::ALL, closed[index])?;
         let program = program(&variant, &frame, object);
         // The mesh the GL renderer uploads for this variant.
         let mesh: Cow<'_, Mesh> = if variant.needs_face_normals() {

@@ -3,8 +3,9 @@
 //! so that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
 //!
 //! The `#define`s of the variant (SHADING_*, REFLECTION_*, FLAT_GEOMETRY, USE_TEXTURE,
-//! USE_VERTEX_COLOR, UNLIT, ALPHA_TEST, LIGHT_COUNT) are the fields of [`Defines`] (LIGHT_COUNT is the length of
-//! [`Program::lights`]); the uniforms are the fields of [`Program`], named after them.
+//! USE_VERTEX_COLOR, UNLIT, TWO_SIDED, ALPHA_TEST, LIGHT_COUNT) are the fields of
+//! [`Defines`] (LIGHT_COUNT is the length of [`Program::lights`]); the uniforms are the
+//! fields of [`Program`], named after them.
 
 use glam::{DVec2, DVec3, DVec4};
 
@@ -36,7 +37,9 @@ pub(crate) struct Defines {
     pub use_vertex_color: bool,
     /// UNLIT: a point cloud without normals, its colour the diffuse reflectance.
     pub unlit: bool,
-    /// ALPHA_TEST: the cut-out test, and the normal turned toward the viewer.
+    /// TWO_SIDED: the normal turned toward the viewer (an open surface, a cut-out).
+    pub two_sided: bool,
+    /// ALPHA_TEST: the cut-out test.
     pub alpha_test: bool,
 }
 
@@ -193,7 +196,8 @@ impl Program {
         }
         let mut n = safe_normalize(normal);
         let v = safe_normalize(self.camera_position - world_position);
-        if self.defines.alpha_test && n.dot(v) < 0.0 {
+        // C8: an open surface is lit on the side the camera sees.
+        if self.defines.two_sided && n.dot(v) < 0.0 {
             n = -n;
         }
         let mut ambient_diffuse = DVec3::ZERO;
@@ -404,6 +408,7 @@ pub(crate) fn program(
             use_texture: key.textured,
             use_vertex_color: key.colored,
             unlit: key.unlit,
+            two_sided: key.two_sided,
             alpha_test: key.cutout,
         },
         matrices: matrices(frame, object, p),

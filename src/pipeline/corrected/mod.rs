@@ -1,7 +1,8 @@
 //! The corrected set: per-fragment L and V, guarded normalization, clamped terms, 1 to
 //! [`MAX_LIGHTS`] lights; variants specialised to the object (texture, specular term, light
-//! count, directional lights) as the skips allow; a cut-out object (a texture with alpha)
-//! gets ALPHA_TEST.
+//! count, directional lights) as the skips allow; an open object (not closed, see
+//! [`crate::scene::skip::closed_objects`]) gets TWO_SIDED, lit on the side the camera sees;
+//! a cut-out object (a texture with alpha) gets ALPHA_TEST, and TWO_SIDED with it.
 
 pub(crate) mod cpu;
 
@@ -47,36 +48,43 @@ pub(crate) struct Key {
     /// colour or the material's) with no lighting. Only the general variant and its
     /// coloured twin have an unlit twin.
     pub unlit: bool,
+    /// TWO_SIDED: an open surface, lit on the side the camera sees (the normal turned
+    /// toward the viewer where it points away): an object whose mesh is not closed, and
+    /// every cut-out one. Never with UNLIT (no normal to turn).
+    pub two_sided: bool,
     /// ALPHA_TEST: a cut-out object ([`LoadedObject::alpha_cutoff`]): fragments whose
-    /// texture alpha is below `u_alphaCutoff` are discarded, and the surface is lit on the
-    /// side the camera sees (the normal turned toward the viewer). Only with USE_TEXTURE.
+    /// texture alpha is below `u_alphaCutoff` are discarded. Only with USE_TEXTURE and
+    /// TWO_SIDED (its back shows through its holes).
     pub cutout: bool,
 }
 
 impl Key {
     /// The key that draws `object` under `options` with `lights` and the specialisations
-    /// `skips` allows.
+    /// `skips` allows; `closed` is whether its surface is closed
+    /// ([`crate::scene::skip::closed_objects`]): an open one is lit two-sided.
     pub(crate) fn for_object(
         options: &RenderOptions,
         lights: &[Light],
         object: &LoadedObject,
         skips: &Skips,
+        closed: bool,
     ) -> Result<Key> {
         let all_directional = !lights.is_empty() && lights.iter().all(Light::is_directional);
         let no_specular =
             object.material.specular == [0.0; 3] || lights.iter().all(|l| l.specular == [0.0; 3]);
         let shading = Shading::for_mesh(options, &object.mesh);
         let cutout = object.alpha_cutoff.is_some();
+        let two_sided = cutout || !closed;
         if object.mesh.unlit_points() {
-            // Points are not cut out: a point has one texel.
-            return Ok(Key {
-                unlit: true,
-                colored: object.mesh.colors.is_some(),
-                ..Key::colored(shading, options.reflection, false)
-            });
+            // Points are not cut out: a point has one texel; unlit, nor two-sided.
+            return Ok(Key::unlit(
+                shading,
+                options.reflection,
+                object.mesh.colors.is_some(),
+            ));
         }
         if object.mesh.colors.is_some() {
-            return Ok(Key::colored(shading, options.reflection, cutout));
+            return Ok(Key::colored(shading, options.reflection, two_sided, cutout));
         }
         Ok(Key {
             shading,
@@ -91,13 +99,20 @@ impl Key {
             specular: !(skips.specialise_specular && no_specular),
             colored: false,
             unlit: false,
+            two_sided,
             cutout,
         })
     }
 
     /// The key of a mesh with vertex colours: the unspecialised one (which every object
-    /// could be drawn with) with USE_VERTEX_COLOR, and ALPHA_TEST where `cutout`.
-    fn colored(shading: Shading, reflection: ReflectionModel, cutout: bool) -> Key {
+    /// could be drawn with) with USE_VERTEX_COLOR, TWO_SIDED where `two_sided` or `cutout`,
+    /// and ALPHA_TEST where `cutout`.
+    fn colored(
+        shading: Shading,
+        reflection: ReflectionModel,
+        two_sided: bool,
+        cutout: bool,
+    ) -> Key {
         Key {
             shading,
             reflection,
@@ -107,7 +122,18 @@ impl Key {
             specular: true,
             colored: true,
             unlit: false,
+            two_sided: two_sided || cutout,
             cutout,
+        }
+    }
+
+    /// The key of a point cloud without normals: the unspecialised one with UNLIT, and
+    /// USE_VERTEX_COLOR where `colored`.
+    fn unlit(shading: Shading, reflection: ReflectionModel, colored: bool) -> Key {
+        Key {
+            unlit: true,
+            colored,
+            ..Key::colored(shading, reflection, false, false)
         }
     }
 
@@ -121,6 +147,7 @@ impl Key {
             Define::Bool("NO_SPECULAR", !self.specular),
             Define::Bool("USE_VERTEX_COLOR", self.colored),
             Define::Bool("UNLIT", self.unlit),
+            Define::Bool("TWO_SIDED", self.two_sided),
             Define::Bool("ALPHA_TEST", self.cutout),
         ]);
         d
@@ -145,6 +172,9 @@ impl Key {
         if self.unlit {
             n += "-unlit";
         }
+        if self.two_sided {
+            n += "-2side";
+        }
         if self.cutout {
             n += "-cutout";
         }
@@ -152,16 +182,25 @@ impl Key {
     }
 
     /// The keys of `shading` and `reflection`: 1 and [`MAX_LIGHTS`] lights x untextured and
-    /// textured x point and directional x with and without specular, the textured ones
-    /// also cut out; then the general key with vertex colours, without and with ALPHA_TEST;
-    /// then the unlit general key, without and with vertex colours.
+    /// textured, each one- and two-sided, and textured cut out (two-sided) x point and
+    /// directional x with and without specular; then the general key with vertex colours,
+    /// one-sided, two-sided and cut out; then the unlit general key, without and with
+    /// vertex colours.
     pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
+        // (textured, two-sided, cut out)
+        const SURFACES: [(bool, bool, bool); 5] = [
+            (false, false, false),
+            (false, true, false),
+            (true, false, false),
+            (true, true, false),
+            (true, true, true),
+        ];
         [LightCount::ONE, LightCount::MAX]
             .into_iter()
             .flat_map(move |lights| {
-                [(false, false), (true, false), (true, true)]
+                SURFACES
                     .into_iter()
-                    .flat_map(move |(textured, cutout)| {
+                    .flat_map(move |(textured, two_sided, cutout)| {
                         [false, true].into_iter().flat_map(move |directional| {
                             [true, false].into_iter().map(move |specular| Key {
                                 shading,
@@ -172,22 +211,23 @@ impl Key {
                                 specular,
                                 colored: false,
                                 unlit: false,
+                                two_sided,
                                 cutout,
                             })
                         })
                     })
             })
-            .chain([false, true].map(move |cutout| Key::colored(shading, reflection, cutout)))
-            .chain([false, true].map(move |colored| Key {
-                unlit: true,
-                colored,
-                ..Key::colored(shading, reflection, false)
-            }))
+            .chain(
+                [(false, false), (true, false), (true, true)].map(move |(two_sided, cutout)| {
+                    Key::colored(shading, reflection, two_sided, cutout)
+                }),
+            )
+            .chain([false, true].map(move |colored| Key::unlit(shading, reflection, colored)))
     }
 
     /// Every uniform with whether this key's program uses it: the texture only with
     /// USE_TEXTURE; under NO_SPECULAR neither the specular inputs nor the camera position
-    /// (the view vector serves only the specular term, and ALPHA_TEST's turn of the normal
+    /// (the view vector serves only the specular term, and TWO_SIDED's turn of the normal
     /// toward the viewer); with vertex colours not the material's ambient and diffuse
     /// reflectance; the cutoff only with ALPHA_TEST. Unlit: the matrices that place the
     /// point, the diffuse reflectance (without vertex colours) and the texture alone.
@@ -205,7 +245,7 @@ impl Key {
                     },
                     U::DiffuseTexture => self.textured,
                     U::MatAmbient | U::MatDiffuse => !self.colored,
-                    U::CameraPosition => self.specular || self.cutout,
+                    U::CameraPosition => self.specular || self.two_sided,
                     U::LightSpecular | U::MatSpecular | U::MatShininess => self.specular,
                     U::AlphaCutoff => self.cutout,
                     _ => true,

@@ -250,11 +250,14 @@ pub(crate) struct ExactShader {
 
 impl ExactShader {
     /// The shader of `object` under the frame's camera and lights (all of them) with the
-    /// given reflection model.
+    /// given reflection model; `closed` is whether its surface is closed
+    /// ([`crate::scene::skip::closed_objects`]): an open one is lit two-sided, as the
+    /// corrected set's variants light it.
     pub(crate) fn new(
         frame: &FrameUniforms,
         object: &LoadedObject,
         reflection: ReflectionModel,
+        closed: bool,
     ) -> Self {
         // Every light: the backends take at most MAX lights (`pipeline::check`).
         let key = CorrectedKey {
@@ -266,6 +269,7 @@ impl ExactShader {
             specular: true,
             colored: false,
             unlit: false,
+            two_sided: !closed,
             // The analytic backend refuses cut-out objects (`pipeline::check`).
             cutout: false,
         };
@@ -320,8 +324,9 @@ mod tests {
         let loaded = scene("[[light]]\ntype = \"point\"\n[[light]]\ntype = \"directional\"\n");
         let frame = FrameUniforms::new(&loaded.scene);
         let object = &loaded.objects[0];
-        let exact = ExactShader::new(&frame, object, ReflectionModel::BlinnPhong);
-        let variant = Variant::for_object(&loaded.scene.render, &loaded, object, &Skips::ALL);
+        // A sphere: closed.
+        let exact = ExactShader::new(&frame, object, ReflectionModel::BlinnPhong, true);
+        let variant = Variant::for_object(&loaded.scene.render, &loaded, object, &Skips::ALL, true);
         let Ok(Variant::Corrected(key)) = variant else {
             panic!("a corrected variant: {variant:?}");
         };

@@ -139,29 +139,45 @@ pub(crate) fn culls_back_faces(
         && frustum.beyond_near(&bounds.transformed(model))
 }
 
+/// Per object of `scene`, whether its surface is closed: [`closed_objects`], a mesh shared
+/// by several objects checked once.
+pub(crate) fn closed_per_object(scene: &LoadedScene) -> Vec<bool> {
+    let mut checked: HashMap<*const Mesh, bool> = HashMap::new();
+    closed_objects(scene, |mesh| {
+        *checked
+            .entry(Arc::as_ptr(mesh))
+            .or_insert_with(|| is_closed(mesh))
+    })
+}
+
 /// Per object of `scene`, whether it is drawn with back faces culled under `skips` in
-/// `frame`: [`culls_back_faces`] on the closedness of [`closed_objects`] (a mesh shared by
-/// several objects is checked once), with each object's model matrix relative to the
-/// frame's origin and its bounding sphere. The decision every backend takes: the reference
-/// renderer and the legacy pipeline call this; the GL renderer makes the same calls per
-/// object as it places them (turntables move them).
+/// `frame`: [`cull_decisions_of`] on [`closed_per_object`].
 pub(crate) fn cull_decisions(
     scene: &LoadedScene,
     skips: &Skips,
     frame: &FrameUniforms,
 ) -> Vec<bool> {
-    let mut checked: HashMap<*const Mesh, bool> = HashMap::new();
-    let closed = closed_objects(scene, skips, |mesh| {
-        *checked
-            .entry(Arc::as_ptr(mesh))
-            .or_insert_with(|| is_closed(mesh))
-    });
+    cull_decisions_of(scene, skips, frame, &closed_per_object(scene))
+}
+
+/// Per object of `scene`, whether it is drawn with back faces culled under `skips` in
+/// `frame`: [`culls_back_faces`] on its closedness `closed` ([`closed_objects`]), with
+/// each object's model matrix relative to the frame's origin and its bounding sphere. The
+/// decision every backend takes: the reference renderer and the legacy pipeline call
+/// this; the GL renderer makes the same calls per object as it places them (turntables
+/// move them).
+pub(crate) fn cull_decisions_of(
+    scene: &LoadedScene,
+    skips: &Skips,
+    frame: &FrameUniforms,
+    closed: &[bool],
+) -> Vec<bool> {
     let frustum = Frustum::new(&(frame.proj * frame.view));
     scene
         .objects
         .iter()
         .zip(closed)
-        .map(|(object, closed)| {
+        .map(|(object, &closed)| {
             culls_back_faces(
                 skips,
                 closed,

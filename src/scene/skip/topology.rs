@@ -1,5 +1,6 @@
 //! Whether a mesh is closed: from its shape where that says, else from its edges. Back-face
-//! culling needs it (the inside of an open mesh can show).
+//! culling needs it (the inside of an open mesh can show), and so does the corrected set's
+//! lighting (an open surface is lit on the side the camera sees, TWO_SIDED).
 
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -9,7 +10,6 @@ use std::sync::atomic::Ordering::Relaxed;
 use crate::scene::Shape;
 use crate::scene::load::LoadedScene;
 use crate::scene::mesh::Mesh;
-use crate::scene::skip::Skips;
 
 /// Whether the shape's mesh is closed, when the shape alone says so: sphere, cube and torus
 /// are; the plane is not; a mesh file must be looked at ([`is_closed`]).
@@ -181,26 +181,24 @@ fn vertex_closed(run: &[AtomicU64], scratch: &mut (Vec<u32>, Vec<u32>)) -> bool 
     nexts == prevs && nexts.windows(2).all(|w| w[0] != w[1])
 }
 
-/// Per loaded object of `scene`, whether its mesh is closed, as back-face culling takes
-/// it: from the [`Shape`] of the scene object it came from ([`LoadedObject::source`],
-/// [`shape_is_closed`]) where that says, else from `mesh_closed` — [`is_closed`], or a
-/// cache of it (the GL renderer keeps one per mesh). An object whose source is not among
-/// the scene's objects (one added by hand) is judged by its mesh.
+/// Per loaded object of `scene`, whether its surface is closed, as back-face culling and
+/// two-sided lighting take it: from the [`Shape`] of the scene object it came from
+/// ([`LoadedObject::source`], [`shape_is_closed`]) where that says, else from
+/// `mesh_closed` — [`is_closed`], or a cache of it (the GL renderer keeps one per mesh). An
+/// object whose source is not among the scene's objects (one added by hand) is judged by
+/// its mesh. An object drawn cut out ([`LoadedObject::alpha_cutoff`]) counts as open: its
+/// back faces show through its holes.
 ///
-/// With `skips.cull_back_faces` off nothing is culled whatever the answer, so no mesh is
-/// looked at and every object counts as open. An object drawn cut out
-/// ([`LoadedObject::alpha_cutoff`]) counts as open: its back faces show through its holes.
+/// The answer is the mesh's, whatever the skips: with back-face culling off a closed mesh
+/// is still lit one-sided, so that switching a skip off changes no picture
+/// ([`super::culls_back_faces`] asks the skip).
 ///
 /// [`LoadedObject::source`]: crate::scene::load::LoadedObject::source
 /// [`LoadedObject::alpha_cutoff`]: crate::scene::load::LoadedObject::alpha_cutoff
 pub(crate) fn closed_objects(
     scene: &LoadedScene,
-    skips: &Skips,
     mut mesh_closed: impl FnMut(&Arc<Mesh>) -> bool,
 ) -> Vec<bool> {
-    if !skips.cull_back_faces {
-        return vec![false; scene.objects.len()];
-    }
     let shapes = &scene.scene.objects;
     scene
         .objects
@@ -263,15 +261,7 @@ mod tests {
         // The shape tells: a plane is open whatever its mesh, and no primitive's mesh is
         // looked at; the bunny's mesh (closed) is.
         loaded.objects[1].mesh = Arc::new(sphere(8, 4).unwrap());
-        assert_eq!(
-            closed_objects(&loaded, &Skips::ALL, ask),
-            [true, false, true]
-        );
-        assert_eq!(asked.get(), 1);
-        assert_eq!(
-            closed_objects(&loaded, &Skips::NONE, ask),
-            [false, false, false]
-        );
+        assert_eq!(closed_objects(&loaded, ask), [true, false, true]);
         assert_eq!(asked.get(), 1);
         // A second part of the cube's object (as an OBJ of several parts gives) takes the
         // cube's shape; an object with no scene object is judged by its mesh.
@@ -281,7 +271,7 @@ mod tests {
         stray.source = loaded.scene.objects.len();
         loaded.objects.extend([part, stray]);
         assert_eq!(
-            closed_objects(&loaded, &Skips::ALL, ask),
+            closed_objects(&loaded, ask),
             [true, false, true, true, false]
         );
         assert_eq!(asked.get(), 3);

@@ -81,9 +81,13 @@ fn test_every_shader_variant_compiles_and_links() {
                 } else if p.has_uniform("u_alphaCutoff") {
                     missing.push("(u_alphaCutoff should be inactive)");
                 }
+                // ALPHA_TEST implies TWO_SIDED (the back shows through the holes).
+                if v.cutout() && !v.two_sided() {
+                    missing.push("(a cut-out variant should be two-sided)");
+                }
                 // NO_SPECULAR: no specular term, so neither its inputs nor the view vector
-                // (which ALPHA_TEST still needs, to turn the normal toward the viewer).
-                let unspecular: &[&str] = if v.cutout() {
+                // (which TWO_SIDED still needs, to turn the normal toward the viewer).
+                let unspecular: &[&str] = if v.two_sided() {
                     &[
                         "u_lightSpecularIntensity",
                         "u_matSpecularReflectance",
@@ -165,15 +169,16 @@ fn test_every_shader_variant_compiles_and_links() {
     // The list covers what it claims: 2 sets x (flat duplicate, flat geometry, Gouraud,
     // Phong) x 2 reflection models, times the tutorial's point/directional x 3 terms x
     // without/with vertex colours (12) and the corrected set's light counts {1, 8} x
-    // untextured/textured/cut out x point/directional x with/without specular (24) and its
-    // coloured (general) variant, opaque and cut out, and its unlit twins for point clouds
-    // without normals, without and with colours (28): 96 + 224; then the fixed-function
+    // untextured and textured, each one- and two-sided, and cut out x point/directional x
+    // with/without specular (40) and its coloured (general) variant, one-sided, two-sided
+    // and cut out, and its unlit twins for point clouds without normals, without and with
+    // colours (45): 96 + 360; then the fixed-function
     // set's 3 shading models x {1, 8} lights x untextured/textured x without/with vertex
     // colours, each with OpenGL's default state and with every feature on (48), and the 24
     // textured ones cut out: 72.
     let names: HashSet<String> = all.iter().map(Variant::name).collect();
     assert_eq!(names.len(), all.len(), "variant names are not unique");
-    assert_eq!(all.len(), 320 + 72, "{names:?}");
+    assert_eq!(all.len(), 456 + 72, "{names:?}");
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (shading, method) in [
             (ShadingModel::Flat, FlatMethod::Duplicate),
@@ -191,7 +196,7 @@ fn test_every_shader_variant_compiles_and_links() {
                             && (shading != ShadingModel::Flat || v.flat_method() == Some(method))
                     })
                     .count();
-                let want = if set == ShaderSet::Tutorial { 12 } else { 28 };
+                let want = if set == ShaderSet::Tutorial { 12 } else { 45 };
                 assert_eq!(n, want, "{set:?} {shading:?} {method:?} {reflection:?}");
             }
         }

@@ -44,10 +44,14 @@ fn preprocessed_programs_draw_the_same_images() {
         // preprocessed ones in their place.
         let mut pre = renderer();
         let expected = pre.render(&scene).unwrap();
+        let closed = crate::scene::skip::closed_per_object(&scene);
         let used: Vec<Variant> = scene
             .objects
             .iter()
-            .map(|o| Variant::for_object(&scene.scene.render, &scene, o, &pre.skips()).unwrap())
+            .zip(closed)
+            .map(|(o, closed)| {
+                Variant::for_object(&scene.scene.render, &scene, o, &pre.skips(), closed).unwrap()
+            })
             .collect();
         pre.use_preprocessed(&used).unwrap();
         let got = pre.render(&scene).unwrap_or_else(|e| panic!("{name}: {e}"));
