@@ -16,14 +16,28 @@
 //! 4. **The format's convention.** STL files come from CAD programs and slicers, which are
 //!    Z-up; OBJ and PLY files (and the project's own primitives) are mostly Y-up.
 //!
+//! Rules 2 to 4 give way to **how it can rest** ([`rest`]): a model set on a table with an
+//! axis up stays only where its centre of mass lies over its support polygon (the convex
+//! hull of its lowest points). When the axis a rule picks is one the model would tip over
+//! from ([`REST`]) and the other is one it rests on, the other is up: a Y-up bunny in an
+//! STL would lie on its side with Z up, a car on a flat body panel that the base rule takes
+//! for a base. Objects not made to stand on a table (a boat on its keel, a torch that
+//! hangs) defeat it.
+//!
 //! The decision and its reason are printed by `info` and `render --verbose`; `--up` (or
 //! `[camera] up = [x, y, z]`) overrides it.
+
+mod rest;
 
 use std::path::Path;
 
 use glam::DVec3;
 
 use crate::scene::drawn::Drawn;
+
+/// The least margin (a share of the model's larger extent across the axis) of the centre
+/// of mass inside the support polygon for a model to rest with that axis up.
+pub(crate) const REST: f64 = 0.01;
 
 /// A model thinner than this share of both other extents along Y or Z lies flat.
 pub(crate) const FLAT: f64 = 0.25;
@@ -35,7 +49,8 @@ const BASE: f64 = 0.05;
 const BASE_RATIO: f64 = 3.0;
 
 /// How close to the lowest plane (a share of the model's largest extent) a triangle's
-/// corners must be to lie in it, and a lowest coordinate to be 0.
+/// corners must be to lie in it (a base), a vertex to touch the table (the support
+/// polygon, [`rest`]), and a lowest coordinate to be 0.
 const PLANE_TOLERANCE: f64 = 5e-3;
 
 /// The axes a model is decided to have up.
@@ -113,24 +128,37 @@ impl Convention {
     }
 }
 
+/// What the rules after the first measure of a model, per axis (X, Y, Z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Evidence {
+    /// The area of the triangles lying in the lowest plane across the axis.
+    pub base: [f64; 3],
+    /// The margin of the centre of mass inside the support polygon with the axis up
+    /// ([`rest::margins`]): negative where the model would tip over.
+    pub rest: [f64; 3],
+}
+
 /// The up axis of what `drawn` holds (see the module's docs); `None` when nothing is drawn.
 pub(crate) fn decide(drawn: &Drawn, convention: Convention) -> Option<UpDecision> {
     let (lo, hi) = drawn.bounds()?;
     Some(decide_from(
         lo,
         hi,
-        || base_areas(drawn, lo, hi),
+        || Evidence {
+            base: base_areas(drawn, lo, hi),
+            rest: rest::centre_of_mass(drawn)
+                .map_or([0.0; 3], |com| rest::margins(drawn, lo, hi, com)),
+        },
         convention,
     ))
 }
 
-/// The rules over the bounds `lo..hi` and the base areas along each axis (the area of the
-/// triangles lying in the lowest plane across it; measured only when the first two rules
-/// do not decide).
+/// The rules over the bounds `lo..hi` and the [`Evidence`] (measured only when the first
+/// rule does not decide).
 pub(crate) fn decide_from(
     lo: DVec3,
     hi: DVec3,
-    base: impl FnOnce() -> [f64; 3],
+    evidence: impl FnOnce() -> Evidence,
     convention: Convention,
 ) -> UpDecision {
     let e = hi - lo;
@@ -155,6 +183,34 @@ pub(crate) fn decide_from(
             );
         }
     }
+    let evidence = evidence();
+    // Rules 2 to 4 give way where their axis is one the model would tip over from and the
+    // other one it rests on.
+    let rests = |axis: UpAxis| evidence.rest[axis.index()] >= REST;
+    let decision = |axis: UpAxis, reason: String| {
+        let other = match axis {
+            UpAxis::Y => UpAxis::Z,
+            UpAxis::Z => UpAxis::Y,
+        };
+        if !rests(axis) && rests(other) {
+            let (m, o) = (evidence.rest[axis.index()], evidence.rest[other.index()]);
+            return decision(
+                other,
+                format!(
+                    "it rests with {} up, not {} ({reason}): its centre of mass is {} of its \
+                     width {} its support polygon with {} up, {} inside with {} up",
+                    other.letter(),
+                    axis.letter(),
+                    pct(m.abs()),
+                    if m < 0.0 { "outside" } else { "inside" },
+                    axis.letter(),
+                    pct(o),
+                    other.letter()
+                ),
+            );
+        }
+        decision(axis, reason)
+    };
     // 2. Resting on a ground plane at 0, along one of the axes only.
     let at_zero = |axis: UpAxis| lo[axis.index()].abs() <= PLANE_TOLERANCE * size;
     for (axis, other) in [(UpAxis::Y, UpAxis::Z), (UpAxis::Z, UpAxis::Y)] {
@@ -169,7 +225,7 @@ pub(crate) fn decide_from(
         }
     }
     // 3. Standing on a base.
-    let base = base();
+    let base = evidence.base;
     let cross = |axis: UpAxis| {
         let i = axis.index();
         let area = (0..3).filter(|&j| j != i).map(|j| e[j]).product::<f64>();
@@ -240,6 +296,14 @@ mod tests {
         DVec3::new(x, y, z)
     }
 
+    /// Evidence of `base` areas for a model that rests with any axis up.
+    fn rests(base: [f64; 3]) -> Evidence {
+        Evidence {
+            base,
+            rest: [0.5; 3],
+        }
+    }
+
     #[test]
     fn a_model_thin_along_one_up_axis_against_both_others_lies_flat() {
         // A printer bed 200 x 200 x 5 (Z-up), a terrain 100 x 3 x 80 (Y-up): flat, whatever
@@ -247,14 +311,14 @@ mod tests {
         let d = decide_from(
             v(0., 0., -5.),
             v(200., 200., 0.),
-            || [0.; 3],
+            || rests([0.; 3]),
             Convention::YUp,
         );
         assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
         let d = decide_from(
             v(-50., -9., -40.),
             v(50., -6., 40.),
-            || [0.; 3],
+            || rests([0.; 3]),
             Convention::ZUp,
         );
         assert_eq!(d.axis, UpAxis::Y, "{}", d.reason);
@@ -263,11 +327,121 @@ mod tests {
         let d = decide_from(
             v(-0.25, -1., -0.15),
             v(0.25, 1., 0.15),
-            || [0.; 3],
+            || rests([0.; 3]),
             Convention::YUp,
         );
         assert_eq!(d.axis, UpAxis::Y, "{}", d.reason);
         assert!(d.reason.contains("convention"), "{}", d.reason);
+    }
+
+    /// Cube parts, each `(scale, centre)` of the bundled cube (side 2), built Y-up and
+    /// turned so that +Y goes to +Z where `up` is Z, then moved by `shift`.
+    fn parts(
+        up: UpAxis,
+        shift: DVec3,
+        boxes: &[(DVec3, DVec3)],
+    ) -> (crate::scene::mesh::Mesh, Vec<glam::DMat4>) {
+        use glam::DMat4;
+        let turn = match up {
+            UpAxis::Y => DMat4::IDENTITY,
+            UpAxis::Z => DMat4::from_rotation_x(std::f64::consts::FRAC_PI_2),
+        };
+        let models = boxes
+            .iter()
+            .map(|&(scale, centre)| {
+                DMat4::from_translation(shift)
+                    * turn
+                    * DMat4::from_translation(centre)
+                    * DMat4::from_scale(scale)
+            })
+            .collect();
+        (crate::scene::mesh::cube(), models)
+    }
+
+    /// A pedestal: a 2 x 2 slab 0.1 thick, a 0.2 x 0.2 column 2 tall on it.
+    const PEDESTAL: [(DVec3, DVec3); 2] = [
+        (DVec3::new(1., 0.05, 1.), DVec3::new(0., 0.05, 0.)),
+        (DVec3::new(0.1, 1., 0.1), DVec3::new(0., 1.1, 0.)),
+    ];
+
+    /// A three-legged table 2 tall: a 2 x 2 top 0.04 thick on three 0.1 x 0.1 legs, so
+    /// that neither its feet nor its top's edge is a base (under 5% of the cross-section).
+    const TABLE: [(DVec3, DVec3); 4] = [
+        (DVec3::new(1., 0.02, 1.), DVec3::new(0., 1.98, 0.)),
+        (DVec3::new(0.05, 0.98, 0.05), DVec3::new(0.8, 0.98, 0.)),
+        (DVec3::new(0.05, 0.98, 0.05), DVec3::new(-0.6, 0.98, 0.7)),
+        (DVec3::new(0.05, 0.98, 0.05), DVec3::new(-0.6, 0.98, -0.7)),
+    ];
+
+    fn decide_parts(
+        boxes: &[(DVec3, DVec3)],
+        up: UpAxis,
+        shift: DVec3,
+        convention: Convention,
+    ) -> UpDecision {
+        let (cube, models) = parts(up, shift, boxes);
+        let drawn = Drawn::new(models.into_iter().map(|m| (&cube, m)));
+        decide(&drawn, convention).unwrap()
+    }
+
+    #[test]
+    fn a_model_that_would_tip_over_rests_the_other_way() {
+        // The table standing along Y in an STL (Z-up by convention): with Z up it lies on
+        // its top's edge, its centre of mass beside it, and would tip over; with Y up it
+        // stands on its three feet.
+        let d = decide_parts(&TABLE, UpAxis::Y, v(0., -1., 0.), Convention::ZUp);
+        assert_eq!(d.axis, UpAxis::Y, "{}", d.reason);
+        assert!(d.reason.contains("rests with Y up, not Z"), "{}", d.reason);
+        assert!(d.reason.contains("convention"), "{}", d.reason);
+        // Standing along Z in an OBJ (Y-up by convention): Z.
+        let d = decide_parts(&TABLE, UpAxis::Z, v(0., 0.3, -1.), Convention::YUp);
+        assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
+        // The ground-plane rule gives way too: its top's edge at Y = 0, its feet at Z = -1.
+        let d = decide_parts(&TABLE, UpAxis::Z, v(0., 1., -1.), Convention::YUp);
+        assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
+        assert!(d.reason.contains("ground plane"), "{}", d.reason);
+    }
+
+    #[test]
+    fn a_model_that_rests_both_ways_keeps_the_rules_axis() {
+        // Counter-examples: standing along the convention's axis, the convention holds; a
+        // box rests on any face, so the convention decides either way.
+        let d = decide_parts(&TABLE, UpAxis::Z, v(0., 0.3, -1.), Convention::ZUp);
+        assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
+        assert!(d.reason.starts_with("STL files"), "{}", d.reason);
+        let b = [(v(1.5, 1., 0.5), DVec3::ZERO)];
+        for (convention, want) in [(Convention::YUp, UpAxis::Y), (Convention::ZUp, UpAxis::Z)] {
+            let d = decide_parts(&b, UpAxis::Y, DVec3::ZERO, convention);
+            assert_eq!(d.axis, want, "{}", d.reason);
+            assert!(d.reason.contains("by convention"), "{}", d.reason);
+        }
+        // A model that rests neither way (a knife edge both ways: a thin cross) keeps the
+        // convention too.
+        let cross = [
+            (v(1., 0.01, 0.01), v(0., 0.7, 0.)),
+            (v(0.01, 0.5, 0.01), v(0., 0.7, 0.)),
+            (v(0.01, 0.01, 1.), v(0., 0.7, 0.)),
+        ];
+        let d = decide_parts(&cross, UpAxis::Y, DVec3::ZERO, Convention::ZUp);
+        assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
+    }
+
+    #[test]
+    fn the_centre_of_mass_is_the_surface_s_and_the_margins_measure_the_support() {
+        let (cube, models) = parts(UpAxis::Y, DVec3::ZERO, &PEDESTAL);
+        let drawn = Drawn::new(models.into_iter().map(|m| (&cube, m)));
+        let com = rest::centre_of_mass(&drawn).unwrap();
+        // The slab's 8.8 of area at y = 0.05, the column's 1.68 at y = 1.1.
+        let y = (8.8 * 0.05 + 1.68 * 1.1) / 10.48;
+        assert!((com - v(0., y, 0.)).length() < 1e-9, "{com}");
+        let (lo, hi) = drawn.bounds().unwrap();
+        let m = rest::margins(&drawn, lo, hi, com);
+        // With Y up: the slab's 2 x 2 bottom, the centre 1 from each side, of width 2.
+        assert!((m[1] - 0.5).abs() < 1e-9, "{m:?}");
+        // With Z up: the slab's edge (0.1 high), the centre above it: outside, of the
+        // width 2.1.
+        let out = (y - 0.1) / 2.1;
+        assert!((m[2] + out).abs() < 1e-9, "{m:?}");
     }
 
     #[test]
@@ -281,12 +455,27 @@ mod tests {
 
     #[test]
     fn a_model_resting_on_a_ground_plane_has_it_below() {
-        let d = decide_from(v(-1., 0., -1.), v(1., 3., 1.), || [0.; 3], Convention::ZUp);
+        let d = decide_from(
+            v(-1., 0., -1.),
+            v(1., 3., 1.),
+            || rests([0.; 3]),
+            Convention::ZUp,
+        );
         assert_eq!(d.axis, UpAxis::Y, "{}", d.reason);
-        let d = decide_from(v(-1., -1., 0.), v(1., 1., 3.), || [0.; 3], Convention::YUp);
+        let d = decide_from(
+            v(-1., -1., 0.),
+            v(1., 1., 3.),
+            || rests([0.; 3]),
+            Convention::YUp,
+        );
         assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
         // Both at 0 (a part in the positive octant): no evidence; the convention decides.
-        let d = decide_from(v(0., 0., 0.), v(1., 1., 1.), || [0.; 3], Convention::ZUp);
+        let d = decide_from(
+            v(0., 0., 0.),
+            v(1., 1., 1.),
+            || rests([0.; 3]),
+            Convention::ZUp,
+        );
         assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
     }
 
@@ -295,12 +484,17 @@ mod tests {
         // A teapot-like STL, Y-up: a round foot covering 30% of its X-Z cross-section, no flat
         // face at its lowest Z.
         let (lo, hi) = (v(-3., -1., -2.), v(3., 2., 2.));
-        let d = decide_from(lo, hi, || [0., 0.3 * 24., 0.], Convention::ZUp);
+        let d = decide_from(lo, hi, || rests([0., 0.3 * 24., 0.]), Convention::ZUp);
         assert_eq!(d.axis, UpAxis::Y, "{}", d.reason);
         // A base too small, or as large along the other axis (a box), decides nothing.
-        let d = decide_from(lo, hi, || [0., 0.01 * 24., 0.], Convention::ZUp);
+        let d = decide_from(lo, hi, || rests([0., 0.01 * 24., 0.]), Convention::ZUp);
         assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
-        let d = decide_from(lo, hi, || [0., 0.3 * 24., 0.25 * 18.], Convention::ZUp);
+        let d = decide_from(
+            lo,
+            hi,
+            || rests([0., 0.3 * 24., 0.25 * 18.]),
+            Convention::ZUp,
+        );
         assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
     }
 
