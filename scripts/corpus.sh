@@ -2,7 +2,9 @@
 # The corpus: real model files that nobody on this project wrote, from Debian, PyPI and npm
 # packages, each rendered with `blinn-phong render --mesh --verbose` (the fitted camera, the
 # binary's default up axis, which the fitted camera's `up` shows) and measured from its PNG
-# with `blinn-phong framing`, or refused with its reason. scripts/corpus/report.py then
+# with `blinn-phong framing`, or refused with its reason; each is rendered a second time with
+# the ambient term alone (`--shaders tutorial --terms ambient`, the same view), the picture
+# `lit` is measured against. scripts/corpus/report.py then
 # measures `lit` (scripts/corpus/lit.py), compares the up axis drawn with the one judged by eye
 # (scripts/corpus/judged.tsv) and writes CORPUS.md (the table) and corpus-N.png (contact
 # sheets of the rendered files, tiles numbered with their row in the table).
@@ -192,7 +194,7 @@ while IFS=$'\t' read -r pkg path judged heldout reason; do
     [[ -z $pkg || $pkg == '#'* ]] && continue
     n=$((n + 1))
     base=$(basename "${path#*!}")
-    state=rendered detail= triangles= up= up_reason= drawn= png=
+    state=rendered detail= triangles= up= up_reason= drawn= png= ambient=
     if [ -n "${missing[$pkg]:-}" ]; then
         state=unfetched
         detail=${missing[$pkg]}
@@ -215,6 +217,16 @@ while IFS=$'\t' read -r pkg path judged heldout reason; do
             # The up axis render drew with: the fitted camera's, which --verbose prints.
             drawn=$(camera_up <<<"$err")
             detail=$("$bin" framing "$png" | sed 's/^[^:]*: //') || true
+            # The same view lit by the ambient term alone (none where the tutorial set
+            # refuses the model: cut-outs, point clouds without normals).
+            ambient=${png%.png}-ambient.png
+            ambient_args=(render --mesh "$file" --size "$size" --shaders tutorial --terms ambient -o "$ambient")
+            if [ $up_from_info = 1 ] && [ -n "$up" ]; then
+                ambient_args+=(--up "$up")
+            fi
+            if ! "$bin" "${ambient_args[@]}" >/dev/null 2>&1; then
+                ambient=
+            fi
         else
             state=refused
             # The error line without its prefix and the cache's path.
@@ -232,7 +244,7 @@ while IFS=$'\t' read -r pkg path judged heldout reason; do
             done
         fi
     fi
-    row=("$n" "$pkg" "$path" "$judged" "$heldout" "$reason" "$state" "$detail" "$triangles" "$up" "$up_reason" "${drawn:-$up}" "$png")
+    row=("$n" "$pkg" "$path" "$judged" "$heldout" "$reason" "$state" "$detail" "$triangles" "$up" "$up_reason" "${drawn:-$up}" "$png" "$ambient")
     (IFS=$'\t' && echo "${row[*]//$'\t'/ }") >>"$results"
     echo "$n $base: $state; up ${drawn:-${up:--}} (info: ${up:--}), judged $judged; ${detail:0:100}"
 done <"$here/judged.tsv"

@@ -6,7 +6,8 @@
 RESULTS.tsv, tab-separated, one row a file in the table's order: n, package, path, judged,
 heldout, reason (the last four from judged.tsv), state (rendered, refused or unfetched),
 detail (the `framing` line, the error, or why the package was not fetched), triangles, the
-`up:` axis and reason `info` prints, the up axis `render` drew with, and the PNG.
+`up:` axis and reason `info` prints, the up axis `render` drew with, the PNG, and the PNG of
+the same view lit by the ambient term alone (empty where the tutorial set refused it).
 Here the PNGs are measured for `lit` (lit.py), each file is judged upright or not, counted,
 and written out: CORPUS.md and corpus-N.png (48 tiles each, eight a row, numbered).
 """
@@ -21,7 +22,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lit  # noqa: E402
 import sheet  # noqa: E402
 
-FIELDS = "n package path judged heldout reason state detail triangles info_up info_reason drawn_up png"
+FIELDS = "n package path judged heldout reason state detail triangles info_up info_reason drawn_up png ambient"
 PER_SHEET = 48
 COLUMNS = 8
 REGISTRY = {"debian": "Debian {}", "pypi-sdist": "PyPI {} (sdist)", "pypi-wheel": "PyPI {} (wheel)", "npm": "npm {}"}
@@ -54,10 +55,12 @@ class File:
         self.axis = self.model and self.judged != "any"
         self.rendered = self.state == "rendered"
         self.framed = self.rendered and self.detail.endswith(": framed")
-        self.pixels, self.bright = (0, 0.0)
+        self.pixels, self.bright, self.reached = (0, 0.0, None)
         if self.rendered:
-            self.pixels, self.bright = lit.measure(self.png, (0, 0, 0))
-        self.lit = self.model and self.rendered and lit.is_lit(self.pixels, self.bright)
+            self.pixels, self.bright, self.reached = lit.measure(self.png, (0, 0, 0), self.ambient or None)
+        self.lit = self.model and self.rendered and lit.is_lit(self.pixels, self.bright, self.reached)
+        # The cross-check: brightness alone, as the verdict was before the ambient picture.
+        self.bright_lit = self.model and self.rendered and lit.is_lit(self.pixels, self.bright)
         axes = self.judged.split(",")
         self.upright = self.model and self.rendered and (self.judged == "any" or self.drawn_up in axes)
         pkg = packages.get(self.package, {})
@@ -75,7 +78,8 @@ class File:
         if self.rendered:
             coverage = self.detail.split(" bbox")[0]
             framed = f"yes, {coverage}" if self.framed else f"no: {self.detail.rsplit(': ', 1)[-1]}, {coverage}"
-            share = f"bright {100 * self.bright:.0f}%"
+            reached = "no ambient picture" if self.reached is None else f"reached {100 * self.reached:.0f}%"
+            share = f"{reached}, bright {100 * self.bright:.0f}%"
             lit_cell = "-" if not self.model else (f"yes, {share}" if self.lit else f"**no**, {share}")
             upright = "-" if not self.model else ("yes" if self.upright else "**no**")
         elif self.state == "refused":
@@ -152,13 +156,16 @@ def main():
         "  side by side (`scripts/corpus.sh --judge`): the `judged` column, kept as data in",
         "  `scripts/corpus/judged.tsv` with the reason (`any`: a model without a meaningful up,",
         "  such as a sphere; `-`: a file with nothing to draw).",
-        f"- **lit**: rendered, and `scripts/corpus/lit.py` on the PNG: at least {lit.MIN_SHARE:.0%} of the",
-        f"  model's pixels (those not the black background) are brighter than {lit.LEVEL} in their",
-        "  largest channel. A surface the light does not reach still gets the ambient term, 0.1",
-        "  of its ambient colour: 26 on the default white material, and that is all a mesh with",
-        "  inward normals or reversed winding shows. A model of dark colours that the light does",
-        "  reach can fall below the threshold too: the contact sheets are looked at to tell the two",
-        "  apart.",
+        f"- **lit**: rendered, and `scripts/corpus/lit.py` on the PNG: the light reaches at least {lit.MIN_SHARE:.0%}",
+        "  of the model's pixels (those not the black background), a pixel being reached where its",
+        f"  largest channel is at least {lit.REACH:g} times that of the same pixel in the same view lit by the",
+        f"  ambient term alone (`render --shaders tutorial --terms ambient`) and {lit.REACH_LSB} above it. A",
+        "  surface the light does not reach shows the ambient term alone, and that is all a mesh",
+        "  with inward normals or a surface seen from its unlit side shows; the ratio does not",
+        "  depend on the model's colours, so a dark material the light reaches is lit. Where the",
+        "  tutorial set refuses the model (cut-out textures, point clouds without normals) there is",
+        f"  no ambient picture and the share brighter than {lit.LEVEL} decides (`bright`, shown for",
+        "  every file as a cross-check: a white surface lit by the ambient term alone is 26).",
         "",
         "Upright and lit count the files that hold a model (judged other than `-`); a file whose",
         "package could not be fetched counts as neither rendered, framed, upright nor lit. The files",
@@ -174,6 +181,7 @@ def main():
         line("upright", lambda f: f.upright, lambda f: f.model),
         line("upright, of those with an up (judged other than `any`)", lambda f: f.upright, lambda f: f.axis),
         line("lit", lambda f: f.lit, lambda f: f.model),
+        line("lit by brightness alone (the cross-check)", lambda f: f.bright_lit, lambda f: f.model),
         "",
         "The rendered files are tiled in " + ", ".join(f"[{s}]({s})" for s in sheets) + ",",
         "eight a row, each tile numbered with its row in the table:",
