@@ -59,6 +59,11 @@ impl<'a> Drawn<'a> {
         self.parts.is_empty()
     }
 
+    /// How many triangles [`Drawn::fold_triangles_along`] visits.
+    pub(crate) fn triangle_count(&self) -> usize {
+        self.parts.iter().map(|p| p.mesh.indices.len() / 3).sum()
+    }
+
     /// Folds every drawn vertex into an accumulator, by its coordinates along `axes`
     /// (world space: `p . axes[k]` for the vertex `p` moved by its model matrix): `step`
     /// adds one vertex, `merge` joins two accumulators (the passes run in parallel chunks,

@@ -39,6 +39,9 @@ use crate::scene::drawn::Drawn;
 /// of mass inside the support polygon for a model to rest with that axis up.
 pub(crate) const REST: f64 = 0.01;
 
+/// About how many triangles the centre of mass is taken over (every k-th of a larger mesh).
+pub(crate) const CENTRE_SAMPLE: usize = 1 << 17;
+
 /// A model thinner than this share of both other extents along Y or Z lies flat.
 pub(crate) const FLAT: f64 = 0.25;
 
@@ -144,10 +147,12 @@ pub(crate) fn decide(drawn: &Drawn, convention: Convention) -> Option<UpDecision
     Some(decide_from(
         lo,
         hi,
-        || Evidence {
-            base: base_areas(drawn, lo, hi),
-            rest: rest::centre_of_mass(drawn)
-                .map_or([0.0; 3], |com| rest::margins(drawn, lo, hi, com)),
+        || {
+            let (base, com) = base_and_centre(drawn, lo, hi);
+            Evidence {
+                base,
+                rest: com.map_or([0.0; 3], |com| rest::margins(drawn, lo, hi, com)),
+            }
         },
         convention,
     ))
@@ -259,33 +264,54 @@ pub(crate) fn decide_from(
     }
 }
 
-/// For each axis, the area of the drawn triangles whose three corners lie in the lowest
-/// plane across it (within [`PLANE_TOLERANCE`] of the largest extent).
-fn base_areas(drawn: &Drawn, lo: DVec3, hi: DVec3) -> [f64; 3] {
+/// In one pass over the drawn triangles: for each axis, the area of those whose three
+/// corners lie in the lowest plane across it (within [`PLANE_TOLERANCE`] of the largest
+/// extent), and the surface's centre of mass (each triangle's centroid weighted by its
+/// area, over every k-th triangle so that about [`CENTRE_SAMPLE`] are taken; the points'
+/// mean where there is no area, [`rest::point_mean`]). The k-th are counted within each
+/// chunk of the pass, so the answer does not depend on the threads.
+fn base_and_centre(drawn: &Drawn, lo: DVec3, hi: DVec3) -> ([f64; 3], Option<DVec3>) {
     let tolerance = PLANE_TOLERANCE * (hi - lo).max_element();
     let limit = lo + DVec3::splat(tolerance);
-    drawn.fold_triangles_along(
+    let stride = (drawn.triangle_count() / CENTRE_SAMPLE).max(1);
+    let (base, area, moment, _) = drawn.fold_triangles_along(
         [DVec3::X, DVec3::Y, DVec3::Z],
-        || [0.0; 3],
-        |acc, corner, world| {
+        || ([0.0; 3], 0.0, DVec3::ZERO, 0usize),
+        |acc, corner, _| {
+            acc.3 += 1;
+            let sampled = acc.3 % stride == 0;
             let first = corner(0);
-            if (0..3).all(|i| first[i] > limit[i]) {
+            let low = (0..3).any(|i| first[i] <= limit[i]);
+            if !sampled && !low {
                 return;
             }
-            let corners = [first, corner(1), corner(2)];
-            let mut area = None;
+            // World coordinates: the corners along the world axes.
+            let [a, b, c] = [first, corner(1), corner(2)].map(DVec3::from_array);
+            let twice = (b - a).cross(c - a).length();
+            if !twice.is_finite() {
+                return;
+            }
+            if sampled {
+                acc.1 += twice;
+                acc.2 += twice * (a + b + c);
+            }
             for i in 0..3 {
-                if corners.iter().all(|c| c[i] <= limit[i]) {
-                    let twice = *area.get_or_insert_with(|| {
-                        let [a, b, c] = world();
-                        (b - a).cross(c - a).length()
-                    });
-                    acc[i] += 0.5 * twice;
+                if a[i] <= limit[i] && b[i] <= limit[i] && c[i] <= limit[i] {
+                    acc.0[i] += 0.5 * twice;
                 }
             }
         },
-        |x, y| [x[0] + y[0], x[1] + y[1], x[2] + y[2]],
-    )
+        |x, y| {
+            let base = std::array::from_fn(|i| x.0[i] + y.0[i]);
+            (base, x.1 + y.1, x.2 + y.2, x.3 + y.3)
+        },
+    );
+    let centre = if area > 0.0 {
+        Some(moment / (3.0 * area))
+    } else {
+        rest::point_mean(drawn)
+    };
+    (base, centre)
 }
 
 #[cfg(test)]
@@ -430,11 +456,11 @@ mod tests {
     fn the_centre_of_mass_is_the_surface_s_and_the_margins_measure_the_support() {
         let (cube, models) = parts(UpAxis::Y, DVec3::ZERO, &PEDESTAL);
         let drawn = Drawn::new(models.into_iter().map(|m| (&cube, m)));
-        let com = rest::centre_of_mass(&drawn).unwrap();
+        let (lo, hi) = drawn.bounds().unwrap();
+        let com = base_and_centre(&drawn, lo, hi).1.unwrap();
         // The slab's 8.8 of area at y = 0.05, the column's 1.68 at y = 1.1.
         let y = (8.8 * 0.05 + 1.68 * 1.1) / 10.48;
         assert!((com - v(0., y, 0.)).length() < 1e-9, "{com}");
-        let (lo, hi) = drawn.bounds().unwrap();
         let m = rest::margins(&drawn, lo, hi, com);
         // With Y up: the slab's 2 x 2 bottom, the centre 1 from each side, of width 2.
         assert!((m[1] - 0.5).abs() < 1e-9, "{m:?}");
@@ -506,7 +532,7 @@ mod tests {
         let mesh = crate::scene::mesh::cube();
         let drawn = Drawn::new([(&mesh, DMat4::from_translation(DVec3::new(0.0, 0.0, 2.5)))]);
         let (lo, hi) = drawn.bounds().unwrap();
-        let base = base_areas(&drawn, lo, hi);
+        let (base, _) = base_and_centre(&drawn, lo, hi);
         let face = f64::from((mesh.bounds().1 - mesh.bounds().0).x).powi(2);
         for (i, a) in base.iter().enumerate() {
             assert!(

@@ -5,9 +5,11 @@
 //! distance inside the polygon (negative outside), as a share of the model's larger extent
 //! across the axis.
 //!
-//! The centre of mass is the drawn surface's (each triangle's centroid weighted by its
-//! area; the mean of the points for a point cloud): a shell's, which a solid's is near
-//! enough for the sign of the margin.
+//! The centre of mass is the drawn surface's: each triangle's centroid weighted by its
+//! area (a shell's, which a solid's is near enough for the margin's sign), over at most
+//! about [`super::CENTRE_SAMPLE`] triangles, every k-th (it rides on the base rule's pass
+//! over the triangles, which it would otherwise slow by half on a 2M-triangle mesh); the
+//! mean of the points for a point cloud.
 
 use glam::{DVec2, DVec3};
 
@@ -17,28 +19,12 @@ use crate::scene::drawn::Drawn;
 /// Above this many points a support set is cut down to its convex hull.
 const HULL_EVERY: usize = 1 << 12;
 
-/// The centre of mass of what `drawn` holds (see the module's docs); `None` when it has
-/// neither area nor points.
-pub(crate) fn centre_of_mass(drawn: &Drawn) -> Option<DVec3> {
-    let axes = [DVec3::X, DVec3::Y, DVec3::Z];
-    let (area, moment) = drawn.fold_triangles_along(
-        axes,
-        || (0.0, DVec3::ZERO),
-        |acc, corner, _| {
-            let [a, b, c] = [0, 1, 2].map(|k| DVec3::from_array(corner(k)));
-            let w = (b - a).cross(c - a).length();
-            if w.is_finite() {
-                acc.0 += w;
-                acc.1 += w * (a + b + c);
-            }
-        },
-        |x, y| (x.0 + y.0, x.1 + y.1),
-    );
-    if area > 0.0 {
-        return Some(moment / (3.0 * area));
-    }
+/// The mean of the drawn points: the centre of mass of a point cloud (a mesh's is its
+/// surface's, taken with the base areas in their pass over the triangles); `None`
+/// without points.
+pub(crate) fn point_mean(drawn: &Drawn) -> Option<DVec3> {
     let (n, sum) = drawn.fold_along(
-        axes,
+        [DVec3::X, DVec3::Y, DVec3::Z],
         || (0usize, DVec3::ZERO),
         |acc, p| {
             acc.0 += 1;
@@ -60,6 +46,11 @@ pub(crate) fn margins(drawn: &Drawn, lo: DVec3, hi: DVec3, com: DVec3) -> [f64; 
         1 => DVec2::new(p.z, p.x),
         _ => DVec2::new(p.x, p.y),
     };
+    let cut = |set: &mut Vec<DVec2>| {
+        if set.len() > HULL_EVERY {
+            *set = convex_hull(std::mem::take(set));
+        }
+    };
     let supports = drawn.fold_along(
         [DVec3::X, DVec3::Y, DVec3::Z],
         || [Vec::new(), Vec::new(), Vec::new()],
@@ -68,18 +59,14 @@ pub(crate) fn margins(drawn: &Drawn, lo: DVec3, hi: DVec3, com: DVec3) -> [f64; 
             for (i, set) in acc.iter_mut().enumerate() {
                 if p[i] <= touch[i] {
                     set.push(across(i, p));
-                    if set.len() > HULL_EVERY {
-                        *set = convex_hull(std::mem::take(set));
-                    }
+                    cut(set);
                 }
             }
         },
         |mut x, y| {
             for (a, b) in x.iter_mut().zip(y) {
                 a.extend(b);
-                if a.len() > HULL_EVERY {
-                    *a = convex_hull(std::mem::take(a));
-                }
+                cut(a);
             }
             x
         },
