@@ -12,7 +12,8 @@ use crate::scene::load::inspect::{ModelReport, inspect};
 
 #[derive(Args)]
 pub(crate) struct InfoArgs {
-    /// A model file (OBJ): print what it holds instead of the devices. No GL is used.
+    /// A model file (OBJ, STL, PLY, glTF): print what it holds instead of the devices. No GL
+    /// is used.
     model: Option<PathBuf>,
 }
 
@@ -79,6 +80,9 @@ fn describe(path: &Path, r: &ModelReport) -> String {
         "triangles: {} (a scene takes up to {DEFAULT_MAX_TRIANGLES})\n",
         r.triangles()
     );
+    for line in &r.format {
+        s += &format!("{line}\n");
+    }
     s += &format!("materials: {}", r.materials.len());
     if !r.materials.is_empty() {
         s += &format!(" ({})", r.materials.join(", "));

@@ -16,6 +16,9 @@
 //! 4. **The format's convention.** STL files come from CAD programs and slicers, which are
 //!    Z-up; OBJ and PLY files (and the project's own primitives) are mostly Y-up.
 //!
+//! glTF is the exception: its specification says +Y is up, and exporters convert to it, so
+//! a `.gltf` or `.glb` file is +Y up without looking at the geometry ([`Convention::Specified`]).
+//!
 //! The decision and its reason are printed by `info` and `render --verbose`; `--up` (or
 //! `[camera] up = [x, y, z]`) overrides it.
 
@@ -96,17 +99,18 @@ pub(crate) enum Convention {
     ZUp,
     /// OBJ, PLY and the project's primitives: Y-up.
     YUp,
+    /// glTF: +Y up by the format's specification; the rules are not consulted.
+    Specified,
 }
 
 impl Convention {
     /// The convention of the file at `path`, by its extension.
     pub(crate) fn of_path(path: &Path) -> Self {
-        let stl = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
-        if stl {
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if ext.eq_ignore_ascii_case("stl") {
             Convention::ZUp
+        } else if ext.eq_ignore_ascii_case("gltf") || ext.eq_ignore_ascii_case("glb") {
+            Convention::Specified
         } else {
             Convention::YUp
         }
@@ -133,9 +137,15 @@ pub(crate) fn decide_from(
     base: impl FnOnce() -> [f64; 3],
     convention: Convention,
 ) -> UpDecision {
+    let decision = |axis: UpAxis, reason: String| UpDecision { axis, reason };
+    if convention == Convention::Specified {
+        return decision(
+            UpAxis::Y,
+            "glTF files are +Y up by the format's specification".into(),
+        );
+    }
     let e = hi - lo;
     let size = e.max_element().max(f64::MIN_POSITIVE);
-    let decision = |axis: UpAxis, reason: String| UpDecision { axis, reason };
     let pct = |v: f64| format!("{:.0}%", 100.0 * v);
     // 1. Flat along Y or Z: under FLAT of both other extents (at most one can be).
     for axis in [UpAxis::Y, UpAxis::Z] {
@@ -196,7 +206,7 @@ pub(crate) fn decide_from(
             UpAxis::Z,
             "STL files are Z-up by convention (CAD programs and slicers)".into(),
         ),
-        Convention::YUp => decision(
+        Convention::YUp | Convention::Specified => decision(
             UpAxis::Y,
             "OBJ and PLY files (and the primitives) are Y-up by convention".into(),
         ),
@@ -277,6 +287,27 @@ mod tests {
         assert_eq!(Convention::of_path(Path::new("m.obj")), Convention::YUp);
         assert_eq!(Convention::of_path(Path::new("m.ply")), Convention::YUp);
         assert_eq!(Convention::of_path(Path::new("stl")), Convention::YUp);
+        assert_eq!(
+            Convention::of_path(Path::new("m.GLB")),
+            Convention::Specified
+        );
+        assert_eq!(
+            Convention::of_path(Path::new("m.gltf")),
+            Convention::Specified
+        );
+    }
+
+    #[test]
+    fn a_gltf_file_is_y_up_whatever_its_shape() {
+        // Flat along Z and resting on Z = 0: the rules would say +Z; the specification says +Y.
+        let d = decide_from(
+            v(-1., -1., 0.),
+            v(1., 1., 0.1),
+            || [0.; 3],
+            Convention::Specified,
+        );
+        assert_eq!(d.axis, UpAxis::Y, "{}", d.reason);
+        assert!(d.reason.contains("glTF"), "{}", d.reason);
     }
 
     #[test]

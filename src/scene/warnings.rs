@@ -100,6 +100,11 @@ pub enum WarningKind {
     /// A binary PLY whose data ends before the counts its header declares: the complete
     /// elements are read (faces only where every index is present).
     PlyTruncated,
+    /// A glTF material of `alphaMode` `BLEND`: drawn opaque (no blending here).
+    BlendDrawnOpaque,
+    /// glTF material textures this renderer does not draw (normal, occlusion,
+    /// metallic-roughness, emissive): ignored, the material's factors drawn.
+    IgnoredMaterialTextures,
 }
 
 impl WarningKind {
@@ -181,6 +186,13 @@ impl WarningKind {
             }
             WarningKind::PlyTruncated => {
                 "PLY data ends before the counts its header declares; the complete elements read"
+            }
+            WarningKind::BlendDrawnOpaque => {
+                "glTF alphaMode BLEND drawn opaque (no blending here; MASK is a cut-out)"
+            }
+            WarningKind::IgnoredMaterialTextures => {
+                "glTF material textures not drawn (normal, occlusion, metallic-roughness, \
+                 emissive); their factors are"
             }
         }
     }

@@ -16,6 +16,7 @@ mod cutout;
 pub(crate) mod formats;
 mod framing;
 mod fuzz_loaders;
+mod gltf;
 mod legacy;
 mod loaders;
 mod normals;

@@ -1,6 +1,6 @@
 //! What a model file holds, without rendering it (`blinn-phong info MODEL`): its parts,
-//! triangles, materials, textures found and missing, bounds, the up axis `render` decides for it, and
-//! the loader's warnings.
+//! triangles, materials, textures found and missing, bounds, the up axis `render` decides for it,
+//! the loader's warnings, and what the format tells beyond that (glTF's nodes, extensions...).
 
 use std::path::{Path, PathBuf};
 
@@ -54,6 +54,9 @@ pub(crate) struct ModelReport {
     pub up: UpDecision,
     /// What the loader skipped or guessed, one line per kind.
     pub warnings: Vec<String>,
+    /// What the format tells beyond its parts, as `key: value` lines (glTF: nodes,
+    /// primitives by mode, images, cameras, lights, extensions read and ignored).
+    pub format: Vec<String>,
 }
 
 impl ModelReport {
@@ -82,7 +85,15 @@ pub(crate) fn inspect(path: &Path) -> Result<ModelReport> {
             reason: String::new(),
         },
         warnings: loaded.warnings.0.iter().map(|w| w.to_string()).collect(),
+        format: Vec::new(),
     };
+    let head =
+        crate::files::BoundedFile::open(path, crate::files::MAX_MESH_FILE_BYTES)?.head(4096)?;
+    if mesh::gltf::is_gltf(path, &head) {
+        let bytes = crate::files::read_bounded(path, crate::files::MAX_MESH_FILE_BYTES)?;
+        report.format =
+            mesh::gltf::facts::describe(&bytes).map_err(|e| mesh::file_error(path, e))?;
+    }
     for part in &loaded.parts {
         let (lo, hi) = part.mesh.bounds();
         report.bounds.0 = report.bounds.0.min(part.origin + lo.as_dvec3());
@@ -100,6 +111,18 @@ pub(crate) fn inspect(path: &Path) -> Result<ModelReport> {
             report.textures.push(TextureReport {
                 path: t.to_path_buf(),
                 problem,
+            });
+        }
+        // A texture the loader decoded itself (a glTF image) was found: it loaded.
+        if let Some(t) = material.and_then(|m| m.image.as_ref())
+            && !report
+                .textures
+                .iter()
+                .any(|r| r.path.as_os_str() == t.name.as_str())
+        {
+            report.textures.push(TextureReport {
+                path: PathBuf::from(&t.name),
+                problem: None,
             });
         }
         report.parts.push(PartReport {

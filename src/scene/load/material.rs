@@ -50,6 +50,12 @@ pub(crate) struct ResolvedMaterial {
     pub alpha_texture: Option<PathBuf>,
     /// `u_alphaCutoff`: the cut-out test's threshold, used where the texture has alpha.
     pub alpha_cutoff: f32,
+    /// The diffuse texture as the mesh loader decoded it (a glTF image), where `texture`
+    /// is unset: drawn as `texture`'s file would be.
+    pub image: Option<crate::scene::mesh::DecodedTexture>,
+    /// Seen from both sides (glTF `doubleSided`): never culled as a closed object's back
+    /// faces are ([`crate::scene::skip`]).
+    pub double_sided: bool,
 }
 
 impl Default for ResolvedMaterial {
@@ -72,6 +78,8 @@ impl Default for ResolvedMaterial {
             },
             alpha_texture: None,
             alpha_cutoff: DEFAULT_ALPHA_CUTOFF,
+            image: None,
+            double_sided: false,
         };
         m.back = m.front();
         m
@@ -97,8 +105,10 @@ impl Material {
     /// default (ambient, diffuse and specular `[1, 1, 1]`, shininess 64, no texture).
     ///
     /// MTL values are taken as they are; checking their range is the caller's business.
-    /// Emission comes from the scene only (none by default); the back material's unset
-    /// values are the front's resolved ones.
+    /// Emission and the cut-out threshold come from the scene, else the file's (glTF
+    /// `emissiveFactor`, `alphaCutoff`), else none and 0.5; the scene's `texture` replaces
+    /// the file's texture, a file or one the loader decoded ([`ObjMaterial::image`]). The
+    /// back material's unset values are the front's resolved ones.
     pub(crate) fn resolve(&self, mtl: Option<&ObjMaterial>) -> ResolvedMaterial {
         let d = ResolvedMaterial::default();
         let none = ObjMaterial::default();
@@ -109,10 +119,15 @@ impl Material {
             specular: self.specular.or(m.specular).unwrap_or(d.specular),
             shininess: self.shininess.or(m.shininess).unwrap_or(d.shininess),
             texture: self.texture.clone().or_else(|| m.diffuse_texture.clone()),
-            emission: self.emission.unwrap_or(d.emission),
+            emission: self.emission.or(m.emission).unwrap_or(d.emission),
             back: d.back,
             alpha_texture: m.alpha_texture.clone(),
-            alpha_cutoff: self.alpha_cutoff.unwrap_or(d.alpha_cutoff),
+            alpha_cutoff: self
+                .alpha_cutoff
+                .or(m.alpha_cutoff)
+                .unwrap_or(d.alpha_cutoff),
+            image: m.image.clone().filter(|_| self.texture.is_none()),
+            double_sided: m.double_sided,
         };
         let front = r.front();
         let b = self.back.clone().unwrap_or_default();
@@ -129,7 +144,12 @@ impl Material {
 
 /// MTL values skip the scene's validation: hold them to the same ranges.
 pub(super) fn check_material(label: &str, m: &ResolvedMaterial) -> Result<()> {
-    let colours = [("Ka", m.ambient), ("Kd", m.diffuse), ("Ks", m.specular)];
+    let colours = [
+        ("Ka", m.ambient),
+        ("Kd", m.diffuse),
+        ("Ks", m.specular),
+        ("emission", m.emission),
+    ];
     for (key, c) in colours {
         if c.iter().any(|v| !v.is_finite() || *v < 0.0) {
             return Err(Error::Mesh {
@@ -173,7 +193,7 @@ mod tests {
             specular: None,
             shininess: Some(100.0),
             diffuse_texture: Some(PathBuf::from("/m/kd.png")),
-            alpha_texture: None,
+            ..ObjMaterial::default()
         };
         let r = scene.resolve(Some(&mtl));
         assert_eq!(r.ambient, [0.1; 3]); // scene
@@ -215,6 +235,8 @@ mod tests {
                 },
                 alpha_texture: None,
                 alpha_cutoff: 0.5,
+                image: None,
+                double_sided: false,
             }
         );
     }

@@ -267,8 +267,8 @@ impl LoadedScene {
     }
 }
 
-/// Gives each of `objects` the texture its material names: every distinct file decoded
-/// once (through `cache`), the files on all cores at once; an alpha map (`map_d`) becomes
+/// Gives each of `objects` the texture its material names (or holds, decoded by the mesh
+/// loader: [`ResolvedMaterial::image`]): every distinct file decoded once (through `cache`), the files on all cores at once; an alpha map (`map_d`) becomes
 /// its texture's alpha channel ([`with_alpha`]), and an object whose texture then has alpha
 /// below 255 is drawn cut out ([`LoadedObject::alpha_cutoff`]). A file that fails gives the
 /// error of the first object that names it, in the objects' order.
@@ -280,6 +280,20 @@ fn attach_textures(
 ) -> Result<usize> {
     use rayon::prelude::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
+    // Textures the mesh loader decoded (glTF images) are drawn as they are, each image's
+    // alpha looked at once; their materials name no file.
+    let mut seen: HashMap<*const image::RgbaImage, bool> = HashMap::new();
+    for o in objects.iter_mut() {
+        let Some(t) = &o.material.image else {
+            continue;
+        };
+        let translucent = *seen
+            .entry(Arc::as_ptr(&t.image))
+            .or_insert_with(|| t.image.pixels().any(|p| p.0[3] < 255));
+        let cutoff = o.material.alpha_cutoff;
+        o.alpha_cutoff = (translucent && cutoff > 0.0).then_some(cutoff);
+        o.texture = Some(t.image.clone());
+    }
     // Each distinct path, in the order first named, and whether it is an alpha map.
     let mut index: HashMap<(PathBuf, bool), usize> = HashMap::new();
     let mut files: Vec<(PathBuf, bool)> = Vec::new();

@@ -11,6 +11,7 @@ use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
 
+pub(crate) mod gltf;
 mod obj;
 mod orient;
 mod ply;
@@ -48,8 +49,9 @@ pub(crate) fn over_budget(path: &Path, count: impl std::fmt::Display, limit: usi
 
 /// Loads a mesh file, its format chosen by content: PLY by its `ply` magic line (in any
 /// letter case), a binary STL by its size (84 + 50 bytes a triangle), an ASCII STL by
-/// `solid` and `facet`, a format not read here (glTF, FBX, 3DS, COLLADA, ZIP/3MF, Blender)
-/// by its magic bytes, refused by name, and anything else as OBJ text. `normals` says which normals the
+/// `solid` and `facet`, glTF 2.0 by the GLB magic or JSON with an `"asset"` key (or the
+/// `.gltf` extension; see [`gltf`]), a format not read here (FBX, 3DS, COLLADA, ZIP/3MF,
+/// Blender) by its magic bytes, refused by name, and anything else as OBJ text. `normals` says which normals the
 /// meshes get (see [`MeshNormals`]); the triangle budget is `max_triangles`.
 ///
 /// The file's head is read first: a binary STL whose header count, or a PLY whose header's
@@ -76,14 +78,16 @@ pub(crate) fn load_mesh_file(
         ));
     }
     let is_stl = binary_stl || stl::is_ascii(&head);
+    let is_gltf = !is_stl && gltf::is_gltf(path, &head);
     if !is_stl
+        && !is_gltf
         && !ply::is_ply(&head)
         && let Some(format) = sniff::foreign_format(path, &head)
     {
         return Err(file_error(path, sniff::refusal(format)));
     }
     let mut ply_header = None;
-    if !is_stl && ply::is_ply(&head) {
+    if !is_stl && !is_gltf && ply::is_ply(&head) {
         match ply::read_header(path, &head) {
             Ok(h) => {
                 ply::check_budget(path, &h, max_triangles)?;
@@ -100,6 +104,11 @@ pub(crate) fn load_mesh_file(
         reader.read_rest(head, &reading)?
     };
     let parsing = crate::progress::Progress::bytes(&label, len);
+    if is_gltf {
+        let mut file = gltf::load_gltf(path, &bytes, max_triangles, normals)?;
+        warn_zero_area(path, &mut file);
+        return Ok(file);
+    }
     if is_stl {
         // The corners are welded and their normals made as `normals` asks.
         let mut file = stl::load_stl(path, bytes, max_triangles, normals, &parsing)?;
@@ -157,6 +166,29 @@ fn warn_zero_area(path: &Path, file: &mut MeshFile) {
             first_line: None,
             detail: format!("all {zero} of the mesh's triangles"),
         });
+    }
+}
+
+/// A texture a loader decoded itself (glTF images), shared by the materials that use it;
+/// two are equal when they are the same image in memory.
+#[derive(Clone)]
+pub(crate) struct DecodedTexture {
+    /// What it is, for messages (`images[2] of m.glb`).
+    pub name: String,
+    /// The texels, rows top-first.
+    pub image: std::sync::Arc<image::RgbaImage>,
+}
+
+impl PartialEq for DecodedTexture {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.image, &other.image)
+    }
+}
+
+impl std::fmt::Debug for DecodedTexture {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (w, h) = self.image.dimensions();
+        write!(f, "DecodedTexture({}, {w}x{h})", self.name)
     }
 }
 
@@ -507,11 +539,30 @@ pub(crate) fn load_alpha_map(path: &Path) -> Result<image::GrayImage> {
 
 /// The image at `path`, decoded within the texture limits.
 fn decode_texture(path: &Path) -> Result<image::DynamicImage> {
-    let open = || {
+    decode_within_limits(path, || {
         image::ImageReader::open(path)
             .and_then(|r| r.with_guessed_format())
             .map_err(|e| Error::io(path, e))
-    };
+    })
+}
+
+/// An image held in memory (a glTF image embedded in its file), decoded as 8-bit RGBA
+/// within the limits of [`load_texture`]; `label` names it in messages.
+pub(crate) fn decode_texture_bytes(label: &Path, bytes: &[u8]) -> Result<image::RgbaImage> {
+    let image = decode_within_limits(label, || {
+        image::ImageReader::new(std::io::Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| Error::io(label, e))
+    })?;
+    Ok(image.to_rgba8())
+}
+
+/// The image `open` gives (opened afresh for each look), decoded within the texture
+/// limits, its size checked from the header first; `path` names it in messages.
+fn decode_within_limits<R: std::io::BufRead + std::io::Seek>(
+    path: &Path,
+    open: impl Fn() -> Result<image::ImageReader<R>>,
+) -> Result<image::DynamicImage> {
     // The size from the header first, so that a refusal names the numbers.
     if let Ok((w, h)) = open()?.into_dimensions() {
         let refuse = |message: String| Error::Image {

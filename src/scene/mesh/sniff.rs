@@ -5,18 +5,17 @@
 use std::path::Path;
 
 /// What a refused file is told it can be instead.
-pub(crate) const FORMATS_READ: &str = "blinn-phong reads OBJ, STL (binary and ASCII) and PLY";
+pub(crate) const FORMATS_READ: &str =
+    "blinn-phong reads OBJ, STL (binary and ASCII), PLY and glTF 2.0 (.gltf, .glb)";
 
 /// The format of `head` (a file's first bytes) at `path` when it is one this project does
-/// not read, as a noun phrase ("a binary glTF (.glb) file"); `None` for anything else.
+/// not read, as a noun phrase ("a binary FBX file"); `None` for anything else (glTF is
+/// read: the caller looks for it first).
 pub(crate) fn foreign_format(path: &Path, head: &[u8]) -> Option<&'static str> {
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     let ext = ext.as_deref();
-    if head.starts_with(b"glTF") {
-        return Some("a binary glTF (.glb) file");
-    }
     if head.starts_with(b"Kaydara FBX Binary") {
         return Some("a binary FBX file");
     }
@@ -35,9 +34,6 @@ pub(crate) fn foreign_format(path: &Path, head: &[u8]) -> Option<&'static str> {
     }
     if text.starts_with(b"<?xml") && contains(text, b"<COLLADA") {
         return Some("a COLLADA (.dae) file");
-    }
-    if ext == Some("gltf") || (text.starts_with(b"{") && contains(text, b"\"asset\"")) {
-        return Some("a glTF (.gltf) file");
     }
     None
 }
@@ -69,16 +65,11 @@ mod tests {
     fn each_magic_names_its_format() {
         let p = Path::new("m.bin");
         let cases: &[(&[u8], &str)] = &[
-            (b"glTF\x02\x00\x00\x00", "binary glTF"),
             (b"Kaydara FBX Binary  \x00\x1a\x00", "binary FBX"),
             (b"BLENDER-v300", "Blender"),
             (b"PK\x03\x04\x14\x00", "ZIP"),
             (b"; FBX 7.4.0 project file\n", "ASCII FBX"),
             (b"<?xml version=\"1.0\"?>\n<COLLADA xmlns=\"x\">", "COLLADA"),
-            (
-                b"\xEF\xBB\xBF  {\"asset\": {\"version\": \"2.0\"}}",
-                "glTF (.gltf)",
-            ),
         ];
         for &(bytes, name) in cases {
             let f = foreign_format(p, bytes).unwrap_or_else(|| panic!("{name}: not found"));
@@ -91,9 +82,15 @@ mod tests {
         // "MM" starts many a text file; only a `.3ds` file is taken for 3DS.
         assert_eq!(foreign_format(Path::new("a.obj"), b"MM\x10\x00"), None);
         assert!(foreign_format(Path::new("a.3DS"), b"MM\x10\x00").is_some());
-        // JSON without "asset" is not glTF, unless the extension says so.
-        assert_eq!(foreign_format(Path::new("a.obj"), b"{\"v\": 1}"), None);
-        assert!(foreign_format(Path::new("a.gltf"), b"{\"v\": 1}").is_some());
+        // glTF is read, not refused (the GLB magic, JSON with "asset").
+        assert_eq!(
+            foreign_format(Path::new("a.glb"), b"glTF\x02\x00\x00\x00"),
+            None
+        );
+        assert_eq!(
+            foreign_format(Path::new("a.gltf"), b"{\"asset\": {}}"),
+            None
+        );
         // XML that is not COLLADA, and OBJ text, are left to the OBJ reader.
         assert_eq!(foreign_format(Path::new("a.obj"), b"<?xml?><svg/>"), None);
         assert_eq!(foreign_format(Path::new("a.obj"), b"v 0 0 0\n"), None);

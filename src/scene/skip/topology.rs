@@ -189,7 +189,10 @@ fn vertex_closed(run: &[AtomicU64], scratch: &mut (Vec<u32>, Vec<u32>)) -> bool 
 ///
 /// With `skips.cull_back_faces` off nothing is culled whatever the answer, so no mesh is
 /// looked at and every object counts as open. An object drawn cut out
-/// ([`LoadedObject::alpha_cutoff`]) counts as open: its back faces show through its holes.
+/// ([`LoadedObject::alpha_cutoff`]) counts as open: its back faces show through its holes;
+/// so does a double-sided one (glTF `doubleSided`, [`ResolvedMaterial::double_sided`]).
+///
+/// [`ResolvedMaterial::double_sided`]: crate::scene::load::ResolvedMaterial::double_sided
 ///
 /// [`LoadedObject::source`]: crate::scene::load::LoadedObject::source
 /// [`LoadedObject::alpha_cutoff`]: crate::scene::load::LoadedObject::alpha_cutoff
@@ -206,8 +209,9 @@ pub(crate) fn closed_objects(
         .objects
         .iter()
         .map(|o| {
-            // A cut-out surface shows its back through its holes: never culled.
-            if o.alpha_cutoff.is_some() {
+            // A cut-out surface shows its back through its holes, and a double-sided one
+            // (glTF `doubleSided`) is meant to be seen from behind: never culled.
+            if o.alpha_cutoff.is_some() || o.material.double_sided {
                 return false;
             }
             shapes

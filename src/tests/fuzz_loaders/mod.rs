@@ -21,6 +21,7 @@
 use crate::tests::common;
 
 mod fuzz;
+mod gltf;
 mod inputs;
 mod mtl;
 mod obj;

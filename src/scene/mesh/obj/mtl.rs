@@ -35,6 +35,17 @@ pub(crate) struct ObjMaterial {
     /// Alpha texture (`map_d`), found like `map_Kd`: its alpha channel, or its luminance
     /// where it has none, replaces the diffuse texture's alpha.
     pub alpha_texture: Option<PathBuf>,
+    /// Emission (glTF `emissiveFactor`; MTL files set none).
+    pub emission: Option<[f32; 3]>,
+    /// The cut-out threshold (glTF `alphaCutoff` of a `MASK` material; MTL files set none).
+    pub alpha_cutoff: Option<f32>,
+    /// Whether the surface is seen from both sides (glTF `doubleSided`): the object is
+    /// never taken for a closed one, so its back faces are not culled.
+    pub double_sided: bool,
+    /// A diffuse texture the loader decoded itself (a glTF image: embedded in the file,
+    /// or with its alpha made opaque by the material's alpha mode), used where
+    /// `diffuse_texture` would be.
+    pub image: Option<crate::scene::mesh::DecodedTexture>,
 }
 
 /// The materials of every library an OBJ names, in the order read.

@@ -510,7 +510,7 @@ fn materials_are_read_and_textures_resolved_from_the_mtl_directory() {
             specular: Some([1.0, 1.0, 1.0]),
             shininess: Some(64.0),
             diffuse_texture: Some(dir.join("mats").join("tex/red.png")),
-            alpha_texture: None,
+            ..ObjMaterial::default()
         }
     );
     let plain = parts[2].material.as_ref().unwrap();
