@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # glTF sample models beside f3d (issue 23): each sample below, from the Debian package
 # assimp-testmodels 5.2.5~ds0-1 (the corpus's, scripts/corpus/packages.tsv), rendered by
-# `blinn-phong render --mesh FILE --size WxH` and by f3d (Debian `f3d`, under an Xvfb started
+# `blinn-phong render SCENE --mesh FILE --size WxH` (SCENE: one object without a material, so
+# the files' own materials show) and by f3d (Debian `f3d`, under an Xvfb started
 # here; black background, its default lighting) at the same size, tiled in pairs with
 # scripts/corpus/sheet.py: each row one model, ours on the left, f3d's on the right, labelled
-# with the row's number (the list printed, and in docs/GLTF.md).
+# with the row's number (the list printed, and in README.md's glTF section).
 # Installs what is missing (apt-get: f3d xvfb xauth) on first use; the package is fetched with
 # `apt-get download` into $CORPUS_CACHE (target/corpus by default), as scripts/corpus.sh does.
 #
@@ -71,12 +72,16 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/gltf-sheet.XXXXXX")
 trap 'kill "$xvfb" 2>/dev/null || true; rm -rf "$work"' EXIT
 sleep 2
 
+# A scene whose object sets no material: the files' own materials show (the bundled
+# scene's bunny material, which `render --mesh` alone keeps, would override their colours,
+# as it does an MTL's). No [[light]]: the key light of any fitted mesh.
+printf '[[object]]\nprimitive = "bunny"\n' >"$work/scene.toml"
 tiles=()
 n=0
 for m in "${models[@]}"; do
     n=$((n + 1))
     file=$models_dir/$m
-    "$bin" render --mesh "$file" --size "$size" -o "$work/$n-ours.png" 2>"$work/$n-ours.log" \
+    "$bin" render "$work/scene.toml" --mesh "$file" --size "$size" -o "$work/$n-ours.png" 2>"$work/$n-ours.log" \
         || { echo "gltf-sheet: $m: $(tail -n 1 "$work/$n-ours.log")" >&2; exit 1; }
     DISPLAY=$display f3d --output="$work/$n-f3d.png" --resolution="${size/x/,}" \
         --bg-color=0,0,0 "$file" >"$work/$n-f3d.log" 2>&1 \
