@@ -77,7 +77,7 @@ impl Buffers {
                 Source::Blob => self.blob.take().unwrap_or_default(),
                 Source::Data(uri) => data_uri(uri).map_err(|e| format!("buffers[{i}]: {e}"))?,
                 Source::File(p) => crate::files::read_bounded(p, crate::files::MAX_MESH_FILE_BYTES)
-                    .map_err(|e| format!("buffers[{i}] ({}): {e}", p.display()))?,
+                    .map_err(|e| format!("buffers[{i}]: {e}"))?,
                 Source::Missing => {
                     return Err(format!(
                         "buffers[{i}] has no uri and the file no binary chunk for it"
@@ -104,7 +104,7 @@ impl Buffers {
         let len = view.byte_length.0;
         let b = view.buffer.value();
         let data = self.get(b)?;
-        let end = start.checked_add(len).unwrap_or(u64::MAX);
+        let end = start.saturating_add(len);
         if end > data.len() as u64 {
             return Err(format!(
                 "bufferViews[{v}]: bytes {start}..{end} are past the end of buffers[{b}] ({} \

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use ::gltf::json::material::AlphaMode;
 use ::gltf::json::validation::Checked;
 
-use super::{READ_EXTENSIONS, instances, parse};
+use super::{IGNORED_LIGHTS, READ_EXTENSIONS, instances, parse};
 
 /// `key: value` lines about the glTF file `bytes`; an unreadable file is the loader's
 /// refusal.
@@ -102,7 +102,7 @@ pub(crate) fn describe(bytes: &[u8]) -> Result<Vec<String>, String> {
     let (read, ignored): (Vec<&String>, Vec<&String>) = root
         .extensions_used
         .iter()
-        .partition(|e| READ_EXTENSIONS.contains(&e.as_str()));
+        .partition(|e| READ_EXTENSIONS.contains(&e.as_str()) && e.as_str() != IGNORED_LIGHTS);
     let list = |v: &[&String]| {
         if v.is_empty() {
             "none".to_owned()

@@ -53,7 +53,8 @@ const COMPRESSION: &[(&str, &str)] = &[
     ("KHR_meshopt_compression", "meshopt-compressed buffers"),
 ];
 
-/// Extensions read here (a file may require them).
+/// Extensions a file may require: read here, or (`KHR_lights_punctual`, [`IGNORED_LIGHTS`])
+/// safe to draw without.
 pub(crate) const READ_EXTENSIONS: &[&str] = &[
     "KHR_texture_transform",
     "KHR_materials_pbrSpecularGlossiness",
@@ -61,6 +62,10 @@ pub(crate) const READ_EXTENSIONS: &[&str] = &[
     "KHR_mesh_quantization",
     "KHR_lights_punctual",
 ];
+
+/// The file's lights are not used (the model is lit as any mesh is), though a file that
+/// requires them is drawn.
+pub(crate) const IGNORED_LIGHTS: &str = "KHR_lights_punctual";
 
 /// The most node instances a scene may have (a node reached through several parents is
 /// one instance each): guards against a file whose hierarchy multiplies.

@@ -469,7 +469,7 @@ fn refusals_name_the_part_of_the_file() {
             w.json(None, &format!("\"extensionsRequired\": [\"KHR_texture_basisu\"], {}", one_mesh(&ok))),
             "requires the extension KHR_texture_basisu",
         ),
-        ("missing", w.json(Some("gone.bin"), &one_mesh(&ok)), "buffers[0] ("),
+        ("missing", w.json(Some("gone.bin"), &one_mesh(&ok)), "buffers[0]: "),
         ("index", w.json(None, &one_mesh(&bad_index)), "index 9 (at 5) is out of range for 4 vertices"),
         ("nan", w.json(None, &one_mesh(&prim(nan))), "vertex 0 is not finite"),
         ("past", w.json(None, &one_mesh(&prim(past))), &past_needle),
