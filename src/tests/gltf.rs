@@ -189,3 +189,51 @@ fn double_sided_objects_are_never_culled_as_closed() {
     assert_eq!(closed("one.gltf"), [true]);
     assert_eq!(closed("two.gltf"), [false]);
 }
+
+/// A square as triangles beside a lines primitive, with `rest` (JSON) at the top level.
+fn square_and_lines(rest: &str) -> Vec<u8> {
+    let mut w = Writer::default();
+    let p = w.floats(&[0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0.], "VEC3", 3);
+    let prims = format!(
+        "{{\"attributes\": {{\"POSITION\": {p}}}, \"mode\": 6}}, \
+         {{\"attributes\": {{\"POSITION\": {p}}}, \"mode\": 1}}"
+    );
+    w.json(None, &(write::one_mesh(&prims) + rest)).into_bytes()
+}
+
+#[test]
+fn strict_turns_a_gltf_warning_into_an_error() {
+    let dir = TempDir::new("gltf-strict");
+    dir.write("l.gltf", square_and_lines(""));
+    let lenient = LoadedScene::load(scene(&dir, "l.gltf", "auto")).unwrap();
+    assert_eq!(lenient.warnings.0.len(), 1, "{}", lenient.warnings);
+    let mut strict = scene(&dir, "l.gltf", "auto");
+    strict.import.strict = true;
+    let e = LoadedScene::load(strict).unwrap_err().to_string();
+    assert!(
+        e.contains("lines and points are not drawn") && e.contains("strict"),
+        "{e}"
+    );
+}
+
+#[test]
+fn info_tells_nodes_extensions_cameras_and_the_up_axis() {
+    let dir = TempDir::new("gltf-info");
+    let rest = "\"extensionsUsed\": [\"KHR_texture_transform\", \"EXT_made_up\", \
+                \"KHR_lights_punctual\"], \"cameras\": [{\"type\": \"perspective\", \
+                \"perspective\": {\"yfov\": 0.8, \"znear\": 0.1}}], ";
+    let path = dir.write("i.gltf", square_and_lines(rest));
+    let r = crate::scene::load::inspect::inspect(&path).unwrap();
+    let text = r.format.join("\n");
+    for needle in [
+        "nodes: 1 (1 instances with a mesh in the default scene)",
+        "primitives in the default scene: 1 Lines, 1 TriangleFan",
+        "cameras: 1; lights (KHR_lights_punctual): 0",
+        "extensions used: read KHR_texture_transform; ignored EXT_made_up, KHR_lights_punctual",
+    ] {
+        assert!(text.contains(needle), "{needle:?} not in:\n{text}");
+    }
+    assert_eq!(r.up.axis, crate::scene::up::UpAxis::Y);
+    assert!(r.up.reason.contains("specification"), "{}", r.up.reason);
+    assert_eq!(r.triangles(), 2);
+}

@@ -170,18 +170,33 @@ fn a_mesh_of_zero_area_triangles_warns_with_their_count() {
 #[test]
 fn files_in_formats_not_read_are_refused_by_name() {
     let dir = TempDir::new("foreign");
-    let cases: &[(&str, &[u8], &str)] = &[
+    // glTF is read now: found by the same signs, and refused by the glTF reader with its
+    // own reason (`src/scene/mesh/gltf/tests.rs` has the rest).
+    let gltf: &[(&str, &[u8], &str)] = &[
         (
             "m.glb",
             b"glTF\x02\x00\x00\x00\x40\x00\x00\x00",
-            "binary glTF (.glb)",
+            "a binary glTF (.glb) file that cannot be read",
         ),
-        ("m.gltf", b"{\n  \"buffers\": []\n}\n", "glTF (.gltf)"),
+        (
+            "m.gltf",
+            b"{\n  \"buffers\": []\n}\n",
+            "not a glTF 2.0 file: missing field `asset`",
+        ),
         (
             "m.json",
             b"{\"asset\": {\"version\": \"2.0\"}}",
-            "glTF (.gltf)",
+            "no triangles: its default scene draws no mesh",
         ),
+    ];
+    for &(name, bytes, why) in gltf {
+        let path = dir.write(name, bytes);
+        let e = load_mesh_file(&path, 1000, MeshNormals::File)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(name) && e.contains(why), "{name}: {e}");
+    }
+    let cases: &[(&str, &[u8], &str)] = &[
         ("m.3ds", b"MM\x20\x00\x00\x00\x02\x00", "3DS"),
         (
             "m.fbx",
@@ -203,7 +218,7 @@ fn files_in_formats_not_read_are_refused_by_name() {
             .to_string();
         assert!(e.contains(name) && e.contains(format), "{name}: {e}");
         assert!(
-            e.contains("reads OBJ, STL (binary and ASCII) and PLY"),
+            e.contains("reads OBJ, STL (binary and ASCII), PLY and glTF 2.0"),
             "{name}: {e}"
         );
         assert_eq!(e.lines().count(), 1, "{name}: {e}");

@@ -45,7 +45,7 @@ pub(crate) fn describe(bytes: &[u8]) -> Result<Vec<String>, String> {
     }
     let modes: Vec<String> = modes.iter().map(|(m, k)| format!("{k} {m}")).collect();
     lines.push(format!(
-        "primitives drawn: {} (Points, Lines, LineLoop, LineStrip skipped)",
+        "primitives in the default scene: {} (Points, Lines, LineLoop, LineStrip skipped)",
         if modes.is_empty() {
             "none".to_owned()
         } else {
