@@ -192,6 +192,10 @@ fn vertex_closed(run: &[AtomicU64], scratch: &mut (Vec<u32>, Vec<u32>)) -> bool 
 /// The answer is the mesh's, whatever the skips: with back-face culling off a closed mesh
 /// is still lit one-sided, so that switching a skip off changes no picture
 /// ([`super::culls_back_faces`] asks the skip).
+/// A double-sided object (glTF `doubleSided`, [`ResolvedMaterial::double_sided`]) counts
+/// as open too: never culled, lit on the side the camera sees.
+///
+/// [`ResolvedMaterial::double_sided`]: crate::scene::load::ResolvedMaterial::double_sided
 ///
 /// [`LoadedObject::source`]: crate::scene::load::LoadedObject::source
 /// [`LoadedObject::alpha_cutoff`]: crate::scene::load::LoadedObject::alpha_cutoff
@@ -204,8 +208,9 @@ pub(crate) fn closed_objects(
         .objects
         .iter()
         .map(|o| {
-            // A cut-out surface shows its back through its holes: never culled.
-            if o.alpha_cutoff.is_some() {
+            // A cut-out surface shows its back through its holes, and a double-sided one
+            // (glTF `doubleSided`) is meant to be seen from behind: never culled.
+            if o.alpha_cutoff.is_some() || o.material.double_sided {
                 return false;
             }
             shapes

@@ -114,17 +114,18 @@ pub(crate) enum Convention {
     ZUp,
     /// OBJ, PLY and the project's primitives: Y-up.
     YUp,
+    /// glTF: +Y up by the format's specification; the rules are not consulted.
+    Specified,
 }
 
 impl Convention {
     /// The convention of the file at `path`, by its extension.
     pub(crate) fn of_path(path: &Path) -> Self {
-        let stl = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
-        if stl {
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if ext.eq_ignore_ascii_case("stl") {
             Convention::ZUp
+        } else if ext.eq_ignore_ascii_case("gltf") || ext.eq_ignore_ascii_case("glb") {
+            Convention::Specified
         } else {
             Convention::YUp
         }
@@ -166,9 +167,15 @@ pub(crate) fn decide_from(
     evidence: impl FnOnce() -> Evidence,
     convention: Convention,
 ) -> UpDecision {
+    let decision = |axis: UpAxis, reason: String| UpDecision { axis, reason };
+    if convention == Convention::Specified {
+        return decision(
+            UpAxis::Y,
+            "glTF files are +Y up by the format's specification".into(),
+        );
+    }
     let e = hi - lo;
     let size = e.max_element().max(f64::MIN_POSITIVE);
-    let decision = |axis: UpAxis, reason: String| UpDecision { axis, reason };
     let pct = |v: f64| format!("{:.0}%", 100.0 * v);
     // 1. Flat along Y or Z: under FLAT of both other extents (at most one can be).
     for axis in [UpAxis::Y, UpAxis::Z] {
@@ -257,7 +264,7 @@ pub(crate) fn decide_from(
             UpAxis::Z,
             "STL files are Z-up by convention (CAD programs and slicers)".into(),
         ),
-        Convention::YUp => decision(
+        Convention::YUp | Convention::Specified => decision(
             UpAxis::Y,
             "OBJ and PLY files (and the primitives) are Y-up by convention".into(),
         ),
@@ -477,6 +484,27 @@ mod tests {
         assert_eq!(Convention::of_path(Path::new("m.obj")), Convention::YUp);
         assert_eq!(Convention::of_path(Path::new("m.ply")), Convention::YUp);
         assert_eq!(Convention::of_path(Path::new("stl")), Convention::YUp);
+        assert_eq!(
+            Convention::of_path(Path::new("m.GLB")),
+            Convention::Specified
+        );
+        assert_eq!(
+            Convention::of_path(Path::new("m.gltf")),
+            Convention::Specified
+        );
+    }
+
+    #[test]
+    fn a_gltf_file_is_y_up_whatever_its_shape() {
+        // Flat along Z and resting on Z = 0: the rules would say +Z; the specification says +Y.
+        let d = decide_from(
+            v(-1., -1., 0.),
+            v(1., 1., 0.1),
+            || panic!("the evidence is not measured for glTF"),
+            Convention::Specified,
+        );
+        assert_eq!(d.axis, UpAxis::Y, "{}", d.reason);
+        assert!(d.reason.contains("glTF"), "{}", d.reason);
     }
 
     #[test]
