@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
 # Regenerates every picture and command output of TUTORIAL.md with the project's own
-# commands: one picture per tutorial step (assets/scenes/tutorial/), the flicker
-# turntables and their figures, the large-triangle comparison of the tutorial and
-# corrected sets, and the driver's output on the tutorial's printed shaders. The outputs
-# are spliced into TUTORIAL.md between its `<!-- BEGIN name -->` / `<!-- END name -->`
-# markers.
+# commands: one picture per tutorial step (assets/scenes/tutorial/) and the pictures of
+# its claims (Blinn-Phong at 4x the exponent, the rule N . L > 0 dropped), the labelled
+# grid of the six combinations, the flicker turntables and their figures, the
+# large-triangle comparison of the tutorial and corrected sets, the figures of each
+# step's claim (`tutorial claims`), the cost of each shading model (`bench --suite six`
+# on step 09's scene) and the driver's output on the tutorial's printed shaders. The
+# outputs are spliced into TUTORIAL.md between its `<!-- BEGIN name -->` /
+# `<!-- END name -->` markers.
 #
-#   scripts/tutorial.sh [--out DIR]
+#   scripts/tutorial.sh [--out DIR] [--pictures-only]
+#
+# --pictures-only: the PNGs and GIFs of docs/tutorial/ alone, no figures and no
+# TUTORIAL.md (what .ci/tutorial-pictures compares with the committed ones).
 #
 # DIR is laid out as the repository (DIR/docs/tutorial/, DIR/TUTORIAL.md: the repository's
 # TUTORIAL.md, spliced), relative to the caller's directory; without --out, a new temporary
@@ -17,22 +23,33 @@ set -euo pipefail
 caller=$PWD
 cd "$(dirname "$0")/.."
 root=""
-case "${1:-}" in
-    --out) root=${2:?--out needs a folder} ;;
-    --out=*) root=${1#--out=} ;;
-    "") ;;
-    *) echo "usage: scripts/tutorial.sh [--out DIR]" >&2; exit 1 ;;
-esac
+pictures_only=false
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --out) root=${2:?--out needs a folder}; shift ;;
+        --out=*) root=${1#--out=} ;;
+        --pictures-only) pictures_only=true ;;
+        *) echo "usage: scripts/tutorial.sh [--out DIR] [--pictures-only]" >&2; exit 1 ;;
+    esac
+    shift
+done
 . scripts/output.sh
 root=$(out_root tutorial "$root")
 bin=$(release_binary)
 out=$root/docs/tutorial
 mkdir -p "$out"
-[ "$(realpath "$root")" = "$(realpath .)" ] || cp TUTORIAL.md "$root/TUTORIAL.md"
+$pictures_only || [ "$(realpath "$root")" = "$(realpath .)" ] || cp TUTORIAL.md "$root/TUTORIAL.md"
 
-for scene in assets/scenes/tutorial/[0-9]*.toml; do
+steps=assets/scenes/tutorial
+for scene in "$steps"/[0-9]*.toml; do
     "$bin" render "$scene" -o "$out/$(basename "$scene" .toml).png"
 done
+# The claims' other pictures: Blinn-Phong at 4 times step 03's exponent, and the rule
+# N . L > 0 dropped.
+"$bin" render "$steps/04-blinn-phong.toml" --shininess 256 -o "$out/04-blinn-phong-256.png"
+"$bin" render "$steps/04-specular-guard.toml" --no-specular-guard \
+    -o "$out/04-specular-guard-off.png"
+"$bin" grid "$steps/05-combination.toml" --size 240x180 -o "$out/grid.png"
 
 for mesh in coarse fine; do
     for shading in gouraud phong; do
@@ -40,27 +57,43 @@ for mesh in coarse fine; do
             --frames 36 -o "$out/flicker-$mesh-$shading.gif" 2>/dev/null
     done
 done
-"$bin" tutorial flicker >"$out/flicker.md"
+$pictures_only || "$bin" tutorial flicker >"$out/flicker.md"
 
 for set in tutorial corrected; do
     "$bin" render assets/scenes/large-triangle.toml --shaders "$set" --size 320x240 \
         -o "$out/large-triangle-$set.png"
 done
+figures=$out/large-triangle-compare.txt
+$pictures_only && figures=/dev/null
 "$bin" compare "$out/large-triangle-tutorial.png" "$out/large-triangle-corrected.png" \
-    --diff "$out/large-triangle-diff.png" >"$out/large-triangle-compare.txt"
+    --diff "$out/large-triangle-diff.png" >"$figures"
+if $pictures_only; then
+    echo "wrote $out/"
+    exit 0
+fi
 
 "$bin" tutorial verbatim >"$out/verbatim.txt"
+"$bin" tutorial claims >"$out/claims.md"
+# The cost of each shading model on step 09's scene (timings: they vary from run to run,
+# so .ci/tutorial-pictures does not compare them).
+"$bin" bench --suite six "$steps/09-phong-shading.toml" --size 1024x768 >"$out/shading-cost.md"
 
 python3 - "$out" "$root/TUTORIAL.md" <<'PY'
 import pathlib, re, sys
 out = pathlib.Path(sys.argv[1])
 doc = pathlib.Path(sys.argv[2])
 text = doc.read_text()
-for name, fence in [("verbatim", "text"), ("flicker", None), ("large-triangle-compare", "text")]:
+bodies = {}
+for name, fence in [("verbatim", "text"), ("flicker", None), ("large-triangle-compare", "text"),
+                    ("shading-cost", None)]:
     ext = "md" if fence is None else "txt"
     body = (out / f"{name}.{ext}").read_text().rstrip("\n")
-    if fence:
-        body = f"```{fence}\n{body}\n```"
+    bodies[name] = f"```{fence}\n{body}\n```" if fence else body
+# `tutorial claims` gives one section per claim, each after a `<!-- claim NAME -->` line.
+for part in re.split(r"^<!-- claim ", (out / "claims.md").read_text(), flags=re.M)[1:]:
+    name, body = part.split(" -->\n", 1)
+    bodies[f"claim-{name}"] = body.rstrip("\n")
+for name, body in bodies.items():
     pattern = re.compile(rf"(<!-- BEGIN {name} -->\n)(?:.*?\n)?(<!-- END {name} -->)", re.S)
     if not pattern.search(text):
         sys.exit(f"TUTORIAL.md has no {name} markers")

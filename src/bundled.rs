@@ -1,6 +1,6 @@
 //! The repository files that commands read by default, built into the binary so that an
-//! installed `blinn-phong` works from any directory: the flicker scenes of `tutorial
-//! flicker`, the scenes (and their texture) of `legacy-report`, the textured crate of
+//! installed `blinn-phong` works from any directory: the tutorial's step scenes of
+//! `tutorial claims`, the flicker scenes of `tutorial flicker`, the scenes (and their texture) of `legacy-report`, the textured crate of
 //! `accuracy`. The files under `assets/` stay the source of truth: `include_bytes!` reads
 //! them when the crate is built. (The bunny, the default scene, the frontier and the GLSL are
 //! embedded where they are used.)
@@ -22,6 +22,16 @@ macro_rules! bundle {
 
 /// Every bundled file: its path in the repository, and its bytes.
 pub(crate) const FILES: &[(&str, &[u8])] = bundle![
+    "assets/scenes/tutorial/01-ambient.toml",
+    "assets/scenes/tutorial/02-diffuse.toml",
+    "assets/scenes/tutorial/03-phong-specular.toml",
+    "assets/scenes/tutorial/04-blinn-phong.toml",
+    "assets/scenes/tutorial/04-specular-guard.toml",
+    "assets/scenes/tutorial/05-combination.toml",
+    "assets/scenes/tutorial/06-flat-duplicate.toml",
+    "assets/scenes/tutorial/07-flat-geometry.toml",
+    "assets/scenes/tutorial/08-gouraud.toml",
+    "assets/scenes/tutorial/09-phong-shading.toml",
     "assets/scenes/tutorial/flicker-coarse.toml",
     "assets/scenes/tutorial/flicker-fine.toml",
     "assets/scenes/fixed-function-eye-space.toml",

@@ -132,6 +132,14 @@ pub enum Refusal {
         /// The terms asked for.
         terms: crate::scene::lighting::Terms,
     },
+    /// `render.specular_guard = false` on a set other than the tutorial's.
+    #[error(
+        "the {set} shader set lights the specular term only where N . L > 0; render.specular_guard = false is the tutorial set's (shaders = \"tutorial\", --shaders tutorial)"
+    )]
+    SpecularGuard {
+        /// The refusing set.
+        set: ShaderSet,
+    },
     /// `lighting.separate_specular = true` on the tutorial set.
     #[error("{}", unsupported(.set, "textures the specular term too (GL_SINGLE_COLOR)"))]
     SeparateSpecular {

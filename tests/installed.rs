@@ -81,6 +81,7 @@ fn every_command_works_from_an_empty_directory_and_writes_only_where_told() {
         .concat(),
         vec!["shaders", "--dump", &shaders],
         vec!["framing", &bunny],
+        vec!["tutorial", "claims"],
     ];
     let mut outputs = Vec::new();
     for args in &runs {

@@ -86,6 +86,83 @@ fn terms_are_refused_by_the_other_sets() {
 }
 
 #[test]
+fn verbatim_gives_the_printed_lines_the_order_and_every_difference() {
+    let out = run(&["tutorial", "verbatim"]);
+    let text = stdout(&out);
+    assert!(out.status.success(), "{text}");
+    // The float = vec3 error: line 73 of the printed file, the driver's 69 after T1.
+    assert!(text.contains("shader.frag:73 (the driver's 0:69"), "{text}");
+    assert!(text.contains("shader.vert:28: "), "{text}");
+    assert!(
+        text.contains("the order the driver finds the errors"),
+        "{text}"
+    );
+    for id in ["T3", "T4", "T7", "T8"] {
+        assert!(text.contains(&format!("\n{id} (")), "{id}: {text}");
+    }
+    assert!(text.contains("diffuse texture too"), "{text}");
+    assert!(text.contains("glsl/tutorial/"), "{text}");
+}
+
+#[test]
+fn claims_measure_every_step_from_any_directory() {
+    let dir = TempDir::new("claims");
+    let out = Command::new(BIN)
+        .args(["tutorial", "claims"])
+        .current_dir(dir.path())
+        .output()
+        .expect("run blinn-phong");
+    let text = stdout(&out);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for claim in [
+        "<!-- claim highlight -->\nMeasured on the pictures",
+        "<!-- claim match -->\n",
+        "<!-- claim rule -->\n",
+        "<!-- claim gouraud -->\n",
+        "| 256 | 4 |",
+    ] {
+        assert!(text.contains(claim), "{claim}: {text}");
+    }
+}
+
+#[test]
+fn the_specular_guard_is_the_tutorial_sets_and_shininess_is_checked() {
+    let dir = TempDir::new("guard");
+    let png = dir.path().join("x.png");
+    let png = png.to_str().unwrap();
+    let out = run(&["render", "--no-specular-guard", "-o", png]);
+    assert_one_line_error(&out, "render.specular_guard");
+    for bad in ["-1", "nan", "inf", "x"] {
+        let out = run(&["render", "--shininess", bad, "-o", png]);
+        assert_one_line_error(&out, "--shininess");
+    }
+    assert!(
+        !Path::new(png).exists(),
+        "a refused render wrote its output"
+    );
+    let out = run(&[
+        "render",
+        "assets/scenes/tutorial/04-specular-guard.toml",
+        "--no-specular-guard",
+        "--shininess",
+        "8",
+        "--size",
+        "32x24",
+        "-o",
+        png,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
 fn preprocessed_dump_writes_an_index_and_no_conditionals() {
     let dir = TempDir::new("preprocessed");
     let path = dir.path().to_str().unwrap();

@@ -337,7 +337,7 @@ fn wait_for_window(xvfb: &Xvfb, id: &str, expected: &RgbaImage, dir: &Path, name
 }
 
 #[test]
-fn viewer_shows_the_model_switches_shading_saves_screenshots_and_quits() {
+fn viewer_shows_the_model_switches_shading_turns_the_knobs_saves_screenshots_and_quits() {
     require("Xvfb", "xvfb");
     require("xdotool", "xdotool");
     require("xwd", "x11-apps");
@@ -411,7 +411,68 @@ fn viewer_shows_the_model_switches_shading_saves_screenshots_and_quits() {
     );
     wait_for_window(&xvfb, &id, &flat, &dir, "flat");
 
-    // (c) Esc quits with status 0 within a few seconds.
+    // (c) The tutorial's knobs, back under Phong shading: + doubles the shininess (the
+    // title gives the value) and narrows the highlight; H switches the specular term off,
+    // A the ambient term, D the diffuse term; the right arrow moves the light.
+    press(&xvfb, &id, "3");
+    let title = wait_for_title(&xvfb, &mut viewer, &id, |t| t.contains("phong shading |"));
+    let own = shininess_in(&title);
+    let before = screenshot(&xvfb, &mut viewer, &id, &dir, 3);
+    press(&xvfb, &id, "plus");
+    let want = format!("shininess {} |", own * 2.0);
+    wait_for_title(&xvfb, &mut viewer, &id, |t| t.contains(&want));
+    let sharper = screenshot(&xvfb, &mut viewer, &id, &dir, 4);
+    let (darker, brighter) = darker_brighter(&before, &sharper, 2);
+    assert!(
+        darker > 100 && brighter == 0,
+        "doubling the shininess darkened {darker} pixels and brightened {brighter}"
+    );
+    press(&xvfb, &id, "minus");
+    let want = format!("shininess {own} |");
+    wait_for_title(&xvfb, &mut viewer, &id, |t| t.contains(&want));
+    let mut last = screenshot(&xvfb, &mut viewer, &id, &dir, 5);
+    let mut n = 6;
+    for (key, terms) in [
+        ("h", "terms ambient+diffuse |"),
+        ("a", "terms diffuse |"),
+        ("d", "terms none"),
+    ] {
+        press(&xvfb, &id, key);
+        wait_for_title(&xvfb, &mut viewer, &id, |t| t.contains(terms));
+        let now = screenshot(&xvfb, &mut viewer, &id, &dir, n);
+        n += 1;
+        let (darker, brighter) = darker_brighter(&last, &now, 2);
+        assert!(
+            darker > 100 && brighter == 0,
+            "{key} darkened {darker} pixels and brightened {brighter}"
+        );
+        last = now;
+    }
+    // Every term off: the model is black on the black background.
+    assert!(last.pixels().all(|p| p.0[..3].iter().all(|&c| c <= 1)));
+    for key in ["a", "d", "h"] {
+        press(&xvfb, &id, key);
+    }
+    wait_for_title(&xvfb, &mut viewer, &id, |t| {
+        t.contains("terms ambient+diffuse+specular")
+    });
+    let lit = screenshot(&xvfb, &mut viewer, &id, &dir, n);
+    assert_eq!(differing(&lit, &before, 1), 0, "all terms back on");
+    press(&xvfb, &id, "Right");
+    // The light moves: wait for the window to change, then the screenshot says how much.
+    let start = Instant::now();
+    while differing(&xvfb.capture(&id), &lit, 8) == 0 {
+        assert!(
+            start.elapsed() < STEP,
+            "the right arrow did not move the light"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let moved = screenshot(&xvfb, &mut viewer, &id, &dir, n + 1);
+    let changed = differing(&lit, &moved, 8);
+    assert!(changed > 100, "the light's move changed {changed} pixels");
+
+    // (d) Esc quits with status 0 within a few seconds.
     let pressed = Instant::now();
     // The window may be gone before xdotool's key release reaches it: ignore its status.
     let _ = run_bounded(
@@ -428,6 +489,32 @@ fn viewer_shows_the_model_switches_shading_saves_screenshots_and_quits() {
         viewer.stderr()
     );
     assert!(pressed.elapsed() < Duration::from_secs(5));
+}
+
+/// The shininess the title shows (`... | shininess 32 | ...`).
+fn shininess_in(title: &str) -> f32 {
+    title
+        .split(" | ")
+        .find_map(|part| part.strip_prefix("shininess "))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no shininess in the title {title:?}"))
+}
+
+/// Pixels where `b` is darker than `a` in some channel by more than `tolerance`, and
+/// pixels where it is brighter.
+fn darker_brighter(a: &RgbaImage, b: &RgbaImage, tolerance: u8) -> (usize, usize) {
+    let over = |p: &[u8], q: &[u8]| (0..3).any(|i| p[i].saturating_sub(q[i]) > tolerance);
+    let darker = a
+        .pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| over(&p.0, &q.0))
+        .count();
+    let brighter = a
+        .pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| over(&q.0, &p.0))
+        .count();
+    (darker, brighter)
 }
 
 fn view_without(display: Option<&str>) -> Output {

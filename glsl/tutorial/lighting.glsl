@@ -17,10 +17,12 @@
 //      where it is not read).
 // NO_DIFFUSE and NO_SPECULAR switch those terms off, to follow the tutorial's sections one
 // at a time (`render.terms`; the steps of assets/scenes/tutorial/); without them all three are lit.
+// NO_SPECULAR_GUARD drops the tutorial's rule "specular only where N . L > 0"
+// (`render.specular_guard = false`), to show the highlight it keeps off the dark side.
 // Kept as the tutorial does it: world-space lighting, L and V normalized per vertex and
 // interpolated, the texture multiplying all three terms, pow(0, 0) left to the driver.
 
-// position of light and camera (world space relative to the eye by default: src/frame.rs)
+// position of light and camera (world space relative to the eye by default: src/scene/frame.rs)
 uniform vec3 u_lightPosition;
 uniform vec3 u_cameraPosition;
 
@@ -83,7 +85,11 @@ vec3 specularLighting(in vec3 N, in vec3 L, in vec3 V)
 
     // calculate specular reflection only if
     // the surface is oriented to the light source
+#if defined(NO_SPECULAR_GUARD)
+    if (true)
+#else
     if (dot(N, L) > 0)
+#endif
     {
 #if defined(REFLECTION_BLINN_PHONG)
         // half vector

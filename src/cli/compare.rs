@@ -14,7 +14,8 @@ use super::{OverrideArgs, load_objects, load_scene, values};
 
 #[derive(Args)]
 pub(crate) struct CompareArgs {
-    /// A scene file (or none: the bundled default), or two PNG files A.png B.png.
+    /// A scene file (or none: the bundled default), or two PNG files A.png B.png, or two
+    /// GIF turntables A.gif B.gif (every frame compared).
     inputs: Vec<PathBuf>,
     /// The backend under test.
     #[arg(long, value_enum, default_value_t = Backend::Gl)]
@@ -59,6 +60,7 @@ pub(crate) fn run(args: &CompareArgs, device: &DeviceSelector) -> Result<bool> {
     let mut compared = None;
     let pair = match args.inputs.as_slice() {
         [a, b] if is_png(a) && is_png(b) => two_pngs(args, a, b)?,
+        [a, b] if is_gif(a) && is_gif(b) => two_gifs(args, a, b)?,
         [] | [_] => {
             let scene = args.inputs.first().map(PathBuf::as_path);
             compared = Some(format!(
@@ -74,7 +76,7 @@ pub(crate) fn run(args: &CompareArgs, device: &DeviceSelector) -> Result<bool> {
         _ => {
             return Err(Error::invalid(
                 "compare",
-                "give one scene file (or none for the default scene), or two .png files",
+                "give one scene file (or none for the default scene), or two .png or two .gif files",
             ));
         }
     };
@@ -142,6 +144,81 @@ fn silhouette_mask(loaded: &LoadedScene) -> Result<Vec<bool>> {
     Ok(crate::backend::analytic::silhouette_mask(
         &hits, w as usize, h as usize,
     ))
+}
+
+/// Two GIFs (turntables): every frame of each, stacked top to bottom into one image, so
+/// that the metrics cover all frames; the frame counts and sizes must agree.
+fn two_gifs(args: &CompareArgs, a: &Path, b: &Path) -> Result<Pair> {
+    let (fa, fb) = (read_gif(a)?, read_gif(b)?);
+    if fa.len() != fb.len() {
+        return Err(Error::invalid(
+            "compare",
+            format!(
+                "{} has {} frames, {} has {}",
+                a.display(),
+                fa.len(),
+                b.display(),
+                fb.len()
+            ),
+        ));
+    }
+    let stack = |frames: &[image::RgbaImage]| {
+        let (w, h) = frames.first().map_or((0, 0), image::RgbaImage::dimensions);
+        let mut out = image::RgbaImage::new(w, h * frames.len() as u32);
+        for (i, f) in frames.iter().enumerate() {
+            image::imageops::replace(&mut out, f, 0, i64::from(h) * i as i64);
+        }
+        out
+    };
+    Ok(Pair {
+        a: stack(&fa),
+        b: stack(&fb),
+        background: args.background,
+        mask: None,
+    })
+}
+
+fn is_gif(p: &Path) -> bool {
+    p.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gif"))
+}
+
+/// The frames of a GIF as shown: each drawn over the one before (disposal "keep", as
+/// `render --frames` writes them).
+fn read_gif(path: &Path) -> Result<Vec<image::RgbaImage>> {
+    let bad = |message: String| Error::Image {
+        path: path.into(),
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options
+        .read_info(std::io::BufReader::new(file))
+        .map_err(|e| bad(e.to_string()))?;
+    let (w, h) = (u32::from(decoder.width()), u32::from(decoder.height()));
+    let mut canvas = image::RgbaImage::new(w, h);
+    let mut frames = Vec::new();
+    while let Some(frame) = decoder.read_next_frame().map_err(|e| bad(e.to_string()))? {
+        let (fw, fh) = (u32::from(frame.width), u32::from(frame.height));
+        let part = image::RgbaImage::from_raw(fw, fh, frame.buffer.to_vec())
+            .ok_or_else(|| bad("a frame's data does not fill its rectangle".into()))?;
+        if u32::from(frame.left) + fw > w || u32::from(frame.top) + fh > h {
+            return Err(bad("a frame lies outside the image".into()));
+        }
+        image::imageops::replace(
+            &mut canvas,
+            &part,
+            i64::from(frame.left),
+            i64::from(frame.top),
+        );
+        frames.push(canvas.clone());
+    }
+    if frames.is_empty() {
+        return Err(bad("no frames".into()));
+    }
+    Ok(frames)
 }
 
 fn is_png(p: &Path) -> bool {

@@ -73,12 +73,13 @@ enum Command {
     /// Regenerate LEGACY.md and its images (docs/legacy/): the shader sets against OpenGL's
     /// fixed-function pipeline.
     LegacyReport(legacy_report::LegacyReportArgs),
-    /// Show a scene in a window: drag to orbit, wheel to zoom, keys 1/2/3 B T arrows R S Esc.
+    /// Show a scene in a window: drag to orbit, wheel to zoom, keys 1/2/3 B T arrows A D H
+    /// +/- R S Esc.
     View(view::ViewArgs),
     /// Time the six combinations on a scene (median frame time, wall clock around glFinish).
     Bench(bench::BenchArgs),
     /// Render the six combinations of a scene and tile them: columns flat, Gouraud, Phong;
-    /// rows Phong, Blinn-Phong.
+    /// rows Phong, Blinn-Phong, each labelled.
     Grid(grid::GridArgs),
     /// Write every shader variant's complete source (for glslangValidator).
     Shaders(shaders::ShadersArgs),
@@ -118,6 +119,15 @@ struct OverrideArgs {
     /// Which terms are lit (the tutorial set's steps: ambient, ambient-diffuse, all).
     #[arg(long, value_enum)]
     terms: Option<Terms>,
+    /// Light the specular term on the side turned away from the light too: the tutorial's
+    /// rule "specular only where N . L > 0" dropped, to show what it prevents (the tutorial
+    /// set only; `[render] specular_guard = false`).
+    #[arg(long)]
+    no_specular_guard: bool,
+    /// Every object's shininess (the specular exponent, front and back), over the scene's
+    /// and the MTL file's.
+    #[arg(long, value_name = "EXPONENT", value_parser = values::shininess)]
+    shininess: Option<f32>,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", value_parser = values::size)]
     size: Option<(u32, u32)>,
@@ -168,6 +178,7 @@ impl OverrideArgs {
         scene.import.strict |= self.strict;
         set(&mut scene.import.normals, self.normals);
         set(&mut render.terms, self.terms);
+        render.specular_guard &= !self.no_specular_guard;
         set(&mut render.point_size, self.point_size.map(PointSize));
         if let Some((width, height)) = self.size {
             scene.output.width = width;
@@ -188,6 +199,14 @@ impl OverrideArgs {
             scene.camera.fit = true;
             // A model file says nothing of its up axis: decide it, unless --up gives it.
             scene.camera.auto_up = true;
+        }
+        if let Some(shininess) = self.shininess {
+            for object in &mut scene.objects {
+                object.material.shininess = Some(shininess);
+                if let Some(back) = &mut object.material.back {
+                    back.shininess = Some(shininess);
+                }
+            }
         }
         match self.up {
             Some(values::UpArg::Auto) => scene.camera.auto_up = true,

@@ -62,6 +62,19 @@ pub(crate) fn point_size(text: &str) -> Result<f32> {
     Ok(v)
 }
 
+/// `--shininess`: the specular exponent, a finite number >= 0.
+pub(crate) fn shininess(text: &str) -> Result<f32> {
+    let bad = |why: String| Error::invalid("--shininess", why);
+    let v: f32 = text
+        .trim()
+        .parse()
+        .map_err(|_| bad(format!("expected a number, got {text:?}")))?;
+    if !v.is_finite() || v < 0.0 {
+        return Err(bad(format!("must be a finite number >= 0, got {text}")));
+    }
+    Ok(v)
+}
+
 /// `--up`: an axis, `+x`, `-x`, `+y`, `-y`, `+z` or `-z` (the sign may be left out for +).
 pub(crate) fn up_axis(text: &str) -> Result<UpArg> {
     let t = text.trim().to_ascii_lowercase();

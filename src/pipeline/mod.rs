@@ -605,6 +605,12 @@ pub(crate) fn check_scene(scene: &Scene, set: ShaderSet) -> Result<()> {
             Refusal::Terms { set, terms },
         ));
     }
+    if !scene.render.specular_guard && set != ShaderSet::Tutorial {
+        return Err(Error::refused(
+            "render.specular_guard",
+            Refusal::SpecularGuard { set },
+        ));
+    }
     match set {
         ShaderSet::Tutorial => tutorial::check(scene),
         ShaderSet::Corrected => corrected::check(scene),
@@ -689,12 +695,13 @@ mod tests {
         let all = Variant::all();
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
-        // Tutorial 96 (4 shadings x 2 reflections x point/directional x 3 terms x without
-        // and with vertex colours), corrected 224 (8 x 28: untextured, textured and cut out
+        // Tutorial 128 (4 shadings x 2 reflections x point/directional x 4 terms (all,
+        // all without the specular guard, ambient-diffuse, ambient) x without and with
+        // vertex colours), corrected 224 (8 x 28: untextured, textured and cut out
         // x 8; 2 coloured, opaque and cut out; and 2 unlit for point clouds without normals,
         // without and with colours), fixed-function 72 (24, each with OpenGL's default state
         // and with every feature on; and the 24 textured cut out).
-        assert_eq!(all.len(), 392);
+        assert_eq!(all.len(), 424);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

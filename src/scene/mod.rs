@@ -365,6 +365,7 @@ minor_radius = 0.5
                 flat_method: FlatMethod::Geometry,
                 origin: Origin::Camera,
                 terms: crate::scene::lighting::Terms::All,
+                specular_guard: true,
                 point_size: PointSize::default(),
             }
         );

@@ -242,6 +242,10 @@ pub struct RenderOptions {
     pub origin: Origin,
     /// Which components of the sum are lit (`terms`; the tutorial set's steps).
     pub terms: Terms,
+    /// Whether the specular term is lit only where `N . L > 0` (`specular_guard`, true by
+    /// default: the tutorial's rule). False drops the rule, to show what it prevents: a
+    /// highlight on the side turned away from the light (the tutorial set only).
+    pub specular_guard: bool,
     /// The side of a point cloud's squares, in pixels (`point_size`).
     pub point_size: PointSize,
 }
@@ -280,6 +284,7 @@ impl Default for RenderOptions {
             flat_method: FlatMethod::Duplicate,
             origin: Origin::Camera,
             terms: Terms::All,
+            specular_guard: true,
             point_size: PointSize::default(),
         }
     }

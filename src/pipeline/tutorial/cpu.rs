@@ -3,7 +3,7 @@
 //! so that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
 //!
 //! The `#define`s of the variant (SHADING_*, REFLECTION_*, FLAT_GEOMETRY,
-//! LIGHT_DIRECTIONAL, NO_DIFFUSE, NO_SPECULAR, USE_VERTEX_COLOR) are the fields of [`Defines`]; the uniforms are the fields of
+//! LIGHT_DIRECTIONAL, NO_DIFFUSE, NO_SPECULAR, NO_SPECULAR_GUARD, USE_VERTEX_COLOR) are the fields of [`Defines`]; the uniforms are the fields of
 //! [`Program`], named after them.
 
 use glam::DVec3;
@@ -36,6 +36,8 @@ pub(crate) struct Defines {
     pub diffuse: bool,
     /// Not NO_SPECULAR: the specular term is lit.
     pub specular: bool,
+    /// Not NO_SPECULAR_GUARD: the specular term only where `N . L > 0`.
+    pub specular_guard: bool,
     /// USE_VERTEX_COLOR: `i_color` is the ambient and diffuse reflectance.
     pub use_vertex_color: bool,
 }
@@ -150,7 +152,7 @@ impl Program {
         }
         let mut specular_term = 0.0;
         // calculate specular reflection only if the surface is oriented to the light source
-        if n.dot(l) > 0.0 {
+        if !self.defines.specular_guard || n.dot(l) > 0.0 {
             specular_term = match self.defines.reflection {
                 ReflectionModel::BlinnPhong => {
                     // half vector
@@ -322,6 +324,7 @@ pub(crate) fn program(key: &Key, frame: &FrameUniforms, object: &LoadedObject) -
             light_directional: key.directional,
             diffuse: key.terms.diffuse(),
             specular: key.terms.specular(),
+            specular_guard: key.specular_guard,
             use_vertex_color: key.colored,
         },
         matrices: matrices(frame, object, p),
@@ -353,6 +356,7 @@ mod tests {
                 light_directional: false,
                 diffuse: true,
                 specular: true,
+                specular_guard: true,
                 use_vertex_color: false,
             },
             matrices: Matrices {

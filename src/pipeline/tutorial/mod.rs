@@ -34,6 +34,9 @@ pub(crate) struct Key {
     /// Which terms are lit: `NO_DIFFUSE` (ambient only) and `NO_SPECULAR` switch the
     /// others off, for the tutorial's sections one at a time.
     pub terms: Terms,
+    /// Not NO_SPECULAR_GUARD: the specular term only where `N . L > 0` (the tutorial's
+    /// rule; always on where the specular term is off).
+    pub specular_guard: bool,
     /// USE_VERTEX_COLOR: the mesh's colours are the ambient and diffuse reflectance, the
     /// material's unused.
     pub colored: bool,
@@ -52,6 +55,7 @@ impl Key {
             reflection: options.reflection,
             directional: !lights.is_empty() && lights.iter().all(Light::is_directional),
             terms: options.terms,
+            specular_guard: options.specular_guard || !options.terms.specular(),
             colored: object.mesh.colors.is_some(),
         }
     }
@@ -62,6 +66,7 @@ impl Key {
         d.push(Define::Bool("LIGHT_DIRECTIONAL", self.directional));
         d.push(Define::Bool("NO_DIFFUSE", !self.terms.diffuse()));
         d.push(Define::Bool("NO_SPECULAR", !self.terms.specular()));
+        d.push(Define::Bool("NO_SPECULAR_GUARD", !self.specular_guard));
         d.push(Define::Bool("USE_VERTEX_COLOR", self.colored));
         d
     }
@@ -75,6 +80,9 @@ impl Key {
         if self.terms != Terms::All {
             n += &format!("-{}", self.terms);
         }
+        if !self.specular_guard {
+            n += "-unguarded";
+        }
         if self.colored {
             n += "-col";
         }
@@ -82,20 +90,26 @@ impl Key {
     }
 
     /// The keys of `shading` and `reflection`: point and directional, each with every
-    /// choice of terms, without and with vertex colours.
+    /// choice of terms (all three also without the specular guard), without and with vertex
+    /// colours.
     pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
+        let terms = [
+            (Terms::All, true),
+            (Terms::All, false),
+            (Terms::AmbientDiffuse, true),
+            (Terms::Ambient, true),
+        ];
         [false, true].into_iter().flat_map(move |directional| {
-            [Terms::All, Terms::AmbientDiffuse, Terms::Ambient]
-                .into_iter()
-                .flat_map(move |terms| {
-                    [false, true].into_iter().map(move |colored| Key {
-                        shading,
-                        reflection,
-                        directional,
-                        terms,
-                        colored,
-                    })
+            terms.into_iter().flat_map(move |(terms, specular_guard)| {
+                [false, true].into_iter().map(move |colored| Key {
+                    shading,
+                    reflection,
+                    directional,
+                    terms,
+                    specular_guard,
+                    colored,
                 })
+            })
         })
     }
 

@@ -23,6 +23,8 @@ pub(crate) enum Kind {
     Text,
     /// A feature the tutorial does not have.
     Feature,
+    /// The printed code departs from the text, and the project's shaders keep the code.
+    Kept,
 }
 
 impl Kind {
@@ -33,6 +35,7 @@ impl Kind {
             Kind::Meaning => "fixes the meaning",
             Kind::Text => "corrects the text, not the code",
             Kind::Feature => "adds a feature",
+            Kind::Kept => "kept as printed: the code departs from the text",
         }
     }
 }
@@ -40,7 +43,7 @@ impl Kind {
 /// One correction of the tutorial's printed code.
 #[derive(Debug)]
 pub(crate) struct Correction {
-    /// `T0` .. `T6`, as in the README.
+    /// `T0` .. `T8`, as in the README and TUTORIAL.md.
     pub id: &'static str,
     /// What it does.
     pub kind: Kind,
@@ -52,7 +55,9 @@ pub(crate) struct Correction {
     pub edits: &'static [(&'static str, &'static str)],
 }
 
-/// The corrections, T0 to T6.
+/// The corrections, T0 to T8: every difference between the tutorial's text and its printed
+/// code, and what the project's shaders (`glsl/tutorial/`) add. Numbered in the README's
+/// order; `tutorial verbatim` applies them in the order the driver reports the errors.
 pub(crate) const CORRECTIONS: &[Correction] = &[
     Correction {
         id: "T0",
@@ -123,7 +128,46 @@ pub(crate) const CORRECTIONS: &[Correction] = &[
             ("float Ispe =", "vec3 Ispe ="),
         ],
     },
+    Correction {
+        id: "T7",
+        kind: Kind::Feature,
+        summary: "a mesh's vertex colours (USE_VERTEX_COLOR) replace the material's ambient \
+                  and diffuse reflectance, as GL_COLOR_MATERIAL does; the tutorial has none",
+        stage: None,
+        edits: &[],
+    },
+    Correction {
+        id: "T8",
+        kind: Kind::Kept,
+        summary: "`diffuseColor * (Iamb + Idif + Ispe)` multiplies the specular term by the \
+                  diffuse texture too, where the text's C_final = K_amb M_amb I_amb + K_dif \
+                  M_dif I_dif + K_spec M_spec I_spec has no texture; glsl/tutorial/ keeps \
+                  the code's (glsl/corrected/ adds the specular term after the texture)",
+        stage: None,
+        edits: &[],
+    },
 ];
+
+/// Why the corrections come in the order they do (printed by `tutorial verbatim`).
+pub(crate) const ORDER: &str = "\
+The driver compiles the vertex shader, then the fragment shader, and stops at the first \
+that fails. A syntax error stops its parser, so a compile reports only the first one; the \
+errors of meaning (types, a layout qualifier) come only once the whole shader parses, all \
+together. Each compile below answers the first error the driver names with the correction \
+whose edit covers that line (or the nearest one before it: a parser gives up after the \
+mistake), so the corrections come in the order the driver finds the errors: T0 (vertex), \
+T1 (the fragment shader's syntax), then T5 and T6 (its meaning, T5's line 11 first). T2 \
+compiles either way and is applied once the program links; T3, T4, T7 and T8 change no \
+line of the printed code. Each error is given on the line of the printed file, and on the \
+driver's line when an earlier correction moved it.";
+
+/// Where the corrected shaders are (printed by `tutorial verbatim`).
+pub(crate) const FIXED_FILES: &str = "\
+The corrected shaders the project renders with are glsl/tutorial/: shader.vert and \
+shader.frag (the printed shaders with T0..T6, and the defines for the other shading and \
+reflection models), lighting.glsl (the lighting functions, shared by every stage) and \
+shader.geom (flat shading's second method). The diff below is from the printed shaders to \
+the printed shaders with T0, T1, T2, T5 and T6 applied.";
 
 /// The correction with this id.
 #[cfg(test)]
@@ -157,18 +201,60 @@ impl Correction {
     }
 }
 
+/// A driver's log line split at its location: the location as written (Mesa's
+/// `0:LINE(COL)`, NVIDIA's `0(LINE)`), its 1-based line, and the message after it.
+pub(crate) fn location(line: &str) -> Option<(&str, usize, &str)> {
+    let t = line.trim_start();
+    let rest = t.strip_prefix('0')?;
+    let (mesa, rest) = match rest.strip_prefix(':') {
+        Some(r) => (true, r),
+        None => (false, rest.strip_prefix('(')?),
+    };
+    let digits = rest.chars().take_while(char::is_ascii_digit).count();
+    let number = rest[..digits].parse().ok()?;
+    let mut after = &rest[digits..];
+    if mesa {
+        // `(COL)`
+        if let Some(r) = after.strip_prefix('(') {
+            after = r.split_once(')').map_or(r, |(_, r)| r);
+        }
+    } else {
+        after = after.strip_prefix(')').unwrap_or(after);
+    }
+    let end = t.len() - after.len();
+    let message = after.trim_start().trim_start_matches(':').trim_start();
+    Some((&t[..end], number, message))
+}
+
 /// The 1-based source line of each error in a driver's info log: Mesa's `0:LINE(COL):`,
 /// NVIDIA's `0(LINE) :`.
 pub(crate) fn error_lines(log: &str) -> Vec<usize> {
     log.lines()
         .filter(|l| l.to_ascii_lowercase().contains("error"))
-        .filter_map(|l| {
-            let rest = l.trim_start().strip_prefix('0')?;
-            let rest = rest.strip_prefix(':').or_else(|| rest.strip_prefix('('))?;
-            let digits: String = rest.chars().take_while(char::is_ascii_digit).collect();
-            digits.parse().ok()
-        })
+        .filter_map(|l| location(l).map(|(_, n, _)| n))
         .collect()
+}
+
+/// The 1-based line of `printed` that line `line` of `current` (the printed text after
+/// some corrections) comes from: the same line where it is unchanged, else the printed
+/// line the edit replaced (or, for an inserted line, the printed line after it).
+pub(crate) fn printed_line(printed: &str, current: &str, line: usize) -> usize {
+    let a: Vec<&str> = printed.lines().collect();
+    let b: Vec<&str> = current.lines().collect();
+    let ops = edit_script(&a, &b);
+    let at = line.saturating_sub(1);
+    let mut last_removed = None;
+    for &(op, ia, ib) in &ops {
+        match op {
+            ' ' if ib == at => return ia + 1,
+            ' ' => last_removed = None,
+            '-' => last_removed = Some(ia),
+            _ if ib == at => return last_removed.unwrap_or(ia) + 1,
+            _ => {}
+        }
+    }
+    // Past the end (a driver's line after the last one).
+    line + a.len().saturating_sub(b.len())
 }
 
 /// The correction that answers an error at `line` of `stage`'s `source`: among the
@@ -196,6 +282,9 @@ pub(crate) struct Attempt {
     pub stage: Option<Stage>,
     /// The driver's info log (empty when it linked).
     pub log: String,
+    /// The failing stage's source as compiled (the printed one after the corrections
+    /// before it; empty when it linked), to which the log's line numbers refer.
+    pub compiled: String,
     /// The correction applied in answer (`None` when it linked or nothing answers).
     pub applied: Option<&'static Correction>,
 }
@@ -245,6 +334,7 @@ pub(crate) fn correct(gl: &Arc<glow::Context>) -> Outcome {
                 attempts.push(Attempt {
                     stage: None,
                     log: String::new(),
+                    compiled: String::new(),
                     applied: None,
                 });
                 linked = true;
@@ -256,6 +346,7 @@ pub(crate) fn correct(gl: &Arc<glow::Context>) -> Outcome {
                     Some(Stage::Fragment) => Some(&mut frag),
                     _ => None,
                 };
+                let compiled = source.as_deref().cloned().unwrap_or_default();
                 let applied = stage.zip(source).and_then(|(stage, source)| {
                     let c = error_lines(&log)
                         .into_iter()
@@ -267,6 +358,7 @@ pub(crate) fn correct(gl: &Arc<glow::Context>) -> Outcome {
                 attempts.push(Attempt {
                     stage,
                     log,
+                    compiled,
                     applied,
                 });
                 if stop {
@@ -303,6 +395,14 @@ pub(crate) fn correct(gl: &Arc<glow::Context>) -> Outcome {
 pub(crate) fn unified_diff(name: &str, old: &str, new: &str) -> String {
     let a: Vec<&str> = old.lines().collect();
     let b: Vec<&str> = new.lines().collect();
+    let ops = edit_script(&a, &b);
+    let changed: Vec<usize> = (0..ops.len()).filter(|&k| ops[k].0 != ' ').collect();
+    hunks(name, &a, &b, &ops, &changed)
+}
+
+/// The edit script from `a` to `b` by their longest common subsequence: (' ' | '-' | '+',
+/// line in a, line in b).
+fn edit_script(a: &[&str], b: &[&str]) -> Vec<(char, usize, usize)> {
     // Longest common subsequence table, from the ends.
     let mut lcs = vec![vec![0u32; b.len() + 1]; a.len() + 1];
     for i in (0..a.len()).rev() {
@@ -314,7 +414,6 @@ pub(crate) fn unified_diff(name: &str, old: &str, new: &str) -> String {
             };
         }
     }
-    // The edit script: (' ' | '-' | '+', line in a, line in b).
     let (mut i, mut j, mut ops) = (0, 0, Vec::new());
     while i < a.len() || j < b.len() {
         if i < a.len() && j < b.len() && a[i] == b[j] {
@@ -329,7 +428,17 @@ pub(crate) fn unified_diff(name: &str, old: &str, new: &str) -> String {
             j += 1;
         }
     }
-    let changed: Vec<usize> = (0..ops.len()).filter(|&k| ops[k].0 != ' ').collect();
+    ops
+}
+
+/// The hunks of [`unified_diff`], headed by the file names.
+fn hunks(
+    name: &str,
+    a: &[&str],
+    b: &[&str],
+    ops: &[(char, usize, usize)],
+    changed: &[usize],
+) -> String {
     if changed.is_empty() {
         return String::new();
     }
@@ -365,6 +474,35 @@ mod tests {
         let log = "0:27(1): error: syntax error, unexpected VOID\n0:3(2): warning: x\n\
                    0(12) : error C0000: syntax error";
         assert_eq!(error_lines(log), vec![27, 12]);
+    }
+
+    #[test]
+    fn locations_of_mesa_and_nvidia_lines() {
+        assert_eq!(
+            location("0:69(2): error: initializer"),
+            Some(("0:69(2)", 69, "error: initializer"))
+        );
+        assert_eq!(
+            location("0(12) : error C0000: syntax error"),
+            Some(("0(12)", 12, "error C0000: syntax error"))
+        );
+        assert_eq!(location("warning: x"), None);
+    }
+
+    #[test]
+    fn printed_lines_of_a_corrected_text() {
+        let printed = "a\nb\nx\ny\nc\nd\n";
+        // x and y removed, c changed: current line 3 (C) is printed line 5 (c).
+        let current = "a\nb\nC\nd\n";
+        assert_eq!(printed_line(printed, current, 1), 1);
+        assert_eq!(printed_line(printed, current, 3), 5);
+        assert_eq!(printed_line(printed, current, 4), 6);
+        // T1 removes four lines before `float Iamb`: the driver's 69 is the print's 73.
+        let t1 = correction("T1").unwrap();
+        let after = t1.apply(FRAG);
+        let iamb = |s: &str| s.lines().position(|l| l.contains("float Iamb")).unwrap() + 1;
+        assert_eq!((iamb(FRAG), iamb(&after)), (73, 69));
+        assert_eq!(printed_line(FRAG, &after, 69), 73);
     }
 
     #[test]

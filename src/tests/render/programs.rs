@@ -163,17 +163,18 @@ fn test_every_shader_variant_compiles_and_links() {
     );
 
     // The list covers what it claims: 2 sets x (flat duplicate, flat geometry, Gouraud,
-    // Phong) x 2 reflection models, times the tutorial's point/directional x 3 terms x
-    // without/with vertex colours (12) and the corrected set's light counts {1, 8} x
+    // Phong) x 2 reflection models, times the tutorial's point/directional x 4 terms (all,
+    // all without the specular guard, ambient-diffuse, ambient) x without/with vertex
+    // colours (16) and the corrected set's light counts {1, 8} x
     // untextured/textured/cut out x point/directional x with/without specular (24) and its
     // coloured (general) variant, opaque and cut out, and its unlit twins for point clouds
-    // without normals, without and with colours (28): 96 + 224; then the fixed-function
+    // without normals, without and with colours (28): 128 + 224; then the fixed-function
     // set's 3 shading models x {1, 8} lights x untextured/textured x without/with vertex
     // colours, each with OpenGL's default state and with every feature on (48), and the 24
     // textured ones cut out: 72.
     let names: HashSet<String> = all.iter().map(Variant::name).collect();
     assert_eq!(names.len(), all.len(), "variant names are not unique");
-    assert_eq!(all.len(), 320 + 72, "{names:?}");
+    assert_eq!(all.len(), 352 + 72, "{names:?}");
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (shading, method) in [
             (ShadingModel::Flat, FlatMethod::Duplicate),
@@ -191,7 +192,7 @@ fn test_every_shader_variant_compiles_and_links() {
                             && (shading != ShadingModel::Flat || v.flat_method() == Some(method))
                     })
                     .count();
-                let want = if set == ShaderSet::Tutorial { 12 } else { 28 };
+                let want = if set == ShaderSet::Tutorial { 16 } else { 28 };
                 assert_eq!(n, want, "{set:?} {shading:?} {method:?} {reflection:?}");
             }
         }

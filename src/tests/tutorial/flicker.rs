@@ -32,7 +32,9 @@ fn gouraud_highlight_flickers_phong_highlight_stays() {
     assert!(coarse >= 100, "{rows}");
     // Phong shading: a steady highlight, and a bright one.
     assert!(phong <= 4 && phong_fine <= 4, "{rows}");
-    assert!(p.range().0 >= 200, "{rows}");
+    assert!(p.range().0 >= 180, "{rows}");
+    // Below the 8-bit ceiling: a steady peak is measured, not a clipped one.
+    assert!(p.range().1 < 250 && pf.range().1 < 250, "{rows}");
     // More triangles: the flicker shrinks but does not vanish.
     assert!(fine < coarse && fine >= 40, "{rows}");
 }

@@ -7,11 +7,12 @@ use crate::scene::load::LoadedScene;
 use crate::tests::common::{self, example, max_abs_diff, renderer};
 
 /// The step scenes, in order.
-const STEPS: [&str; 9] = [
+const STEPS: [&str; 10] = [
     "01-ambient",
     "02-diffuse",
     "03-phong-specular",
     "04-blinn-phong",
+    "04-specular-guard",
     "05-combination",
     "06-flat-duplicate",
     "07-flat-geometry",
@@ -34,6 +35,13 @@ fn the_steps_follow_the_sections_terms_models_and_methods() {
         [Terms::Ambient, Terms::AmbientDiffuse, Terms::All]
     );
     assert!(terms[2..].iter().all(|&t| t == Terms::All));
+    // Step 08 and 09 are one scene under Gouraud and Phong shading.
+    let (mut gouraud, phong) = (
+        example("tutorial/08-gouraud.toml"),
+        example("tutorial/09-phong-shading.toml"),
+    );
+    gouraud.render.shading = phong.render.shading;
+    assert_eq!(gouraud, phong);
     let combination = example("tutorial/05-combination.toml");
     let l = &combination.lights[0];
     // The tutorial's "possible values".
@@ -47,15 +55,27 @@ fn the_steps_follow_the_sections_terms_models_and_methods() {
 #[test]
 fn ambient_alone_is_one_colour_and_diffuse_has_no_highlight() {
     let mut gl = renderer();
-    // Ambient only: K_amb M_amb = 0.2 everywhere the sphere covers (51 of 255).
-    let img = gl.render(&step("01-ambient", (64, 48))).unwrap();
+    // Ambient only: K_amb M_amb, the scene file's values, everywhere the sphere covers.
+    let scene = step("01-ambient", (64, 48));
+    let (k, m) = (
+        scene.scene.lights[0].ambient,
+        scene.scene.objects[0].material.ambient.unwrap(),
+    );
+    let want: Vec<f32> = (0..3).map(|i| k[i] * m[i] * 255.0).collect();
+    let img = gl.render(&scene).unwrap();
     let covered: Vec<[u8; 3]> = img
         .pixels()
         .map(|p| [p[0], p[1], p[2]])
         .filter(|p| *p != [0; 3])
         .collect();
     assert!(covered.len() > 64 * 48 / 4, "{}", covered.len());
-    assert!(covered.iter().all(|p| *p == [51; 3]), "{:?}", &covered[..4]);
+    assert!(
+        covered
+            .iter()
+            .all(|p| (0..3).all(|i| (f32::from(p[i]) - want[i]).abs() <= 1.0)),
+        "{:?} against {want:?}",
+        &covered[..4]
+    );
     // Ambient and diffuse: never brighter than the same scene with the specular term,
     // which adds a highlight somewhere.
     let diffuse = gl.render(&step("02-diffuse", (64, 48))).unwrap();

@@ -6,7 +6,34 @@ use winit::keyboard::{Key, KeyCode, NamedKey, PhysicalKey};
 
 use super::orbit::Orbit;
 use crate::scene::lighting::{ReflectionModel, ShaderSet, ShadingModel};
+use crate::scene::load::LoadedScene;
 use crate::scene::{Light, LightSource, RenderOptions, Scene};
+
+/// The shininess keys stay within this range (each press doubles or halves it).
+pub(crate) const SHININESS_RANGE: (f32, f32) = (1.0, 4096.0);
+
+/// The three terms of the Blinn-Phong sum, as the A, D and H keys switch them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Term {
+    /// A: `K_amb M_amb I_amb`.
+    Ambient,
+    /// D: `K_dif M_dif I_dif`.
+    Diffuse,
+    /// H: `K_spec M_spec I_spec` (the highlight).
+    Specular,
+}
+
+impl Term {
+    const ALL: [Term; 3] = [Term::Ambient, Term::Diffuse, Term::Specular];
+
+    fn name(self) -> &'static str {
+        match self {
+            Term::Ambient => "ambient",
+            Term::Diffuse => "diffuse",
+            Term::Specular => "specular",
+        }
+    }
+}
 
 /// How far one arrow key press moves the light, in radians (10 degrees).
 pub(crate) const LIGHT_STEP: f32 = 10.0 * std::f32::consts::PI / 180.0;
@@ -32,6 +59,13 @@ pub(crate) enum Action {
         yaw: f32,
         /// Radians of elevation, towards up when positive.
         pitch: f32,
+    },
+    /// A, D, H: the ambient, diffuse or specular term off or on again.
+    ToggleTerm(Term),
+    /// +/= doubles the shininess, - halves it.
+    Shininess {
+        /// Doubles when true, halves when false.
+        up: bool,
     },
     /// R: auto-rotation on or off.
     ToggleAutoRotate,
@@ -70,6 +104,11 @@ pub(crate) fn action_for_key(logical: &Key, physical: PhysicalKey) -> Option<Act
             "t" => Some(Action::CycleShaders),
             "r" => Some(Action::ToggleAutoRotate),
             "s" => Some(Action::Screenshot),
+            "a" => Some(Action::ToggleTerm(Term::Ambient)),
+            "d" => Some(Action::ToggleTerm(Term::Diffuse)),
+            "h" => Some(Action::ToggleTerm(Term::Specular)),
+            "+" | "=" => Some(Action::Shininess { up: true }),
+            "-" | "_" => Some(Action::Shininess { up: false }),
             _ => None,
         },
         _ => None,
@@ -84,6 +123,8 @@ pub(crate) fn action_for_key(logical: &Key, physical: PhysicalKey) -> Option<Act
         PhysicalKey::Code(KeyCode::Digit3 | KeyCode::Numpad3) => {
             Some(Action::Shading(ShadingModel::Phong))
         }
+        PhysicalKey::Code(KeyCode::NumpadAdd) => Some(Action::Shininess { up: true }),
+        PhysicalKey::Code(KeyCode::NumpadSubtract) => Some(Action::Shininess { up: false }),
         _ => None,
     })
 }
@@ -101,6 +142,17 @@ pub(crate) struct ViewState {
     pub size: (u32, u32),
     /// Whether the camera orbits by itself.
     pub auto_rotate: bool,
+    /// Which of the ambient, diffuse and specular terms are lit. A term is switched off by
+    /// zeroing the lights' intensity for it (`K_amb`, `K_dif` or `K_spec`: the sum without
+    /// that term), so it works on every shader set.
+    pub terms: [bool; 3],
+    /// The shininess shown in the title: the first object's until a key changes it.
+    pub shininess: f32,
+    /// Whether a key changed the shininess: then every object gets it.
+    pub shininess_set: bool,
+    /// Each loaded object's own shininess (front, back), given back while no key has set
+    /// one (a refused change goes back to a state without it).
+    pub loaded_shininess: Vec<(f32, f32)>,
     /// A message for the title (why a key did nothing, the last screenshot, an error).
     pub note: Option<String>,
 }
@@ -114,8 +166,27 @@ impl ViewState {
             orbit: Orbit::from_camera(&scene.camera),
             size: (scene.output.width, scene.output.height),
             auto_rotate: false,
+            terms: [true; 3],
+            shininess: crate::scene::load::ResolvedMaterial::default().shininess,
+            shininess_set: false,
+            loaded_shininess: Vec::new(),
             note: None,
         }
+    }
+
+    /// The state that shows the loaded scene as it is: the shown shininess is its first
+    /// object's.
+    pub(crate) fn for_loaded(loaded: &LoadedScene) -> Self {
+        let mut state = ViewState::new(&loaded.scene);
+        if let Some(o) = loaded.objects.first() {
+            state.shininess = o.material.shininess;
+        }
+        state.loaded_shininess = loaded
+            .objects
+            .iter()
+            .map(|o| (o.material.shininess, o.material.back.shininess))
+            .collect();
+        state
     }
 
     /// Carries out `action` (all but [`Action::Screenshot`] and [`Action::Quit`], which the
@@ -142,6 +213,24 @@ impl ViewState {
                     rotate_light(light, target, up, yaw, pitch);
                 }
                 true
+            }
+            Action::ToggleTerm(term) => {
+                let on = &mut self.terms[term as usize];
+                *on = !*on;
+                true
+            }
+            Action::Shininess { up } => {
+                let (lo, hi) = SHININESS_RANGE;
+                let next = if up {
+                    self.shininess * 2.0
+                } else {
+                    self.shininess / 2.0
+                };
+                let next = next.clamp(lo, hi);
+                let changed = next != self.shininess || !self.shininess_set;
+                self.shininess = next;
+                self.shininess_set = true;
+                changed
             }
             Action::ToggleAutoRotate => {
                 self.auto_rotate = !self.auto_rotate;
@@ -213,20 +302,66 @@ impl ViewState {
         scene
     }
 
-    /// Writes this state's options, lights, eye and size into `scene`.
+    /// Writes this state's options, lights (without the terms switched off), eye and size
+    /// into `scene`.
     pub(crate) fn write_into(&self, scene: &mut Scene) {
         scene.render = self.render;
         scene.lights.clone_from(&self.lights);
+        for light in &mut scene.lights {
+            let [ambient, diffuse, specular] = self.terms;
+            for (on, k) in [
+                (ambient, &mut light.ambient),
+                (diffuse, &mut light.diffuse),
+                (specular, &mut light.specular),
+            ] {
+                if !on {
+                    *k = [0.0; 3];
+                }
+            }
+        }
         self.orbit.apply(&mut scene.camera);
         scene.output.width = self.size.0.max(1);
         scene.output.height = self.size.1.max(1);
     }
 
+    /// [`ViewState::write_into`] the loaded scene, and the shininess into every object
+    /// once a key has set it.
+    pub(crate) fn write_into_loaded(&self, loaded: &mut LoadedScene) {
+        self.write_into(&mut loaded.scene);
+        for (o, own) in loaded.objects.iter_mut().zip(&self.loaded_shininess) {
+            let (front, back) = if self.shininess_set {
+                (self.shininess, self.shininess)
+            } else {
+                *own
+            };
+            o.material.shininess = front;
+            o.material.back.shininess = back;
+        }
+    }
+
+    /// The lit terms, e.g. `ambient+specular` (`none` when all are off).
+    fn terms_shown(&self) -> String {
+        let on: Vec<&str> = Term::ALL
+            .iter()
+            .filter(|t| self.terms[**t as usize])
+            .map(|t| t.name())
+            .collect();
+        if on.is_empty() {
+            "none".to_owned()
+        } else {
+            on.join("+")
+        }
+    }
+
     /// The modes part of the window title.
     pub(crate) fn modes(&self) -> String {
         let mut s = format!(
-            "{} shading | {} reflection | {} shaders",
-            self.render.shading, self.render.reflection, self.render.shaders
+            "{} shading | {} reflection | {} shaders | shininess {} | terms {}",
+            self.render.shading,
+            self.render.reflection,
+            self.render.shaders,
+            self.shininess,
+            self.terms_shown()
         );
         if self.auto_rotate {
             s.push_str(" | auto-rotate");
@@ -439,6 +574,93 @@ mod tests {
             direction[1] < 0.0,
             "the light is above: it shines downwards"
         );
+    }
+
+    #[test]
+    fn term_keys_zero_the_lights_intensity_for_their_term() {
+        let none = PhysicalKey::Code(KeyCode::KeyZ);
+        assert_eq!(
+            action_for_key(&key("a"), none),
+            Some(Action::ToggleTerm(Term::Ambient))
+        );
+        assert_eq!(
+            action_for_key(&key("D"), none),
+            Some(Action::ToggleTerm(Term::Diffuse))
+        );
+        assert_eq!(
+            action_for_key(&key("h"), none),
+            Some(Action::ToggleTerm(Term::Specular))
+        );
+        let base = bunny();
+        let mut state = ViewState::new(&base);
+        assert!(state.title(None).contains("terms ambient+diffuse+specular"));
+        assert!(state.apply(Action::ToggleTerm(Term::Specular)));
+        assert!(state.apply(Action::ToggleTerm(Term::Ambient)));
+        let scene = state.scene(&base);
+        for (l, b) in scene.lights.iter().zip(&base.lights) {
+            assert_eq!((l.ambient, l.specular), ([0.0; 3], [0.0; 3]));
+            assert_eq!(l.diffuse, b.diffuse);
+        }
+        assert!(
+            state.title(None).contains("terms diffuse |"),
+            "{}",
+            state.title(None)
+        );
+        assert!(state.apply(Action::ToggleTerm(Term::Diffuse)));
+        assert!(state.title(None).contains("terms none"));
+        // Back on: the scene's own intensities again.
+        for t in Term::ALL {
+            state.apply(Action::ToggleTerm(t));
+        }
+        assert_eq!(state.scene(&base).lights, base.lights);
+    }
+
+    #[test]
+    fn shininess_keys_double_and_halve_within_the_range() {
+        let none = PhysicalKey::Code(KeyCode::KeyZ);
+        assert_eq!(
+            action_for_key(&key("+"), none),
+            Some(Action::Shininess { up: true })
+        );
+        assert_eq!(
+            action_for_key(&key("="), none),
+            Some(Action::Shininess { up: true })
+        );
+        assert_eq!(
+            action_for_key(&key("-"), none),
+            Some(Action::Shininess { up: false })
+        );
+        let loaded = LoadedScene::load(bunny()).unwrap();
+        let mut state = ViewState::for_loaded(&loaded);
+        let own = loaded.objects[0].material.shininess;
+        assert!(state.title(None).contains(&format!("shininess {own} |")));
+        assert!(state.apply(Action::Shininess { up: true }));
+        assert_eq!(state.shininess, own * 2.0);
+        assert!(
+            state
+                .title(None)
+                .contains(&format!("shininess {} |", own * 2.0))
+        );
+        let mut shown = loaded.with_scene(loaded.scene.clone());
+        state.write_into_loaded(&mut shown);
+        assert!(
+            shown
+                .objects
+                .iter()
+                .all(|o| o.material.shininess == own * 2.0)
+        );
+        for _ in 0..20 {
+            state.apply(Action::Shininess { up: false });
+        }
+        assert_eq!(state.shininess, SHININESS_RANGE.0);
+        assert!(!state.apply(Action::Shininess { up: false }));
+        for _ in 0..20 {
+            state.apply(Action::Shininess { up: true });
+        }
+        assert_eq!(state.shininess, SHININESS_RANGE.1);
+        // A state without a key's shininess gives the objects theirs back.
+        ViewState::for_loaded(&loaded).write_into_loaded(&mut shown);
+        assert!(shown.objects.iter().all(|o| o.material.shininess == own));
     }
 
     #[test]

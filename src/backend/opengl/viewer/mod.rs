@@ -4,9 +4,10 @@
 //! Controls: drag with the left mouse button to orbit the camera about its target, the wheel
 //! to zoom; 1, 2, 3 for flat, Gouraud and Phong shading; B toggles Blinn-Phong and Phong
 //! reflection; T cycles the shader sets (skipping the tutorial set when the scene has more
-//! than one light); the arrow keys move the lights about the target; R starts and stops the
-//! camera's auto-rotation; S saves a screenshot; Esc quits. The title shows the modes and the
-//! frame time (upload when something changed, draw, and `glFinish`; not the wait for vsync).
+//! than one light); the arrow keys move the lights about the target; A, D and H switch the
+//! ambient, diffuse and specular terms off and on; + (or =) doubles the shininess and -
+//! halves it; R starts and stops the camera's auto-rotation; S saves a screenshot; Esc
+//! quits. The title shows the modes, the shininess, the lit terms and the frame time (upload when something changed, draw, and `glFinish`; not the wait for vsync).
 //!
 //! Screenshots are rendered again, with the same renderer on the window's context, into an
 //! offscreen framebuffer of the window's size and read back from there: the same image the
@@ -189,7 +190,7 @@ struct App {
 
 impl App {
     fn new(loaded: LoadedScene, shots: Screenshots) -> Self {
-        let state = ViewState::new(&loaded.scene);
+        let state = ViewState::for_loaded(&loaded);
         App {
             gfx: None,
             good: state.clone(),
@@ -265,7 +266,7 @@ impl App {
         let Some(gfx) = self.gfx.as_mut() else {
             return Ok(());
         };
-        self.state.write_into(&mut self.loaded.scene);
+        self.state.write_into_loaded(&mut self.loaded);
         match gfx.renderer.upload_for_window(&self.loaded) {
             Ok(gpu) => {
                 gfx.gpu = Some(gpu);
@@ -280,7 +281,7 @@ impl App {
                 back.auto_rotate = self.state.auto_rotate;
                 back.note = Some(message);
                 self.state = back;
-                self.state.write_into(&mut self.loaded.scene);
+                self.state.write_into_loaded(&mut self.loaded);
                 gfx.gpu = Some(gfx.renderer.upload_for_window(&self.loaded)?);
             }
             Err(e) => return Err(e),
@@ -342,7 +343,7 @@ impl App {
         let Some(gfx) = self.gfx.as_mut() else {
             return Err(Error::Context("no window to take a screenshot of".into()));
         };
-        self.state.write_into(&mut self.loaded.scene);
+        self.state.write_into_loaded(&mut self.loaded);
         let gpu = gfx.renderer.upload(&self.loaded, ColorFormat::Rgba8)?;
         gfx.renderer.draw(&gpu)?;
         let image = gpu.framebuffer()?.read_rgba8()?;
