@@ -602,7 +602,7 @@ mod tests {
             assert_eq!(l.diffuse, b.diffuse);
         }
         assert!(
-            state.title(None).contains("terms diffuse |"),
+            state.title(None).ends_with("| terms diffuse"),
             "{}",
             state.title(None)
         );
