@@ -44,9 +44,11 @@ steps=assets/scenes/tutorial
 for scene in "$steps"/[0-9]*.toml; do
     "$bin" render "$scene" -o "$out/$(basename "$scene" .toml).png"
 done
-# The claims' other pictures: Blinn-Phong at 4 times step 03's exponent, and the rule
-# N . L > 0 dropped.
-"$bin" render "$steps/04-blinn-phong.toml" --shininess 256 -o "$out/04-blinn-phong-256.png"
+# The claims' other pictures: Blinn-Phong at 3 and 4 times step 03's exponent, and the
+# rule N . L > 0 dropped.
+for s in 192 256; do
+    "$bin" render "$steps/04-blinn-phong.toml" --shininess $s -o "$out/04-blinn-phong-$s.png"
+done
 "$bin" render "$steps/04-specular-guard.toml" --no-specular-guard \
     -o "$out/04-specular-guard-off.png"
 "$bin" grid "$steps/05-combination.toml" --size 240x180 -o "$out/grid.png"
@@ -89,6 +91,8 @@ for name, fence in [("verbatim", "text"), ("flicker", None), ("large-triangle-co
     ext = "md" if fence is None else "txt"
     body = (out / f"{name}.{ext}").read_text().rstrip("\n")
     bodies[name] = f"```{fence}\n{body}\n```" if fence else body
+# bench's first line says what was measured; a blank line sets its table apart.
+bodies["shading-cost"] = bodies["shading-cost"].replace("\n", "\n\n", 1)
 # `tutorial claims` gives one section per claim, each after a `<!-- claim NAME -->` line.
 for part in re.split(r"^<!-- claim ", (out / "claims.md").read_text(), flags=re.M)[1:]:
     name, body = part.split(" -->\n", 1)

@@ -126,7 +126,7 @@ struct OverrideArgs {
     no_specular_guard: bool,
     /// Every object's shininess (the specular exponent, front and back), over the scene's
     /// and the MTL file's.
-    #[arg(long, value_name = "EXPONENT", value_parser = values::shininess)]
+    #[arg(long, value_name = "EXPONENT", value_parser = values::shininess, allow_hyphen_values = true)]
     shininess: Option<f32>,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", value_parser = values::size)]
