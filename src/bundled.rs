@@ -103,7 +103,8 @@ mod tests {
     fn every_bundled_scene_loads_from_the_bundle_alone() {
         let b = Bundled::extract().unwrap();
         let scenes: Vec<_> = FILES.iter().filter(|(p, _)| p.ends_with(".toml")).collect();
-        assert_eq!(scenes.len(), 8);
+        // The ten tutorial steps, the two flicker scenes, the six fixed-function scenes.
+        assert_eq!(scenes.len(), 18);
         for (path, _) in scenes {
             let scene = Scene::load(&b.path(path)).unwrap();
             // Every mesh and texture it names is in the bundle, not in the repository.
