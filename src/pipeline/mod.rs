@@ -619,6 +619,12 @@ pub(crate) fn check_scene(scene: &Scene, set: ShaderSet) -> Result<()> {
             Refusal::Terms { set, terms },
         ));
     }
+    if !scene.render.specular_guard && set != ShaderSet::Tutorial {
+        return Err(Error::refused(
+            "render.specular_guard",
+            Refusal::SpecularGuard { set },
+        ));
+    }
     match set {
         ShaderSet::Tutorial => tutorial::check(scene),
         ShaderSet::Corrected => corrected::check(scene),
@@ -703,13 +709,14 @@ mod tests {
         let all = Variant::all();
         let names: HashSet<String> = all.iter().map(Variant::name).collect();
         assert_eq!(names.len(), all.len());
-        // Tutorial 96 (4 shadings x 2 reflections x point/directional x 3 terms x without
-        // and with vertex colours), corrected 360 (8 x 45: untextured and textured each
-        // one- and two-sided, and cut out, x 8; 3 coloured, one-sided, two-sided and cut
-        // out; and 2 unlit for point clouds without normals, without and with colours),
-        // fixed-function 72 (24, each with OpenGL's default state and with every feature
-        // on; and the 24 textured cut out).
-        assert_eq!(all.len(), 528);
+        // Tutorial 128 (4 shadings x 2 reflections x point/directional x 4 terms (all,
+        // all without the specular guard, ambient-diffuse, ambient) x without and with
+        // vertex colours), corrected 360 (8 x 45: untextured and textured each one- and
+        // two-sided, and cut out, x 8; 3 coloured, one-sided, two-sided and cut out; and 2
+        // unlit for point clouds without normals, without and with colours), fixed-function
+        // 72 (24, each with OpenGL's default state and with every feature on; and the 24
+        // textured cut out).
+        assert_eq!(all.len(), 560);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(

@@ -167,18 +167,19 @@ fn test_every_shader_variant_compiles_and_links() {
     );
 
     // The list covers what it claims: 2 sets x (flat duplicate, flat geometry, Gouraud,
-    // Phong) x 2 reflection models, times the tutorial's point/directional x 3 terms x
-    // without/with vertex colours (12) and the corrected set's light counts {1, 8} x
-    // untextured and textured, each one- and two-sided, and cut out x point/directional x
-    // with/without specular (40) and its coloured (general) variant, one-sided, two-sided
-    // and cut out, and its unlit twins for point clouds without normals, without and with
-    // colours (45): 96 + 360; then the fixed-function
+    // Phong) x 2 reflection models, times the tutorial's point/directional x 4 terms (all,
+    // all without the specular guard, ambient-diffuse, ambient) x without/with vertex
+    // colours (16) and the corrected set's light counts {1, 8} x untextured and textured,
+    // each one- and two-sided, and cut out x point/directional x with/without specular (40)
+    // and its coloured (general) variant, one-sided, two-sided and cut out, and its unlit
+    // twins for point clouds without normals, without and with colours (45): 128 + 360;
+    // then the fixed-function
     // set's 3 shading models x {1, 8} lights x untextured/textured x without/with vertex
     // colours, each with OpenGL's default state and with every feature on (48), and the 24
     // textured ones cut out: 72.
     let names: HashSet<String> = all.iter().map(Variant::name).collect();
     assert_eq!(names.len(), all.len(), "variant names are not unique");
-    assert_eq!(all.len(), 456 + 72, "{names:?}");
+    assert_eq!(all.len(), 488 + 72, "{names:?}");
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (shading, method) in [
             (ShadingModel::Flat, FlatMethod::Duplicate),
@@ -196,7 +197,7 @@ fn test_every_shader_variant_compiles_and_links() {
                             && (shading != ShadingModel::Flat || v.flat_method() == Some(method))
                     })
                     .count();
-                let want = if set == ShaderSet::Tutorial { 12 } else { 45 };
+                let want = if set == ShaderSet::Tutorial { 16 } else { 45 };
                 assert_eq!(n, want, "{set:?} {shading:?} {method:?} {reflection:?}");
             }
         }
