@@ -169,7 +169,7 @@ fn one_model_as_gltf_glb_and_obj_renders_the_same() {
 
 #[test]
 fn double_sided_objects_are_never_culled_as_closed() {
-    use crate::scene::skip::{Skips, closed_objects, is_closed};
+    use crate::scene::skip::{closed_objects, is_closed};
     let dir = TempDir::new("gltf-sides");
     let tris = triangles();
     let png = texture_png();
@@ -183,7 +183,7 @@ fn double_sided_objects_are_never_culled_as_closed() {
     dir.write("two.gltf", gltf(&tris, Some((&opaque(true), &png)), false));
     let closed = |name: &str| {
         let loaded = LoadedScene::load(scene(&dir, name, "auto")).unwrap();
-        closed_objects(&loaded, &Skips::ALL, |m| is_closed(m))
+        closed_objects(&loaded, |m| is_closed(m))
     };
     // The sphere is closed; OPAQUE makes its texture's alpha 255, so only doubleSided opens it.
     assert_eq!(closed("one.gltf"), [true]);
