@@ -10,7 +10,7 @@
 # --out DIR writes the table to DIR/first-hour.md as well (nothing is written into the
 # repository otherwise). Needs crates.io reachable, and the system packages the tests need
 # (the test command installs them where it may; their install time is not counted when they
-# are there already). Takes about as long as the two commands: 10 minutes or more on 2 cores.
+# are there already). Takes about as long as the two commands: about 6 minutes on 2 cores.
 # Run it on a quiet machine: other builds slow it down.
 set -euo pipefail
 caller=$PWD
