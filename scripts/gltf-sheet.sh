@@ -72,9 +72,9 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/gltf-sheet.XXXXXX")
 trap 'kill "$xvfb" 2>/dev/null || true; rm -rf "$work"' EXIT
 sleep 2
 
-# A scene whose object sets no material: the files' own materials show (the bundled
-# scene's bunny material, which `render --mesh` alone keeps, would override their colours,
-# as it does an MTL's). No [[light]]: the key light of any fitted mesh.
+# A scene whose object sets no material: the files' own materials show, and what a file
+# leaves unset is the project's default (`render --mesh` alone would fill it with the
+# bundled bunny's material). No [[light]]: the key light of any fitted mesh.
 printf '[[object]]\nprimitive = "bunny"\n' >"$work/scene.toml"
 tiles=()
 n=0

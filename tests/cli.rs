@@ -932,3 +932,41 @@ fn info_prints_the_renderer() {
     assert!(!renderer.trim().is_empty(), "empty GL_RENDERER");
     assert!(stdout.contains("GL_VERSION:"), "{}", describe(&args, &out));
 }
+
+/// `--mesh` without a scene file draws the model's own materials: a red MTL renders red
+/// (the bundled bunny's material once overrode it, grey), a model without one keeps the
+/// bunny's look, and a scene file's material still overrides the file's, as documented.
+#[test]
+fn mesh_without_a_scene_keeps_the_files_own_material() {
+    let dir = TempDir::new("mesh-material");
+    dir.write("r.mtl", "newmtl red\nKd 1 0 0\n");
+    let triangle = "v -1 -1 0\nv 1 -1 0\nv 0 1 0\n";
+    dir.write(
+        "red.obj",
+        format!("mtllib r.mtl\n{triangle}usemtl red\nf 1 2 3\n"),
+    );
+    dir.write("plain.obj", format!("{triangle}f 1 2 3\n"));
+    dir.write(
+        "blue.toml",
+        "[[object]]\nprimitive = \"cube\"\n[object.material]\ndiffuse = [0.0, 0.0, 1.0]\n",
+    );
+    let centre = |args: &[&str], png: &str| {
+        let mut full = vec!["render", "--size", "64x48", "-o", png];
+        full.extend_from_slice(args);
+        let out = run_in(dir.path(), &full);
+        assert!(out.status.success(), "{}", describe(&full, &out));
+        let p = *open_png(&dir.join(png)).get_pixel(32, 24);
+        p.0.map(i32::from)
+    };
+    let [r, g, b] = centre(&["--mesh", "red.obj"], "red.png");
+    assert!(r > 200 && g < 80 && b < 80, "the MTL's red: {r} {g} {b}");
+    // No MTL: the bunny's warm grey (diffuse 0.75, 0.7, 0.65), not the white default.
+    let [r, g, b] = centre(&["--mesh", "plain.obj"], "plain.png");
+    assert!(
+        r > g && g > b && r < 230 && b > 100,
+        "the bunny's look: {r} {g} {b}"
+    );
+    // A scene's material overrides the file's.
+    let [r, g, b] = centre(&["blue.toml", "--mesh", "red.obj"], "blue.png");
+    assert!(b > r && b > g, "the scene's blue: {r} {g} {b}");
+}

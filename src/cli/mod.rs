@@ -136,7 +136,8 @@ struct OverrideArgs {
     #[arg(long, value_name = "PIXELS", value_parser = values::point_size)]
     point_size: Option<f32>,
     /// Render this model instead of the scene's objects (keeping the first object's
-    /// material), with the camera fitted to it.
+    /// material; without a scene file, the model's own materials, the bundled bunny's
+    /// where it has none), with the camera fitted to it.
     #[arg(long, value_name = "PATH")]
     mesh: Option<PathBuf>,
     /// Refuse a mesh file when its loader skips or guesses anything (`[import] strict`).
@@ -188,13 +189,14 @@ impl OverrideArgs {
             if mesh.as_os_str().is_empty() {
                 return Err(Error::invalid("mesh", "the path is empty"));
             }
-            let material = scene
+            let (material, fallback) = scene
                 .objects
                 .first()
-                .map(|o| o.material.clone())
+                .map(|o| (o.material.clone(), o.fallback_material.clone()))
                 .unwrap_or_default();
             let mut object = Object::with_shape(Shape::Mesh(mesh.clone()));
             object.material = material;
+            object.fallback_material = fallback;
             scene.objects = vec![object];
             scene.camera.fit = true;
             // A model file says nothing of its up axis: decide it, unless --up gives it.
@@ -257,6 +259,13 @@ fn load_scene(path: Option<&Path>, overrides: &OverrideArgs) -> Result<Scene> {
             ..Scene::bundled_default()
         },
     };
+    if path.is_none() && overrides.mesh.is_some() {
+        // No scene was asked for: the bunny's material is only the look of a model file
+        // that has none of its own (no MTL, no glTF material), not an override of it.
+        for o in &mut scene.objects {
+            o.fallback_material = Some(std::mem::take(&mut o.material));
+        }
+    }
     overrides.apply(&mut scene).map_err(|e| match path {
         Some(p) => e.in_file(p),
         None => e,

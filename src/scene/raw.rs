@@ -401,6 +401,7 @@ impl RawObject {
             rotate_deg: self.rotate_deg,
             scale: self.scale,
             material,
+            fallback_material: None,
         })
     }
 

@@ -488,8 +488,13 @@ pub struct Object {
     pub rotate_deg: [f32; 3],
     /// Scale (`scale`); any finite value, zero included, is accepted here.
     pub scale: [f32; 3],
-    /// The material (`[object.material]`).
+    /// The material (`[object.material]`): its values override the model file's (MTL,
+    /// glTF).
     pub material: Material,
+    /// Values used where neither `material` nor the model file gives one, before the
+    /// built-in defaults: what `--mesh` without a scene file gives a model, the bundled
+    /// bunny's look, so that a file's own colours show. Not a scene key.
+    pub fallback_material: Option<Material>,
 }
 
 impl Default for Object {
@@ -508,6 +513,7 @@ impl Object {
             rotate_deg: [0.0; 3],
             scale: [1.0; 3],
             material: Material::default(),
+            fallback_material: None,
         }
     }
 

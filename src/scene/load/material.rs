@@ -109,17 +109,56 @@ impl Material {
     /// `emissiveFactor`, `alphaCutoff`), else none and 0.5; the scene's `texture` replaces
     /// the file's texture, a file or one the loader decoded ([`ObjMaterial::image`]). The
     /// back material's unset values are the front's resolved ones.
+    #[cfg(test)]
     pub(crate) fn resolve(&self, mtl: Option<&ObjMaterial>) -> ResolvedMaterial {
+        self.resolve_over(mtl, None)
+    }
+
+    /// [`Material::resolve`] with `fallback` ([`Object::fallback_material`]) between the
+    /// file's values and the defaults: scene, then file, then fallback, then default.
+    ///
+    /// [`Object::fallback_material`]: crate::scene::Object::fallback_material
+    pub(crate) fn resolve_over(
+        &self,
+        mtl: Option<&ObjMaterial>,
+        fallback: Option<&Material>,
+    ) -> ResolvedMaterial {
         let d = ResolvedMaterial::default();
         let none = ObjMaterial::default();
         let m = mtl.unwrap_or(&none);
+        let unset = Material::default();
+        let f = fallback.unwrap_or(&unset);
         let mut r = ResolvedMaterial {
-            ambient: self.ambient.or(m.ambient).unwrap_or(d.ambient),
-            diffuse: self.diffuse.or(m.diffuse).unwrap_or(d.diffuse),
-            specular: self.specular.or(m.specular).unwrap_or(d.specular),
-            shininess: self.shininess.or(m.shininess).unwrap_or(d.shininess),
-            texture: self.texture.clone().or_else(|| m.diffuse_texture.clone()),
-            emission: self.emission.or(m.emission).unwrap_or(d.emission),
+            ambient: self
+                .ambient
+                .or(m.ambient)
+                .or(f.ambient)
+                .unwrap_or(d.ambient),
+            diffuse: self
+                .diffuse
+                .or(m.diffuse)
+                .or(f.diffuse)
+                .unwrap_or(d.diffuse),
+            specular: self
+                .specular
+                .or(m.specular)
+                .or(f.specular)
+                .unwrap_or(d.specular),
+            shininess: self
+                .shininess
+                .or(m.shininess)
+                .or(f.shininess)
+                .unwrap_or(d.shininess),
+            texture: self
+                .texture
+                .clone()
+                .or_else(|| m.diffuse_texture.clone())
+                .or_else(|| f.texture.clone()),
+            emission: self
+                .emission
+                .or(m.emission)
+                .or(f.emission)
+                .unwrap_or(d.emission),
             back: d.back,
             alpha_texture: m.alpha_texture.clone(),
             alpha_cutoff: self

@@ -168,7 +168,9 @@ impl LoadedScene {
                     }),
                     _ => part.mesh.clone(),
                 };
-                let material = object.material.resolve(part.material.as_ref());
+                let material = object
+                    .material
+                    .resolve_over(part.material.as_ref(), object.fallback_material.as_ref());
                 material::check_material(&part.name, &material)?;
                 objects.push(LoadedObject {
                     label: part.name.clone(),
