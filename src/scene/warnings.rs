@@ -105,6 +105,9 @@ pub enum WarningKind {
     /// glTF material textures this renderer does not draw (normal, occlusion,
     /// metallic-roughness, emissive): ignored, the material's factors drawn.
     IgnoredMaterialTextures,
+    /// OBJ vertex colours written from 0 to 255 (some above 1, none above 255): read as
+    /// 0-255, divided by 255.
+    VertexColors255,
 }
 
 impl WarningKind {
@@ -193,6 +196,9 @@ impl WarningKind {
             WarningKind::IgnoredMaterialTextures => {
                 "glTF material textures not drawn (normal, occlusion, metallic-roughness, \
                  emissive); their factors are"
+            }
+            WarningKind::VertexColors255 => {
+                "vertex colours above 1 (written 0-255); read as 0-255, divided by 255"
             }
         }
     }

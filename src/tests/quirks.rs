@@ -477,3 +477,32 @@ fn a_truncated_binary_ply_reads_its_complete_elements() {
         "{e}"
     );
 }
+
+/// Hellbot printer beds (Debian cura) write OBJ vertex colours from 0 to 255: read as 0-255
+/// with a warning, they draw the colour they name, not a saturated white. Colours from 0 to
+/// 1 are left as they are.
+#[test]
+fn obj_vertex_colours_written_0_to_255_are_divided_by_255() {
+    let dir = TempDir::new("colors-255");
+    let obj = |scale: f32| {
+        let c = [200.0 * scale, 100.0 * scale, 0.0];
+        format!(
+            "v 0 0 0 {0} {1} {2}\nv 1 0 0 {0} {1} {2}\nv 0 1 0 {0} {1} {2}\nf 1 2 3\n",
+            c[0], c[1], c[2]
+        )
+    };
+    for (name, scale, warned) in [("byte.obj", 1.0, true), ("unit.obj", 1.0 / 255.0, false)] {
+        let path = dir.write(name, obj(scale));
+        let file = load_mesh_file(&path, 10, MeshNormals::File).unwrap();
+        let c = file.parts[0].mesh.colors.as_ref().unwrap()[0];
+        assert!(
+            (c - Vec3::new(200.0, 100.0, 0.0) / 255.0).length() < 1e-6,
+            "{name}: {c}"
+        );
+        assert_eq!(
+            file.warnings.has(WarningKind::VertexColors255),
+            warned,
+            "{name}"
+        );
+    }
+}

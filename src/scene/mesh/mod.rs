@@ -126,7 +126,9 @@ pub(crate) fn load_mesh_file(
         };
         ply::load_ply_with(path, &bytes, &header, max_triangles, &parsing)?
     } else {
-        obj::load_obj_bytes(path, bytes, max_triangles)?
+        let mut file = obj::load_obj_bytes(path, bytes, max_triangles)?;
+        colors_from_255(path, &mut file);
+        file
     };
     let mut corrections = Vec::new();
     for part in &mut file.parts {
@@ -140,6 +142,36 @@ pub(crate) fn load_mesh_file(
     orient::warn(path, &corrections, &mut file.warnings);
     warn_zero_area(path, &mut file);
     Ok(file)
+}
+
+/// OBJ vertex colours (`v x y z r g b`) are 0 to 1; some exporters write 0 to 255. Where a
+/// file's colours reach above 1 and none above 255, every colour of the file is divided by
+/// 255, with a warning giving the count of vertices (a file with a few colours just above
+/// 1 and the rest below is read so too: its maximum, not each value, decides).
+fn colors_from_255(path: &Path, file: &mut MeshFile) {
+    let all = || {
+        file.parts
+            .iter()
+            .flat_map(|p| p.mesh.colors.iter().flatten())
+    };
+    let max = all().fold(0.0f32, |m, c| m.max(c.max_element()));
+    if !(max > 1.0 && max <= 255.0) {
+        return;
+    }
+    let mut count = 0;
+    for colors in file.parts.iter_mut().filter_map(|p| p.mesh.colors.as_mut()) {
+        for c in colors.iter_mut() {
+            *c /= 255.0;
+        }
+        count += colors.len();
+    }
+    file.warnings.0.push(crate::scene::warnings::LoadWarning {
+        file: path.to_path_buf(),
+        kind: crate::scene::warnings::WarningKind::VertexColors255,
+        count,
+        first_line: None,
+        detail: format!("the largest is {max}"),
+    });
 }
 
 /// Warns, with their count, when every triangle of `file` has zero area (its cross
