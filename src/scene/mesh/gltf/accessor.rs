@@ -213,6 +213,47 @@ pub(super) struct Expect {
 
 /// Reads accessor `index` as `what` (`"POSITION of meshes[0].primitives[1]"`, for
 /// messages), checking its element type against `expect`.
+/// [`read`] of a vertex attribute: it must have one element per position (`n`).
+pub(super) fn read_per_vertex(
+    root: &Root,
+    buffers: &mut Buffers,
+    index: usize,
+    what: &str,
+    expect: &Expect,
+    n: usize,
+) -> Result<Read, String> {
+    let r = read(root, buffers, index, what, expect)?;
+    if r.count() != n {
+        return Err(format!(
+            "{what} (accessors[{index}]) has {} elements for {n} positions",
+            r.count()
+        ));
+    }
+    Ok(r)
+}
+
+/// Refuses `n` items of `size` bytes from byte `offset` that do not fit in bufferViews[`view`]
+/// (`len` bytes); `what` names them ("sparse indices").
+fn check_span(
+    name: &str,
+    what: &str,
+    n: u64,
+    size: u64,
+    offset: u64,
+    view: usize,
+    len: usize,
+) -> Result<(), String> {
+    if n.checked_mul(size)
+        .and_then(|b| b.checked_add(offset))
+        .is_none_or(|end| end > len as u64)
+    {
+        return Err(format!(
+            "{name}: {n} {what} from byte {offset} go past the end of bufferViews[{view}] ({len} bytes)"
+        ));
+    }
+    Ok(())
+}
+
 pub(super) fn read(
     root: &Root,
     buffers: &mut Buffers,
@@ -296,16 +337,15 @@ pub(super) fn read(
         let iv = sparse.indices.buffer_view.value();
         let ioff = sparse.indices.byte_offset.0;
         let indices = buffers.view(root, iv).map_err(|e| format!("{name}: {e}"))?;
-        if n.checked_mul(isz as u64)
-            .and_then(|b| b.checked_add(ioff))
-            .is_none_or(|end| end > indices.len() as u64)
-        {
-            return Err(format!(
-                "{name}: {n} sparse indices from byte {ioff} go past the end of \
-                 bufferViews[{iv}] ({} bytes)",
-                indices.len()
-            ));
-        }
+        check_span(
+            &name,
+            "sparse indices",
+            n,
+            isz as u64,
+            ioff,
+            iv,
+            indices.len(),
+        )?;
         let slots: Vec<u64> = (0..n as usize)
             .map(|k| {
                 let at = ioff as usize + k * isz;
@@ -320,16 +360,7 @@ pub(super) fn read(
         let vv = sparse.values.buffer_view.value();
         let voff = sparse.values.byte_offset.0;
         let vals = buffers.view(root, vv).map_err(|e| format!("{name}: {e}"))?;
-        if n.checked_mul(elem as u64)
-            .and_then(|b| b.checked_add(voff))
-            .is_none_or(|end| end > vals.len() as u64)
-        {
-            return Err(format!(
-                "{name}: {n} sparse values from byte {voff} go past the end of \
-                 bufferViews[{vv}] ({} bytes)",
-                vals.len()
-            ));
-        }
+        check_span(&name, "sparse values", n, elem as u64, voff, vv, vals.len())?;
         for (k, &s) in slots.iter().enumerate() {
             for c in 0..width {
                 let at = voff as usize + k * elem + c * csize;

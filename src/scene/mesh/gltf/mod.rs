@@ -403,14 +403,8 @@ impl Primitive<'_> {
         }
         let file_normals = match self.attribute(Semantic::Normals) {
             Some(a) => {
-                let r = accessor::read(root, buffers, a, &format!("NORMAL of {what}"), &vec3)?;
-                if r.count() != n {
-                    return Err(format!(
-                        "NORMAL of {what} (accessors[{a}]) has {} elements for {n} positions",
-                        r.count()
-                    )
-                    .into());
-                }
+                let what = format!("NORMAL of {what}");
+                let r = accessor::read_per_vertex(root, buffers, a, &what, &vec3, n)?;
                 let m = if det != 0.0 {
                     linear.inverse().transpose()
                 } else {
@@ -422,7 +416,7 @@ impl Primitive<'_> {
                     let d = DVec3::new(c[0], c[1], c[2]);
                     if !d.is_finite() {
                         return Err(format!(
-                            "NORMAL of {what} (accessors[{a}]): vertex {v} is not finite ({:?})",
+                            "{what} (accessors[{a}]): vertex {v} is not finite ({:?})",
                             [c[0], c[1], c[2]]
                         )
                         .into());
@@ -441,14 +435,7 @@ impl Primitive<'_> {
                         integers: true,
                     };
                     let what = format!("TEXCOORD_{set} of {what}");
-                    let r = accessor::read(root, buffers, a, &what, &vec2)?;
-                    if r.count() != n {
-                        return Err(format!(
-                            "{what} (accessors[{a}]) has {} elements for {n} positions",
-                            r.count()
-                        )
-                        .into());
-                    }
+                    let r = accessor::read_per_vertex(root, buffers, a, &what, &vec2, n)?;
                     let mut out = Vec::with_capacity(n);
                     for v in 0..n {
                         let c = r.get(v);
@@ -474,14 +461,7 @@ impl Primitive<'_> {
                     integers: true,
                 };
                 let what = format!("COLOR_0 of {what}");
-                let r = accessor::read(root, buffers, a, &what, &colour)?;
-                if r.count() != n {
-                    return Err(format!(
-                        "{what} (accessors[{a}]) has {} elements for {n} positions",
-                        r.count()
-                    )
-                    .into());
-                }
+                let r = accessor::read_per_vertex(root, buffers, a, &what, &colour, n)?;
                 // Vertex colours replace the material's diffuse (and ambient) reflectance:
                 // they carry the material's factor, as glTF multiplies the two.
                 let f = self.mapped.map_or([1.0; 3], |m| m.color_factor);
