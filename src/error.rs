@@ -161,19 +161,19 @@ pub enum Refusal {
         mode: &'static str,
     },
     /// A light's distance attenuation on a set without it.
-    #[error("{}", unsupported(.set, "has no distance attenuation (it takes [1.0, 0.0, 0.0])"))]
+    #[error("{}", drawn_by_corrected(.set, "has no distance attenuation (it takes [1.0, 0.0, 0.0])"))]
     Attenuation {
         /// The refusing set.
         set: ShaderSet,
     },
     /// A spot light on a set without them.
-    #[error("{}", unsupported(.set, "has no spot lights (it takes 180)"))]
+    #[error("{}", drawn_by_corrected(.set, "has no spot lights (it takes 180)"))]
     Spot {
         /// The refusing set.
         set: ShaderSet,
     },
     /// A material's emission on a set without it.
-    #[error("{}", unsupported(.set, "has no emission term"))]
+    #[error("{}", drawn_by_corrected(.set, "has no emission term"))]
     Emission {
         /// The refusing set.
         set: ShaderSet,
@@ -262,6 +262,14 @@ fn unsupported(set: &ShaderSet, why: &str) -> String {
     format!(
         "the {set} shader set {why}; use shaders = \"fixed-function\" (--shaders fixed-function) \
          or the legacy backend, or leave the key out"
+    )
+}
+
+/// What the corrected and fixed-function sets draw and `set` (the tutorial's) does not.
+fn drawn_by_corrected(set: &ShaderSet, why: &str) -> String {
+    format!(
+        "the {set} shader set {why}; use shaders = \"corrected\" (--shaders corrected) or \
+         \"fixed-function\", or leave the key out"
     )
 }
 

@@ -22,6 +22,14 @@
 //      variant has it with ALPHA_TEST) is lit on the side the camera sees: the normal is turned toward the
 //      viewer where it points away. A closed mesh shows only its outside and keeps its
 //      normal as given (near a silhouette a smooth normal may point slightly away).
+//  C9  LIGHT_FALLOFF: the fixed-function pipeline's falloff of a light, on all three of
+//      its terms: the spot cone (max(-L . s, 0)^exponent inside the cutoff, 0 outside, for
+//      a cutoff other than 180 degrees) times the distance attenuation 1 / (k_c + k_l d +
+//      k_q d^2) of a positional light, as glLight's GL_SPOT_* and GL_*_ATTENUATION give it
+//      (the fixed-function set's F4-F6). A light without either has the factor 1.
+//  C10 The material's emission is added to every fragment after texturing, as glTF adds
+//      its emissive term (shader.frag); zero by default. The fixed-function pipeline adds
+//      it before texturing (its primary colour), so a textured emissive object differs.
 //
 // Specialisations that change no result (src/skip.rs): NO_SPECULAR where the specular
 // reflectance or every light's specular intensity is zero (the term is zero anyway);
@@ -42,6 +50,16 @@ uniform vec3 u_matAmbientReflectance;
 uniform vec3 u_matDiffuseReflectance;
 uniform vec3 u_matSpecularReflectance;
 uniform float u_matShininess;
+
+#if defined(LIGHT_FALLOFF)
+// C9: k_c, k_l, k_q; the unit spot direction (world space), exponent, cutoff in degrees
+// (180: no cone) and its cosine
+uniform vec3 u_lightAttenuation[LIGHT_COUNT];
+uniform vec3 u_lightSpotDirection[LIGHT_COUNT];
+uniform float u_lightSpotExponent[LIGHT_COUNT];
+uniform float u_lightSpotCutoff[LIGHT_COUNT];
+uniform float u_lightSpotCosCutoff[LIGHT_COUNT];
+#endif
 
 // v / |v|, or zero when v is zero; scaled by its largest component first so that neither
 // tiny (denormal) nor huge vectors lose their direction in dot(v, v)
@@ -120,6 +138,27 @@ vec3 directionToLight(int i, vec3 worldPosition)
 #endif
 }
 
+#if defined(LIGHT_FALLOFF)
+// C9: light i's spot factor times its distance attenuation at worldPosition, for the unit
+// vector L to the light
+float falloff(int i, vec3 worldPosition, vec3 L)
+{
+    float f = 1.0;
+    if (u_lightSpotCutoff[i] != 180.0)
+    {
+        float spot = dot(-L, u_lightSpotDirection[i]);
+        f = u_lightSpotCosCutoff[i] < spot ? pow(spot, u_lightSpotExponent[i]) : 0.0;
+    }
+    vec4 p = u_lightPosition[i];
+    if (p.w != 0.0)
+    {
+        float d = length(p.xyz - worldPosition);
+        f /= dot(vec3(1.0, d, d * d), u_lightAttenuation[i]);
+    }
+    return f;
+}
+#endif
+
 // the lighting of one point, split into the part the texture modulates (ambient +
 // diffuse) and the part added on top (specular); `color` is the vertex colour (C6)
 void lightingAt(vec3 worldPosition, vec3 normal, vec3 color, out vec3 ambientDiffuse,
@@ -143,9 +182,17 @@ void lightingAt(vec3 worldPosition, vec3 normal, vec3 color, out vec3 ambientDif
     for (int i = 0; i < LIGHT_COUNT; ++i)
     {
         vec3 L = directionToLight(i, worldPosition);
+#if defined(LIGHT_FALLOFF)
+        float f = falloff(i, worldPosition, L);
+        ambientDiffuse += f * (ambientLighting(i, color) + diffuseLighting(i, N, L, color));
+#if !defined(NO_SPECULAR)
+        specular += f * specularLighting(i, N, L, V);
+#endif
+#else
         ambientDiffuse += ambientLighting(i, color) + diffuseLighting(i, N, L, color);
 #if !defined(NO_SPECULAR)
         specular += specularLighting(i, N, L, V);
+#endif
 #endif
     }
 #endif

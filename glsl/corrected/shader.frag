@@ -1,6 +1,7 @@
 // Corrected fragment shader: SHADING_PHONG lights here from the interpolated world
 // position and normal; Gouraud and flat shading receive the lit parts. The texture
-// modulates ambient + diffuse; specular is added on top. The framebuffer clamps on write.
+// modulates ambient + diffuse; specular and the material's emission (C10) are added on
+// top. The framebuffer clamps on write.
 // ALPHA_TEST (a cut-out texture: foliage, fences) discards the fragments whose texture
 // alpha is below u_alphaCutoff, as glAlphaFunc(GL_GEQUAL, cutoff) keeps the others.
 
@@ -25,6 +26,8 @@ uniform sampler2D u_diffuseTexture;
 #if defined(ALPHA_TEST)
 uniform float u_alphaCutoff;
 #endif
+// C10: the light the surface gives off itself (GL_EMISSION; a glTF emissiveFactor)
+uniform vec3 u_matEmission;
 
 out vec4 resultingColor;
 
@@ -55,5 +58,5 @@ void main(void)
 #endif
 
     vec3 diffuseColor = texel.rgb;
-    resultingColor = vec4(diffuseColor * ambientDiffuse + specular, 1.0);
+    resultingColor = vec4(diffuseColor * ambientDiffuse + specular + u_matEmission, 1.0);
 }

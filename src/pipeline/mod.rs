@@ -303,6 +303,13 @@ impl Variant {
         matches!(self, Variant::Corrected(k) if k.unlit)
     }
 
+    /// Whether the program has the corrected set's spot cones and attenuation
+    /// (LIGHT_FALLOFF).
+    #[cfg(test)]
+    pub(crate) fn falloff(&self) -> bool {
+        matches!(self, Variant::Corrected(k) if k.falloff)
+    }
+
     /// Whether the program lights both sides (TWO_SIDED: the corrected set's open and
     /// cut-out objects, the fixed-function set's two-sided light model or cut-outs).
     #[cfg(test)]
@@ -530,7 +537,9 @@ pub(crate) struct ObjectUniforms {
     pub shininess: f32,
     /// `u_alphaCutoff` (set where the variant has ALPHA_TEST; 0 for an opaque object).
     pub alpha_cutoff: f32,
-    /// The fixed-function set's extras: transforms, emission and the back material.
+    /// `u_matEmission` (corrected and fixed-function sets).
+    pub emission: [f32; 3],
+    /// The fixed-function set's extras: transforms and the back material.
     pub fixed: Option<fixed_function::ObjectExtras>,
 }
 
@@ -552,6 +561,7 @@ impl ObjectUniforms {
             specular: m.specular,
             shininess: m.shininess,
             alpha_cutoff: object.alpha_cutoff.unwrap_or(0.0),
+            emission: m.emission,
             fixed: (set == ShaderSet::FixedFunction)
                 .then(|| fixed_function::ObjectExtras::new(frame, m, model)),
         }
@@ -633,7 +643,8 @@ pub(crate) fn check_scene(scene: &Scene, set: ShaderSet) -> Result<()> {
 }
 
 /// The fixed-function state neither the tutorial nor the corrected set can honour, in the
-/// order it is checked; `separate_specular` is the one value of
+/// order it is checked (the tutorial set refuses the lights' falloff and emission too,
+/// [`check_falloff_and_emission`]); `separate_specular` is the one value of
 /// `lighting.separate_specular` the set refuses, with its reason.
 fn check_light_model(
     scene: &Scene,
@@ -674,6 +685,12 @@ fn check_light_model(
             },
         ));
     }
+    Ok(())
+}
+
+/// Refuses a light with distance attenuation or a spot cone, and an emissive material
+/// (`[object.material] emission`), which `set` (the tutorial's) does not draw.
+pub(super) fn check_falloff_and_emission(scene: &Scene, set: ShaderSet) -> Result<()> {
     for (i, p) in scene.lights.iter().enumerate() {
         if p.is_attenuated() {
             return Err(Error::refused(
@@ -711,12 +728,14 @@ mod tests {
         assert_eq!(names.len(), all.len());
         // Tutorial 128 (4 shadings x 2 reflections x point/directional x 4 terms (all,
         // all without the specular guard, ambient-diffuse, ambient) x without and with
-        // vertex colours), corrected 360 (8 x 45: untextured and textured each one- and
-        // two-sided, and cut out, x 8; 3 coloured, one-sided, two-sided and cut out; and 2
-        // unlit for point clouds without normals, without and with colours), fixed-function
+        // vertex colours), corrected 408 (8 x 51: untextured and textured each one- and
+        // two-sided, and cut out, x 8; 3 coloured, one-sided, two-sided and cut out; 2
+        // unlit for point clouds without normals, without and with colours; and 6 with
+        // LIGHT_FALLOFF, the general and the coloured key, one-sided, two-sided and cut
+        // out), fixed-function
         // 72 (24, each with OpenGL's default state and with every feature on; and the 24
         // textured cut out).
-        assert_eq!(all.len(), 560);
+        assert_eq!(all.len(), 608);
         for v in &all {
             let header = defines::header(&v.defines());
             assert!(
@@ -789,11 +808,11 @@ mod tests {
         );
         assert_eq!(
             Refusal::Emission {
-                set: ShaderSet::Corrected
+                set: ShaderSet::Tutorial
             }
             .to_string(),
-            "the corrected shader set has no emission term; use shaders = \"fixed-function\" \
-             (--shaders fixed-function) or the legacy backend, or leave the key out"
+            "the tutorial shader set has no emission term; use shaders = \"corrected\" \
+             (--shaders corrected) or \"fixed-function\", or leave the key out"
         );
         let e = Error::refused("light", Refusal::LightCount { lights: 9, max: 8 })
             .by_backend("analytic")

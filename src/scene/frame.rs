@@ -24,13 +24,13 @@ pub(crate) struct LightUniforms {
     pub diffuse: DVec3,
     /// `u_lightSpecularIntensity`.
     pub specular: DVec3,
-    /// Distance attenuation `(k_c, k_l, k_q)` (fixed-function set only).
+    /// Distance attenuation `(k_c, k_l, k_q)` (fixed-function and corrected sets).
     pub attenuation: DVec3,
-    /// The spot direction, world space, as given (fixed-function set only).
+    /// The spot direction, world space, as given (fixed-function and corrected sets).
     pub spot_direction: DVec3,
-    /// The spot exponent (fixed-function set only).
+    /// The spot exponent (fixed-function and corrected sets).
     pub spot_exponent: f64,
-    /// The spot cutoff in degrees, 180 for none (fixed-function set only).
+    /// The spot cutoff in degrees, 180 for none (fixed-function and corrected sets).
     pub spot_cutoff_deg: f64,
 }
 
@@ -55,6 +55,15 @@ impl LightUniforms {
             spot_exponent: f64::from(light.spot_exponent),
             spot_cutoff_deg: f64::from(light.spot_cutoff_deg),
         }
+    }
+}
+
+impl LightUniforms {
+    /// Whether the light falls off ([`Light::has_falloff`]): it has a cone, or it is
+    /// positional and attenuated.
+    pub(crate) fn has_falloff(&self) -> bool {
+        self.spot_cutoff_deg != 180.0
+            || (self.position.w != 0.0 && self.attenuation != DVec3::new(1.0, 0.0, 0.0))
     }
 }
 

@@ -102,18 +102,21 @@
 //! spot direction (0, 0, -1), no emission. The back material defaults to the front one
 //! (as `glMaterial(GL_FRONT_AND_BACK, ...)` sets it).
 //!
-//! The `fixed-function` shader set and the legacy backend honour all of it. The tutorial
-//! and corrected sets compute their own equations, which have fixed answers to the same
-//! questions: no global ambient term, a local viewer (V from the camera position, in world
-//! space), one-sided lighting, normals always normalized, no attenuation, no cone, no
-//! emission; the corrected set adds the specular term after texturing (as
+//! The `fixed-function` shader set and the legacy backend honour all of it. The corrected
+//! set honours the lights' attenuation and spot cones and the material's emission (added
+//! after texturing). The tutorial and corrected sets compute their own equations, which
+//! have fixed answers to the other questions: no global ambient term, a local viewer (V
+//! from the camera position, in world space), one-sided lighting (the corrected set lights
+//! open surfaces on the side the camera sees), normals always normalized; the tutorial set
+//! has no attenuation, no cone, no emission; the corrected set adds the specular term after texturing (as
 //! `GL_SEPARATE_SPECULAR_COLOR`), the tutorial set textures it (as `GL_SINGLE_COLOR`). So
 //! the light-model keys whose OpenGL default differs from those answers (`global_ambient`,
 //! `local_viewer`, `separate_specular`, `normals`) are optional: left out, each shader set
 //! keeps its own behaviour (OpenGL's default for `fixed-function`); given, a set that cannot
 //! honour the value refuses the scene with an error naming the key. Every other key is
-//! refused by those sets only at a value other than the default (`two_sided = true`, an
-//! attenuation other than (1, 0, 0), a spot cutoff other than 180, a nonzero emission).
+//! refused by those sets only at a value other than the default (`two_sided = true`; for
+//! the tutorial set also an attenuation other than (1, 0, 0), a spot cutoff other than 180,
+//! a nonzero emission).
 //!
 //! The fixed-function pipeline's own limits apply to the `fixed-function` set and the legacy
 //! backend: shininess in `0..=128` (also when it comes from an MTL file), the Blinn-Phong

@@ -379,7 +379,7 @@ pub enum LightSource {
 
 /// One `[[light]]`: where it is, its intensities, and the fixed-function pipeline's
 /// distance attenuation and spot cone (OpenGL's defaults leave a light unattenuated and
-/// without a cone; the tutorial and corrected sets refuse other values).
+/// without a cone; the tutorial set refuses other values).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Light {
     /// Point or directional, with its position or direction.
@@ -467,6 +467,12 @@ impl Light {
     /// Whether the attenuation differs from (1, 0, 0).
     pub fn is_attenuated(&self) -> bool {
         self.attenuation != DEFAULT_ATTENUATION
+    }
+
+    /// Whether the light falls off: it has a cone, or it is positional and attenuated
+    /// (OpenGL never attenuates a directional light).
+    pub fn has_falloff(&self) -> bool {
+        self.is_spot() || (!self.is_directional() && self.is_attenuated())
     }
 }
 

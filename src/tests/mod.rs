@@ -13,6 +13,7 @@ mod bench;
 pub(crate) mod common;
 mod context;
 mod cutout;
+mod falloff;
 pub(crate) mod formats;
 mod framing;
 mod fuzz_loaders;

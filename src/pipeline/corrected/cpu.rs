@@ -3,14 +3,14 @@
 //! so that this file can be read beside the GLSL. Each function names the GLSL it mirrors.
 //!
 //! The `#define`s of the variant (SHADING_*, REFLECTION_*, FLAT_GEOMETRY, USE_TEXTURE,
-//! USE_VERTEX_COLOR, UNLIT, TWO_SIDED, ALPHA_TEST, LIGHT_COUNT) are the fields of
+//! USE_VERTEX_COLOR, UNLIT, TWO_SIDED, ALPHA_TEST, LIGHT_FALLOFF, LIGHT_COUNT) are the fields of
 //! [`Defines`] (LIGHT_COUNT is the length of [`Program::lights`]); the uniforms are the
 //! fields of [`Program`], named after them.
 
 use glam::{DVec2, DVec3, DVec4};
 
 use crate::pipeline::Shading;
-use crate::pipeline::corrected::Key;
+use crate::pipeline::corrected::{Falloff, Key};
 use crate::pipeline::cpu::texture::Texture;
 use crate::pipeline::cpu::{ClipVertex, FlatVaryings, Varyings};
 use crate::pipeline::cpu::{
@@ -41,6 +41,8 @@ pub(crate) struct Defines {
     pub two_sided: bool,
     /// ALPHA_TEST: the cut-out test.
     pub alpha_test: bool,
+    /// LIGHT_FALLOFF: the lights' spot cones and distance attenuation.
+    pub light_falloff: bool,
 }
 
 /// Light `i`'s uniforms: element `i` of each uniform array.
@@ -54,6 +56,9 @@ pub(crate) struct Light {
     pub diffuse_intensity: DVec3,
     /// `u_lightSpecularIntensity[i]`.
     pub specular_intensity: DVec3,
+    /// `u_lightAttenuation[i]`, `u_lightSpotDirection[i]`, `u_lightSpotExponent[i]`,
+    /// `u_lightSpotCutoff[i]`, `u_lightSpotCosCutoff[i]` (LIGHT_FALLOFF only).
+    pub falloff: Falloff,
 }
 
 /// One program of the corrected set with its uniforms set.
@@ -78,6 +83,8 @@ pub(crate) struct Program {
     pub diffuse_texture: Texture,
     /// `u_alphaCutoff` (ALPHA_TEST only).
     pub alpha_cutoff: f64,
+    /// `u_matEmission`.
+    pub mat_emission: DVec3,
 }
 
 /// Where each stage's `out` variables live in [`Varyings`] / [`FlatVaryings`].
@@ -188,6 +195,28 @@ impl Program {
         })
     }
 
+    /// GLSL: `falloff`.
+    fn falloff(&self, i: usize, world_position: DVec3, l: DVec3) -> f64 {
+        let light = &self.lights[i];
+        let f3 = |v: [f32; 3]| DVec3::from(v.map(f64::from));
+        let c = &light.falloff;
+        let mut f = 1.0;
+        if c.spot_cutoff != 180.0 {
+            let spot = (-l).dot(f3(c.spot_direction));
+            f = if f64::from(c.spot_cos_cutoff) < spot {
+                spot.powf(f64::from(c.spot_exponent))
+            } else {
+                0.0
+            };
+        }
+        let p = light.position;
+        if p.w != 0.0 {
+            let d = (p.truncate() - world_position).length();
+            f /= DVec3::new(1.0, d, d * d).dot(f3(c.attenuation));
+        }
+        f
+    }
+
     /// GLSL: `lightingAt`; returns `(ambientDiffuse, specular)`.
     fn lighting_at(&self, world_position: DVec3, normal: DVec3, color: DVec3) -> (DVec3, DVec3) {
         if self.defines.unlit {
@@ -204,9 +233,14 @@ impl Program {
         let mut specular = DVec3::ZERO;
         for i in 0..self.lights.len() {
             let l = self.direction_to_light(i, world_position);
+            let f = if self.defines.light_falloff {
+                self.falloff(i, world_position, l)
+            } else {
+                1.0
+            };
             ambient_diffuse +=
-                self.ambient_lighting(i, color) + self.diffuse_lighting(i, n, l, color);
-            specular += self.specular_lighting(i, n, l, v);
+                f * (self.ambient_lighting(i, color) + self.diffuse_lighting(i, n, l, color));
+            specular += f * self.specular_lighting(i, n, l, v);
         }
         (ambient_diffuse, specular)
     }
@@ -387,7 +421,7 @@ impl Program {
         } else {
             DVec3::ONE
         };
-        diffuse_color * ambient_diffuse + specular
+        diffuse_color * ambient_diffuse + specular + self.mat_emission
     }
 }
 
@@ -410,6 +444,7 @@ pub(crate) fn program(
             unlit: key.unlit,
             two_sided: key.two_sided,
             alpha_test: key.cutout,
+            light_falloff: key.falloff,
         },
         matrices: matrices(frame, object, p),
         lights: frame
@@ -421,6 +456,7 @@ pub(crate) fn program(
                 ambient_intensity: p.vec3(l.ambient),
                 diffuse_intensity: p.vec3(l.diffuse),
                 specular_intensity: p.vec3(l.specular),
+                falloff: Falloff::of(l),
             })
             .collect(),
         camera_position: p.vec3(frame.camera_position),
@@ -430,6 +466,7 @@ pub(crate) fn program(
         mat_shininess: f64::from(m.shininess),
         diffuse_texture: diffuse_texture(object),
         alpha_cutoff: f64::from(object.alpha_cutoff.unwrap_or(0.0)),
+        mat_emission: reflectance(m.emission),
     }
 }
 

@@ -2,7 +2,8 @@
 //! [`MAX_LIGHTS`] lights; variants specialised to the object (texture, specular term, light
 //! count, directional lights) as the skips allow; an open object (not closed, see
 //! [`crate::scene::skip::closed_objects`]) gets TWO_SIDED, lit on the side the camera sees;
-//! a cut-out object (a texture with alpha) gets ALPHA_TEST, and TWO_SIDED with it.
+//! a cut-out object (a texture with alpha) gets ALPHA_TEST, and TWO_SIDED with it; a scene
+//! whose lights have a spot cone or distance attenuation is drawn with LIGHT_FALLOFF.
 
 pub(crate) mod cpu;
 
@@ -56,6 +57,11 @@ pub(crate) struct Key {
     /// texture alpha is below `u_alphaCutoff` are discarded. Only with USE_TEXTURE and
     /// TWO_SIDED (its back shows through its holes).
     pub cutout: bool,
+    /// LIGHT_FALLOFF: the lights' spot cones and distance attenuation (C9). Only the
+    /// general variant and its coloured twin, one- and two-sided and cut out, have a
+    /// falloff twin: scenes with spot or attenuated lights are rare, and the general
+    /// variant draws every object of them.
+    pub falloff: bool,
 }
 
 impl Key {
@@ -75,6 +81,7 @@ impl Key {
         let shading = Shading::for_mesh(options, &object.mesh);
         let cutout = object.alpha_cutoff.is_some();
         let two_sided = cutout || !closed;
+        let falloff = lights.iter().any(Light::has_falloff);
         if object.mesh.unlit_points() {
             // Points are not cut out: a point has one texel; unlit, nor two-sided.
             return Ok(Key::unlit(
@@ -83,8 +90,13 @@ impl Key {
                 object.mesh.colors.is_some(),
             ));
         }
-        if object.mesh.colors.is_some() {
-            return Ok(Key::colored(shading, options.reflection, two_sided, cutout));
+        let colored = object.mesh.colors.is_some();
+        if colored || falloff {
+            return Ok(Key {
+                colored,
+                falloff,
+                ..Key::colored(shading, options.reflection, two_sided, cutout)
+            });
         }
         Ok(Key {
             shading,
@@ -101,6 +113,7 @@ impl Key {
             unlit: false,
             two_sided,
             cutout,
+            falloff: false,
         })
     }
 
@@ -124,6 +137,7 @@ impl Key {
             unlit: false,
             two_sided: two_sided || cutout,
             cutout,
+            falloff: false,
         }
     }
 
@@ -149,6 +163,7 @@ impl Key {
             Define::Bool("UNLIT", self.unlit),
             Define::Bool("TWO_SIDED", self.two_sided),
             Define::Bool("ALPHA_TEST", self.cutout),
+            Define::Bool("LIGHT_FALLOFF", self.falloff),
         ]);
         d
     }
@@ -178,6 +193,9 @@ impl Key {
         if self.cutout {
             n += "-cutout";
         }
+        if self.falloff {
+            n += "-falloff";
+        }
         n
     }
 
@@ -185,7 +203,8 @@ impl Key {
     /// textured, each one- and two-sided, and textured cut out (two-sided) x point and
     /// directional x with and without specular; then the general key with vertex colours,
     /// one-sided, two-sided and cut out; then the unlit general key, without and with
-    /// vertex colours.
+    /// vertex colours; then the general key and the coloured one, one-sided, two-sided and
+    /// cut out, with LIGHT_FALLOFF.
     pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
         // (textured, two-sided, cut out)
         const SURFACES: [(bool, bool, bool); 5] = [
@@ -213,6 +232,7 @@ impl Key {
                                 unlit: false,
                                 two_sided,
                                 cutout,
+                                falloff: false,
                             })
                         })
                     })
@@ -223,14 +243,23 @@ impl Key {
                 }),
             )
             .chain([false, true].map(move |colored| Key::unlit(shading, reflection, colored)))
+            .chain([false, true].into_iter().flat_map(move |colored| {
+                [(false, false), (true, false), (true, true)].map(move |(two_sided, cutout)| Key {
+                    colored,
+                    falloff: true,
+                    ..Key::colored(shading, reflection, two_sided, cutout)
+                })
+            }))
     }
 
     /// Every uniform with whether this key's program uses it: the texture only with
     /// USE_TEXTURE; under NO_SPECULAR neither the specular inputs nor the camera position
     /// (the view vector serves only the specular term, and TWO_SIDED's turn of the normal
     /// toward the viewer); with vertex colours not the material's ambient and diffuse
-    /// reflectance; the cutoff only with ALPHA_TEST. Unlit: the matrices that place the
-    /// point, the diffuse reflectance (without vertex colours) and the texture alone.
+    /// reflectance; the cutoff only with ALPHA_TEST; the spot and attenuation parameters
+    /// only with LIGHT_FALLOFF. Unlit: the matrices that place the
+    /// point, the diffuse reflectance (without vertex colours), the texture and the
+    /// emission alone.
     pub(crate) fn uniform_table(&self) -> Vec<(Uniform, bool)> {
         use Uniform as U;
         Uniform::ALL
@@ -238,7 +267,7 @@ impl Key {
             .map(|&u| {
                 let used = match u {
                     _ if self.unlit => match u {
-                        U::ModelMat | U::ViewMat | U::ProjMat => true,
+                        U::ModelMat | U::ViewMat | U::ProjMat | U::MatEmission => true,
                         U::MatDiffuse => !self.colored,
                         U::DiffuseTexture => self.textured,
                         _ => false,
@@ -248,6 +277,11 @@ impl Key {
                     U::CameraPosition => self.specular || self.two_sided,
                     U::LightSpecular | U::MatSpecular | U::MatShininess => self.specular,
                     U::AlphaCutoff => self.cutout,
+                    U::LightAttenuation
+                    | U::LightSpotDirection
+                    | U::LightSpotExponent
+                    | U::LightSpotCutoff
+                    | U::LightSpotCosCutoff => self.falloff,
                     _ => true,
                 };
                 (u, used)
@@ -296,6 +330,18 @@ uniform_table! {
         DiffuseTexture => "u_diffuseTexture",
         /// `u_alphaCutoff` (ALPHA_TEST only).
         AlphaCutoff => "u_alphaCutoff",
+        /// `u_matEmission`.
+        MatEmission => "u_matEmission",
+        /// `u_lightAttenuation[]` (LIGHT_FALLOFF only).
+        LightAttenuation => "u_lightAttenuation",
+        /// `u_lightSpotDirection[]` (LIGHT_FALLOFF only).
+        LightSpotDirection => "u_lightSpotDirection",
+        /// `u_lightSpotExponent[]` (LIGHT_FALLOFF only).
+        LightSpotExponent => "u_lightSpotExponent",
+        /// `u_lightSpotCutoff[]` (LIGHT_FALLOFF only).
+        LightSpotCutoff => "u_lightSpotCutoff",
+        /// `u_lightSpotCosCutoff[]` (LIGHT_FALLOFF only).
+        LightSpotCosCutoff => "u_lightSpotCosCutoff",
     }
 }
 
@@ -323,7 +369,57 @@ pub(super) fn set_frame_uniforms(program: &Program, f: &FrameUniforms, key: &Key
     program.set_vec3_array(U::LightAmbient, &each(|l| l.ambient));
     program.set_vec3_array(U::LightDiffuse, &each(|l| l.diffuse));
     program.set_vec3_array(U::LightSpecular, &each(|l| l.specular));
+    if key.falloff {
+        // Padding lights have zero intensity; their falloff is OpenGL's default, 1.
+        let falloff: Vec<Falloff> = (0..n)
+            .map(|i| f.lights.get(i).map_or(Falloff::NONE, Falloff::of))
+            .collect();
+        let column = |g: fn(&Falloff) -> f32| falloff.iter().map(g).collect::<Vec<f32>>();
+        let vectors = |g: fn(&Falloff) -> [f32; 3]| falloff.iter().map(g).collect::<Vec<_>>();
+        program.set_vec3_array(U::LightAttenuation, &vectors(|l| l.attenuation));
+        program.set_vec3_array(U::LightSpotDirection, &vectors(|l| l.spot_direction));
+        program.set_f32_array(U::LightSpotExponent, &column(|l| l.spot_exponent));
+        program.set_f32_array(U::LightSpotCutoff, &column(|l| l.spot_cutoff));
+        program.set_f32_array(U::LightSpotCosCutoff, &column(|l| l.spot_cos_cutoff));
+    }
     program.set_i32(U::DiffuseTexture, 0);
+}
+
+/// A light's falloff uniforms (C9) as GL receives them, which the CPU twin reads too.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Falloff {
+    /// `u_lightAttenuation[i]`: k_c, k_l, k_q.
+    pub attenuation: [f32; 3],
+    /// `u_lightSpotDirection[i]`: the unit spot direction, world space.
+    pub spot_direction: [f32; 3],
+    /// `u_lightSpotExponent[i]`.
+    pub spot_exponent: f32,
+    /// `u_lightSpotCutoff[i]`: degrees, 180 for no cone.
+    pub spot_cutoff: f32,
+    /// `u_lightSpotCosCutoff[i]`: the cutoff's cosine, computed in f64 and rounded.
+    pub spot_cos_cutoff: f32,
+}
+
+impl Falloff {
+    /// OpenGL's defaults: no attenuation, no cone (a factor of 1).
+    pub(crate) const NONE: Falloff = Falloff {
+        attenuation: [1.0, 0.0, 0.0],
+        spot_direction: [0.0, 0.0, -1.0],
+        spot_exponent: 0.0,
+        spot_cutoff: 180.0,
+        spot_cos_cutoff: -1.0,
+    };
+
+    /// The falloff uniforms of `light`.
+    pub(crate) fn of(light: &crate::scene::frame::LightUniforms) -> Falloff {
+        Falloff {
+            attenuation: vec3_f32(light.attenuation),
+            spot_direction: vec3_f32(light.spot_direction.normalize_or_zero()),
+            spot_exponent: light.spot_exponent as f32,
+            spot_cutoff: light.spot_cutoff_deg as f32,
+            spot_cos_cutoff: light.spot_cutoff_deg.to_radians().cos() as f32,
+        }
+    }
 }
 
 /// The model and normal matrices and the material.
@@ -336,6 +432,7 @@ pub(super) fn set_object_uniforms(program: &Program, u: &ObjectUniforms) {
     program.set_vec3(U::MatSpecular, u.specular);
     program.set_f32(U::MatShininess, u.shininess);
     program.set_f32(U::AlphaCutoff, u.alpha_cutoff);
+    program.set_vec3(U::MatEmission, u.emission);
 }
 
 const _: () = assert!(MAX_LIGHTS <= u8::MAX as usize);

@@ -272,6 +272,7 @@ impl ExactShader {
             two_sided: !closed,
             // The analytic backend refuses cut-out objects (`pipeline::check`).
             cutout: false,
+            falloff: frame.lights.iter().any(|l| l.has_falloff()),
         };
         ExactShader {
             program: corrected::cpu::program(&key, frame, object, Precision::Exact),

@@ -388,13 +388,11 @@ impl FrameLights {
     }
 }
 
-/// The fixed-function set's per-object extras: transforms, emission and the back material.
+/// The fixed-function set's per-object extras: transforms and the back material.
 #[derive(Clone, Debug)]
 pub(crate) struct ObjectExtras {
     /// The modelview, MVP and normal transforms.
     pub matrices: FixedFunctionMatrices,
-    /// `u_matEmission`.
-    pub emission: [f32; 3],
     /// The back material (`u_backMat*`).
     pub back: FaceMaterial,
 }
@@ -404,7 +402,6 @@ impl ObjectExtras {
     pub(crate) fn new(frame: &FrameUniforms, m: &ResolvedMaterial, model: &DMat4) -> Self {
         ObjectExtras {
             matrices: FixedFunctionMatrices::new(frame, model),
-            emission: m.emission,
             back: m.back,
         }
     }
@@ -450,7 +447,7 @@ pub(super) fn set_object_uniforms(program: &Program, u: &ObjectUniforms) {
     program.set_mat4(U::MvpMat, &m.mvp);
     program.set_mat3(U::NormalMat, &m.normal);
     program.set_f32(U::NormalScale, m.normal_scale);
-    program.set_vec3(U::MatEmission, fixed.emission);
+    program.set_vec3(U::MatEmission, u.emission);
     let b = &fixed.back;
     program.set_vec3(U::BackMatEmission, b.emission);
     program.set_vec3(U::BackMatAmbient, b.ambient);

@@ -151,7 +151,8 @@ pub(crate) fn check(scene: &Scene) -> Result<()> {
         ));
     }
     let set = ShaderSet::Tutorial;
-    super::check_light_model(scene, set, (true, Refusal::SeparateSpecular { set }))
+    super::check_light_model(scene, set, (true, Refusal::SeparateSpecular { set }))?;
+    super::check_falloff_and_emission(scene, set)
 }
 
 uniform_table! {

@@ -205,18 +205,6 @@ fn fixed_function_state_a_set_cannot_honour_is_refused_naming_the_key() {
         ),
         ("[lighting]\nnormals = \"none\"\n", "lighting.normals"),
         ("[lighting]\nnormals = \"rescale\"\n", "lighting.normals"),
-        (
-            "[[light]]\nattenuation = [1.0, 0.5, 0.0]\n",
-            "light[0].attenuation",
-        ),
-        (
-            "[[light]]\nspot_cutoff_deg = 30.0\n",
-            "light[0].spot_cutoff_deg",
-        ),
-        (
-            "[[object]]\nprimitive = \"cube\"\n[object.material]\nemission = [0.1, 0.0, 0.0]\n",
-            "object[1].material.emission",
-        ),
     ];
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (extra, key) in cases {
@@ -229,6 +217,29 @@ fn fixed_function_state_a_set_cannot_honour_is_refused_naming_the_key() {
                 "{message}"
             );
         }
+    }
+    // Falloff and emission: the tutorial set refuses them; the corrected set draws them
+    // (C9, C10).
+    for (extra, key) in [
+        (
+            "[[light]]\nattenuation = [1.0, 0.5, 0.0]\n",
+            "light[0].attenuation",
+        ),
+        (
+            "[[light]]\nspot_cutoff_deg = 30.0\n",
+            "light[0].spot_cutoff_deg",
+        ),
+        (
+            "[[object]]\nprimitive = \"cube\"\n[object.material]\nemission = [0.1, 0.0, 0.0]\n",
+            "object[1].material.emission",
+        ),
+    ] {
+        let text = format!("[render]\nshaders = \"tutorial\"\n{CUBE}{extra}");
+        let (what, message) = invalid(parse(&text).expect_err(&text));
+        assert_eq!(what, key, "{text}");
+        assert!(message.contains("--shaders corrected"), "{message}");
+        let text = format!("[render]\nshaders = \"corrected\"\n{CUBE}{extra}");
+        parse(&text).unwrap_or_else(|e| panic!("{text}: {e}"));
     }
     let (what, _) = invalid(
         parse(&format!(
