@@ -155,6 +155,15 @@ struct OverrideArgs {
     /// [possible values: auto, +y, -y, +z, -z, +x, -x]
     #[arg(long, value_name = "AXIS", value_parser = values::up_axis, allow_hyphen_values = true)]
     up: Option<values::UpArg>,
+    /// Where the camera comes from: the scene's (fitted with --mesh; the default) or the
+    /// model file's (`file`: a glTF file's first camera; `[import] camera`).
+    #[arg(long, value_enum, value_name = "FROM")]
+    camera: Option<crate::scene::Source>,
+    /// Where the lights come from: the scene's (the key light with --mesh; the default) or
+    /// the model file's (`file`: a glTF file's KHR_lights_punctual lights, at most 8;
+    /// `[import] lights`).
+    #[arg(long, value_enum, value_name = "FROM")]
+    lights: Option<crate::scene::Source>,
 }
 
 impl OverrideArgs {
@@ -221,6 +230,17 @@ impl OverrideArgs {
         if let Some(view) = self.view {
             scene.camera.view = view;
             scene.camera.fit = true;
+        }
+        set(&mut scene.import.camera, self.camera);
+        set(&mut scene.import.lights, self.lights);
+        if scene.import.camera == crate::scene::Source::File {
+            let framing = [("--view", self.view.is_some()), ("--up", self.up.is_some())];
+            if let Some((flag, _)) = framing.iter().find(|(_, given)| *given) {
+                return Err(Error::invalid(
+                    *flag,
+                    "frames a fitted camera; --camera file takes the file's camera as it is",
+                ));
+            }
         }
         if scene.camera.auto_up && !scene.camera.fit {
             return Err(Error::invalid(

@@ -146,7 +146,8 @@ fn check_output(args: &RenderArgs) -> Result<()> {
 }
 
 /// `--verbose`: the point clouds and how they are drawn, the up axis decided for the
-/// model, and the fitted camera, as a scene file's tables.
+/// model, and the fitted camera (or the file's, `--camera file`), as a scene file's
+/// tables.
 fn print_fitted(args: &RenderArgs, loaded: &LoadedScene) {
     if args.verbose {
         eprint!("{}", loaded.points_summary());
@@ -161,6 +162,14 @@ fn print_fitted(args: &RenderArgs, loaded: &LoadedScene) {
         }
         eprint!(
             "# the fitted camera, as a scene file's tables\n{}",
+            fit::camera_toml(&loaded.scene)
+        );
+    }
+    if args.verbose
+        && let Some(from) = &loaded.file_camera
+    {
+        eprint!(
+            "# the camera of {from}, as a scene file's tables\n{}",
             fit::camera_toml(&loaded.scene)
         );
     }

@@ -40,6 +40,8 @@
 //! strict = false                    # true: a loader's first warning is an error (--strict)
 //! normals = "file"                  # file | smooth | faceted (--normals)
 //! vertex_colors = true              # false: ignore the files' vertex colours (see below)
+//! camera = "scene"                  # scene | file: a glTF file's first camera (--camera)
+//! lights = "scene"                  # scene | file: a glTF file's lights (--lights)
 //!
 //! [limits]
 //! max_triangles = 20000000          # all objects together; up to 200000000
@@ -162,6 +164,7 @@ pub(crate) use load::{FaceMaterial, ResolvedMaterial};
 pub use schema::{
     BackMaterial, Camera, DEFAULT_GLOBAL_AMBIENT, Import, Light, LightSource, Lighting, Limits,
     Material, MeshNormals, NormalMode, Object, Output, PointSize, RenderOptions, Scene, Shape,
+    Source,
 };
 pub use warnings::{LoadWarning, WarningKind, Warnings};
 

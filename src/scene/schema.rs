@@ -175,6 +175,15 @@ pub struct Import {
     /// the per-vertex ambient and diffuse reflectance in place of the material's
     /// (`vertex_colors`, default true); false drops them when the file is loaded.
     pub vertex_colors: bool,
+    /// Where the camera comes from (`camera`; the command line's `--camera`): the scene's
+    /// (`[camera]`, fitted with `fit` or `--mesh`), or the first object's file that has one
+    /// (glTF's first camera, `crate::scene::load::file_view`).
+    pub camera: Source,
+    /// Where the lights come from (`lights`; `--lights`): the scene's `[[light]]`s, or
+    /// every object's file (glTF's `KHR_lights_punctual`, at most [`MAX_LIGHTS`]).
+    ///
+    /// [`MAX_LIGHTS`]: crate::scene::MAX_LIGHTS
+    pub lights: Source,
 }
 
 impl Default for Import {
@@ -183,8 +192,21 @@ impl Default for Import {
             strict: false,
             normals: MeshNormals::default(),
             vertex_colors: true,
+            camera: Source::Scene,
+            lights: Source::Scene,
         }
     }
+}
+
+/// Where the camera or the lights come from (`[import] camera`, `[import] lights`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Source {
+    /// The scene's own (`[camera]`, fitted where asked; `[[light]]`, or the key light).
+    #[default]
+    Scene,
+    /// The mesh files': a glTF file's first camera, its `KHR_lights_punctual` lights.
+    File,
 }
 
 /// Which normals a mesh file's triangles get (`[import] normals`).

@@ -108,6 +108,12 @@ pub enum WarningKind {
     /// OBJ vertex colours written from 0 to 255 (some above 1, none above 255): read as
     /// 0-255, divided by 255.
     VertexColors255,
+    /// A glTF light's `range` (`--lights file`): not drawn, the light falls off with the
+    /// inverse square of the distance past it too.
+    LightRangeIgnored,
+    /// More lights in the files than the scene takes (`--lights file`): the first
+    /// [`crate::scene::MAX_LIGHTS`] are drawn.
+    LightsPastLimit,
 }
 
 impl WarningKind {
@@ -200,6 +206,10 @@ impl WarningKind {
             WarningKind::VertexColors255 => {
                 "vertex colours above 1 (written 0-255); read as 0-255, divided by 255"
             }
+            WarningKind::LightRangeIgnored => {
+                "glTF light range not drawn; the light falls off as 1/d^2 past it too"
+            }
+            WarningKind::LightsPastLimit => "more lights than the scene takes; the first drawn",
         }
     }
 }

@@ -228,8 +228,9 @@ fn info_tells_nodes_extensions_cameras_and_the_up_axis() {
     for needle in [
         "nodes: 1 (1 instances with a mesh in the default scene)",
         "primitives in the default scene: 1 Lines, 1 TriangleFan",
-        "cameras: 1; lights (KHR_lights_punctual): 0",
-        "extensions used: read KHR_texture_transform; ignored EXT_made_up, KHR_lights_punctual",
+        "cameras: 1 (the first drawn with --camera file); lights (KHR_lights_punctual): 0 \
+         (drawn with --lights file)",
+        "extensions used: read KHR_texture_transform, KHR_lights_punctual; ignored EXT_made_up",
     ] {
         assert!(text.contains(needle), "{needle:?} not in:\n{text}");
     }

@@ -18,6 +18,7 @@ pub(crate) mod formats;
 mod framing;
 mod fuzz_loaders;
 mod gltf;
+mod gltf_view;
 mod legacy;
 mod loaders;
 mod normals;

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use glam::DMat4;
 
 mod cache;
+mod file_view;
 pub(crate) mod inspect;
 mod material;
 pub(crate) mod merge;
@@ -67,6 +68,9 @@ pub struct LoadedScene {
     pub(crate) up: Option<crate::scene::up::UpDecision>,
     /// Where loading spent its time (`render --timings` prints it).
     pub(crate) times: LoadTimes,
+    /// The file and camera the scene's camera came from (`[import] camera = "file"`,
+    /// `--camera file`), e.g. `model.glb: cameras[0] "Main" (nodes[3])`.
+    pub(crate) file_camera: Option<String>,
 }
 
 /// The time [`LoadedScene::load`] spent in each of its phases.
@@ -120,23 +124,12 @@ impl LoadedScene {
             *into += now - clock;
             clock = now;
         };
+        let mut files = Vec::new();
         for (source, object) in scene.objects.iter().enumerate() {
             let file = shape_parts(&object.shape, budget, limit, scene.import.normals, cache)?;
             lap(&mut times.meshes);
             warnings.extend(file.warnings.clone());
-            if scene.import.strict
-                && let Some(w) = warnings.0.first()
-            {
-                let text = w.to_string();
-                let prefix = format!("{}: ", w.file.display());
-                let what = text.strip_prefix(&prefix).unwrap_or(&text);
-                return Err(Error::Mesh {
-                    path: w.file.clone(),
-                    message: format!(
-                        "{what} (refused: [import] strict / --strict turns warnings into errors)"
-                    ),
-                });
-            }
+            refuse_if_strict(&scene, &warnings)?;
             let parts = &file.parts;
             // A point counts as a triangle does.
             let triangles: usize = parts.iter().map(|p| p.mesh.primitive_count()).sum();
@@ -158,6 +151,9 @@ impl LoadedScene {
             }
             budget -= triangles;
             let model = object.model_matrix_f64();
+            if let Shape::Mesh(path) = &object.shape {
+                files.push((path.clone(), model, file.clone()));
+            }
             let first = objects.len();
             for part in parts.iter() {
                 // `[import] vertex_colors = false`: the material's colours, on every backend.
@@ -190,7 +186,17 @@ impl LoadedScene {
             merge::merge_alike(&mut objects, first);
             lap(&mut times.merging);
         }
-        let fitted = scene.camera.fit;
+        let placed: Vec<file_view::Placed> = files
+            .iter()
+            .map(|(path, model, file)| file_view::Placed {
+                model: *model,
+                view: &file.view,
+                path,
+            })
+            .collect();
+        let file_camera = file_view::apply(&mut scene, &placed, &objects, &mut warnings)?;
+        refuse_if_strict(&scene, &warnings)?;
+        let fitted = scene.camera.fit && file_camera.is_none();
         let up = if fitted {
             crate::scene::fit::fit(&mut scene, &objects)?
         } else {
@@ -204,6 +210,7 @@ impl LoadedScene {
             fitted,
             up,
             times,
+            file_camera,
         })
     }
 
@@ -227,6 +234,7 @@ impl LoadedScene {
             fitted: self.fitted,
             up: self.up.clone(),
             times: self.times,
+            file_camera: self.file_camera.clone(),
         })
     }
 
@@ -240,6 +248,7 @@ impl LoadedScene {
             fitted: self.fitted,
             up: self.up.clone(),
             times: self.times,
+            file_camera: self.file_camera.clone(),
         }
     }
 
@@ -472,6 +481,25 @@ pub(crate) struct SharedPart {
 pub(crate) struct SharedFile {
     parts: Vec<SharedPart>,
     warnings: Warnings,
+    view: crate::scene::mesh::gltf::view::FileView,
+}
+
+/// Under `[import] strict`, the first of `warnings` as the error.
+fn refuse_if_strict(scene: &Scene, warnings: &Warnings) -> Result<()> {
+    if scene.import.strict
+        && let Some(w) = warnings.0.first()
+    {
+        let text = w.to_string();
+        let prefix = format!("{}: ", w.file.display());
+        let what = text.strip_prefix(&prefix).unwrap_or(&text);
+        return Err(Error::Mesh {
+            path: w.file.clone(),
+            message: format!(
+                "{what} (refused: [import] strict / --strict turns warnings into errors)"
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The parts of `shape`: mesh files and the bunny through `cache` when there is one
@@ -497,6 +525,7 @@ fn shape_parts(
                 })
                 .collect(),
             warnings: file.warnings,
+            view: file.view,
         }
     };
     let load = |budget| load_shape(shape, budget, limit, normals);
@@ -532,6 +561,7 @@ fn load_shape(
             origin: glam::DVec3::ZERO,
         }],
         warnings: Warnings::default(),
+        view: Default::default(),
     };
     Ok(match shape {
         Shape::Mesh(path) => load_mesh_file(path, budget, normals)?,

@@ -231,6 +231,8 @@ pub(crate) struct MeshFile {
     pub parts: Vec<MeshPart>,
     /// What the loader skipped or guessed.
     pub warnings: crate::scene::warnings::Warnings,
+    /// The file's cameras and lights (glTF's; empty for the other formats).
+    pub view: gltf::view::FileView,
 }
 
 impl MeshFile {
@@ -254,6 +256,7 @@ impl MeshFile {
                 origin,
             }],
             warnings,
+            view: Default::default(),
         }
     }
 }

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use ::gltf::json::material::AlphaMode;
 use ::gltf::json::validation::Checked;
 
-use super::{IGNORED_LIGHTS, READ_EXTENSIONS, instances, parse};
+use super::{READ_EXTENSIONS, instances, parse};
 
 /// `key: value` lines about the glTF file `bytes`; an unreadable file is the loader's
 /// refusal.
@@ -86,7 +86,8 @@ pub(crate) fn describe(bytes: &[u8]) -> Result<Vec<String>, String> {
         .and_then(|e| e.khr_lights_punctual.as_ref())
         .map_or(0, |l| l.lights.len());
     lines.push(format!(
-        "cameras: {}; lights (KHR_lights_punctual): {lights}",
+        "cameras: {} (the first drawn with --camera file); lights (KHR_lights_punctual): \
+         {lights} (drawn with --lights file)",
         root.cameras.len()
     ));
     lines.push(format!(
@@ -102,7 +103,7 @@ pub(crate) fn describe(bytes: &[u8]) -> Result<Vec<String>, String> {
     let (read, ignored): (Vec<&String>, Vec<&String>) = root
         .extensions_used
         .iter()
-        .partition(|e| READ_EXTENSIONS.contains(&e.as_str()) && e.as_str() != IGNORED_LIGHTS);
+        .partition(|e| READ_EXTENSIONS.contains(&e.as_str()));
     let list = |v: &[&String]| {
         if v.is_empty() {
             "none".to_owned()

@@ -41,6 +41,7 @@ pub(crate) mod facts;
 pub(crate) mod material;
 #[cfg(test)]
 mod tests;
+pub(crate) mod view;
 #[cfg(test)]
 pub(crate) mod write;
 
@@ -53,8 +54,8 @@ const COMPRESSION: &[(&str, &str)] = &[
     ("KHR_meshopt_compression", "meshopt-compressed buffers"),
 ];
 
-/// Extensions a file may require: read here, or (`KHR_lights_punctual`, [`IGNORED_LIGHTS`])
-/// safe to draw without.
+/// Extensions a file may require: read here (`KHR_lights_punctual` drawn with `--lights
+/// file`, and safe to draw without).
 pub(crate) const READ_EXTENSIONS: &[&str] = &[
     "KHR_texture_transform",
     "KHR_materials_pbrSpecularGlossiness",
@@ -62,10 +63,6 @@ pub(crate) const READ_EXTENSIONS: &[&str] = &[
     "KHR_mesh_quantization",
     "KHR_lights_punctual",
 ];
-
-/// The file's lights are not used (the model is lit as any mesh is), though a file that
-/// requires them is drawn.
-pub(crate) const IGNORED_LIGHTS: &str = "KHR_lights_punctual";
 
 /// The most node instances a scene may have (a node reached through several parents is
 /// one instance each): guards against a file whose hierarchy multiplies.
@@ -176,7 +173,12 @@ pub(crate) fn load_gltf(
     let mut parts = Vec::new();
     let mut triangles = 0usize;
     let mut skipped = 0usize;
-    for (n, world) in instances(&root).map_err(err)? {
+    let all = node_instances(&root).map_err(err)?;
+    let view = view::read(&root, &all).unwrap_or_else(|e| view::FileView {
+        broken: Some(e),
+        ..Default::default()
+    });
+    for &(n, world) in &all {
         let node = &root.nodes[n];
         let Some(m) = node.mesh.map(|m| m.value()) else {
             continue;
@@ -255,7 +257,11 @@ pub(crate) fn load_gltf(
         };
         return Err(err(format!("no triangles: {why}")));
     }
-    Ok(MeshFile { parts, warnings })
+    Ok(MeshFile {
+        parts,
+        warnings,
+        view,
+    })
 }
 
 fn mesh_primitives(root: &Root, m: usize) -> usize {
@@ -527,6 +533,15 @@ fn assemble(mode: Mode, corners: &[u32]) -> Vec<u32> {
 /// The nodes of the default scene that have a mesh, each with its world matrix (f64), in
 /// depth-first order; refuses a cycle and a missing node by name.
 pub(crate) fn instances(root: &Root) -> std::result::Result<Vec<(usize, DMat4)>, String> {
+    let mut all = node_instances(root)?;
+    all.retain(|&(n, _)| root.nodes[n].mesh.is_some());
+    Ok(all)
+}
+
+/// Every node instance of the default scene with its world matrix (f64), in depth-first
+/// order (a node reached through several parents once per path); refuses a cycle and a
+/// missing node by name.
+pub(crate) fn node_instances(root: &Root) -> std::result::Result<Vec<(usize, DMat4)>, String> {
     let scene = root
         .scene
         .map(|s| s.value())
@@ -585,9 +600,7 @@ pub(crate) fn instances(root: &Root) -> std::result::Result<Vec<(usize, DMat4)>,
             ));
         }
         let world = parent * local_matrix(node).map_err(|e| format!("nodes[{n}]: {e}"))?;
-        if node.mesh.is_some() {
-            out.push((n, world));
-        }
+        out.push((n, world));
         on_path[n] = true;
         stack.push(Step::Leave(n));
         for c in node.children.iter().flatten().rev() {

@@ -843,6 +843,7 @@ impl Parsed<'_> {
         Ok(MeshFile {
             parts,
             warnings: self.warnings,
+            view: Default::default(),
         })
     }
 
@@ -882,6 +883,7 @@ impl Parsed<'_> {
                 origin: self.origin.unwrap_or(DVec3::ZERO),
             }],
             warnings: self.warnings,
+            view: Default::default(),
         })
     }
 
