@@ -198,9 +198,12 @@ pub(crate) fn read(root: &Root, instances: &[(usize, DMat4)]) -> Result<FileView
             Checked::Valid(LightType::Point) => LightKind::Point,
             Checked::Valid(LightType::Spot) => {
                 // The specification's defaults: inner 0, outer pi / 4.
-                let (inner, outer) = light.spot.as_ref().map_or((0.0, 0.785_398_2), |s| {
-                    (s.inner_cone_angle, s.outer_cone_angle)
-                });
+                let (inner, outer) = light
+                    .spot
+                    .as_ref()
+                    .map_or((0.0, std::f32::consts::FRAC_PI_4), |s| {
+                        (s.inner_cone_angle, s.outer_cone_angle)
+                    });
                 let inner = checked(&format!("{what}: spot.innerConeAngle"), inner, false)?;
                 let outer = checked(&format!("{what}: spot.outerConeAngle"), outer, true)?;
                 if inner >= outer || outer > std::f64::consts::FRAC_PI_2 + 1e-6 {
