@@ -37,6 +37,8 @@ models=(
     glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf
     simple_skin/simple_skin.gltf
     BoxTexcoords-glTF/boxTexcoords.gltf
+    # Through the file's first camera: ours with --camera file, f3d with --camera-index=0.
+    cameras/Cameras.gltf@camera
 )
 
 cache=target/corpus
@@ -78,16 +80,21 @@ sleep 2
 printf '[[object]]\nprimitive = "bunny"\n' >"$work/scene.toml"
 tiles=()
 n=0
-for m in "${models[@]}"; do
+for entry in "${models[@]}"; do
     n=$((n + 1))
+    m=${entry%@camera}
     file=$models_dir/$m
-    "$bin" render "$work/scene.toml" --mesh "$file" --size "$size" -o "$work/$n-ours.png" 2>"$work/$n-ours.log" \
+    ours=() theirs=()
+    if [ "$m" != "$entry" ]; then
+        ours=(--camera file) theirs=(--camera-index=0)
+    fi
+    "$bin" render "$work/scene.toml" --mesh "$file" "${ours[@]}" --size "$size" -o "$work/$n-ours.png" 2>"$work/$n-ours.log" \
         || { echo "gltf-sheet: $m: $(tail -n 1 "$work/$n-ours.log")" >&2; exit 1; }
     DISPLAY=$display f3d --output="$work/$n-f3d.png" --resolution="${size/x/,}" \
-        --bg-color=0,0,0 "$file" >"$work/$n-f3d.log" 2>&1 \
+        --bg-color=0,0,0 "${theirs[@]}" "$file" >"$work/$n-f3d.log" 2>&1 \
         || { echo "gltf-sheet: f3d on $m: $(tail -n 1 "$work/$n-f3d.log")" >&2; exit 1; }
     tiles+=("$n=$work/$n-ours.png" "$n=$work/$n-f3d.png")
-    echo "$n	$m	$(grep -c '^warning' "$work/$n-ours.log" || true) warnings"
+    echo "$n	$entry	$(grep -c '^warning' "$work/$n-ours.log" || true) warnings"
 done
 python3 scripts/corpus/sheet.py "$out/gltf-f3d.png" 2 "${tiles[@]}"
 echo "gltf-sheet: $out/gltf-f3d.png ($n rows: blinn-phong left, $(f3d --version 2>&1 | head -n 1) right)"

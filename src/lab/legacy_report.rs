@@ -97,9 +97,11 @@ pub(crate) const CASES: &[Case] = &[
     Case {
         file: "fixed-function-spot.toml",
         title: "What only the pipeline has",
-        finding: "Spot cone and exponent, distance attenuation, emission, the global ambient \
-                  and two-sided lighting have no counterpart in the tutorial and corrected \
-                  sets, which refuse the scene naming the key; the fixed-function set draws it.",
+        finding: "The global ambient and two-sided lighting (a back material, -N on back \
+                  faces) have no counterpart in the tutorial and corrected sets, which refuse \
+                  the scene naming the key; the tutorial set lacks the spot cone, distance \
+                  attenuation and emission too, which the corrected set draws (C9, C10). The \
+                  fixed-function set draws it all.",
         variant: None,
     },
 ];
