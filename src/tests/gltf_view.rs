@@ -120,6 +120,16 @@ fn the_first_camera_a_node_places_is_the_scenes_camera() {
     assert!(!loaded.fitted, "the file's camera is not fitted");
     let from = loaded.file_camera.as_deref().unwrap_or_default();
     assert!(from.contains("cameras[1] \"Main\" (nodes[1])"), "{from}");
+    // `info` names it.
+    let r = crate::scene::load::inspect::inspect(&dir.join("c.gltf")).unwrap();
+    let text = r.format.join("\n");
+    assert!(
+        text.contains(
+            "first camera: cameras[1] \"Main\" (nodes[1]), perspective, yfov 45.8 \
+                       degrees, at [0, 0.5, 4]"
+        ),
+        "{text}"
+    );
 
     // The object's transform moves it: scale 2 then a translation; near and far scale.
     let moved = load(scene(
@@ -279,6 +289,9 @@ fn lights_past_eight_and_ranges_are_warned_and_missing_ones_refused() {
     dir.write("many.gltf", square(&refs, &lights_ext(&lights)));
     let loaded = load(scene(&dir, "many.gltf", "lights = \"file\"", ""));
     assert_eq!(loaded.scene.lights.len(), 8);
+    let r = crate::scene::load::inspect::inspect(&dir.join("many.gltf")).unwrap();
+    let text = r.format.join("\n");
+    assert!(text.contains("lights the default scene places: 10 point"), "{text}");
     assert!(
         loaded.warnings.has(WarningKind::LightsPastLimit),
         "{}",
@@ -340,4 +353,38 @@ fn lights_past_eight_and_ranges_are_warned_and_missing_ones_refused() {
         e.contains("nodes[1].extensions.KHR_lights_punctual: lights[3] does not exist"),
         "{e}"
     );
+}
+
+#[test]
+fn a_batch_loads_a_gltf_file_once_with_its_camera_and_lights() {
+    let dir = TempDir::new("gltf-view-cache");
+    let cameras = "\"cameras\": [{\"type\": \"perspective\", \"perspective\": {\"yfov\": 0.8, \
+                   \"znear\": 0.1, \"zfar\": 10}}], ";
+    let light = "{\"type\": \"directional\", \"intensity\": 2}";
+    let nodes = [
+        "{\"camera\": 0, \"translation\": [0, 0, 3]}",
+        &light_node(0, [0.0; 3], [0.0, 0.0, 0.0, 1.0])[..],
+    ];
+    dir.write(
+        "b.glb.gltf",
+        square(&nodes, &(cameras.to_owned() + &lights_ext(&[light]))),
+    );
+    let asked = "camera = \"file\"\nlights = \"file\"";
+    let cache = crate::scene::load::LoadCache::default();
+    let cached = |object: &str| {
+        LoadedScene::load_cached(scene(&dir, "b.glb.gltf", asked, object), &cache)
+            .unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (a, b) = (cached(""), cached("translate = [0.0, 1.0, 0.0]\n"));
+    assert!(std::sync::Arc::ptr_eq(
+        &a.objects[0].mesh,
+        &b.objects[0].mesh
+    ));
+    assert_eq!(cache.counts(), (1, 0), "one file loaded, no texture");
+    // The cached file's camera and lights are the uncached ones, placed by each object.
+    let plain = load(scene(&dir, "b.glb.gltf", asked, ""));
+    assert_eq!(a.scene.camera, plain.scene.camera);
+    assert_eq!(a.scene.lights, plain.scene.lights);
+    close(b.scene.camera.eye, DVec3::new(0.0, 1.0, 3.0), "moved eye");
+    assert_eq!(b.scene.lights.len(), 1);
 }

@@ -90,6 +90,43 @@ pub(crate) fn describe(bytes: &[u8]) -> Result<Vec<String>, String> {
          {lights} (drawn with --lights file)",
         root.cameras.len()
     ));
+    let all = super::node_instances(root)?;
+    match super::view::read(root, &all) {
+        Ok(v) => {
+            if let Some(c) = &v.camera {
+                let kind = match c.projection {
+                    super::view::Projection::Perspective { yfov, .. } => {
+                        format!("perspective, yfov {:.1} degrees", yfov.to_degrees())
+                    }
+                    super::view::Projection::Orthographic => {
+                        "orthographic (--camera file refuses it)".to_owned()
+                    }
+                };
+                let e = c.eye;
+                lines.push(format!(
+                    "first camera: {}, {kind}, at [{}, {}, {}]",
+                    c.what, e.x, e.y, e.z
+                ));
+            }
+            if !v.lights.is_empty() {
+                let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
+                for l in &v.lights {
+                    let k = match l.kind {
+                        super::view::LightKind::Directional => "directional",
+                        super::view::LightKind::Point => "point",
+                        super::view::LightKind::Spot { .. } => "spot",
+                    };
+                    *kinds.entry(k).or_default() += 1;
+                }
+                let kinds: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
+                lines.push(format!(
+                    "lights the default scene places: {}",
+                    kinds.join(", ")
+                ));
+            }
+        }
+        Err(e) => lines.push(format!("cameras and lights: not drawable ({e})")),
+    }
     lines.push(format!(
         "not drawn: {} animations, {} skins (drawn in the pose stored), {} meshes with morph \
          targets (drawn without them)",
