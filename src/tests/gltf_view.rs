@@ -291,7 +291,10 @@ fn lights_past_eight_and_ranges_are_warned_and_missing_ones_refused() {
     assert_eq!(loaded.scene.lights.len(), 8);
     let r = crate::scene::load::inspect::inspect(&dir.join("many.gltf")).unwrap();
     let text = r.format.join("\n");
-    assert!(text.contains("lights the default scene places: 10 point"), "{text}");
+    assert!(
+        text.contains("lights the default scene places: 10 point"),
+        "{text}"
+    );
     assert!(
         loaded.warnings.has(WarningKind::LightsPastLimit),
         "{}",
