@@ -253,34 +253,50 @@ pub(crate) fn gl_info(gl: &glow::Context) -> GlInfo {
     }
 }
 
-/// The EGL displays this process opened, each with its `eglTerminate` (as addresses):
-/// [`terminate_displays`] ends them when the process is done.
-static OPENED: std::sync::Mutex<Vec<(usize, usize)>> = std::sync::Mutex::new(Vec::new());
+/// The EGL displays this process opened, each with the addresses of its `eglMakeCurrent`
+/// and `eglTerminate`: [`terminate_displays`] ends them when the process is done.
+static OPENED: std::sync::Mutex<Vec<Opened>> = std::sync::Mutex::new(Vec::new());
 
-/// Records `display` and its `eglTerminate` for [`terminate_displays`], once.
+/// One opened display and the two EGL entry points that end it, as addresses.
+#[derive(Clone, Copy)]
+struct Opened {
+    display: usize,
+    make_current: usize,
+    terminate: usize,
+}
+
+/// Records `display` with its `eglMakeCurrent` and `eglTerminate` for
+/// [`terminate_displays`], once.
 fn remember(display: &Display) {
     use glutin::display::{AsRawDisplay, RawDisplay};
     #[allow(irrefutable_let_patterns)]
     let RawDisplay::Egl(raw) = display.raw_display() else {
         return;
     };
+    let make_current = display.get_proc_address(c"eglMakeCurrent");
     let terminate = display.get_proc_address(c"eglTerminate");
-    if raw.is_null() || terminate.is_null() {
+    if raw.is_null() || terminate.is_null() || make_current.is_null() {
         return;
     }
     let mut opened = OPENED
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
-    if !opened.iter().any(|&(d, _)| d == raw as usize) {
-        opened.push((raw as usize, terminate as usize));
+    if !opened.iter().any(|o| o.display == raw as usize) {
+        opened.push(Opened {
+            display: raw as usize,
+            make_current: make_current as usize,
+            terminate: terminate as usize,
+        });
     }
 }
 
 /// Terminates every EGL display this process opened. Mesa writes its shader cache from a
-/// thread of its own, and terminating a display waits for that thread: a process that
-/// ends at once (`_exit`, as the command line does) would otherwise lose the entries
-/// still queued, and the next run would compile those shaders again. Call it only when
-/// the process is done with OpenGL: every context of a display ends with it.
+/// thread of its own, and destroying a display's screen waits for that thread: a process
+/// that ends at once (`_exit`, as the command line does) would otherwise lose the entries
+/// still queued, and the next run would compile those shaders again. A context current on
+/// this thread keeps its display's resources alive through `eglTerminate` (EGL 1.5,
+/// section 3.2), so it is released first (`eglMakeCurrent` with no context). Call it only
+/// when the process is done with OpenGL: every context of a display ends with it.
 #[allow(unsafe_code)]
 pub fn terminate_displays() {
     let opened = std::mem::take(
@@ -288,14 +304,25 @@ pub fn terminate_displays() {
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner),
     );
-    for (display, terminate) in opened {
-        // SAFETY: `terminate` is the address eglGetProcAddress gave for eglTerminate, whose
-        // signature this is; `display` is a display that EGL gave this process. The caller
-        // uses no context afterwards.
+    type MakeCurrent = extern "system" fn(
+        *const std::ffi::c_void,
+        *const std::ffi::c_void,
+        *const std::ffi::c_void,
+        *const std::ffi::c_void,
+    ) -> u32;
+    type Terminate = extern "system" fn(*const std::ffi::c_void) -> u32;
+    let none = std::ptr::null::<std::ffi::c_void>();
+    for o in opened {
+        // SAFETY: the addresses are those eglGetProcAddress gave for eglMakeCurrent and
+        // eglTerminate, whose signatures these are (EGL_NO_SURFACE and EGL_NO_CONTEXT are
+        // null); `display` is a display that EGL gave this process. The caller uses no
+        // context afterwards.
         unsafe {
-            let terminate: extern "system" fn(*const std::ffi::c_void) -> u32 =
-                std::mem::transmute(terminate);
-            terminate(display as *const std::ffi::c_void);
+            let make_current: MakeCurrent = std::mem::transmute(o.make_current);
+            let terminate: Terminate = std::mem::transmute(o.terminate);
+            let display = o.display as *const std::ffi::c_void;
+            make_current(display, none, none, none);
+            terminate(display);
         }
     }
 }
