@@ -1,5 +1,7 @@
 //! The OBJ/MTL loader's tests.
 
+use glam::Vec2;
+
 use super::super::test_util::temp_dir;
 use super::*;
 use crate::scene::warnings::{WarningKind, Warnings};
