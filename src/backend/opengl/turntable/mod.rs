@@ -15,6 +15,13 @@
 //! buffer object (2 or 3 in flight) and picked up a few frames later, and encoding (PNG, or
 //! GIF palette mapping and LZW) runs on worker threads, so that frames per second approach
 //! 1 / max(render, encode) rather than 1 / (render + read + encode), the plain loop's.
+//!
+//! The parts: [`encode`] makes each drawn frame ready for its sink (a PNG written, a GIF
+//! frame of the changed rectangle, APNG rows), [`writers`] writes a GIF or an APNG in frame
+//! order as the encoded frames arrive; this file holds the sinks, the loops and the palette.
+
+mod encode;
+mod writers;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -29,6 +36,9 @@ use crate::backend::opengl::palette::Palette;
 use crate::error::{Error, Result};
 use crate::gl::{ColorFormat, PixelBuffers};
 use crate::scene::load::LoadedScene;
+
+use self::encode::{Encoded, Encoding, Job, Jobs, encode};
+use self::writers::Finisher;
 
 /// Where the frames go.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -129,338 +139,10 @@ pub(crate) fn turned(model: &DMat4, index: usize, frames: usize) -> DMat4 {
     DMat4::from_rotation_y(angle) * *model
 }
 
-/// A frame made ready for the sink on a worker thread.
-enum Encoded {
-    /// Written to its PNG.
-    Written,
-    /// Quantized for the GIF, to be written in order.
-    GifFrame(gif::Frame<'static>),
-    /// RGB8 rows for the APNG, to be written in order.
-    Rgb(Vec<u8>),
-}
-
-/// GIF frame delay, hundredths of a second (25 frames/s).
-const GIF_DELAY: u16 = 4;
-
-/// Where frames go, and the GIF's palette.
-struct Encoding<'a> {
-    sink: &'a Sink,
-    palette: Option<Palette>,
-}
-
-/// A drawn frame on its way to an encoder, with the frame before it (for a GIF, which
-/// encodes only the rectangle that changed).
-struct Job {
-    index: usize,
-    image: Arc<image::RgbaImage>,
-    previous: Option<Arc<image::RgbaImage>>,
-}
-
-/// Hands frames on as jobs in index order, each with the one before it.
-#[derive(Default)]
-struct Jobs {
-    previous: Option<Arc<image::RgbaImage>>,
-}
-
-impl Jobs {
-    fn job(&mut self, index: usize, image: image::RgbaImage) -> Job {
-        let image = Arc::new(image);
-        Job {
-            index,
-            previous: self.previous.replace(Arc::clone(&image)),
-            image,
-        }
-    }
-}
-
-/// The smallest rectangle `(left, top, width, height)` outside which `image` equals
-/// `previous` (the whole image without a previous one or with another size); `None` when
-/// they are equal.
-fn changed_rect(
-    image: &image::RgbaImage,
-    previous: Option<&image::RgbaImage>,
-) -> Option<(u32, u32, u32, u32)> {
-    let (w, h) = image.dimensions();
-    let Some(previous) = previous.filter(|p| p.dimensions() == (w, h)) else {
-        return Some((0, 0, w, h));
-    };
-    let stride = 4 * w as usize;
-    let rows = || {
-        image
-            .as_raw()
-            .chunks_exact(stride)
-            .zip(previous.as_raw().chunks_exact(stride))
-    };
-    let top = rows().position(|(a, b)| a != b)?;
-    let bottom = h as usize - rows().rev().position(|(a, b)| a != b)?;
-    let (mut left, mut right) = (w as usize, 0);
-    for (a, b) in rows().take(bottom).skip(top).filter(|(a, b)| a != b) {
-        let px = |(a, b): (u32, u32)| a != b;
-        let word = |p: &[u8]| u32::from_ne_bytes([p[0], p[1], p[2], p[3]]);
-        let pixels = || a.chunks_exact(4).map(word).zip(b.chunks_exact(4).map(word));
-        if let Some(x) = pixels().take(left).position(px) {
-            left = x;
-        }
-        if let Some(x) = pixels().skip(right).rev().position(px) {
-            right = w as usize - x;
-        }
-    }
-    Some((
-        left as u32,
-        top as u32,
-        (right - left) as u32,
-        (bottom - top) as u32,
-    ))
-}
-
-/// A GIF frame of `job`: the rectangle that changed since the frame before, mapped to the
-/// palette and LZW-compressed, drawn over the frame before (disposal "keep").
-fn gif_frame(path: &Path, palette: &Palette, job: &Job) -> Result<gif::Frame<'static>> {
-    let image = &job.image;
-    // Nothing changed: one pixel, the same as before.
-    let (left, top, w, h) = changed_rect(image, job.previous.as_deref()).unwrap_or((0, 0, 1, 1));
-    let too_big = |_| Error::Image {
-        path: path.into(),
-        message: "a GIF is at most 65535 pixels on a side".into(),
-    };
-    let stride = 4 * image.width() as usize;
-    let rows = image
-        .as_raw()
-        .chunks_exact(stride)
-        .skip(top as usize)
-        .take(h as usize)
-        .map(|row| &row[4 * left as usize..4 * (left + w) as usize]);
-    let mut frame = gif::Frame {
-        left: u16::try_from(left).map_err(too_big)?,
-        top: u16::try_from(top).map_err(too_big)?,
-        width: u16::try_from(w).map_err(too_big)?,
-        height: u16::try_from(h).map_err(too_big)?,
-        buffer: std::borrow::Cow::Owned(palette.map_rows(rows)),
-        delay: GIF_DELAY,
-        dispose: gif::DisposalMethod::Keep,
-        ..gif::Frame::default()
-    };
-    // LZW-compress here, on the worker, so the in-order writer only copies bytes.
-    frame.make_lzw_pre_encoded();
-    Ok(frame)
-}
-
-fn encode(encoding: &Encoding, job: Job) -> Result<Encoded> {
-    match encoding.sink {
-        Sink::Pngs(base) => {
-            crate::output::write_png(&frame_path(base, job.index), &job.image)?;
-            Ok(Encoded::Written)
-        }
-        Sink::Gif(path) => {
-            let palette = encoding.palette.as_ref().ok_or_else(|| Error::Image {
-                path: path.clone(),
-                message: "no palette learnt for the GIF".into(),
-            })?;
-            Ok(Encoded::GifFrame(gif_frame(path, palette, &job)?))
-        }
-        Sink::Apng(_) => Ok(Encoded::Rgb(
-            job.image
-                .as_raw()
-                .chunks_exact(4)
-                .flat_map(|px| [px[0], px[1], px[2]])
-                .collect(),
-        )),
-    }
-}
-
 /// A frame on its way out of the render loop: drawn already, or being read back.
 enum Pending {
     Drawn(usize, image::RgbaImage),
     Reading(usize, usize),
-}
-
-/// Frames that arrive out of order, handed on in index order as soon as each is next.
-struct InOrder<T> {
-    pending: BTreeMap<usize, T>,
-    next: usize,
-}
-
-impl<T> Default for InOrder<T> {
-    fn default() -> Self {
-        InOrder {
-            pending: BTreeMap::new(),
-            next: 0,
-        }
-    }
-}
-
-impl<T> InOrder<T> {
-    /// Keeps frame `index`, then passes every frame that is now next to `write`.
-    fn add(&mut self, index: usize, item: T, mut write: impl FnMut(T) -> Result<()>) -> Result<()> {
-        self.pending.insert(index, item);
-        while let Some(item) = self.pending.remove(&self.next) {
-            write(item)?;
-            self.next += 1;
-        }
-        Ok(())
-    }
-}
-
-/// An encoder's error while writing the animation at `path`.
-fn image_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Image {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    }
-}
-
-/// Writes a GIF's frames in order as they arrive (out of order) and the file at the end.
-struct GifWriter {
-    path: PathBuf,
-    encoder: gif::Encoder<Vec<u8>>,
-    order: InOrder<gif::Frame<'static>>,
-}
-
-impl GifWriter {
-    fn new(path: &Path, (w, h): (u32, u32), palette: &Palette) -> Result<Self> {
-        let err = |e: &dyn std::fmt::Display| Error::Image {
-            path: path.into(),
-            message: e.to_string(),
-        };
-        let (w, h) = (
-            u16::try_from(w).map_err(|e| err(&e))?,
-            u16::try_from(h).map_err(|e| err(&e))?,
-        );
-        let mut encoder =
-            gif::Encoder::new(Vec::new(), w, h, palette.rgb()).map_err(|e| err(&e))?;
-        encoder
-            .set_repeat(gif::Repeat::Infinite)
-            .map_err(|e| err(&e))?;
-        Ok(GifWriter {
-            path: path.into(),
-            encoder,
-            order: InOrder::default(),
-        })
-    }
-
-    fn add(&mut self, index: usize, frame: gif::Frame<'static>) -> Result<()> {
-        let (encoder, path) = (&mut self.encoder, &self.path);
-        self.order.add(index, frame, |f| {
-            encoder
-                .write_lzw_pre_encoded_frame(&f)
-                .map_err(|e| image_error(path, e))
-        })
-    }
-
-    fn finish(self) -> Result<()> {
-        let bytes = self
-            .encoder
-            .into_inner()
-            .map_err(|e| image_error(&self.path, e))?;
-        crate::output::write_atomically(&self.path, &bytes)
-    }
-}
-
-/// The bytes of a file being encoded, shared with the encoder that writes them.
-#[derive(Clone, Default)]
-struct Bytes(Arc<Mutex<Vec<u8>>>);
-
-impl std::io::Write for Bytes {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let mut bytes = self
-            .0
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        bytes.extend_from_slice(buf);
-        Ok(buf.len())
-    }
-
-    fn flush(&mut self) -> std::io::Result<()> {
-        Ok(())
-    }
-}
-
-/// Writes an APNG's frames in order as they arrive (out of order) and the file at the end.
-struct ApngWriter {
-    path: PathBuf,
-    bytes: Bytes,
-    writer: png::Writer<Bytes>,
-    order: InOrder<Vec<u8>>,
-}
-
-impl ApngWriter {
-    fn new(path: &Path, (w, h): (u32, u32), frames: usize) -> Result<Self> {
-        let err = |e: png::EncodingError| Error::Image {
-            path: path.into(),
-            message: e.to_string(),
-        };
-        let bytes = Bytes::default();
-        let mut encoder = png::Encoder::new(bytes.clone(), w, h);
-        encoder.set_color(png::ColorType::Rgb);
-        encoder.set_depth(png::BitDepth::Eight);
-        encoder.set_compression(png::Compression::Fast);
-        let frames = u32::try_from(frames).map_err(|_| Error::invalid("--frames", "too many"))?;
-        encoder.set_animated(frames, 0).map_err(err)?;
-        encoder.set_frame_delay(1, 100 / GIF_DELAY).map_err(err)?;
-        Ok(ApngWriter {
-            path: path.into(),
-            bytes,
-            writer: encoder.write_header().map_err(err)?,
-            order: InOrder::default(),
-        })
-    }
-
-    fn add(&mut self, index: usize, rgb: Vec<u8>) -> Result<()> {
-        let (writer, path) = (&mut self.writer, &self.path);
-        self.order.add(index, rgb, |rgb| {
-            writer
-                .write_image_data(&rgb)
-                .map_err(|e| image_error(path, e))
-        })
-    }
-
-    fn finish(self) -> Result<()> {
-        self.writer
-            .finish()
-            .map_err(|e| image_error(&self.path, e))?;
-        let bytes = std::mem::take(
-            &mut *self
-                .bytes
-                .0
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner),
-        );
-        crate::output::write_atomically(&self.path, &bytes)
-    }
-}
-
-/// Takes encoded frames: nothing for PNGs (already written), in-order writing for a GIF
-/// or an APNG.
-enum Finisher {
-    Pngs,
-    Gif(GifWriter),
-    Apng(ApngWriter),
-}
-
-impl Finisher {
-    fn new(encoding: &Encoding, size: (u32, u32), frames: usize) -> Result<Self> {
-        Ok(match (encoding.sink, &encoding.palette) {
-            (Sink::Gif(path), Some(palette)) => Finisher::Gif(GifWriter::new(path, size, palette)?),
-            (Sink::Apng(path), _) => Finisher::Apng(ApngWriter::new(path, size, frames)?),
-            _ => Finisher::Pngs,
-        })
-    }
-
-    fn add(&mut self, index: usize, encoded: Encoded) -> Result<()> {
-        match (encoded, self) {
-            (Encoded::GifFrame(f), Finisher::Gif(g)) => g.add(index, f),
-            (Encoded::Rgb(rgb), Finisher::Apng(a)) => a.add(index, rgb),
-            _ => Ok(()),
-        }
-    }
-
-    fn finish(self) -> Result<()> {
-        match self {
-            Finisher::Gif(g) => g.finish(),
-            Finisher::Apng(a) => a.finish(),
-            Finisher::Pngs => Ok(()),
-        }
-    }
 }
 
 /// The frames a GIF's palette is learnt from: up to 4, spread over the turn.
@@ -663,29 +345,6 @@ mod tests {
             Sink::Gif("a.GIF".into())
         );
         assert!(Sink::for_output(Path::new("a.jpg")).is_err());
-    }
-
-    #[test]
-    fn the_changed_rectangle_bounds_the_changed_pixels() {
-        let blank = image::RgbaImage::from_pixel(8, 6, image::Rgba([10, 20, 30, 255]));
-        assert_eq!(changed_rect(&blank, None), Some((0, 0, 8, 6)));
-        assert_eq!(changed_rect(&blank, Some(&blank)), None);
-        let mut one = blank.clone();
-        one.put_pixel(5, 2, image::Rgba([10, 20, 31, 255]));
-        assert_eq!(changed_rect(&one, Some(&blank)), Some((5, 2, 1, 1)));
-        let mut two = one.clone();
-        two.put_pixel(1, 4, image::Rgba([0, 0, 0, 255]));
-        assert_eq!(changed_rect(&two, Some(&blank)), Some((1, 2, 5, 3)));
-        assert_eq!(changed_rect(&two, Some(&one)), Some((1, 4, 1, 1)));
-        let corners = {
-            let mut c = blank.clone();
-            c.put_pixel(0, 0, image::Rgba([0, 0, 0, 255]));
-            c.put_pixel(7, 5, image::Rgba([0, 0, 0, 255]));
-            c
-        };
-        assert_eq!(changed_rect(&corners, Some(&blank)), Some((0, 0, 8, 6)));
-        let other_size = image::RgbaImage::new(4, 4);
-        assert_eq!(changed_rect(&blank, Some(&other_size)), Some((0, 0, 8, 6)));
     }
 
     #[test]
