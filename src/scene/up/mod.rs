@@ -13,11 +13,14 @@
 //! 3. **It stands on a base.** The triangles lying in the model's lowest plane along one
 //!    axis cover a real share of its cross-section ([`BASE`]) and at least [`BASE_RATIO`]
 //!    times the share along the other: a part's flat bottom, a pedestal, a teapot's foot.
+//!    A point cloud has no triangles; it stands on its ground ([`ground`]) along the one
+//!    axis whose lowest tenth holds a dense slab of its points: the ground of a scan.
 //! 4. **The format's convention.** STL files come from CAD programs and slicers, which are
 //!    Z-up; OBJ and PLY files (and the project's own primitives) are mostly Y-up.
 //!
-//! Rules 2 to 4 give way to **how it can rest** ([`rest`]): a model set on a table with an
-//! axis up stays only where its centre of mass lies over its support polygon (the convex
+//! Rules 2 to 4 (all but a point cloud's ground, which is rough: its lowest points are a few
+//! in one corner of it) give way to **how it can rest** ([`rest`]): a model set on a table
+//! with an axis up stays only where its centre of mass lies over its support polygon (the convex
 //! hull of its lowest points). When the axis a rule picks is one the model would tip over
 //! from ([`REST`]) and the other is one it rests on, the other is up: a Y-up bunny in an
 //! STL would lie on its side with Z up, a car on a flat body panel that the base rule takes
@@ -27,6 +30,7 @@
 //! The decision and its reason are printed by `info` and `render --verbose`; `--up` (or
 //! `[camera] up = [x, y, z]`) overrides it.
 
+mod ground;
 mod rest;
 
 use std::path::Path;
@@ -140,6 +144,9 @@ pub(crate) struct Evidence {
     /// The margin of the centre of mass inside the support polygon with the axis up
     /// ([`rest::margins`]): negative where the model would tip over.
     pub rest: [f64; 3],
+    /// For a point cloud, the shares of its points in the lowest and the highest slab
+    /// along the axis ([`ground::slabs`]); `[0, 0]` for a mesh (it has a base instead).
+    pub ground: [[f64; 2]; 3],
 }
 
 /// The up axis of what `drawn` holds (see the module's docs); `None` when nothing is drawn.
@@ -153,6 +160,11 @@ pub(crate) fn decide(drawn: &Drawn, convention: Convention) -> Option<UpDecision
             Evidence {
                 base,
                 rest: com.map_or([0.0; 3], |com| rest::margins(drawn, lo, hi, com)),
+                ground: if drawn.triangle_count() == 0 {
+                    ground::slabs(drawn, lo, hi)
+                } else {
+                    [[0.0; 2]; 3]
+                },
             }
         },
         convention,
@@ -236,7 +248,26 @@ pub(crate) fn decide_from(
             );
         }
     }
-    // 3. Standing on a base.
+    // 3. Standing on a base; a point cloud, on its ground along one of the three axes only.
+    // The ground does not give way to the resting rule: a scan's ground is rough, so its
+    // lowest points (the support polygon) are a few in one corner of it.
+    let grounded = |i: usize| ground::is_ground(evidence.ground[i]);
+    for axis in [UpAxis::Y, UpAxis::Z] {
+        let [low, high] = evidence.ground[axis.index()];
+        let i = axis.index();
+        if grounded(i) && (0..3).all(|j| j == i || !grounded(j)) {
+            return UpDecision {
+                axis,
+                reason: format!(
+                    "it stands on its ground: {} of its points lie in the lowest tenth of its \
+                     height along {} ({} in the highest)",
+                    pct(low),
+                    axis.letter(),
+                    pct(high)
+                ),
+            };
+        }
+    }
     let base = evidence.base;
     let cross = |axis: UpAxis| {
         let i = axis.index();
@@ -334,6 +365,7 @@ mod tests {
         Evidence {
             base,
             rest: [0.5; 3],
+            ground: [[0.0; 2]; 3],
         }
     }
 
@@ -531,6 +563,81 @@ mod tests {
             Convention::ZUp,
         );
         assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
+    }
+
+    /// Evidence of a point cloud of ground slab shares `ground` that rests with any axis up.
+    fn cloud(ground: [[f64; 2]; 3]) -> Evidence {
+        Evidence {
+            base: [0.0; 3],
+            rest: [0.5; 3],
+            ground,
+        }
+    }
+
+    #[test]
+    fn a_point_cloud_stands_on_its_ground_against_the_convention() {
+        // A Z-up building scan in a PLY (Y-up by convention), 90 x 112 x 24: 36% of its
+        // points in the lowest tenth along Z (the ground), none at the top; an even spread
+        // (10% at each end) along X and Y.
+        let (lo, hi) = (v(-45., -56., -12.), v(45., 56., 12.));
+        let even = [0.1, 0.1];
+        let d = decide_from(lo, hi, || cloud([even, even, [0.36, 0.0]]), Convention::YUp);
+        assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
+        assert!(d.reason.contains("its ground"), "{}", d.reason);
+        // Counter-examples: a scan of a ball (its two ends alike), a partial scan of a
+        // standing hippo (densest at its highest Z, the side the scanner saw), and a slab
+        // at the low end along two axes at once (a corner: which is the ground?) decide
+        // nothing: the convention holds.
+        for ground in [
+            [even, [0.12, 0.12], [0.06, 0.07]],
+            [[0.06, 0.06], [0.04, 0.05], [0.02, 0.21]],
+            [[0.3, 0.0], even, [0.3, 0.0]],
+        ] {
+            let d = decide_from(lo, hi, || cloud(ground), Convention::YUp);
+            assert_eq!(d.axis, UpAxis::Y, "{ground:?}: {}", d.reason);
+            assert!(d.reason.contains("convention"), "{}", d.reason);
+        }
+        // The ground does not give way to the resting rule: a scan's lowest points are a
+        // few in one corner of its rough ground, its centre of mass outside their hull.
+        let d = decide_from(
+            lo,
+            hi,
+            || Evidence {
+                rest: [0.5, 0.05, -0.28],
+                ..cloud([even, even, [0.36, 0.0]])
+            },
+            Convention::YUp,
+        );
+        assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
+        // A mesh has no ground evidence ([0, 0]): the rule never speaks for it.
+        let d = decide_from(lo, hi, || rests([0.; 3]), Convention::YUp);
+        assert!(d.reason.contains("convention"), "{}", d.reason);
+    }
+
+    #[test]
+    fn a_point_cloud_s_ground_is_measured_from_its_points() {
+        use glam::{DMat4, Vec3};
+        // A scan: a ground of 900 points at z = 0 over 60 x 60 and a 20 x 20 x 20 block of
+        // 600 points above it (its roof and walls, evenly spread over z in 0..20): the
+        // ground along Z; the same cloud as drawn, moved up by 7 (so no ground plane at 0),
+        // decides Z against the PLY convention.
+        let mut p = Vec::new();
+        for k in 0..900 {
+            p.push(Vec3::new(
+                (k % 30) as f32 * 2. - 30.,
+                (k / 30) as f32 * 2. - 30.,
+                7.,
+            ));
+        }
+        for k in 0..600 {
+            let (a, b) = ((k % 20) as f32 - 10., (k / 20) as f32 * 20. / 30.);
+            p.push(Vec3::new(a, if k % 2 == 0 { -10. } else { 10. }, 7. + b));
+        }
+        let mesh = crate::scene::mesh::Mesh::points(p, None, None, None);
+        let drawn = Drawn::new([(&mesh, DMat4::IDENTITY)]);
+        let d = decide(&drawn, Convention::YUp).unwrap();
+        assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
+        assert!(d.reason.contains("its ground"), "{}", d.reason);
     }
 
     #[test]
