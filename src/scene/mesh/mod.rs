@@ -12,6 +12,7 @@ use glam::{Vec2, Vec3};
 use crate::error::{Error, Result};
 
 pub(crate) mod gltf;
+mod load;
 mod obj;
 mod orient;
 mod ply;
@@ -22,11 +23,16 @@ mod sniff;
 mod stl;
 mod stl_ascii;
 mod text;
+mod texture;
 pub(crate) mod weld;
 
+pub(crate) use load::load_mesh_file;
 #[cfg(test)]
 pub(crate) use obj::load_obj;
 pub(crate) use obj::{MeshPart, ObjMaterial, load_obj_str, time_against_tobj};
+#[cfg(test)]
+pub(crate) use texture::MAX_TEXTURE_BYTES;
+pub(crate) use texture::{DecodedTexture, decode_texture_bytes, load_alpha_map, load_texture};
 
 pub(crate) use crate::scene::MeshNormals;
 
@@ -45,183 +51,6 @@ pub(crate) fn over_budget(path: &Path, count: impl std::fmt::Display, limit: usi
         path,
         format!("{count} exceed the limit of {limit} ([limits] max_triangles)"),
     )
-}
-
-/// Loads a mesh file, its format chosen by content: PLY by its `ply` magic line (in any
-/// letter case), a binary STL by its size (84 + 50 bytes a triangle), an ASCII STL by
-/// `solid` and `facet`, glTF 2.0 by the GLB magic or JSON with an `"asset"` key (or the
-/// `.gltf` extension; see [`gltf`]), a format not read here (FBX, 3DS, COLLADA, ZIP/3MF,
-/// Blender) by its magic bytes, refused by name, and anything else as OBJ text. `normals` says which normals the
-/// meshes get (see [`MeshNormals`]); the triangle budget is `max_triangles`.
-///
-/// The file's head is read first: a binary STL whose header count, or a PLY whose header's
-/// face count, is over the budget is refused before the rest is read.
-pub(crate) fn load_mesh_file(
-    path: &Path,
-    max_triangles: usize,
-    normals: MeshNormals,
-) -> Result<MeshFile> {
-    let mut reader = crate::files::BoundedFile::open(path, crate::files::MAX_MESH_FILE_BYTES)?;
-    let len = reader.len();
-    let head = reader.head(ply::HEADER_SEARCH)?;
-    let label = path.file_name().map_or_else(
-        || path.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    let binary_stl = stl::is_binary_file(&head, len);
-    if let Some(n) = stl::binary_count(&head).filter(|&n| binary_stl && n as usize > max_triangles)
-    {
-        return Err(over_budget(
-            path,
-            format_args!("{n} triangles"),
-            max_triangles,
-        ));
-    }
-    let is_stl = binary_stl || stl::is_ascii(&head);
-    let is_gltf = !is_stl && gltf::is_gltf(path, &head);
-    if !is_stl
-        && !is_gltf
-        && !ply::is_ply(&head)
-        && let Some(format) = sniff::foreign_format(path, &head)
-    {
-        return Err(file_error(path, sniff::refusal(format)));
-    }
-    let mut ply_header = None;
-    if !is_stl && !is_gltf && ply::is_ply(&head) {
-        match ply::read_header(path, &head) {
-            Ok(h) => {
-                ply::check_budget(path, &h, max_triangles)?;
-                ply_header = Some(h);
-            }
-            // The header may go on past the head: it is read again from the whole file.
-            Err(_) if (head.len() as u64) < len => {}
-            Err(e) => return Err(e),
-        }
-    }
-    let bytes = {
-        let reading = crate::progress::Progress::bytes(&label, len);
-        reading.set(head.len() as u64);
-        reader.read_rest(head, &reading)?
-    };
-    let parsing = crate::progress::Progress::bytes(&label, len);
-    if is_gltf {
-        let mut file = gltf::load_gltf(path, &bytes, max_triangles, normals)?;
-        warn_zero_area(path, &mut file);
-        return Ok(file);
-    }
-    if is_stl {
-        // The corners are welded and their normals made as `normals` asks.
-        let mut file = stl::load_stl(path, bytes, max_triangles, normals, &parsing)?;
-        warn_zero_area(path, &mut file);
-        return Ok(file);
-    }
-    let mut file = if ply::is_ply(&bytes) {
-        let header = match ply_header {
-            Some(h) => h,
-            None => {
-                let h = ply::read_header(path, &bytes)?;
-                ply::check_budget(path, &h, max_triangles)?;
-                h
-            }
-        };
-        ply::load_ply_with(path, &bytes, &header, max_triangles, &parsing)?
-    } else {
-        let mut file = obj::load_obj_bytes(path, bytes, max_triangles)?;
-        colors_from_255(path, &mut file);
-        file
-    };
-    let mut corrections = Vec::new();
-    for part in &mut file.parts {
-        match normals {
-            MeshNormals::Auto => corrections.push(orient::correct(&mut part.mesh)),
-            MeshNormals::File => {}
-            MeshNormals::Smooth => part.mesh.smooth_normals_by_position(),
-            MeshNormals::Faceted => part.mesh = part.mesh.flat_shaded(),
-        }
-    }
-    orient::warn(path, &corrections, &mut file.warnings);
-    warn_zero_area(path, &mut file);
-    Ok(file)
-}
-
-/// OBJ vertex colours (`v x y z r g b`) are 0 to 1; some exporters write 0 to 255. Where a
-/// file's colours reach above 1 and none above 255, every colour of the file is divided by
-/// 255, with a warning giving the count of vertices (a file with a few colours just above
-/// 1 and the rest below is read so too: its maximum, not each value, decides).
-fn colors_from_255(path: &Path, file: &mut MeshFile) {
-    let all = || {
-        file.parts
-            .iter()
-            .flat_map(|p| p.mesh.colors.iter().flatten())
-    };
-    let max = all().fold(0.0f32, |m, c| m.max(c.max_element()));
-    if !(max > 1.0 && max <= 255.0) {
-        return;
-    }
-    let mut count = 0;
-    for colors in file.parts.iter_mut().filter_map(|p| p.mesh.colors.as_mut()) {
-        for c in colors.iter_mut() {
-            *c /= 255.0;
-        }
-        count += colors.len();
-    }
-    file.warnings.0.push(crate::scene::warnings::LoadWarning {
-        file: path.to_path_buf(),
-        kind: crate::scene::warnings::WarningKind::VertexColors255,
-        count,
-        first_line: None,
-        detail: format!("the largest is {max}"),
-    });
-}
-
-/// Warns, with their count, when every triangle of `file` has zero area (its cross
-/// product, in f64, is zero): such a mesh draws nothing, which would otherwise look like a
-/// renderer's fault. A mesh with only some such triangles (common, and harmless) is quiet.
-fn warn_zero_area(path: &Path, file: &mut MeshFile) {
-    let mut total = 0usize;
-    let mut zero = 0usize;
-    for part in &file.parts {
-        let m = &part.mesh;
-        for [a, b, c] in m.triangles() {
-            let [p0, p1, p2] = [a, b, c].map(|i| m.positions[i].as_dvec3());
-            total += 1;
-            if (p1 - p0).cross(p2 - p0) == glam::DVec3::ZERO {
-                zero += 1;
-            }
-        }
-    }
-    if total > 0 && zero == total {
-        file.warnings.0.push(crate::scene::warnings::LoadWarning {
-            file: path.to_path_buf(),
-            kind: crate::scene::warnings::WarningKind::ZeroAreaTriangles,
-            count: zero,
-            first_line: None,
-            detail: format!("all {zero} of the mesh's triangles"),
-        });
-    }
-}
-
-/// A texture a loader decoded itself (glTF images), shared by the materials that use it;
-/// two are equal when they are the same image in memory.
-#[derive(Clone)]
-pub(crate) struct DecodedTexture {
-    /// What it is, for messages (`images[2] of m.glb`).
-    pub name: String,
-    /// The texels, rows top-first.
-    pub image: std::sync::Arc<image::RgbaImage>,
-}
-
-impl PartialEq for DecodedTexture {
-    fn eq(&self, other: &Self) -> bool {
-        std::sync::Arc::ptr_eq(&self.image, &other.image)
-    }
-}
-
-impl std::fmt::Debug for DecodedTexture {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let (w, h) = self.image.dimensions();
-        write!(f, "DecodedTexture({}, {w}x{h})", self.name)
-    }
 }
 
 /// What a mesh file gave: its parts, and what was skipped or guessed reading it.
@@ -535,109 +364,6 @@ impl Mesh {
     }
 }
 
-/// The largest texture width or height accepted, in pixels (the `GL_MAX_TEXTURE_SIZE` of
-/// llvmpipe and of most GPUs; the GL renderer checks the device's own limit at upload).
-pub(crate) const MAX_TEXTURE_SIZE: u32 = 16384;
-
-/// The most memory decoding one texture may take: an 8192 x 8192 RGBA8 image.
-pub(crate) const MAX_TEXTURE_BYTES: u64 = 256 << 20;
-
-/// Loads a texture image (PNG or JPEG, detected from the file's contents, falling back to its
-/// extension) as 8-bit RGBA, rows top-first as stored in the file (no vertical flip: row 0 is
-/// the top of the image, which OBJ texcoords address as v = 1).
-///
-/// A file that cannot be opened or read gives [`Error::Io`]; one that cannot be decoded
-/// (corrupt or truncated, unsupported format, more than [`MAX_TEXTURE_SIZE`] pixels on a
-/// side, or more than [`MAX_TEXTURE_BYTES`] decoded) gives [`Error::Image`]. The limits are
-/// checked against the header before the image is allocated, so that a small file claiming
-/// a huge image is refused instead of allocating it.
-pub(crate) fn load_texture(path: &Path) -> Result<image::RgbaImage> {
-    Ok(decode_texture(path)?.to_rgba8())
-}
-
-/// The alpha map (MTL `map_d`) at `path`, held to the limits of [`load_texture`]: the
-/// image's alpha channel where it has one, else its luminance (the image crate's, Rec. 709
-/// weights `0.2126 R + 0.7152 G + 0.0722 B`; a grey image's grey), as the MTL format reads a
-/// scalar texture by default (`-imfchan l`).
-pub(crate) fn load_alpha_map(path: &Path) -> Result<image::GrayImage> {
-    let image = decode_texture(path)?;
-    if image.color().has_alpha() {
-        let rgba = image.to_rgba8();
-        let (w, h) = rgba.dimensions();
-        Ok(image::GrayImage::from_fn(w, h, |x, y| {
-            image::Luma([rgba.get_pixel(x, y).0[3]])
-        }))
-    } else {
-        Ok(image.to_luma8())
-    }
-}
-
-/// The image at `path`, decoded within the texture limits.
-fn decode_texture(path: &Path) -> Result<image::DynamicImage> {
-    decode_within_limits(path, || {
-        image::ImageReader::open(path)
-            .and_then(|r| r.with_guessed_format())
-            .map_err(|e| Error::io(path, e))
-    })
-}
-
-/// An image held in memory (a glTF image embedded in its file), decoded as 8-bit RGBA
-/// within the limits of [`load_texture`]; `label` names it in messages.
-pub(crate) fn decode_texture_bytes(label: &Path, bytes: &[u8]) -> Result<image::RgbaImage> {
-    let image = decode_within_limits(label, || {
-        image::ImageReader::new(std::io::Cursor::new(bytes))
-            .with_guessed_format()
-            .map_err(|e| Error::io(label, e))
-    })?;
-    Ok(image.to_rgba8())
-}
-
-/// The image `open` gives (opened afresh for each look), decoded within the texture
-/// limits, its size checked from the header first; `path` names it in messages.
-fn decode_within_limits<R: std::io::BufRead + std::io::Seek>(
-    path: &Path,
-    open: impl Fn() -> Result<image::ImageReader<R>>,
-) -> Result<image::DynamicImage> {
-    // The size from the header first, so that a refusal names the numbers.
-    if let Ok((w, h)) = open()?.into_dimensions() {
-        let refuse = |message: String| Error::Image {
-            path: path.to_path_buf(),
-            message,
-        };
-        if w > MAX_TEXTURE_SIZE || h > MAX_TEXTURE_SIZE {
-            return Err(refuse(format!(
-                "{w}x{h} pixels exceed the texture limit of {MAX_TEXTURE_SIZE} on a side"
-            )));
-        }
-        let bytes = u64::from(w) * u64::from(h) * 4;
-        if bytes > MAX_TEXTURE_BYTES {
-            return Err(refuse(format!(
-                "{w}x{h} pixels take {} MiB as RGBA, over the texture limit of {} MiB",
-                bytes >> 20,
-                MAX_TEXTURE_BYTES >> 20
-            )));
-        }
-    }
-    let mut reader = open()?;
-    let mut limits = image::Limits::default();
-    limits.max_image_width = Some(MAX_TEXTURE_SIZE);
-    limits.max_image_height = Some(MAX_TEXTURE_SIZE);
-    limits.max_alloc = Some(MAX_TEXTURE_BYTES);
-    reader.limits(limits);
-    // The file opened, so a failure from here on (a truncated file included) is the image's.
-    let image = reader.decode().map_err(|e| Error::Image {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    if image.width() == 0 || image.height() == 0 {
-        return Err(Error::Image {
-            path: path.to_path_buf(),
-            message: "the image is empty".into(),
-        });
-    }
-    Ok(image)
-}
-
 /// Test helpers shared by this module's test suites.
 #[cfg(test)]
 pub(crate) mod test_util {
@@ -852,45 +578,5 @@ mod tests {
         m.indices.extend([0, 1, 99, 7]);
         m.compute_smooth_normals();
         assert_eq!(m.flat_shaded().triangle_count(), 12);
-    }
-
-    #[test]
-    fn load_texture_reads_rgba_rows_top_first() {
-        let dir = test_util::temp_dir("tex");
-        let path = dir.join("t.png");
-        let mut img = image::RgbImage::new(2, 3);
-        img.put_pixel(0, 0, image::Rgb([255, 0, 0]));
-        img.put_pixel(1, 2, image::Rgb([0, 0, 255]));
-        img.save(&path).unwrap();
-        let t = load_texture(&path).unwrap();
-        assert_eq!(t.dimensions(), (2, 3));
-        assert_eq!(t.get_pixel(0, 0).0, [255, 0, 0, 255]);
-        assert_eq!(t.get_pixel(1, 2).0, [0, 0, 255, 255]);
-        assert_eq!(t.get_pixel(1, 0).0, [0, 0, 0, 255]);
-
-        let missing = dir.join("missing.png");
-        let e = load_texture(&missing).unwrap_err();
-        assert!(
-            matches!(e, Error::Io { ref path, .. } if *path == missing),
-            "{e}"
-        );
-
-        let bad = dir.join("bad.png");
-        std::fs::write(&bad, b"\x89PNG\r\n\x1a\nnot really").unwrap();
-        let e = load_texture(&bad).unwrap_err();
-        assert!(
-            matches!(e, Error::Image { ref path, .. } if *path == bad),
-            "{e}"
-        );
-        let _ = std::fs::remove_dir_all(&dir);
-    }
-
-    #[test]
-    fn load_texture_reads_the_bundled_checker() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/textures/checker.png");
-        if path.exists() {
-            let t = load_texture(&path).unwrap();
-            assert!(t.width() > 0 && t.height() > 0);
-        }
     }
 }
