@@ -135,7 +135,7 @@
 //!
 //! This file reads a scene ([`Scene::load`], [`Scene::from_toml_str`]). The types it
 //! produces are in `schema/` (re-exported here); the serde layer that keeps each key's
-//! line and column, and resolves defaults and paths, in `raw.rs`; the range checks in
+//! line and column, and resolves defaults and paths, in `raw/`; the range checks in
 //! `validate.rs` ([`Scene::validate`]). What only exists once the files are read (meshes,
 //! resolved materials, textures) is [`load`]'s; the f64 frame uniforms are [`frame`]'s;
 //! what a frame may leave out, [`skip`]'s.

@@ -1,6 +1,6 @@
 //! The light tables: `[lighting]` ([`Lighting`], with [`NormalMode`]), the fixed-function
 //! light model, and each `[[light]]` ([`Light`], placed by [`LightSource`]), with OpenGL's
-//! defaults, which `raw.rs` fills in where a scene leaves a key out.
+//! defaults, which `raw/light.rs` fills in where a scene leaves a key out.
 
 use serde::Deserialize;
 
