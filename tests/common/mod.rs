@@ -1,8 +1,10 @@
 //! What the integration tests (those that run the `blinn-phong` binary or need a process of
-//! their own) share: temporary folders. The helpers of the tests inside the crate are in
+//! their own) share: temporary folders, and (`cli.rs`) the helpers of the binary's
+//! end-to-end tests. The helpers of the tests inside the crate are in
 //! `src/tests/common/`.
 #![allow(dead_code)]
 
+pub mod cli;
 mod tempdir;
 
 pub use tempdir::*;
