@@ -28,7 +28,7 @@ pub(crate) struct RenderArgs {
     /// Output PNG.
     #[arg(short, long, default_value = "out.png")]
     output: PathBuf,
-    /// Render every scene given in one process into DIR/<scene file stem>.png (sorted by
+    /// Render every scene given in one process into `DIR/<scene file stem>.png` (sorted by
     /// path; two scenes with one stem are refused). A scene that fails is reported and
     /// the others go on; the exit status is then 1.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["output", "frames"])]

@@ -35,7 +35,7 @@ pub(crate) fn check_lights_and_state(scene: &LoadedScene, set: ShaderSet) -> Res
     }
 }
 
-/// Refuses, naming the first such object, a cut-out object ([`LoadedObject::alpha_cutoff`])
+/// Refuses, naming the first such object, a cut-out object ([`LoadedObject::alpha_cutoff`](crate::scene::load::LoadedObject::alpha_cutoff))
 /// where `by` has no alpha test.
 pub(crate) fn check_no_cutout(scene: &LoadedScene, by: &'static str) -> Result<()> {
     match scene.objects.iter().find(|o| o.alpha_cutoff.is_some()) {

@@ -7,7 +7,7 @@
 //! - [`corrected`]: per-fragment L and V, several lights, specialised variants;
 //! - [`fixed_function`]: OpenGL's fixed-function lighting in GLSL 3.30.
 //!
-//! This module is the dispatch: [`Variant`] holds one typed key per set, [`check`] is the
+//! This module is the dispatch: [`Variant`] holds one typed key per set, [`check`](fn@check) is the
 //! one validation entry point every backend calls, and [`defines`] turns typed defines into
 //! `#define` lines, after `#version 330 core`, in one place.
 
@@ -207,7 +207,7 @@ impl Variant {
     /// `skips` allows (each set's `Key::for_object`); `closed` is whether the object's
     /// surface is closed ([`crate::scene::skip::closed_objects`]: the corrected set lights
     /// an open one two-sided). Fails for a light count no program of the set is built for
-    /// ([`check`] refuses those first).
+    /// ([`check`](fn@check) refuses those first).
     pub(crate) fn for_object(
         options: &RenderOptions,
         scene: &LoadedScene,

@@ -80,7 +80,7 @@ pub(crate) enum NormalHandling {
     Normalize,
 }
 
-/// The safe face of the fixed-function entry points of one [`CompatContext`].
+/// The safe face of the fixed-function entry points of one [`CompatContext`](super::CompatContext).
 ///
 /// Every method is a thin wrapper of one or two GL calls; the context must be current
 /// (it is, on the thread that created it). Light indices at or above
@@ -252,7 +252,7 @@ impl FixedFunction {
     }
 
     /// `glEnable` or `glDisable(GL_LIGHTING)`; `GL_COLOR_MATERIAL` is disabled (a mesh with
-    /// colours enables it for its own draw, [`LegacyMesh::draw`]).
+    /// colours enables it for its own draw, [`LegacyMesh::draw`](super::mesh::LegacyMesh::draw)).
     pub(crate) fn lighting(&self, on: bool) {
         self.set(LIGHTING, on);
         self.set(COLOR_MATERIAL, false);
@@ -265,7 +265,7 @@ impl FixedFunction {
     }
 
     /// `glEnable(GL_TEXTURE_2D)` with `GL_TEXTURE_ENV_MODE = GL_MODULATE` on unit 0, or
-    /// `glDisable(GL_TEXTURE_2D)`. The texture itself is bound with [`super::Texture::bind`].
+    /// `glDisable(GL_TEXTURE_2D)`. The texture itself is bound with [`Texture::bind`](crate::gl::Texture::bind).
     pub(crate) fn texture_modulate(&self, on: bool) {
         // SAFETY: as above.
         unsafe { self.gl.active_texture(glow::TEXTURE0) };

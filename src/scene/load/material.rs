@@ -1,6 +1,6 @@
 //! A material with every value decided, as the backends receive it: the scene's
 //! `[object.material]` over the values of the mesh's MTL file over the defaults
-//! ([`Material::resolve`]), and the range check that MTL values, which skip the scene's
+//! (`Material::resolve`), and the range check that MTL values, which skip the scene's
 //! validation, get here ([`check_material`]).
 
 use std::path::PathBuf;
@@ -114,7 +114,7 @@ impl Material {
         self.resolve_over(mtl, None)
     }
 
-    /// [`Material::resolve`] with `fallback` ([`Object::fallback_material`]) between the
+    /// `Material::resolve` with `fallback` ([`Object::fallback_material`]) between the
     /// file's values and the defaults: scene, then file, then fallback, then default.
     ///
     /// [`Object::fallback_material`]: crate::scene::Object::fallback_material

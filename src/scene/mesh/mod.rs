@@ -1,4 +1,4 @@
-//! Triangle meshes: the [`Mesh`] type, OBJ/MTL loading ([`load_obj`], [`load_obj_str`]),
+//! Triangle meshes: the [`Mesh`] type, OBJ/MTL loading (`load_obj`, [`load_obj_str`]),
 //! texture loading ([`load_texture`]) and procedural [`primitives`].
 //!
 //! Conventions shared by everything here: object space is right-handed with +Y up; front

@@ -16,7 +16,7 @@
 //! GIF palette mapping and LZW) runs on worker threads, so that frames per second approach
 //! 1 / max(render, encode) rather than 1 / (render + read + encode), the plain loop's.
 //!
-//! The parts: [`encode`] makes each drawn frame ready for its sink (a PNG written, a GIF
+//! The parts: [`encode`](mod@encode) makes each drawn frame ready for its sink (a PNG written, a GIF
 //! frame of the changed rectangle, APNG rows), [`writers`] writes a GIF or an APNG in frame
 //! order as the encoded frames arrive; this file holds the sinks, the loops and the palette.
 

@@ -11,7 +11,7 @@
 //! says so instead of a time. Everything is written under the output folder.
 //!
 //! The parts: [`child`] runs a watched child process (memory and time caps, `wait4`'s
-//! peak memory); [`report`] turns the measured rows into the table, the growth notes,
+//! peak memory); [`report`](mod@report) turns the measured rows into the table, the growth notes,
 //! the targets, the CSV and the chart. This file holds the rows and the runs that fill
 //! them.
 

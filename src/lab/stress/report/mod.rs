@@ -5,7 +5,7 @@
 //! (`markdown`) from the measurements alone: tables built from the samples and handed to
 //! the lab's one Markdown renderer, `lab::markdown`.
 //!
-//! The parts: [`measure`] renders and checks everything ([`Measurements`]); [`tables`]
+//! The parts: [`measure`](mod@measure) renders and checks everything ([`Measurements`]); [`tables`]
 //! builds the per-case tables (hazards x backends, every combination) and [`sections`] the
 //! random-scene and far-from-origin sections; this file puts them together with the
 //! introduction and the notes.

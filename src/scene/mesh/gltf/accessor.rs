@@ -232,7 +232,7 @@ pub(super) fn read_per_vertex(
     Ok(r)
 }
 
-/// Refuses `n` items of `size` bytes from byte `offset` that do not fit in bufferViews[`view`]
+/// Refuses `n` items of `size` bytes from byte `offset` that do not fit in `bufferViews[view]`
 /// (`len` bytes); `what` names them ("sparse indices").
 fn check_span(
     name: &str,

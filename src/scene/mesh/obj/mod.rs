@@ -157,7 +157,7 @@ fn chunk_bytes(len: usize) -> usize {
     (len / (4 * rayon::current_num_threads())).clamp(1 << 20, 16 << 20)
 }
 
-/// Same as [`load_obj`], from OBJ text in memory (e.g. a model embedded with
+/// Same as `load_obj`, from OBJ text in memory (e.g. a model embedded with
 /// `include_str!`). `label` names it in errors. There is no directory to resolve material
 /// libraries against, so a `mtllib` is a missing library (a warning).
 pub(crate) fn load_obj_str(label: &str, text: &str, max_triangles: usize) -> Result<MeshFile> {

@@ -182,7 +182,7 @@ pub(crate) fn load_ply(path: &Path, bytes: &[u8], max_triangles: usize) -> Resul
     load_ply_with(path, bytes, &header, max_triangles, &Progress::hidden())
 }
 
-/// [`load_ply`] with the header already read (by [`read_header`] from the same bytes).
+/// `load_ply` with the header already read (by [`read_header`] from the same bytes).
 pub(crate) fn load_ply_with(
     path: &Path,
     bytes: &[u8],

@@ -11,7 +11,7 @@
 //! them).
 //!
 //! The parts: [`scalar`] reads and parses the file's scalar types, [`vertex`] lays out the
-//! vertex element and fills the columns from its rows, [`ascii`] walks ASCII data line by
+//! vertex element and fills the columns from its rows, [`ascii`](mod@ascii) walks ASCII data line by
 //! line; this file walks binary data and holds what both encodings share (the row steps
 //! of a face or other element, the indices of a point cloud).
 

@@ -146,7 +146,7 @@ impl ChunkParser<'_> {
     }
 
     /// Parses `chunk`, whose first line is `first_line`; `ascii` says the chunk is ASCII
-    /// (its [`Census`] found out: the text is not scanned again for it).
+    /// (its [`Census`](super::lines::Census) found out: the text is not scanned again for it).
     pub(super) fn run(&mut self, chunk: &[u8], first_line: usize, ascii: bool) {
         for (n, (_, raw)) in lines(chunk).enumerate() {
             let line = first_line + n;
