@@ -41,10 +41,16 @@ const GLTF_TOKENS: &[&[u8]] = &[
     b"\"extensionsRequired\": [\"KHR_draco_mesh_compression\"], ",
     b"\"alphaMode\": \"MASK\", ",
     b"data:application/octet-stream;base64,",
+    b"\"camera\": 0, ",
+    b"\"yfov\": 1e39, ",
+    b"\"znear\": -1, ",
+    b"\"outerConeAngle\": 7, ",
+    b"\"light\": 4294967295",
+    b"\"type\": \"orthographic\", ",
 ];
 
-/// Seeds: a two-node textured, indexed model with a sparse accessor as `.gltf` text, and
-/// the same as `.glb`.
+/// Seeds: a two-node textured, indexed model with a sparse accessor, a camera and a spot
+/// light, as `.gltf` text, and the same as `.glb`.
 fn seeds() -> Vec<(Vec<u8>, &'static str)> {
     let mut w = Writer::default();
     let p = w.floats(&[0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0.], "VEC3", 3);
@@ -71,9 +77,15 @@ fn seeds() -> Vec<(Vec<u8>, &'static str)> {
         .unwrap();
     let img = w.view(&img.into_inner());
     let rest = format!(
-        "\"scene\": 0, \"scenes\": [{{\"nodes\": [0]}}], \"nodes\": [\
+        "\"scene\": 0, \"scenes\": [{{\"nodes\": [0, 2]}}], \"nodes\": [\
          {{\"children\": [1], \"mesh\": 0, \"translation\": [1, 2, 3]}}, \
-         {{\"mesh\": 1, \"rotation\": [0, 0, 0.7071068, 0.7071068], \"scale\": [1, 2, 1]}}], \
+         {{\"mesh\": 1, \"rotation\": [0, 0, 0.7071068, 0.7071068], \"scale\": [1, 2, 1]}}, \
+         {{\"camera\": 0, \"translation\": [0, 0, 5], \"extensions\": \
+         {{\"KHR_lights_punctual\": {{\"light\": 0}}}}}}], \
+         \"cameras\": [{{\"type\": \"perspective\", \"perspective\": {{\"yfov\": 0.8, \
+         \"znear\": 0.1}}}}], \"extensionsUsed\": [\"KHR_lights_punctual\"], \"extensions\": \
+         {{\"KHR_lights_punctual\": {{\"lights\": [{{\"type\": \"spot\", \"intensity\": 5, \
+         \"range\": 9, \"spot\": {{\"innerConeAngle\": 0.2, \"outerConeAngle\": 0.6}}}}]}}}}, \
          \"meshes\": [{{\"primitives\": [{{\"attributes\": {{\"POSITION\": {p}, \"NORMAL\": {n}, \
          \"TEXCOORD_0\": {t}, \"COLOR_0\": {c}}}, \"indices\": {i}, \"material\": 0}}]}}, \
          {{\"primitives\": [{{\"attributes\": {{\"POSITION\": {s}}}, \"mode\": 5}}]}}], \
@@ -96,6 +108,11 @@ fn the_seeds_load() {
         let path = dir.write(name, &bytes);
         let f = load_mesh_file(&path, 1000, MeshNormals::Auto).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(f.parts.len(), 2, "{name}");
+        assert!(f.view.broken.is_none(), "{name}: {:?}", f.view.broken);
+        assert!(
+            f.view.camera.is_some() && f.view.lights.len() == 1,
+            "{name}"
+        );
         assert!(
             f.parts[0].material.as_ref().unwrap().image.is_some(),
             "{name}"
@@ -152,6 +169,33 @@ proptest! {
         let path = dir.write(name, &bytes);
         let r = must_return_within(describe(&bytes), TEXTURE_ALLOC_LIMIT, move || {
             load_mesh_file(&path, 100_000, MeshNormals::Auto).map(|f| f.parts.len())
+        });
+        prop_assert!(r.is_ok(), "{}", r.err().unwrap_or_default());
+    }
+}
+
+proptest! {
+    #![proptest_config(fuzz_config(500))]
+
+    /// The same mutated files as a scene's object with the file's camera and lights asked
+    /// for (`--camera file --lights file`): loading returns without a panic.
+    #[test]
+    fn fuzz_gltf_cameras_and_lights(seed in 0usize..2, text in prop::collection::vec(mutation(GLTF_TOKENS), 1..12)) {
+        let (bytes, name) = &seeds()[seed];
+        let bytes = apply(bytes, &text);
+        let dir = TempDir::new("gltf-view");
+        dir.write(name, &bytes);
+        let toml = format!(
+            "[import]\ncamera = \"file\"\nlights = \"file\"\n[[object]]\nmesh = \"{name}\"\n"
+        );
+        let scene = crate::scene::Scene::from_toml_str(
+            &toml,
+            dir.path(),
+            std::path::Path::new("<fuzz>"),
+        )
+        .unwrap();
+        let r = must_return_within(describe(&bytes), TEXTURE_ALLOC_LIMIT, move || {
+            crate::scene::load::LoadedScene::load(scene).map(|l| l.scene.lights.len())
         });
         prop_assert!(r.is_ok(), "{}", r.err().unwrap_or_default());
     }
