@@ -13,14 +13,14 @@ fn names_are_unique_and_defines_ordered() {
     assert_eq!(names.len(), all.len());
     // Tutorial 128 (4 shadings x 2 reflections x point/directional x 4 terms (all,
     // all without the specular guard, ambient-diffuse, ambient) x without and with
-    // vertex colours), corrected 408 (8 x 51: untextured and textured each one- and
+    // vertex colours), corrected 464 (8 x 58: untextured and textured each one- and
     // two-sided, and cut out, x 8; 3 coloured, one-sided, two-sided and cut out; 2
-    // unlit for point clouds without normals, without and with colours; and 6 with
-    // LIGHT_FALLOFF, the general and the coloured key, one-sided, two-sided and cut
-    // out), fixed-function
+    // unlit for point clouds without normals, without and with colours; and 13 with
+    // LIGHT_FALLOFF: 1 and 8 lights x the five surfaces, and the 3 coloured),
+    // fixed-function
     // 72 (24, each with OpenGL's default state and with every feature on; and the 24
     // textured cut out).
-    assert_eq!(all.len(), 608);
+    assert_eq!(all.len(), 664);
     for v in &all {
         let header = defines::header(&v.defines());
         assert!(

@@ -182,6 +182,7 @@ fn specialisation_experiments(out: &mut Vec<Experiment>, big: (u32, u32)) -> Res
         s.specialise_specular = false;
         s.specialise_light_count = false;
         s.specialise_directional = false;
+        s.specialise_falloff = false;
     };
     push(
         out,
@@ -225,6 +226,13 @@ fn specialisation_experiments(out: &mut Vec<Experiment>, big: (u32, u32)) -> Res
             format!("bunny, directional light, {shading}, {size_label}"),
             LoadedScene::load(directional(bunny(shading, big)))?,
             with(|s| s.specialise_directional = false),
+        );
+        push(
+            out,
+            "no cone or attenuation: no LIGHT_FALLOFF",
+            format!("bunny, {shading}, {size_label}"),
+            LoadedScene::load(bunny(shading, big))?,
+            with(|s| s.specialise_falloff = false),
         );
     }
     Ok(())

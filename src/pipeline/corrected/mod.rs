@@ -57,10 +57,8 @@ pub(crate) struct Key {
     /// texture alpha is below `u_alphaCutoff` are discarded. Only with USE_TEXTURE and
     /// TWO_SIDED (its back shows through its holes).
     pub cutout: bool,
-    /// LIGHT_FALLOFF: the lights' spot cones and distance attenuation (C9). Only the
-    /// general variant and its coloured twin, one- and two-sided and cut out, have a
-    /// falloff twin: scenes with spot or attenuated lights are rare, and the general
-    /// variant draws every object of them.
+    /// LIGHT_FALLOFF: the lights' spot cones and distance attenuation (C9), where a light
+    /// of the scene has either; the other specialisations stay as they are.
     pub falloff: bool,
 }
 
@@ -81,7 +79,7 @@ impl Key {
         let shading = Shading::for_mesh(options, &object.mesh);
         let cutout = object.alpha_cutoff.is_some();
         let two_sided = cutout || !closed;
-        let falloff = lights.iter().any(Light::has_falloff);
+        let falloff = lights.iter().any(Light::has_falloff) || !skips.specialise_falloff;
         if object.mesh.unlit_points() {
             // Points are not cut out: a point has one texel; unlit, nor two-sided.
             return Ok(Key::unlit(
@@ -90,10 +88,8 @@ impl Key {
                 object.mesh.colors.is_some(),
             ));
         }
-        let colored = object.mesh.colors.is_some();
-        if colored || falloff {
+        if object.mesh.colors.is_some() {
             return Ok(Key {
-                colored,
                 falloff,
                 ..Key::colored(shading, options.reflection, two_sided, cutout)
             });
@@ -113,7 +109,7 @@ impl Key {
             unlit: false,
             two_sided,
             cutout,
-            falloff: false,
+            falloff,
         })
     }
 
@@ -203,8 +199,9 @@ impl Key {
     /// textured, each one- and two-sided, and textured cut out (two-sided) x point and
     /// directional x with and without specular; then the general key with vertex colours,
     /// one-sided, two-sided and cut out; then the unlit general key, without and with
-    /// vertex colours; then the general key and the coloured one, one-sided, two-sided and
-    /// cut out, with LIGHT_FALLOFF.
+    /// vertex colours; then with LIGHT_FALLOFF: 1 and [`MAX_LIGHTS`] lights x the five
+    /// surfaces above, with specular, and the coloured key, one-sided, two-sided and cut out
+    /// (the other specialisations combine with it as they do without it).
     pub(crate) fn all(shading: Shading, reflection: ReflectionModel) -> impl Iterator<Item = Key> {
         // (textured, two-sided, cut out)
         const SURFACES: [(bool, bool, bool); 5] = [
@@ -243,13 +240,33 @@ impl Key {
                 }),
             )
             .chain([false, true].map(move |colored| Key::unlit(shading, reflection, colored)))
-            .chain([false, true].into_iter().flat_map(move |colored| {
+            .chain(
+                [LightCount::ONE, LightCount::MAX]
+                    .into_iter()
+                    .flat_map(move |lights| {
+                        SURFACES
+                            .into_iter()
+                            .map(move |(textured, two_sided, cutout)| Key {
+                                shading,
+                                reflection,
+                                lights,
+                                textured,
+                                directional: false,
+                                specular: true,
+                                colored: false,
+                                unlit: false,
+                                two_sided,
+                                cutout,
+                                falloff: true,
+                            })
+                    }),
+            )
+            .chain(
                 [(false, false), (true, false), (true, true)].map(move |(two_sided, cutout)| Key {
-                    colored,
                     falloff: true,
                     ..Key::colored(shading, reflection, two_sided, cutout)
-                })
-            }))
+                }),
+            )
     }
 
     /// Every uniform with whether this key's program uses it: the texture only with

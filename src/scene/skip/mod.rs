@@ -66,6 +66,9 @@ pub(crate) struct Skips {
     /// Scenes whose lights are all directional get `LIGHTS_DIRECTIONAL`: the light vector
     /// does not depend on the position.
     pub specialise_directional: bool,
+    /// Only scenes with a light that has a spot cone or attenuation get `LIGHT_FALLOFF`
+    /// (else every corrected-set program computes the falloff, a factor of 1).
+    pub specialise_falloff: bool,
     /// Cull back faces of closed meshes.
     pub cull_back_faces: bool,
     /// Skip objects whose bounding sphere is outside the view frustum.
@@ -94,6 +97,7 @@ impl Skips {
         specialise_specular: true,
         specialise_light_count: true,
         specialise_directional: true,
+        specialise_falloff: true,
         cull_back_faces: true,
         frustum_cull: true,
         front_to_back: true,
@@ -108,6 +112,7 @@ impl Skips {
         specialise_specular: false,
         specialise_light_count: false,
         specialise_directional: false,
+        specialise_falloff: false,
         cull_back_faces: false,
         frustum_cull: false,
         front_to_back: false,

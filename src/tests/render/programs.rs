@@ -190,15 +190,15 @@ fn test_every_shader_variant_compiles_and_links() {
     // colours (16) and the corrected set's light counts {1, 8} x untextured and textured,
     // each one- and two-sided, and cut out x point/directional x with/without specular (40)
     // and its coloured (general) variant, one-sided, two-sided and cut out, and its unlit
-    // twins for point clouds without normals, without and with colours, and the general and
-    // coloured variants with LIGHT_FALLOFF, one-sided, two-sided and cut out (51):
-    // 128 + 408; then the fixed-function
+    // twins for point clouds without normals, without and with colours, and with
+    // LIGHT_FALLOFF the 1 and 8 lights x five surfaces and the 3 coloured (58):
+    // 128 + 464; then the fixed-function
     // set's 3 shading models x {1, 8} lights x untextured/textured x without/with vertex
     // colours, each with OpenGL's default state and with every feature on (48), and the 24
     // textured ones cut out: 72.
     let names: HashSet<String> = all.iter().map(Variant::name).collect();
     assert_eq!(names.len(), all.len(), "variant names are not unique");
-    assert_eq!(all.len(), 536 + 72, "{names:?}");
+    assert_eq!(all.len(), 592 + 72, "{names:?}");
     for set in [ShaderSet::Tutorial, ShaderSet::Corrected] {
         for (shading, method) in [
             (ShadingModel::Flat, FlatMethod::Duplicate),
@@ -216,7 +216,7 @@ fn test_every_shader_variant_compiles_and_links() {
                             && (shading != ShadingModel::Flat || v.flat_method() == Some(method))
                     })
                     .count();
-                let want = if set == ShaderSet::Tutorial { 16 } else { 51 };
+                let want = if set == ShaderSet::Tutorial { 16 } else { 58 };
                 assert_eq!(n, want, "{set:?} {shading:?} {method:?} {reflection:?}");
             }
         }
