@@ -328,6 +328,15 @@ fn lights_past_eight_and_ranges_are_warned_and_missing_ones_refused() {
         );
         assert!(!e.contains('\n'), "{e}");
     }
+    // A scene of primitives has no file to take them from.
+    let primitives = Scene::from_toml_str(
+        "[import]\ncamera = \"file\"\n[[object]]\nprimitive = \"cube\"\n",
+        dir.path(),
+        std::path::Path::new("<cube>"),
+    )
+    .unwrap();
+    let e = load_err(primitives);
+    assert!(e.contains("the scene draws no mesh file"), "{e}");
     // An OBJ has neither.
     dir.write("t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     let e = load_err(scene(&dir, "t.obj", "camera = \"file\"", ""));

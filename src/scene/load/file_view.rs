@@ -83,7 +83,7 @@ pub(crate) fn apply(
         else {
             return Err(Error::invalid(
                 CAMERA_KEY,
-                format!("{} has no camera its default scene places", files(placed)),
+                lacking(placed, "no camera its default scene places", "a camera"),
             ));
         };
         scene.camera = camera(scene, p, c, objects)?;
@@ -104,7 +104,7 @@ pub(crate) fn apply(
         if lights.is_empty() {
             return Err(Error::invalid(
                 LIGHTS_KEY,
-                format!("{} has no lights (KHR_lights_punctual)", files(placed)),
+                lacking(placed, "no lights (KHR_lights_punctual)", "lights"),
             ));
         }
         for (path, _) in lights.iter().skip(MAX_LIGHTS) {
@@ -123,12 +123,12 @@ pub(crate) fn apply(
     Ok(from)
 }
 
-/// The files in a message: the one, or "none of the N files".
-fn files(placed: &[Placed]) -> String {
+/// That the files lack something: `FILE has {none}`, or none of the files has `{any}`.
+fn lacking(placed: &[Placed], none: &str, any: &str) -> String {
     match placed {
-        [] => "the scene has no mesh file and so".to_owned(),
-        [p] => p.path.display().to_string(),
-        _ => format!("none of the {} mesh files: each", placed.len()),
+        [] => format!("the scene draws no mesh file, so no file gives {any}"),
+        [p] => format!("{} has {none}", p.path.display()),
+        _ => format!("none of the scene's {} mesh files has {any}", placed.len()),
     }
 }
 
