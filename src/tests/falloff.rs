@@ -204,3 +204,18 @@ fn lights_without_falloff_take_variants_without_it_and_the_falloff_code_changes_
         );
     }
 }
+
+#[test]
+fn the_analytic_backend_lights_the_spot_as_gl_does() {
+    // The exact plane, ray cast: the same falloff through the CPU twin in f64.
+    let loaded = common::load(&scene("phong", "duplicate", 1, 0.0));
+    let gl = common::renderer().render(&loaded).expect("GL render");
+    let exact = crate::backend::analytic::render(&loaded).expect("analytic render");
+    let max = common::max_abs_diff(&gl, &exact);
+    let over1 = common::count_over(&gl, &exact, 1);
+    println!("falloff: GL against analytic: max {max} LSB, {over1} px over 1 LSB");
+    assert!(
+        max <= 2 && over1 * 1000 <= (SIZE * SIZE) as usize,
+        "GL against analytic: max {max} LSB, {over1} px over 1 LSB"
+    );
+}
