@@ -108,6 +108,10 @@ pub enum WarningKind {
     /// OBJ vertex colours written from 0 to 255 (some above 1, none above 255): read as
     /// 0-255, divided by 255.
     VertexColors255,
+    /// Vertex normals that light triangles of a closed mesh from inside (each of a
+    /// triangle's three normals against its outward winding) over more than 1% of its
+    /// area: recomputed from the winding; kept with `[import] normals = "file"`.
+    VertexNormalsAgainstFaces,
     /// A glTF light's `range` (`--lights file`): not drawn, the light falls off with the
     /// inverse square of the distance past it too.
     LightRangeIgnored,
@@ -205,6 +209,10 @@ impl WarningKind {
             }
             WarningKind::VertexColors255 => {
                 "vertex colours above 1 (written 0-255); read as 0-255, divided by 255"
+            }
+            WarningKind::VertexNormalsAgainstFaces => {
+                "vertex normals light triangles of the closed mesh from inside; recomputed \
+                 from the winding (kept as given with [import] normals = \"file\")"
             }
             WarningKind::LightRangeIgnored => {
                 "glTF light range not drawn; the light falls off as 1/d^2 past it too"

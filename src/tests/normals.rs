@@ -463,3 +463,81 @@ fn auto_is_the_default_and_file_is_named() {
     assert_eq!(parse("[import]\nnormals = \"auto\"\n"), MeshNormals::Auto);
     assert_eq!(parse("[import]\nnormals = \"file\"\n"), MeshNormals::File);
 }
+
+/// A tetrahedron of 4 shared vertices, wound outward, as CGAL's `colored_tetra.ply` is:
+/// its vertex normals point out of the three faces at the origin's corner and away from
+/// the slanted face `x + y + z = 1` at each of its corners.
+fn tetra() -> (Vec<Vec3>, Vec<Vec3>, Vec<u32>) {
+    let p = vec![Vec3::ZERO, Vec3::Z, Vec3::Y, Vec3::X];
+    let n = vec![
+        Vec3::new(-0.5, -0.5, -0.5),
+        Vec3::new(-0.5, -0.5, 0.0),
+        Vec3::new(-0.5, 0.0, -0.5),
+        Vec3::new(0.0, -0.5, -0.5),
+    ];
+    (p, n, vec![0, 1, 2, 0, 3, 1, 1, 3, 2, 0, 2, 3])
+}
+
+#[test]
+fn normals_that_light_a_closed_meshs_face_from_inside_are_recomputed_from_the_winding() {
+    let dir = TempDir::new("normals-against");
+    let (p, n, idx) = tetra();
+    assert!(
+        outward_windings(&p, &idx)
+            .iter()
+            .zip(idx.chunks(3))
+            .all(|(&d, t)| d >= 0.0 && t.len() == 3),
+        "fixture wound outward"
+    );
+    let path = dir.write("t.ply", ply(&p, Some(&n), &idx));
+    let file = load(&path, MeshNormals::Auto);
+    // The slanted face: sqrt(3)/2 of the area 3/2 + sqrt(3)/2.
+    let slanted = 3f64.sqrt() / 2.0;
+    let share = 100.0 * slanted / (1.5 + slanted);
+    let (count, what) = detail(&file, WarningKind::VertexNormalsAgainstFaces);
+    assert_eq!(count, 1);
+    assert_eq!(what, format!("{share:.1}% of the surface"), "{what}");
+    // Recomputed: each vertex's normal is the sum of its faces' windings, against none of
+    // them (a tetrahedron's is at right angles to some), so no face is lit from inside.
+    let m = &file.parts[0].mesh;
+    for t in m.indices.chunks(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| m.positions[t[k] as usize]);
+        let w = (b - a).cross(c - a);
+        for &i in t {
+            let d = m.normals[i as usize].dot(w);
+            assert!(d >= -1e-6, "corner {i} still against its face: {d}");
+        }
+    }
+    // `file` keeps them.
+    let kept = load(&path, MeshNormals::File);
+    assert!(kinds(&kept).is_empty(), "{}", kept.warnings);
+    assert_eq!(kept.parts[0].mesh.normals, n);
+}
+
+#[test]
+fn smooth_and_creased_normals_of_closed_meshes_are_not_recomputed() {
+    let dir = TempDir::new("normals-not-against");
+    // A cube of 8 shared vertices with averaged (corner) normals, 55 degrees off each
+    // face, and the 24-vertex cube with its faces' normals (creases): both lit right.
+    let (p24, axis, idx24) = cube24();
+    let mut corners: Vec<Vec3> = Vec::new();
+    let mut idx8 = Vec::new();
+    for &i in &idx24 {
+        let v = p24[i as usize];
+        let k = corners.iter().position(|&c| c == v).unwrap_or_else(|| {
+            corners.push(v);
+            corners.len() - 1
+        });
+        idx8.push(k as u32);
+    }
+    let averaged: Vec<Vec3> = corners.iter().map(|c| c.normalize()).collect();
+    for (name, p, n, idx) in [
+        ("corners.ply", corners.clone(), averaged, idx8),
+        ("creases.ply", p24, axis, idx24),
+    ] {
+        let path = dir.write(name, ply(&p, Some(&n), &idx));
+        let file = load(&path, MeshNormals::Auto);
+        assert!(kinds(&file).is_empty(), "{name}: {}", file.warnings);
+        assert_eq!(file.parts[0].mesh.normals, n, "{name}");
+    }
+}

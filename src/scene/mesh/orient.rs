@@ -15,6 +15,13 @@
 //! - A vertex normal that points against its outward direction (a negative dot product) is
 //!   flipped, not recomputed: the file's smoothing (creases, custom normals) is kept and
 //!   only the side is changed; a normal that points out is left alone.
+//! - Where, after that, the triangles whose three corners all carry normals against the
+//!   triangle's own (outward) winding make up more than [`AGAINST_SHARE`] of the closed
+//!   mesh's area, the normals are recomputed from the winding (smooth): such a triangle
+//!   is lit from inside whatever side it is seen from, and no smoothing of a closed
+//!   surface gives one (a vertex normal averaged from its faces stays within 90 degrees of
+//!   each; a crease's normals are its faces'). A tetrahedron whose vertex normals point
+//!   away from its slanted face drew that face black.
 //! - An open mesh has no outside: its winding and normals are kept as the file has them.
 //!
 //! The volume is one sign for the whole mesh: a hollow solid (an inner shell wound towards
@@ -34,6 +41,10 @@ use rayon::prelude::*;
 use super::Mesh;
 use crate::scene::skip::is_closed;
 use crate::scene::warnings::{LoadWarning, WarningKind, Warnings};
+
+/// The share of a closed mesh's area above which triangles lit from inside (all three
+/// normals against their own winding) make the normals be recomputed from the winding.
+pub(crate) const AGAINST_SHARE: f64 = 0.01;
 
 /// Reverses every triangle's winding (its second and third corners swapped).
 fn reverse_winding(indices: &mut [u32]) {
@@ -58,6 +69,9 @@ pub(crate) struct Correction {
     /// The vertex normals judged (the nonzero ones) in a mesh that is closed or has
     /// nothing to correct (an open mesh judges none): the share's denominator.
     pub judged: usize,
+    /// The share of the area lit from inside (every corner's normal against its triangle)
+    /// when above [`AGAINST_SHARE`], so that the normals were recomputed from the winding.
+    pub recomputed: Option<f64>,
 }
 
 /// Six times the enclosed volume (f64, the corners relative to the first vertex: the same
@@ -140,7 +154,8 @@ pub(crate) fn correct(mesh: &mut Mesh) -> Correction {
         }
     }
     drop(sums);
-    if inward.is_empty() && out > 0.0 {
+    // Nothing to flip or reverse: only a surface lit from inside is left to correct.
+    if inward.is_empty() && out > 0.0 && (own || lit_from_inside(mesh) <= AGAINST_SHARE) {
         return Correction {
             judged,
             ..Correction::default()
@@ -164,7 +179,33 @@ pub(crate) fn correct(mesh: &mut Mesh) -> Correction {
         let v = &mut mesh.normals[i as usize];
         *v = -*v;
     }
+    let share = lit_from_inside(mesh);
+    if share > AGAINST_SHARE && !own {
+        mesh.compute_smooth_normals();
+        done.recomputed = Some(share);
+        // The recomputed normals replace the flips.
+        done.flipped = 0;
+    }
     done
+}
+
+/// The share of `mesh`'s area in triangles whose three corners all carry a normal against
+/// the triangle's winding (a negative dot product): lit from inside.
+fn lit_from_inside(mesh: &Mesh) -> f64 {
+    let (p, normals) = (&mesh.positions, &mesh.normals);
+    let (mut against, mut total) = (0.0f64, 0.0f64);
+    for [a, b, c] in mesh.triangles() {
+        let w = (p[b] - p[a]).cross(p[c] - p[a]);
+        let area = f64::from(w.length());
+        if !area.is_finite() {
+            continue;
+        }
+        total += area;
+        if [a, b, c].iter().all(|&i| normals[i].dot(w) < 0.0) {
+            against += area;
+        }
+    }
+    if total > 0.0 { against / total } else { 0.0 }
 }
 
 /// Warns once per kind for a file (`path`) whose parts [`correct`] did `done`: the
@@ -198,6 +239,21 @@ pub(crate) fn warn(path: &Path, done: &[Correction], warnings: &mut Warnings) {
             count: triangles,
             first_line: None,
             detail: format!("{whose}{own}"),
+        });
+    }
+    let recomputed: Vec<f64> = done.iter().filter_map(|c| c.recomputed).collect();
+    if let Some(worst) = recomputed.iter().copied().reduce(f64::max) {
+        let parts = if done.len() > 1 {
+            format!(" in {} of {} parts", recomputed.len(), done.len())
+        } else {
+            String::new()
+        };
+        warnings.0.push(LoadWarning {
+            file: path.to_path_buf(),
+            kind: WarningKind::VertexNormalsAgainstFaces,
+            count: recomputed.len(),
+            first_line: None,
+            detail: format!("{:.1}% of the surface{parts}", 100.0 * worst),
         });
     }
     let flipped: usize = done.iter().filter(|c| !c.own).map(|c| c.flipped).sum();
