@@ -239,14 +239,15 @@ fn stl_and_ply_render_with_mesh_and_normals() {
 
 #[test]
 fn inward_normals_are_warned_once_with_their_share() {
-    // A closed tetrahedron wound outward, its four vertex normals pointing at its centre.
+    // A closed tetrahedron wound outward, its four vertex normals pointing at its centroid
+    // (1/4, 1/4, 1/4): flipped, they point away from it, and light every face from outside.
     let d = TempDir::new("inward-normals");
     d.write(
         "t.ply",
         "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
          property float z\nproperty float nx\nproperty float ny\nproperty float nz\n\
          element face 4\nproperty list uchar int vertex_indices\nend_header\n\
-         0 0 0 1 1 1\n1 0 0 -1 1 1\n0 1 0 1 -1 1\n0 0 1 1 1 -1\n\
+         0 0 0 1 1 1\n1 0 0 -3 1 1\n0 1 0 1 -3 1\n0 0 1 1 1 -3\n\
          3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
     );
     for (normals, expect) in [
