@@ -110,8 +110,9 @@
 //! have fixed answers to the other questions: no global ambient term, a local viewer (V
 //! from the camera position, in world space), one-sided lighting (the corrected set lights
 //! open surfaces on the side the camera sees), normals always normalized; the tutorial set
-//! has no attenuation, no cone, no emission; the corrected set adds the specular term after texturing (as
-//! `GL_SEPARATE_SPECULAR_COLOR`), the tutorial set textures it (as `GL_SINGLE_COLOR`). So
+//! has no attenuation, no cone, no emission; the corrected set adds the specular term
+//! after texturing (as `GL_SEPARATE_SPECULAR_COLOR`), the tutorial set textures it (as
+//! `GL_SINGLE_COLOR`). So
 //! the light-model keys whose OpenGL default differs from those answers (`global_ambient`,
 //! `local_viewer`, `separate_specular`, `normals`) are optional: left out, each shader set
 //! keeps its own behaviour (OpenGL's default for `fixed-function`); given, a set that cannot
