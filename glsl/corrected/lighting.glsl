@@ -19,9 +19,13 @@
 //  C7  UNLIT: a point cloud without normals is not lit; its colour is the diffuse
 //      reflectance (the vertex colour, or the material's), which the texture modulates.
 //  C8  TWO_SIDED: an open surface (a mesh that is not closed; every cut-out, whose
-//      variant has it with ALPHA_TEST) is lit on the side the camera sees: the normal is turned toward the
-//      viewer where it points away. A closed mesh shows only its outside and keeps its
-//      normal as given (near a silhouette a smooth normal may point slightly away).
+//      variant has it with ALPHA_TEST) is lit on the side the camera sees: the normal is
+//      turned to the side of its triangle the eye is on (the fragment stage knows the
+//      triangle's plane, faceNormal; the vertex stage only the normal, which it turns
+//      toward the viewer where it points away). So near the silhouette of an open smooth
+//      surface, where the interpolated normal turns slightly away from the eye on a
+//      triangle that faces it, the normal is kept. A closed mesh shows only its outside and
+//      keeps its normal as given.
 //  C9  LIGHT_FALLOFF: the fixed-function pipeline's falloff of a light, on all three of
 //      its terms: the spot cone (max(-L . s, 0)^exponent inside the cutoff, 0 outside, for
 //      a cutoff other than 180 degrees) times the distance attenuation 1 / (k_c + k_l d +
@@ -160,9 +164,11 @@ float falloff(int i, vec3 worldPosition, vec3 L)
 #endif
 
 // the lighting of one point, split into the part the texture modulates (ambient +
-// diffuse) and the part added on top (specular); `color` is the vertex colour (C6)
-void lightingAt(vec3 worldPosition, vec3 normal, vec3 color, out vec3 ambientDiffuse,
-                out vec3 specular)
+// diffuse) and the part added on top (specular); `faceNormal` is the normal of the
+// triangle's plane, either way round, or zero where the stage does not know it (C8);
+// `color` is the vertex colour (C6)
+void lightingAt(vec3 worldPosition, vec3 normal, vec3 faceNormal, vec3 color,
+                out vec3 ambientDiffuse, out vec3 specular)
 {
 #if defined(UNLIT)
     // C7: no normal to light with
@@ -173,8 +179,11 @@ void lightingAt(vec3 worldPosition, vec3 normal, vec3 color, out vec3 ambientDif
     vec3 V = safeNormalize(u_cameraPosition - worldPosition);
 #if defined(TWO_SIDED)
     // C8: an open surface (a bed, a cloth, a leaf) is seen from both sides: lit on the
-    // side the camera sees
-    if (dot(N, V) < 0.0)
+    // side of its triangle the camera sees (G, turned toward the eye)
+    vec3 G = faceNormal == vec3(0.0) ? N : faceNormal;
+    if (dot(G, V) < 0.0)
+        G = -G;
+    if (dot(N, G) < 0.0)
         N = -N;
 #endif
     ambientDiffuse = vec3(0.0);

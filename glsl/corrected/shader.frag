@@ -33,6 +33,15 @@ out vec4 resultingColor;
 
 void main(void)
 {
+#if defined(SHADING_PHONG)
+#if defined(TWO_SIDED)
+    // C8: the triangle's plane, from the world position's screen derivatives (before any
+    // discard, where derivatives are defined)
+    vec3 faceNormal = cross(dFdx(v_worldPosition), dFdy(v_worldPosition));
+#else
+    vec3 faceNormal = vec3(0.0);
+#endif
+#endif
 #if defined(USE_TEXTURE)
     vec4 texel = texture(u_diffuseTexture, v_texcoord);
 #else
@@ -51,7 +60,7 @@ void main(void)
 #else
     vec3 color = vec3(1.0);
 #endif
-    lightingAt(v_worldPosition, v_normal, color, ambientDiffuse, specular);
+    lightingAt(v_worldPosition, v_normal, faceNormal, color, ambientDiffuse, specular);
 #else
     vec3 ambientDiffuse = v_ambientDiffuse;
     vec3 specular = v_specular;

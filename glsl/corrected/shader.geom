@@ -33,7 +33,7 @@ void main(void)
 #endif
     vec3 ambientDiffuse;
     vec3 specular;
-    lightingAt(g_worldPosition[2], faceNormal, color, ambientDiffuse, specular);
+    lightingAt(g_worldPosition[2], faceNormal, faceNormal, color, ambientDiffuse, specular);
     for (int i = 0; i < 3; ++i)
     {
         gl_Position = gl_in[i].gl_Position;

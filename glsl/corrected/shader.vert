@@ -61,7 +61,7 @@ void main(void)
     g_worldPosition = worldPosition.xyz;
     g_objectPosition = i_position;
 #else
-    lightingAt(worldPosition.xyz, normal, color, v_ambientDiffuse, v_specular);
+    lightingAt(worldPosition.xyz, normal, vec3(0.0), color, v_ambientDiffuse, v_specular);
 #endif
 
 #if defined(USE_VERTEX_COLOR) && defined(FLAT_GEOMETRY)

@@ -189,11 +189,13 @@ fn lights_without_falloff_take_variants_without_it_and_the_falloff_code_changes_
         let input = crate::pipeline::corrected::cpu::FragmentInput::Phong {
             world_position: at,
             normal: DVec3::Z,
+            face_normal: DVec3::ZERO,
             color: DVec3::ONE,
         };
         let again = crate::pipeline::corrected::cpu::FragmentInput::Phong {
             world_position: at,
             normal: DVec3::Z,
+            face_normal: DVec3::ZERO,
             color: DVec3::ONE,
         };
         let uv = glam::DVec2::ZERO;

@@ -241,3 +241,80 @@ fn the_fixed_function_set_keeps_one_side_for_open_meshes() {
     let gl = common::renderer().render(&loaded).unwrap();
     all_pixels("fixed-function-plane-back", &gl, AMBIENT);
 }
+
+/// The whole unit UV sphere (48 x 24) as an OBJ of `v` and `f` lines: the bowl's closed
+/// twin (the renderer computes the same smooth normals from the winding, but at the rim).
+fn sphere_obj() -> String {
+    let sphere = crate::scene::mesh::sphere(48, 24).unwrap();
+    let mut text = String::new();
+    for p in &sphere.positions {
+        text += &format!("v {} {} {}\n", p.x, p.y, p.z);
+    }
+    for t in sphere.indices.chunks_exact(3) {
+        text += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    text
+}
+
+#[test]
+fn an_open_surface_keeps_its_normal_at_a_silhouette_where_it_faces_the_eye() {
+    // The bowl seen from outside and obliquely, so that the sphere's silhouette runs over
+    // it: near the silhouette a smooth normal turns slightly away from the eye on triangles
+    // that face it. Lit on the side of the triangle the eye sees (C8), the open bowl is drawn
+    // as its closed twin is, where the twin's surface is the bowl's (away from the rim, whose
+    // normals differ); turning the normal by its own dot product with V flipped those pixels.
+    let dir = TempDir::new("bowl-silhouette");
+    let bowl = dir.write("bowl.obj", bowl_obj());
+    let sphere = dir.write("sphere.obj", sphere_obj());
+    let scene = |mesh: &std::path::Path| {
+        format!(
+            "[output]\nwidth = {SIZE}\nheight = {SIZE}\nbackground = [0.0, 1.0, 0.0]\n\
+             [camera]\neye = [0.0, -2.4, -2.4]\nfovy_deg = 45.0\n\
+             [render]\nshaders = \"corrected\"\nshading = \"phong\"\n\
+             [[light]]\ntype = \"directional\"\ndirection = [0.3, 1.0, 1.0]\n\
+             ambient = [0.2, 0.2, 0.2]\ndiffuse = [0.6, 0.6, 0.6]\nspecular = [0.0, 0.0, 0.0]\n\
+             [[object]]\nmesh = {mesh:?}\n{WHITE}"
+        )
+    };
+    let open = common::load(&scene(&bowl));
+    let closed = common::load(&scene(&sphere));
+    assert_eq!(closed_per_object(&open), [false]);
+    assert_eq!(closed_per_object(&closed), [true]);
+    let camera = Camera::of(&open.scene);
+    let (gl_open, ref_open) = gl_and_reference("bowl-outside", &open);
+    let gl_closed = common::renderer().render(&closed).unwrap();
+    let ref_closed = crate::backend::reference::render(&closed).unwrap();
+    for (what, a, b) in [
+        ("GL", &gl_open, &gl_closed),
+        ("reference", &ref_open, &ref_closed),
+    ] {
+        let (mut compared, mut differ, mut silhouette) = (0, 0, 0);
+        for (x, y, p) in a.enumerate_pixels() {
+            let d = camera.ray(x, y);
+            let Some(hit) = common::ray_sphere(camera.eye, d, DVec3::ZERO, 1.0) else {
+                continue;
+            };
+            if hit.z > -0.2 {
+                continue;
+            }
+            compared += 1;
+            // Within 0.15 of the silhouette: the surface's normal nearly at right angles.
+            if hit.dot(-d).abs() < 0.15 {
+                silhouette += 1;
+            }
+            let q = b.get_pixel(x, y);
+            if common::channel_diff([p[0], p[1], p[2]], [q[0], q[1], q[2]]) > 1 {
+                differ += 1;
+            }
+        }
+        assert!(
+            compared > 3000 && silhouette > 50,
+            "{what}: {compared}, {silhouette}"
+        );
+        assert_eq!(
+            differ, 0,
+            "{what}: {differ} of {compared} pixels of the open bowl differ from the closed \
+             sphere"
+        );
+    }
+}

@@ -187,6 +187,7 @@ pub(crate) fn render_linear_with(scene: &LoadedScene, skips: &Skips) -> Result<L
                 if program.has_geometry_shader() {
                     tri = program.geometry(&tri);
                 }
+                program.derivatives(&mut tri);
                 // The provoking vertex is the last (GL_LAST_VERTEX_CONVENTION, the
                 // default): `flat` varyings come from it, for every piece after clipping.
                 let flat = tri[2].flat;

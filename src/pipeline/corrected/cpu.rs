@@ -105,6 +105,9 @@ mod slot {
     // USE_VERTEX_COLOR: `v_color` (SHADING_PHONG), `g_color` (FLAT_GEOMETRY).
     pub(crate) const V_COLOR: usize = 8;
     pub(crate) const G_COLOR: usize = 8;
+    // SHADING_PHONG with TWO_SIDED: the triangle's plane normal (`faceNormal`, from
+    // dFdx and dFdy), in the flat varyings, which Phong shading does not otherwise use.
+    pub(crate) const F_FACE_NORMAL: usize = 0;
 }
 
 /// GLSL `reflect(I, N)`: `I - 2 dot(N, I) N`.
@@ -217,17 +220,34 @@ impl Program {
         f
     }
 
-    /// GLSL: `lightingAt`; returns `(ambientDiffuse, specular)`.
-    fn lighting_at(&self, world_position: DVec3, normal: DVec3, color: DVec3) -> (DVec3, DVec3) {
+    /// GLSL: `lightingAt`; returns `(ambientDiffuse, specular)`. `face_normal` is the
+    /// triangle plane's normal either way round, or zero where the stage does not know it.
+    fn lighting_at(
+        &self,
+        world_position: DVec3,
+        normal: DVec3,
+        face_normal: DVec3,
+        color: DVec3,
+    ) -> (DVec3, DVec3) {
         if self.defines.unlit {
             // C7: no normal to light with.
             return (self.diffuse_reflectance(color), DVec3::ZERO);
         }
         let mut n = safe_normalize(normal);
         let v = safe_normalize(self.camera_position - world_position);
-        // C8: an open surface is lit on the side the camera sees.
-        if self.defines.two_sided && n.dot(v) < 0.0 {
-            n = -n;
+        // C8: an open surface is lit on the side of its triangle the camera sees.
+        if self.defines.two_sided {
+            let mut g = if face_normal == DVec3::ZERO {
+                n
+            } else {
+                face_normal
+            };
+            if g.dot(v) < 0.0 {
+                g = -g;
+            }
+            if n.dot(g) < 0.0 {
+                n = -n;
+            }
         }
         let mut ambient_diffuse = DVec3::ZERO;
         let mut specular = DVec3::ZERO;
@@ -279,12 +299,14 @@ impl Shader for Program {
                 }
             }
             ShadingModel::Gouraud => {
-                let (ambient_diffuse, specular) = self.lighting_at(world, normal, color);
+                let (ambient_diffuse, specular) =
+                    self.lighting_at(world, normal, DVec3::ZERO, color);
                 put3(&mut out.smooth, slot::V_AMBIENT_DIFFUSE, ambient_diffuse);
                 put3(&mut out.smooth, slot::V_SPECULAR, specular);
             }
             ShadingModel::Flat => {
-                let (ambient_diffuse, specular) = self.lighting_at(world, normal, color);
+                let (ambient_diffuse, specular) =
+                    self.lighting_at(world, normal, DVec3::ZERO, color);
                 put3(&mut out.flat, slot::V_AMBIENT_DIFFUSE, ambient_diffuse);
                 put3(&mut out.flat, slot::V_SPECULAR, specular);
             }
@@ -315,7 +337,7 @@ impl Shader for Program {
         } else {
             DVec3::ONE
         };
-        let (ambient_diffuse, specular) = self.lighting_at(world, face_normal, color);
+        let (ambient_diffuse, specular) = self.lighting_at(world, face_normal, face_normal, color);
         std::array::from_fn(|i| {
             let mut out = ClipVertex::at(input[i].position);
             put3(&mut out.flat, slot::V_AMBIENT_DIFFUSE, ambient_diffuse);
@@ -326,6 +348,20 @@ impl Shader for Program {
             }
             out
         })
+    }
+
+    /// GLSL: shader.frag's `faceNormal` under SHADING_PHONG and TWO_SIDED, the cross
+    /// product of the world position's screen derivatives: the triangle's plane normal
+    /// (either way round; its sign does not matter to `lightingAt`).
+    fn derivatives(&self, triangle: &mut [ClipVertex; 3]) {
+        if self.defines.shading != ShadingModel::Phong || !self.defines.two_sided {
+            return;
+        }
+        let p = |k: usize| get3(&triangle[k].smooth, slot::V_WORLD_POSITION);
+        let n = (p(1) - p(0)).cross(p(2) - p(0));
+        for v in triangle.iter_mut() {
+            put3(&mut v.flat, slot::F_FACE_NORMAL, n);
+        }
     }
 
     fn may_discard(&self) -> bool {
@@ -343,6 +379,7 @@ impl Shader for Program {
             ShadingModel::Phong => FragmentInput::Phong {
                 world_position: get3(smooth, slot::V_WORLD_POSITION),
                 normal: get3(smooth, slot::V_NORMAL),
+                face_normal: get3(flat, slot::F_FACE_NORMAL),
                 color: if self.defines.use_vertex_color {
                     get3(smooth, slot::V_COLOR)
                 } else {
@@ -364,12 +401,14 @@ impl Shader for Program {
 
 /// shader.frag's inputs but `v_texcoord`: by `#if defined(SHADING_PHONG)`.
 pub(crate) enum FragmentInput {
-    /// SHADING_PHONG: `v_worldPosition`, `v_normal`, `v_color`.
+    /// SHADING_PHONG: `v_worldPosition`, `v_normal`, `v_color`, and `faceNormal`.
     Phong {
         /// `v_worldPosition`.
         world_position: DVec3,
         /// `v_normal`.
         normal: DVec3,
+        /// `faceNormal`: the triangle's plane normal under TWO_SIDED, else zero.
+        face_normal: DVec3,
         /// `v_color` with USE_VERTEX_COLOR; white (unread) without.
         color: DVec3,
     },
@@ -409,8 +448,9 @@ impl Program {
             FragmentInput::Phong {
                 world_position,
                 normal,
+                face_normal,
                 color,
-            } => self.lighting_at(world_position, normal, color),
+            } => self.lighting_at(world_position, normal, face_normal, color),
             FragmentInput::Lit {
                 ambient_diffuse,
                 specular,

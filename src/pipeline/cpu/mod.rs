@@ -87,6 +87,11 @@ pub(crate) trait Shader: Send + Sync {
     fn has_geometry_shader(&self) -> bool;
     /// The geometry shader's `main` for one triangle (it emits the same triangle).
     fn geometry(&self, input: &[ClipVertex; 3]) -> [ClipVertex; 3];
+    /// What the fragment stage takes from screen derivatives (`dFdx`, `dFdy`) of one
+    /// triangle's varyings, exact for the triangle's plane, written into its provoking
+    /// vertex's flat varyings (after the geometry stage, before clipping); nothing by
+    /// default.
+    fn derivatives(&self, _triangle: &mut [ClipVertex; 3]) {}
     /// The fragment shader's `main`: the colour written to the framebuffer.
     fn fragment(&self, smooth: &Varyings, flat: &FlatVaryings) -> DVec3;
     /// Whether the program can `discard` (the ALPHA_TEST variants); only then does the
@@ -286,6 +291,9 @@ impl ExactShader {
         let input = corrected::cpu::FragmentInput::Phong {
             world_position,
             normal,
+            // The exact surface's normal is its tangent plane's: on an open primitive (the
+            // plane) the side seen is the normal's or its opposite.
+            face_normal: normal,
             // The key has no USE_VERTEX_COLOR: the analytic backend's primitives have no
             // vertex colours.
             color: DVec3::ONE,
@@ -339,6 +347,7 @@ mod tests {
             let input = corrected::cpu::FragmentInput::Phong {
                 world_position: p,
                 normal: n,
+                face_normal: DVec3::ZERO,
                 color: DVec3::ONE,
             };
             let a = exact.shade(p, n, DVec2::ZERO);
