@@ -58,15 +58,6 @@ impl LightUniforms {
     }
 }
 
-impl LightUniforms {
-    /// Whether the light falls off ([`Light::has_falloff`]): it has a cone, or it is
-    /// positional and attenuated.
-    pub(crate) fn has_falloff(&self) -> bool {
-        self.spot_cutoff_deg != 180.0
-            || (self.position.w != 0.0 && self.attenuation != DVec3::new(1.0, 0.0, 0.0))
-    }
-}
-
 /// The per-frame uniforms: camera and lights.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct FrameUniforms {

@@ -186,12 +186,7 @@ fn the_hole_shows_what_is_behind_on_gl_reference_and_legacy() {
             check_picture(&format!("{name}-gl"), &gl, behind);
             check_picture(&format!("{name}-reference"), &reference, behind);
             // src/tests/reference.rs's bounds: no pixel over 2 LSB, 0.01% over 1.
-            let (max, over1) = difference(&gl, &reference);
-            println!("{name}: GL against reference: max {max} LSB, {over1} px over 1 LSB");
-            assert!(
-                max <= 2 && over1 * 10_000 <= (SIZE * SIZE) as usize,
-                "{name}: GL against reference: max {max} LSB, {over1} px over 1 LSB"
-            );
+            common::assert_reference_bounds(&name, &gl, &reference);
             if set == "fixed-function" {
                 let old = legacy.render(&loaded).expect("legacy render");
                 check_picture(&format!("{name}-legacy"), &old, behind);

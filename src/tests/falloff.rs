@@ -9,7 +9,6 @@
 //! `d = H / cos t`: it is lit `I cos t * cos(t)^e / d^2` inside the cutoff, 0 outside.
 
 use glam::DVec3;
-use image::RgbaImage;
 
 use crate::pipeline::Variant;
 use crate::scene::load::LoadedScene;
@@ -73,19 +72,6 @@ fn expected(p: DVec3) -> f64 {
     INTENSITY * cos_t * cos_t.powf(EXPONENT) / (d * d)
 }
 
-fn gl_and_reference(name: &str, loaded: &LoadedScene) -> (RgbaImage, RgbaImage) {
-    let gl = common::renderer().render(loaded).expect("GL render");
-    let reference = crate::backend::reference::render(loaded).expect("reference render");
-    let max = common::max_abs_diff(&gl, &reference);
-    let over1 = common::count_over(&gl, &reference, 1);
-    println!("{name}: GL against reference: max {max} LSB, {over1} px over 1 LSB");
-    assert!(
-        max <= 2 && over1 * 10_000 <= (SIZE * SIZE) as usize,
-        "{name}: GL against reference: max {max} LSB, {over1} px over 1 LSB"
-    );
-    (gl, reference)
-}
-
 #[test]
 fn a_spot_light_with_attenuation_lights_the_plane_as_the_equation_says() {
     for (shading, method) in SHADINGS {
@@ -102,7 +88,7 @@ fn a_spot_light_with_attenuation_lights_the_plane_as_the_equation_says() {
         let loaded = common::load(&scene(shading, method, segments, 0.0));
         let v = variant_of(&loaded);
         assert!(v.falloff(), "{name}: {}", v.name());
-        let (gl, _) = gl_and_reference(&name, &loaded);
+        let (gl, _) = common::gl_and_reference(&name, &loaded);
         let camera = Camera::of(&loaded.scene);
         let (mut lit, mut dark, mut wrong) = (0, 0, Vec::new());
         for (x, y, px) in gl.enumerate_pixels() {
@@ -151,7 +137,7 @@ fn emission_is_added_where_no_light_reaches_and_gl_matches_the_reference() {
     for (shading, method) in SHADINGS {
         let name = format!("emission-{shading}-{method}");
         let loaded = common::load(&scene(shading, method, 1, 0.25));
-        let (gl, _) = gl_and_reference(&name, &loaded);
+        let (gl, _) = common::gl_and_reference(&name, &loaded);
         // A corner of the plane, outside the cone: the emission alone, (0.25, 0, 0).
         let camera = Camera::of(&loaded.scene);
         let (x, y) = camera.pixel_of(DVec3::new(0.9, 0.9, 0.0));
@@ -192,16 +178,10 @@ fn lights_without_falloff_take_variants_without_it_and_the_falloff_code_changes_
             face_normal: DVec3::ZERO,
             color: DVec3::ONE,
         };
-        let again = crate::pipeline::corrected::cpu::FragmentInput::Phong {
-            world_position: at,
-            normal: DVec3::Z,
-            face_normal: DVec3::ZERO,
-            color: DVec3::ONE,
-        };
         let uv = glam::DVec2::ZERO;
         assert_eq!(
             plain.fragment_main(input, uv),
-            with.fragment_main(again, uv),
+            with.fragment_main(input, uv),
             "{at}"
         );
     }

@@ -67,21 +67,6 @@ fn variant_of(loaded: &LoadedScene, i: usize) -> Variant {
     .unwrap()
 }
 
-/// GL and the reference of `loaded`, within the bounds of src/tests/reference.rs (2 LSB,
-/// 0.01% of pixels over 1 LSB).
-fn gl_and_reference(name: &str, loaded: &LoadedScene) -> (RgbaImage, RgbaImage) {
-    let gl = common::renderer().render(loaded).expect("GL render");
-    let reference = crate::backend::reference::render(loaded).expect("reference render");
-    let max = common::max_abs_diff(&gl, &reference);
-    let over1 = common::count_over(&gl, &reference, 1);
-    println!("{name}: GL against reference: max {max} LSB, {over1} px over 1 LSB");
-    assert!(
-        max <= 2 && over1 * 10_000 <= (SIZE * SIZE) as usize,
-        "{name}: GL against reference: max {max} LSB, {over1} px over 1 LSB"
-    );
-    (gl, reference)
-}
-
 /// Panics unless every pixel of `img` is `want` within 2 LSB.
 fn all_pixels(name: &str, img: &RgbaImage, want: [u8; 3]) {
     let wrong = img
@@ -108,7 +93,7 @@ fn an_open_plane_seen_from_behind_is_lit_on_the_side_the_camera_sees() {
             let v = variant_of(&loaded, 0);
             assert!(v.two_sided(), "{name}: {}", v.name());
             assert!(v.name().contains("-2side"), "{}", v.name());
-            let (gl, reference) = gl_and_reference(&name, &loaded);
+            let (gl, reference) = common::gl_and_reference(&name, &loaded);
             all_pixels(&format!("{name}-gl"), &gl, want);
             all_pixels(&format!("{name}-reference"), &reference, want);
         }
@@ -147,7 +132,7 @@ fn an_open_bowl_seen_from_inside_is_lit_and_gl_matches_the_reference() {
         let loaded = common::load(&text);
         assert_eq!(closed_per_object(&loaded), [false], "the bowl is open");
         assert!(variant_of(&loaded, 0).two_sided(), "{name}");
-        let (gl, _) = gl_and_reference(&name, &loaded);
+        let (gl, _) = common::gl_and_reference(&name, &loaded);
         // Each pixel within the rim (0.9 of its radius) shows the inside of the sphere where
         // the ray leaves it; the normal there, turned toward the viewer, is -p: lit by
         // 0.2 + 0.6 (-p . L), L = +Z. Flat and Gouraud shading and the tessellation (48 x
@@ -281,7 +266,7 @@ fn an_open_surface_keeps_its_normal_at_a_silhouette_where_it_faces_the_eye() {
     assert_eq!(closed_per_object(&open), [false]);
     assert_eq!(closed_per_object(&closed), [true]);
     let camera = Camera::of(&open.scene);
-    let (gl_open, ref_open) = gl_and_reference("bowl-outside", &open);
+    let (gl_open, ref_open) = common::gl_and_reference("bowl-outside", &open);
     let gl_closed = common::renderer().render(&closed).unwrap();
     let ref_closed = crate::backend::reference::render(&closed).unwrap();
     for (what, a, b) in [

@@ -400,6 +400,7 @@ impl Shader for Program {
 }
 
 /// shader.frag's inputs but `v_texcoord`: by `#if defined(SHADING_PHONG)`.
+#[derive(Clone, Copy, Debug)]
 pub(crate) enum FragmentInput {
     /// SHADING_PHONG: `v_worldPosition`, `v_normal`, `v_color`, and `faceNormal`.
     Phong {

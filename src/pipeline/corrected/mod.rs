@@ -413,7 +413,8 @@ pub(crate) struct Falloff {
     pub spot_exponent: f32,
     /// `u_lightSpotCutoff[i]`: degrees, 180 for no cone.
     pub spot_cutoff: f32,
-    /// `u_lightSpotCosCutoff[i]`: the cutoff's cosine, computed in f64 and rounded.
+    /// `u_lightSpotCosCutoff[i]`: the cutoff's cosine, as the fixed-function set computes
+    /// it (Mesa's `cosf`, clamped at 0: a cutoff is at most 90 degrees or 180, none).
     pub spot_cos_cutoff: f32,
 }
 
@@ -424,7 +425,7 @@ impl Falloff {
         spot_direction: [0.0, 0.0, -1.0],
         spot_exponent: 0.0,
         spot_cutoff: 180.0,
-        spot_cos_cutoff: -1.0,
+        spot_cos_cutoff: 0.0,
     };
 
     /// The falloff uniforms of `light`.
@@ -434,7 +435,9 @@ impl Falloff {
             spot_direction: vec3_f32(light.spot_direction.normalize_or_zero()),
             spot_exponent: light.spot_exponent as f32,
             spot_cutoff: light.spot_cutoff_deg as f32,
-            spot_cos_cutoff: light.spot_cutoff_deg.to_radians().cos() as f32,
+            spot_cos_cutoff: crate::pipeline::fixed_function::mesa_cos_cutoff(
+                light.spot_cutoff_deg as f32,
+            ),
         }
     }
 }

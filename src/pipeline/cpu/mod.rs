@@ -277,7 +277,9 @@ impl ExactShader {
             two_sided: !closed,
             // The analytic backend refuses cut-out objects (`pipeline::check`).
             cutout: false,
-            falloff: frame.lights.iter().any(|l| l.has_falloff()),
+            // Every light's spot cone and attenuation: a factor of exactly 1 for a light
+            // without them (src/tests/falloff.rs).
+            falloff: true,
         };
         ExactShader {
             program: corrected::cpu::program(&key, frame, object, Precision::Exact),

@@ -63,17 +63,16 @@ pub(crate) fn apply(
     warnings: &mut Warnings,
 ) -> Result<Option<String>> {
     let mut from = None;
-    let asked = [
-        (scene.import.camera, CAMERA_KEY),
-        (scene.import.lights, LIGHTS_KEY),
-    ];
-    for (source, key) in asked {
-        if let Some((p, why)) = placed
-            .iter()
-            .find_map(|p| p.view.broken.as_ref().map(|b| (p, b)))
-            .filter(|_| source == Source::File)
-        {
-            return Err(Error::invalid(key, format!("{}: {why}", p.path.display())));
+    let broken = placed
+        .iter()
+        .find_map(|p| p.view.broken.as_ref().map(|why| (p, why)));
+    if let Some((p, why)) = broken {
+        let asked = [
+            (scene.import.camera, CAMERA_KEY),
+            (scene.import.lights, LIGHTS_KEY),
+        ];
+        if let Some((_, key)) = asked.iter().find(|(source, _)| *source == Source::File) {
+            return Err(Error::invalid(*key, format!("{}: {why}", p.path.display())));
         }
     }
     if scene.import.camera == Source::File {

@@ -88,3 +88,24 @@ pub fn pull_towards_the_eye(scene: &mut LoadedScene, index: usize) {
     mesh.indices.extend([base, base + 1, base + 2]);
     scene.objects[index].mesh = std::sync::Arc::new(mesh);
 }
+
+/// Panics unless `gl` is within the bounds of `src/tests/reference.rs` of `reference`: no
+/// pixel more than 2 LSB apart, at most 0.01% of them more than 1; prints both figures.
+pub fn assert_reference_bounds(name: &str, gl: &RgbaImage, reference: &RgbaImage) {
+    let max = super::max_abs_diff(gl, reference);
+    let over1 = super::count_over(gl, reference, 1);
+    println!("{name}: GL against reference: max {max} LSB, {over1} px over 1 LSB");
+    let pixels = (gl.width() * gl.height()) as usize;
+    assert!(
+        max <= 2 && over1 * 10_000 <= pixels,
+        "{name}: GL against reference: max {max} LSB, {over1} px over 1 LSB"
+    );
+}
+
+/// `loaded` drawn by GL and by the reference backend, held to [`assert_reference_bounds`].
+pub fn gl_and_reference(name: &str, loaded: &LoadedScene) -> (RgbaImage, RgbaImage) {
+    let gl = renderer().render(loaded).expect("GL render");
+    let reference = crate::backend::reference::render(loaded).expect("reference render");
+    assert_reference_bounds(name, &gl, &reference);
+    (gl, reference)
+}
