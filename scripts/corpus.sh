@@ -3,8 +3,9 @@
 # packages, each rendered with `blinn-phong render --mesh --verbose` (the fitted camera, the
 # binary's default up axis, which the fitted camera's `up` shows) and measured from its PNG
 # with `blinn-phong framing`, or refused with its reason; each is rendered a second time with
-# the ambient term alone (`--shaders tutorial --terms ambient`, the same view), the picture
-# `lit` is measured against. scripts/corpus/report.py then
+# a neutral material and texture in place of the file's (scripts/corpus/neutral.toml) and with that
+# material lit by the ambient term alone (`--shaders tutorial --terms ambient`, the same view):
+# the pair `lit` is measured on. scripts/corpus/report.py then
 # measures `lit` (scripts/corpus/lit.py), compares the up axis drawn with the one judged by eye
 # (scripts/corpus/judged.tsv) and writes CORPUS.md (the table) and corpus-N.png (contact
 # sheets of the rendered files, tiles numbered with their row in the table).
@@ -194,7 +195,7 @@ while IFS=$'\t' read -r pkg path judged heldout reason; do
     [[ -z $pkg || $pkg == '#'* ]] && continue
     n=$((n + 1))
     base=$(basename "${path#*!}")
-    state=rendered detail= triangles= up= up_reason= drawn= png= ambient=
+    state=rendered detail= triangles= up= up_reason= drawn= png= ambient= neutral=
     if [ -n "${missing[$pkg]:-}" ]; then
         state=unfetched
         detail=${missing[$pkg]}
@@ -217,14 +218,19 @@ while IFS=$'\t' read -r pkg path judged heldout reason; do
             # The up axis render drew with: the fitted camera's, which --verbose prints.
             drawn=$(camera_up <<<"$err")
             detail=$("$bin" framing "$png" | sed 's/^[^:]*: //') || true
-            # The same view lit by the ambient term alone (none where the tutorial set
-            # refuses the model: cut-outs, point clouds without normals).
+            # `lit` is measured on the same view drawn with one neutral material in place of
+            # the file's (scripts/corpus/neutral.toml) and on that view lit by the ambient term
+            # alone (none where the tutorial set refuses the model: cut-outs, point clouds
+            # without normals). --up: the axis drawn above, so that the views are the same.
+            neutral=${png%.png}-neutral.png
             ambient=${png%.png}-ambient.png
-            ambient_args=(render --mesh "$file" --size "$size" --shaders tutorial --terms ambient -o "$ambient")
-            if [ $up_from_info = 1 ] && [ -n "$up" ]; then
-                ambient_args+=(--up "$up")
+            view=(--mesh "$file" --size "$size")
+            case $drawn in [+-][xyz]) view+=(--up "$drawn") ;; esac
+            if ! "$bin" render "$here/neutral.toml" "${view[@]}" -o "$neutral" >/dev/null 2>&1; then
+                neutral=
             fi
-            if ! "$bin" "${ambient_args[@]}" >/dev/null 2>&1; then
+            if [ -z "$neutral" ] || ! "$bin" render "$here/neutral.toml" "${view[@]}" \
+                --shaders tutorial --terms ambient -o "$ambient" >/dev/null 2>&1; then
                 ambient=
             fi
         else
@@ -244,7 +250,7 @@ while IFS=$'\t' read -r pkg path judged heldout reason; do
             done
         fi
     fi
-    row=("$n" "$pkg" "$path" "$judged" "$heldout" "$reason" "$state" "$detail" "$triangles" "$up" "$up_reason" "${drawn:-$up}" "$png" "$ambient")
+    row=("$n" "$pkg" "$path" "$judged" "$heldout" "$reason" "$state" "$detail" "$triangles" "$up" "$up_reason" "${drawn:-$up}" "$png" "$ambient" "$neutral")
     (IFS=$'\t' && echo "${row[*]//$'\t'/ }") >>"$results"
     echo "$n $base: $state; up ${drawn:-${up:--}} (info: ${up:--}), judged $judged; ${detail:0:100}"
 done <"$here/judged.tsv"

@@ -9,9 +9,11 @@ the same pixel of the ambient picture (the same render with the ambient term alo
 `render --shaders tutorial --terms ambient`: the texture, vertex colours and material
 times the light's ambient intensity, as the corrected set's ambient term) and at least
 REACH_LSB brighter. The image is `lit` when the light reaches at least MIN_SHARE of the
-model's pixels. The ratio does not depend on the model's own colours: a dark material that
-the light reaches is lit, and a white one that only the ambient term reaches (inward
-normals, a surface seen from its unlit side) is not, however many pixels either covers.
+model's pixels. The ratio does not depend on the model's own colours where its material
+reflects the ambient and the diffuse light in one proportion (scripts/corpus.sh draws both
+pictures with scripts/corpus/neutral.toml's material for that): a dark material that the
+light reaches is lit, and a white one that only the ambient term reaches (inward normals, a
+surface seen from its unlit side) is not, however many pixels either covers.
 
 Where there is no ambient picture (the tutorial set refuses to draw cut-out textures and
 point clouds without normals) the judgement falls back to brightness alone: at least

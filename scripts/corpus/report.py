@@ -6,8 +6,9 @@
 RESULTS.tsv, tab-separated, one row a file in the table's order: n, package, path, judged,
 heldout, reason (the last four from judged.tsv), state (rendered, refused or unfetched),
 detail (the `framing` line, the error, or why the package was not fetched), triangles, the
-`up:` axis and reason `info` prints, the up axis `render` drew with, the PNG, and the PNG of
-the same view lit by the ambient term alone (empty where the tutorial set refused it).
+`up:` axis and reason `info` prints, the up axis `render` drew with, the PNG, the PNG of the
+same view drawn with scripts/corpus/neutral.toml's material and texture in place of the file's, lit by the
+ambient term alone (empty where the tutorial set refused it), and that view fully lit.
 Here the PNGs are measured for `lit` (lit.py), each file is judged upright or not, counted,
 and written out: CORPUS.md and corpus-N.png (48 tiles each, eight a row, numbered).
 """
@@ -22,7 +23,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lit  # noqa: E402
 import sheet  # noqa: E402
 
-FIELDS = "n package path judged heldout reason state detail triangles info_up info_reason drawn_up png ambient"
+FIELDS = "n package path judged heldout reason state detail triangles info_up info_reason drawn_up png ambient neutral"
 PER_SHEET = 48
 COLUMNS = 8
 REGISTRY = {"debian": "Debian {}", "pypi-sdist": "PyPI {} (sdist)", "pypi-wheel": "PyPI {} (wheel)", "npm": "npm {}"}
@@ -52,12 +53,18 @@ class File:
     def __init__(self, row, packages):
         self.__dict__.update(row)
         self.model = self.judged != "-"
+        # "fresh": held out too, and added after the up-axis rules were last changed, judged
+        # before any rule was changed again (judged.tsv's header).
+        self.held = self.heldout in ("yes", "fresh")
+        self.gltf = self.path.lower().endswith((".gltf", ".glb"))
         self.axis = self.model and self.judged != "any"
         self.rendered = self.state == "rendered"
         self.framed = self.rendered and self.detail.endswith(": framed")
         self.pixels, self.bright, self.reached = (0, 0.0, None)
         if self.rendered:
-            self.pixels, self.bright, self.reached = lit.measure(self.png, (0, 0, 0), self.ambient or None)
+            self.pixels, self.bright, _ = lit.measure(self.png, (0, 0, 0))
+            if self.neutral and self.ambient:
+                _, _, self.reached = lit.measure(self.neutral, (0, 0, 0), self.ambient)
         self.lit = self.model and self.rendered and lit.is_lit(self.pixels, self.bright, self.reached)
         # The cross-check: brightness alone, as the verdict was before the ambient picture.
         self.bright_lit = self.model and self.rendered and lit.is_lit(self.pixels, self.bright)
@@ -69,7 +76,7 @@ class File:
 
     def row(self):
         base = os.path.basename(self.path.split("!")[-1])
-        held = " (held out)" if self.heldout == "yes" else ""
+        held = {"yes": " (held out)", "fresh": " (held out, fresh)"}.get(self.heldout, "")
         where = "` → `".join(self.path.split("!"))
         up = self.info_up + (f" ({self.info_reason})" if self.info_reason else "") if self.info_up else "-"
         if self.rendered and self.drawn_up and self.drawn_up != self.info_up:
@@ -126,7 +133,11 @@ def main():
     seconds = int(time.time()) - args.started
     fetch = args.fetched - args.started
     held = sorted({f.package for f in files if f.heldout == "yes"})
-    everything = [lambda f: True, lambda f: f.heldout == "yes"]
+    fresh = sorted({f.package for f in files if f.heldout == "fresh"})
+    everything = [lambda f: True, lambda f: not f.gltf, lambda f: f.held, lambda f: f.heldout == "fresh"]
+
+    def count(test):
+        return " | ".join(str(sum(1 for f in files if s(f) and test(f))) for s in everything)
 
     def line(label, test, of):
         return f"| {label} | " + " | ".join(share(files, test, lambda f, s=s: s(f) and of(f)) for s in everything) + " |"
@@ -156,26 +167,33 @@ def main():
         "  side by side (`scripts/corpus.sh --judge`): the `judged` column, kept as data in",
         "  `scripts/corpus/judged.tsv` with the reason (`any`: a model without a meaningful up,",
         "  such as a sphere; `-`: a file with nothing to draw).",
-        f"- **lit**: rendered, and `scripts/corpus/lit.py` on the PNG: the light reaches at least {lit.MIN_SHARE:.0%}",
+        f"- **lit**: rendered, and `scripts/corpus/lit.py`: the light reaches at least {lit.MIN_SHARE:.0%}",
         "  of the model's pixels (those not the black background), a pixel being reached where its",
         f"  largest channel is at least {lit.REACH:g} times that of the same pixel in the same view lit by the",
-        f"  ambient term alone (`render --shaders tutorial --terms ambient`) and {lit.REACH_LSB} above it. A",
+        f"  ambient term alone (`render --shaders tutorial --terms ambient`) and {lit.REACH_LSB} above it. Both",
+        "  pictures are drawn with one material and a white texture in place of the file's (`render",
+        "  scripts/corpus/neutral.toml --mesh FILE`: the file's geometry, normals and vertex",
+        "  colours), so that the ratio does not depend on the model's colours: a file whose",
+        "  material reflects much more ambient than diffuse light (Blender writes `Ka 1` whatever",
+        "  its `Kd`) or whose texture is black would read as unlit. A",
         "  surface the light does not reach shows the ambient term alone, and that is all a mesh",
-        "  with inward normals or a surface seen from its unlit side shows; the ratio does not",
-        "  depend on the model's colours, so a dark material the light reaches is lit. Where the",
+        "  with inward normals or a surface seen from its unlit side shows. Where the",
         "  tutorial set refuses the model (cut-out textures, point clouds without normals) there is",
-        f"  no ambient picture and the share brighter than {lit.LEVEL} decides (`bright`, shown for",
+        f"  no ambient picture and the share of the tile brighter than {lit.LEVEL} decides (`bright`, shown for",
         "  every file as a cross-check: a white surface lit by the ambient term alone is 26).",
         "",
         "Upright and lit count the files that hold a model (judged other than `-`); a file whose",
         "package could not be fetched counts as neither rendered, framed, upright nor lit. The files",
-        f"marked held out (whole packages: {', '.join(held)})",
-        "are kept apart to check that an up-axis rule tuned on the others generalizes.",
+        f"marked held out (whole packages: {', '.join(held + fresh)})",
+        "are kept apart to check that an up-axis rule tuned on the others generalizes; of them,",
+        f"those marked fresh ({', '.join(fresh) or 'none'}) were added after the rules were",
+        "last changed and judged before any rule was changed again: the rules had never seen them.",
+        "glTF files are +Y up by the format's specification, so no rule decides their up axis.",
         "",
-        "| | all files | held out |",
-        "|---|---|---|",
-        f"| files | {len(files)} | {sum(f.heldout == 'yes' for f in files)} |",
-        f"| hold a model | {sum(f.model for f in files)} | {sum(f.model and f.heldout == 'yes' for f in files)} |",
+        "| | all files | not glTF | held out | fresh |",
+        "|---|---|---|---|---|",
+        f"| files | {count(lambda f: True)} |",
+        f"| hold a model | {count(lambda f: f.model)} |",
         line("rendered", lambda f: f.rendered, lambda f: True),
         line("framed", lambda f: f.framed, lambda f: True),
         line("upright", lambda f: f.upright, lambda f: f.model),
