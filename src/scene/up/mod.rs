@@ -15,10 +15,14 @@
 //!    times the share along the other: a part's flat bottom, a pedestal, a teapot's foot.
 //!    A point cloud has no triangles; it stands on its ground ([`ground`]) along the one
 //!    axis whose lowest tenth holds a dense slab of its points: the ground of a scan.
-//! 4. **The format's convention.** STL files come from CAD programs and slicers, which are
+//! 4. **Its ends are alike along one axis only.** A made object's top differs from its
+//!    bottom (a bottle's neck from its foot) while its front and back are often alike: where
+//!    the model is mirror-symmetric along one of Y and Z and not along the other
+//!    ([`mirror`]), the symmetric one is not up.
+//! 5. **The format's convention.** STL files come from CAD programs and slicers, which are
 //!    Z-up; OBJ and PLY files (and the project's own primitives) are mostly Y-up.
 //!
-//! Rules 2 to 4 (all but a point cloud's ground, which is rough: its lowest points are a few
+//! Rules 2 to 5 (all but a point cloud's ground, which is rough: its lowest points are a few
 //! in one corner of it) give way to **how it can rest** ([`rest`]): a model set on a table
 //! with an axis up stays only where its centre of mass lies over its support polygon (the convex
 //! hull of its lowest points). When the axis a rule picks is one the model would tip over
@@ -31,6 +35,7 @@
 //! `[camera] up = [x, y, z]`) overrides it.
 
 mod ground;
+mod mirror;
 mod rest;
 
 use std::path::Path;
@@ -147,6 +152,9 @@ pub(crate) struct Evidence {
     /// For a point cloud, the shares of its points in the lowest and the highest slab
     /// along the axis ([`ground::slabs`]); `[0, 0]` for a mesh (it has a base instead).
     pub ground: [[f64; 2]; 3],
+    /// The likeness of the model's two ends along the axis ([`mirror::Occupancy`]): 1 for a
+    /// mirror image, near 0 for none; 0 for a point cloud.
+    pub mirror: [f64; 3],
 }
 
 /// The up axis of what `drawn` holds (see the module's docs); `None` when nothing is drawn.
@@ -156,7 +164,7 @@ pub(crate) fn decide(drawn: &Drawn, convention: Convention) -> Option<UpDecision
         lo,
         hi,
         || {
-            let (base, com) = base_and_centre(drawn, lo, hi);
+            let (base, com, occupancy) = base_and_centre(drawn, lo, hi);
             Evidence {
                 base,
                 rest: com.map_or([0.0; 3], |com| rest::margins(drawn, lo, hi, com)),
@@ -165,6 +173,7 @@ pub(crate) fn decide(drawn: &Drawn, convention: Convention) -> Option<UpDecision
                 } else {
                     [[0.0; 2]; 3]
                 },
+                mirror: occupancy.scores(),
             }
         },
         convention,
@@ -208,7 +217,7 @@ pub(crate) fn decide_from(
         }
     }
     let evidence = evidence();
-    // Rules 2 to 4 give way where their axis is one the model would tip over from and the
+    // Rules 2 to 5 give way where their axis is one the model would tip over from and the
     // other one it rests on.
     let rests = |axis: UpAxis| evidence.rest[axis.index()] >= REST;
     let decision = |axis: UpAxis, reason: String| {
@@ -289,7 +298,25 @@ pub(crate) fn decide_from(
             );
         }
     }
-    // 4. The format's convention.
+    // 4. Alike at both ends along one axis, not along the other: the other is up.
+    let [_, my, mz] = evidence.mirror;
+    for (axis, alike, differs) in [(UpAxis::Z, my, mz), (UpAxis::Y, mz, my)] {
+        if alike >= mirror::SYMMETRIC && differs <= mirror::ASYMMETRIC {
+            let other = if axis == UpAxis::Z { 'Y' } else { 'Z' };
+            return decision(
+                axis,
+                format!(
+                    "its two ends along {other} are alike and along {} differ: it is {} \
+                     symmetric across the middle of {other}, {} across that of {}",
+                    axis.letter(),
+                    pct(alike),
+                    pct(differs),
+                    axis.letter()
+                ),
+            );
+        }
+    }
+    // 5. The format's convention.
     match convention {
         Convention::ZUp => decision(
             UpAxis::Z,
@@ -306,15 +333,28 @@ pub(crate) fn decide_from(
 /// corners lie in the lowest plane across it (within [`PLANE_TOLERANCE`] of the largest
 /// extent), and the surface's centre of mass (each triangle's centroid weighted by its
 /// area, over every k-th triangle so that about [`CENTRE_SAMPLE`] are taken; the points'
-/// mean where there is no area, [`rest::point_mean`]). The k-th are counted within each
-/// chunk of the pass, so the answer does not depend on the threads.
-fn base_and_centre(drawn: &Drawn, lo: DVec3, hi: DVec3) -> ([f64; 3], Option<DVec3>) {
+/// mean where there is no area, [`rest::point_mean`]), and the grid cells the same k-th
+/// triangles occupy ([`mirror::Occupancy`]). The k-th are counted within each chunk of the
+/// pass, so the answer does not depend on the threads.
+fn base_and_centre(
+    drawn: &Drawn,
+    lo: DVec3,
+    hi: DVec3,
+) -> ([f64; 3], Option<DVec3>, mirror::Occupancy) {
     let tolerance = PLANE_TOLERANCE * (hi - lo).max_element();
     let limit = lo + DVec3::splat(tolerance);
     let stride = (drawn.triangle_count() / CENTRE_SAMPLE).max(1);
-    let (base, area, moment, _) = drawn.fold_triangles_along(
+    let (base, area, moment, _, occupancy) = drawn.fold_triangles_along(
         [DVec3::X, DVec3::Y, DVec3::Z],
-        || ([0.0; 3], 0.0, DVec3::ZERO, 0usize),
+        || {
+            (
+                [0.0; 3],
+                0.0,
+                DVec3::ZERO,
+                0usize,
+                mirror::Occupancy::new(lo, hi),
+            )
+        },
         |acc, corner, _| {
             acc.3 += 1;
             let sampled = acc.3 % stride == 0;
@@ -332,6 +372,7 @@ fn base_and_centre(drawn: &Drawn, lo: DVec3, hi: DVec3) -> ([f64; 3], Option<DVe
             if sampled {
                 acc.1 += twice;
                 acc.2 += twice * (a + b + c);
+                acc.4.mark([a, b, c]);
             }
             for i in 0..3 {
                 if a[i] <= limit[i] && b[i] <= limit[i] && c[i] <= limit[i] {
@@ -341,7 +382,7 @@ fn base_and_centre(drawn: &Drawn, lo: DVec3, hi: DVec3) -> ([f64; 3], Option<DVe
         },
         |x, y| {
             let base = std::array::from_fn(|i| x.0[i] + y.0[i]);
-            (base, x.1 + y.1, x.2 + y.2, x.3 + y.3)
+            (base, x.1 + y.1, x.2 + y.2, x.3 + y.3, x.4.union(y.4))
         },
     );
     let centre = if area > 0.0 {
@@ -349,7 +390,7 @@ fn base_and_centre(drawn: &Drawn, lo: DVec3, hi: DVec3) -> ([f64; 3], Option<DVe
     } else {
         rest::point_mean(drawn)
     };
-    (base, centre)
+    (base, centre, occupancy)
 }
 
 #[cfg(test)]
@@ -366,6 +407,7 @@ mod tests {
             base,
             rest: [0.5; 3],
             ground: [[0.0; 2]; 3],
+            mirror: [0.0; 3],
         }
     }
 
@@ -447,6 +489,34 @@ mod tests {
         let (cube, models) = parts(up, shift, boxes);
         let drawn = Drawn::new(models.into_iter().map(|m| (&cube, m)));
         decide(&drawn, convention).unwrap()
+    }
+
+    /// A bottle of two boxes: a body 2 x 3 x 2 and a neck 0.6 x 1 x 0.6 on top of it.
+    const BOTTLE: [(DVec3, DVec3); 2] = [
+        (DVec3::new(1., 1.5, 1.), DVec3::ZERO),
+        (DVec3::new(0.3, 0.5, 0.3), DVec3::new(0., 2., 0.)),
+    ];
+
+    #[test]
+    fn a_model_alike_at_both_ends_of_one_axis_only_has_the_other_up() {
+        // A Z-up bottle in an OBJ (Y-up by convention): its ends along Y are alike, along Z
+        // its foot and neck differ. No base decides (its foot is no larger a share of its
+        // cross-section than its side), and it rests either way.
+        let shift = v(0.3, 0.7, 0.9);
+        let d = decide_parts(&BOTTLE, UpAxis::Z, shift, Convention::YUp);
+        assert_eq!(d.axis, UpAxis::Z, "{}", d.reason);
+        assert!(d.reason.contains("along Y are alike"), "{}", d.reason);
+        // A Y-up one in an STL (Z-up by convention): Y.
+        let d = decide_parts(&BOTTLE, UpAxis::Y, shift, Convention::ZUp);
+        assert_eq!(d.axis, UpAxis::Y, "{}", d.reason);
+        assert!(d.reason.contains("along Z are alike"), "{}", d.reason);
+        // Counter-example: a box is alike at both ends of both axes; the convention stands.
+        let brick = [(DVec3::new(1., 1.5, 1.), DVec3::ZERO)];
+        for (convention, axis) in [(Convention::YUp, UpAxis::Y), (Convention::ZUp, UpAxis::Z)] {
+            let d = decide_parts(&brick, UpAxis::Z, shift, convention);
+            assert_eq!(d.axis, axis, "{}", d.reason);
+            assert!(d.reason.contains("convention"), "{}", d.reason);
+        }
     }
 
     #[test]
@@ -571,6 +641,7 @@ mod tests {
             base: [0.0; 3],
             rest: [0.5; 3],
             ground,
+            mirror: [0.0; 3],
         }
     }
 
@@ -667,7 +738,7 @@ mod tests {
         let mesh = crate::scene::mesh::cube();
         let drawn = Drawn::new([(&mesh, DMat4::from_translation(DVec3::new(0.0, 0.0, 2.5)))]);
         let (lo, hi) = drawn.bounds().unwrap();
-        let (base, _) = base_and_centre(&drawn, lo, hi);
+        let (base, _, _) = base_and_centre(&drawn, lo, hi);
         let face = f64::from((mesh.bounds().1 - mesh.bounds().0).x).powi(2);
         for (i, a) in base.iter().enumerate() {
             assert!(
