@@ -284,8 +284,10 @@ impl FixedFunction {
         }
     }
 
+    /// `glEnable(cap)` or `glDisable(cap)`.
     fn set(&self, cap: u32, on: bool) {
-        // glEnable/glDisable take any enumerant; an unknown one only sets an error.
+        // SAFETY: as above (the context is current on this thread); glEnable and glDisable
+        // take any enumerant and read no memory of ours: an unknown one only sets an error.
         unsafe {
             if on {
                 self.gl.enable(cap);
