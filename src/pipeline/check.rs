@@ -29,8 +29,11 @@ pub(crate) fn check_lights_and_state(scene: &LoadedScene, set: ShaderSet) -> Res
     check_scene(&scene.scene, set)?;
     match set {
         ShaderSet::FixedFunction => fixed_function::check_loaded(scene),
-        // Its shaders are the tutorial's, with no alpha test.
-        ShaderSet::Tutorial => check_no_cutout(scene, "the tutorial shader set"),
+        // Its shaders are the tutorial's, with no alpha test and no emission term.
+        ShaderSet::Tutorial => {
+            check_no_cutout(scene, "the tutorial shader set")?;
+            check_no_emission(scene, set)
+        }
         ShaderSet::Corrected => Ok(()),
     }
 }
@@ -42,6 +45,23 @@ pub(crate) fn check_no_cutout(scene: &LoadedScene, by: &'static str) -> Result<(
         Some(o) => Err(Error::refused(
             format!("{}: material", o.label),
             Refusal::CutOut { by },
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Refuses, naming the first such object, a material whose emission comes from the model
+/// file (glTF `emissiveFactor`, MTL `Ke`) where `set` has no emission term; the scene
+/// file's own `emission` is refused by [`check_scene`], naming its key.
+fn check_no_emission(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
+    match scene
+        .objects
+        .iter()
+        .find(|o| o.material.emission != [0.0; 3])
+    {
+        Some(o) => Err(Error::refused(
+            format!("{}: material", o.label),
+            Refusal::Emission { set },
         )),
         None => Ok(()),
     }

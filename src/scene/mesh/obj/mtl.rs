@@ -1,6 +1,6 @@
 //! MTL material libraries, and finding the textures they name.
 //!
-//! Read: `newmtl`, `Ka`, `Kd`, `Ks` (`r g b`, or one value for grey), `Ns`, `map_Kd`,
+//! Read: `newmtl`, `Ka`, `Kd`, `Ks`, `Ke` (`r g b`, or one value for grey), `Ns`, `map_Kd`,
 //! `map_d` (the alpha of a cut-out texture). Accepted with a warning: a `newmtl` without a
 //! name (its statements ignored), `d` below 1 and `Tr` above 0 (a constant opacity, which a
 //! cut-out test cannot draw and exporters often write wrongly; drawn opaque), every other
@@ -35,7 +35,8 @@ pub(crate) struct ObjMaterial {
     /// Alpha texture (`map_d`), found like `map_Kd`: its alpha channel, or its luminance
     /// where it has none, replaces the diffuse texture's alpha.
     pub alpha_texture: Option<PathBuf>,
-    /// Emission (glTF `emissiveFactor`; MTL files set none).
+    /// Emission (glTF `emissiveFactor`, MTL `Ke`: the emissive colour Blender, 3ds Max and
+    /// others write, not in Wavefront's original MTL).
     pub emission: Option<[f32; 3]>,
     /// The cut-out threshold (glTF `alphaCutoff` of a `MASK` material; MTL files set none).
     pub alpha_cutoff: Option<f32>,
@@ -137,7 +138,8 @@ fn parse(path: &Path, text: &str, dir: &Path, warnings: &mut Warnings) -> Result
         }
         // Read since cut-out textures; before any newmtl still ignored, as they were.
         let alpha = matches!(kw, "map_d" | "d" | "Tr");
-        let used = matches!(kw, "Ka" | "Kd" | "Ks" | "Ns" | "map_Kd") || (alpha && in_material);
+        let used =
+            matches!(kw, "Ka" | "Kd" | "Ks" | "Ke" | "Ns" | "map_Kd") || (alpha && in_material);
         if !used {
             warnings.add(path, WarningKind::IgnoredStatement, Some(line), || {
                 kw.to_owned()
@@ -152,12 +154,13 @@ fn parse(path: &Path, text: &str, dir: &Path, warnings: &mut Warnings) -> Result
         }
         let Some(m) = out.last_mut() else { continue };
         match kw {
-            "Ka" | "Kd" | "Ks" => {
+            "Ka" | "Kd" | "Ks" | "Ke" => {
                 let rgb = Some(colour(kw, rest).map_err(err)?);
                 match kw {
                     "Ka" => m.ambient = rgb,
                     "Kd" => m.diffuse = rgb,
-                    _ => m.specular = rgb,
+                    "Ks" => m.specular = rgb,
+                    _ => m.emission = rgb,
                 }
             }
             "Ns" => {

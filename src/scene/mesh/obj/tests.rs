@@ -492,7 +492,7 @@ fn materials_are_read_and_textures_resolved_from_the_mtl_directory() {
     std::fs::write(
         dir.join("mats/lib.mtl"),
         "# lib\nnewmtl red\nKa 0.1 0.2 0.3\nKd 0.5 # one value means grey\n\
-         Ks 1 1 1\nNs 64\nillum 2\nKe 0 0 0\nd 1\nmap_Kd tex/red.png\n\
+         Ks 1 1 1\nNs 64\nillum 2\nKe 0.25 0 0\nd 1\nmap_Kd tex/red.png\n\
          newmtl plain\nKd 0 0 1\n",
     )
     .unwrap();
@@ -512,6 +512,7 @@ fn materials_are_read_and_textures_resolved_from_the_mtl_directory() {
             specular: Some([1.0, 1.0, 1.0]),
             shininess: Some(64.0),
             diffuse_texture: Some(dir.join("mats").join("tex/red.png")),
+            emission: Some([0.25, 0.0, 0.0]),
             ..ObjMaterial::default()
         }
     );
