@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::cli::check_render_fails;
 use common::{TempDir, describe, run_in};
 
 /// A unit square facing +Z with the material `m` of `name`.mtl, whose text is `mtl`.
@@ -61,28 +62,17 @@ fn mtl_ke_is_added_to_every_fragment_by_the_corrected_set() {
     assert!(covered > 50, "{covered} pixels covered");
 }
 
-/// One line on stderr naming `mentions`, exit code 1, no `out.png`.
-fn refused(dir: &TempDir, args: &[&str], mentions: &[&str]) {
-    let out = render(dir, args);
-    let what = describe(args, &out);
-    assert_eq!(out.status.code(), Some(1), "{what}");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(stderr.lines().count(), 1, "{what}");
-    for m in mentions {
-        assert!(stderr.contains(m), "{m:?} not said:\n{what}");
-    }
-    assert!(!dir.join("out.png").exists(), "{what}");
-}
-
 #[test]
 fn the_tutorial_set_refuses_a_files_emission_and_draws_a_file_without() {
     let dir = TempDir::new("emission-tutorial");
     let plain = square(&dir, "plain", &format!("{MATERIAL}Ke 0 0 0\n"));
     let glowing = square(&dir, "glowing", &format!("{MATERIAL}Ke 0.5 0.25 0\n"));
-    let tutorial = ["--shaders", "tutorial", "-o", "out.png"];
-    refused(
+    let tutorial = ["--size", "32x32", "--shaders", "tutorial"];
+    // One line naming the file and the cure, exit code 1, the output untouched.
+    check_render_fails(
         &dir,
         &[&["--mesh", glowing.as_str()][..], &tutorial].concat(),
+        "out.png",
         &["glowing.obj", "emission", "--shaders corrected"],
     );
     // A glTF file's emissiveFactor, the same way.
@@ -104,13 +94,18 @@ fn the_tutorial_set_refuses_a_files_emission_and_draws_a_file_without() {
             bin.len()
         ),
     );
-    refused(
+    check_render_fails(
         &dir,
         &[&["--mesh", "t.gltf"][..], &tutorial].concat(),
+        "out.png",
         &["t.gltf", "emission", "--shaders corrected"],
     );
     // Ke 0 is no emission: drawn.
-    let args = [&["--mesh", plain.as_str()][..], &tutorial].concat();
-    let out = render(&dir, &args);
+    let args = [
+        &["render", "--mesh", plain.as_str(), "-o", "out.png"][..],
+        &tutorial,
+    ]
+    .concat();
+    let out = run_in(dir.path(), &args);
     assert!(out.status.success(), "{}", describe(&args, &out));
 }

@@ -3,6 +3,7 @@
 
 mod common;
 
+use common::cli::check_render_fails;
 use common::{TempDir, describe, run_in};
 
 /// A glTF square [-1, 1]^2 at z = 0 facing +Z (its buffer in `square.bin`), a camera 3
@@ -82,17 +83,9 @@ fn the_files_camera_and_light_draw_the_picture() {
     assert!((48..=53).contains(&rows), "{rows} rows of 64 covered");
 }
 
-/// One line on stderr naming `mentions`, exit code 1, no `out.png`.
+/// One line on stderr naming `mentions`, exit code 1, the output untouched.
 fn fails(dir: &TempDir, args: &[&str], mentions: &[&str]) {
-    let out = run_in(dir.path(), args);
-    let what = describe(args, &out);
-    assert_eq!(out.status.code(), Some(1), "{what}");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(stderr.lines().count(), 1, "{what}");
-    for m in mentions {
-        assert!(stderr.contains(m), "{m:?} not said:\n{what}");
-    }
-    assert!(!dir.join("out.png").exists(), "{what}");
+    check_render_fails(dir, args, "out.png", mentions);
 }
 
 #[test]
@@ -101,7 +94,7 @@ fn what_the_file_cannot_give_is_refused_in_one_line() {
     write_square(&dir);
     dir.write("t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     let render = |extra: &[&'static str]| {
-        let mut a = vec!["render", "--size", "16x16", "-o", "out.png"];
+        let mut a = vec!["--size", "16x16"];
         a.extend_from_slice(extra);
         a
     };

@@ -85,6 +85,20 @@ impl<'a> Indices<'a> {
     }
 }
 
+/// Whether `mesh` is drawn as points, and how many vertices (a point cloud's) or indices
+/// (a triangle mesh's) one draw call takes: refused where GL's `GLsizei` cannot count them.
+pub(super) fn draw_count(mesh: &Mesh) -> Result<(bool, i32)> {
+    let points = mesh.is_points();
+    let count = if points {
+        mesh.positions.len()
+    } else {
+        mesh.indices.len()
+    };
+    let count = i32::try_from(count)
+        .map_err(|_| Error::invalid("mesh", "more indices than OpenGL can draw at once"))?;
+    Ok((points, count))
+}
+
 /// Attribute locations, as the tutorial's vertex shader declares them.
 const POSITION: u32 = 0;
 const NORMAL: u32 = 1;
@@ -96,14 +110,7 @@ impl GpuMesh {
     /// without colours, attribute 3 stays disabled (only USE_VERTEX_COLOR variants read it,
     /// and only meshes with colours get them).
     pub(crate) fn new(gl: &Arc<glow::Context>, mesh: &Mesh) -> Result<Self> {
-        let points = mesh.is_points();
-        let count = if points {
-            mesh.positions.len()
-        } else {
-            mesh.indices.len()
-        };
-        let index_count = i32::try_from(count)
-            .map_err(|_| Error::invalid("mesh", "more indices than OpenGL can draw at once"))?;
+        let (points, index_count) = draw_count(mesh)?;
         let indices = Indices::of(mesh);
         // SAFETY: buffers are filled from slices of plain f32/u16/u32 data whose lengths are
         // what the attribute pointers describe; the value owns every object it creates.

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use glow::HasContext;
 
-use super::super::geometry::{Indices, VertexData, bytes_of_vec2, bytes_of_vec3};
+use super::super::geometry::{Indices, VertexData, bytes_of_vec2, bytes_of_vec3, draw_count};
 use super::FixedFunction;
 use super::entry::{
     AMBIENT_AND_DIFFUSE, COLOR_ARRAY, COLOR_MATERIAL, FLOAT, FRONT_AND_BACK, NORMAL_ARRAY,
@@ -40,14 +40,7 @@ impl LegacyMesh {
     /// Uploads `mesh`. Without texcoords the texcoord array stays disabled and the current
     /// texture coordinate, (0, 0, 0, 1), applies.
     pub(crate) fn new(gl: &Arc<glow::Context>, mesh: &Mesh) -> Result<Self> {
-        let points = mesh.is_points();
-        let count = if points {
-            mesh.positions.len()
-        } else {
-            mesh.indices.len()
-        };
-        let index_count = i32::try_from(count)
-            .map_err(|_| Error::invalid("mesh", "more indices than OpenGL can draw at once"))?;
+        let (points, index_count) = draw_count(mesh)?;
         // The arrays every backend uploads (unit normals included).
         let VertexData {
             positions,
