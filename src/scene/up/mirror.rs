@@ -10,9 +10,10 @@
 //! [`Occupancy::scores`] measures the likeness as the overlap of the surface's occupancy of a
 //! [`GRID`]³ grid over the bounds with its mirror image: the cells both occupy, over the
 //! cells either does (1 for a perfect mirror image, near 0 for none). The surface is sampled
-//! on each triangle finely enough to mark every cell it crosses, over the triangles the
-//! centre of mass is taken over (every k-th of a mesh larger than about
-//! [`super::CENTRE_SAMPLE`] triangles), in the same pass.
+//! on each triangle finely enough to mark every cell it crosses (more coarsely where many
+//! long triangles would take more than [`BUDGET`] samples), over the triangles the centre of
+//! mass is taken over (every k-th of a mesh larger than about [`super::CENTRE_SAMPLE`]
+//! triangles), in the same pass.
 
 use glam::DVec3;
 
@@ -28,21 +29,36 @@ pub(crate) const ASYMMETRIC: f64 = 0.6;
 /// The most samples along a triangle's edge (a triangle spanning the grid needs `GRID`).
 const MAX_STEPS: usize = GRID;
 
+/// About the most samples all the marked triangles take together: a mesh of many long
+/// triangles (a fan of slivers) is sampled more coarsely, each triangle taking an equal
+/// share, so that the grid costs a few milliseconds whatever the mesh.
+const BUDGET: usize = 1 << 20;
+
 /// The cells of the grid over a model's bounds that its surface occupies, marked triangle
 /// by triangle (see the module's docs), one bit a cell.
 #[derive(Clone, Debug)]
 pub(crate) struct Occupancy {
     lo: DVec3,
     cell: DVec3,
+    /// The most steps along an edge: [`MAX_STEPS`], or fewer where many triangles are
+    /// marked ([`BUDGET`]).
+    max_steps: usize,
     bits: Vec<u64>,
 }
 
 impl Occupancy {
-    /// No cell occupied, over the bounds `lo..hi`.
-    pub(crate) fn new(lo: DVec3, hi: DVec3) -> Self {
+    /// No cell occupied, over the bounds `lo..hi`, for marking about `triangles` triangles.
+    pub(crate) fn new(lo: DVec3, hi: DVec3, triangles: usize) -> Self {
+        // `s` steps take (s + 1)(s + 2) / 2 samples.
+        let share = BUDGET / triangles.max(1);
+        let max_steps = (1..=MAX_STEPS)
+            .take_while(|s| (s + 1) * (s + 2) / 2 <= share)
+            .last()
+            .unwrap_or(1);
         Occupancy {
             lo,
             cell: ((hi - lo) / GRID as f64).max(DVec3::splat(f64::MIN_POSITIVE)),
+            max_steps,
             bits: vec![0; GRID * GRID * GRID / 64],
         }
     }
@@ -58,14 +74,14 @@ impl Occupancy {
     }
 
     /// Marks the cells the triangle `a b c` crosses: points along its edges from `a` at most
-    /// a cell apart, and the rows between them.
+    /// a cell apart (at most `max_steps` along an edge), and the rows between them.
     pub(crate) fn mark(&mut self, [a, b, c]: [DVec3; 3]) {
         if !(a.is_finite() && b.is_finite() && c.is_finite()) {
             return;
         }
         let cells = |d: DVec3| (d / self.cell).abs().max_element();
         let longest = cells(b - a).max(cells(c - a)).max(cells(c - b));
-        let steps = (longest.ceil() as usize).clamp(1, MAX_STEPS);
+        let steps = (longest.ceil() as usize).clamp(1, self.max_steps);
         for i in 0..=steps {
             for j in 0..=steps - i {
                 let (u, v) = (i as f64 / steps as f64, j as f64 / steps as f64);
@@ -154,6 +170,19 @@ mod tests {
         let s = scores_of(&bottle(DMat4::from_rotation_x(std::f64::consts::FRAC_PI_2)));
         assert!(s[0] >= SYMMETRIC && s[1] >= SYMMETRIC, "{s:?}");
         assert!(s[2] <= ASYMMETRIC, "{s:?}");
+    }
+
+    #[test]
+    fn many_triangles_are_sampled_within_the_budget() {
+        let (lo, hi) = (glam::DVec3::ZERO, glam::DVec3::ONE);
+        // A few triangles may take a cell's steps across the whole grid.
+        assert_eq!(Occupancy::new(lo, hi, 12).max_steps, MAX_STEPS);
+        // Many: each (s + 1)(s + 2) / 2 samples, all of them within the budget.
+        for n in [1000, 50_000, 200_000, 1 << 17, 1 << 20, 1 << 24] {
+            let s = Occupancy::new(lo, hi, n).max_steps;
+            assert!(s >= 1, "{n}: {s}");
+            assert!(s == 1 || n * (s + 1) * (s + 2) / 2 <= BUDGET, "{n} triangles, {s} steps");
+        }
     }
 
     #[test]

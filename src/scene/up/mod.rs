@@ -344,16 +344,12 @@ fn base_and_centre(
     let tolerance = PLANE_TOLERANCE * (hi - lo).max_element();
     let limit = lo + DVec3::splat(tolerance);
     let stride = (drawn.triangle_count() / CENTRE_SAMPLE).max(1);
+    let marked = drawn.triangle_count() / stride;
     let (base, area, moment, _, occupancy) = drawn.fold_triangles_along(
         [DVec3::X, DVec3::Y, DVec3::Z],
         || {
-            (
-                [0.0; 3],
-                0.0,
-                DVec3::ZERO,
-                0usize,
-                mirror::Occupancy::new(lo, hi),
-            )
+            let grid = mirror::Occupancy::new(lo, hi, marked);
+            ([0.0; 3], 0.0, DVec3::ZERO, 0usize, grid)
         },
         |acc, corner, _| {
             acc.3 += 1;
