@@ -74,13 +74,21 @@ impl Occupancy {
     }
 
     /// Marks the cells the triangle `a b c` crosses: points along its edges from `a` at most
-    /// a cell apart (at most `max_steps` along an edge), and the rows between them.
+    /// a cell apart (at most `max_steps` along an edge), and the rows between them; a
+    /// triangle no longer than a cell, its centroid's.
     pub(crate) fn mark(&mut self, [a, b, c]: [DVec3; 3]) {
         if !(a.is_finite() && b.is_finite() && c.is_finite()) {
             return;
         }
         let cells = |d: DVec3| (d / self.cell).abs().max_element();
         let longest = cells(b - a).max(cells(c - a)).max(cells(c - b));
+        if longest <= 1.0 {
+            // Within a cell or two: its centroid, as the many triangles of a fine mesh are
+            // (their neighbours mark the cells around).
+            let k = self.index((a + b + c) / 3.0);
+            self.bits[k / 64] |= 1 << (k % 64);
+            return;
+        }
         let steps = (longest.ceil() as usize).clamp(1, self.max_steps);
         for i in 0..=steps {
             for j in 0..=steps - i {
@@ -181,7 +189,10 @@ mod tests {
         for n in [1000, 50_000, 200_000, 1 << 17, 1 << 20, 1 << 24] {
             let s = Occupancy::new(lo, hi, n).max_steps;
             assert!(s >= 1, "{n}: {s}");
-            assert!(s == 1 || n * (s + 1) * (s + 2) / 2 <= BUDGET, "{n} triangles, {s} steps");
+            assert!(
+                s == 1 || n * (s + 1) * (s + 2) / 2 <= BUDGET,
+                "{n} triangles, {s} steps"
+            );
         }
     }
 
