@@ -68,11 +68,14 @@ class File:
         self.lit = self.model and self.rendered and lit.is_lit(self.pixels, self.bright, self.reached)
         # The cross-check: brightness alone, as the verdict was before the ambient picture.
         self.bright_lit = self.model and self.rendered and lit.is_lit(self.pixels, self.bright)
-        axes = self.judged.split(",")
-        self.upright = self.model and self.rendered and (self.judged == "any" or self.drawn_up in axes)
+        self.upright = self.model and self.rendered and self.right(self.drawn_up)
         pkg = packages.get(self.package, {})
         name = f"{self.package} {pkg.get('version', '?')}"
         self.source = REGISTRY.get(pkg.get("registry"), "{}").format(name)
+
+    def right(self, axis):
+        """Whether `axis` (`+y`, ...) was judged right: one of the judged axes, or any."""
+        return self.judged == "any" or axis in self.judged.split(",")
 
     def row(self):
         base = os.path.basename(self.path.split("!")[-1])
@@ -199,12 +202,10 @@ def main():
         line("upright", lambda f: f.upright, lambda f: f.model),
         line("upright, of those with an up (judged other than `any`)", lambda f: f.upright, lambda f: f.axis),
         line("for comparison: a fixed +Y (f3d's default `--up +Y`) right, rendered or not",
-             lambda f: f.judged == "any" or "+y" in f.judged.split(","), lambda f: f.model),
-        line("for comparison: a fixed +Z right, rendered or not",
-             lambda f: f.judged == "any" or "+z" in f.judged.split(","), lambda f: f.model),
+             lambda f: f.right("+y"), lambda f: f.model),
+        line("for comparison: a fixed +Z right, rendered or not", lambda f: f.right("+z"), lambda f: f.model),
         line("for comparison: the format's convention alone (STL +Z, others +Y) right, rendered or not",
-             lambda f: f.judged == "any" or ("+z" if f.path.lower().endswith(".stl") else "+y") in f.judged.split(","),
-             lambda f: f.model),
+             lambda f: f.right("+z" if f.path.lower().endswith(".stl") else "+y"), lambda f: f.model),
         line("lit", lambda f: f.lit, lambda f: f.model),
         line("lit by brightness alone (the cross-check)", lambda f: f.bright_lit, lambda f: f.model),
         "",

@@ -5,7 +5,7 @@
 use super::{LightCount, corrected, fixed_function, tutorial};
 use crate::error::{Error, Refusal, Result};
 use crate::scene::lighting::{ShaderSet, Terms};
-use crate::scene::load::LoadedScene;
+use crate::scene::load::{LoadedObject, LoadedScene};
 use crate::scene::{NormalMode, Scene};
 
 /// The one check every backend calls before drawing: refuses, naming the key, what `set`
@@ -41,11 +41,17 @@ pub(crate) fn check_lights_and_state(scene: &LoadedScene, set: ShaderSet) -> Res
 /// Refuses, naming the first such object, a cut-out object ([`LoadedObject::alpha_cutoff`](crate::scene::load::LoadedObject::alpha_cutoff))
 /// where `by` has no alpha test.
 pub(crate) fn check_no_cutout(scene: &LoadedScene, by: &'static str) -> Result<()> {
-    match scene.objects.iter().find(|o| o.alpha_cutoff.is_some()) {
-        Some(o) => Err(Error::refused(
-            format!("{}: material", o.label),
-            Refusal::CutOut { by },
-        )),
+    refuse_material(scene, |o| o.alpha_cutoff.is_some(), Refusal::CutOut { by })
+}
+
+/// Refuses with `refusal`, naming its material, the first object `drawn_wrongly` holds for.
+fn refuse_material(
+    scene: &LoadedScene,
+    drawn_wrongly: impl Fn(&LoadedObject) -> bool,
+    refusal: Refusal,
+) -> Result<()> {
+    match scene.objects.iter().find(|o| drawn_wrongly(o)) {
+        Some(o) => Err(Error::refused(format!("{}: material", o.label), refusal)),
         None => Ok(()),
     }
 }
@@ -54,17 +60,8 @@ pub(crate) fn check_no_cutout(scene: &LoadedScene, by: &'static str) -> Result<(
 /// file (glTF `emissiveFactor`, MTL `Ke`) where `set` has no emission term; the scene
 /// file's own `emission` is refused by [`check_scene`], naming its key.
 fn check_no_emission(scene: &LoadedScene, set: ShaderSet) -> Result<()> {
-    match scene
-        .objects
-        .iter()
-        .find(|o| o.material.emission != [0.0; 3])
-    {
-        Some(o) => Err(Error::refused(
-            format!("{}: material", o.label),
-            Refusal::Emission { set },
-        )),
-        None => Ok(()),
-    }
+    let emissive = |o: &LoadedObject| o.material.emission != [0.0; 3];
+    refuse_material(scene, emissive, Refusal::Emission { set })
 }
 
 /// Refuses, naming the key, what `set` cannot draw of the scene description: its light

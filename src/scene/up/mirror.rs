@@ -63,13 +63,21 @@ impl Occupancy {
         }
     }
 
-    fn index(&self, p: DVec3) -> usize {
-        let q = ((p - self.lo) / self.cell).floor();
-        let at = |v: f64| (v.max(0.0) as usize).min(GRID - 1);
-        (at(q.x) * GRID + at(q.y)) * GRID + at(q.z)
+    /// The bit of the cell at `[x, y, z]`, each in `0..GRID`.
+    fn bit([x, y, z]: [usize; 3]) -> usize {
+        (x * GRID + y) * GRID + z
     }
 
-    fn occupied(&self, k: usize) -> bool {
+    /// Marks the cell that holds `p` (clamped into the grid).
+    fn set(&mut self, p: DVec3) {
+        let q = ((p - self.lo) / self.cell).floor();
+        let at = |v: f64| (v.max(0.0) as usize).min(GRID - 1);
+        let k = Self::bit([at(q.x), at(q.y), at(q.z)]);
+        self.bits[k / 64] |= 1 << (k % 64);
+    }
+
+    fn occupied(&self, cell: [usize; 3]) -> bool {
+        let k = Self::bit(cell);
         self.bits[k / 64] >> (k % 64) & 1 == 1
     }
 
@@ -83,18 +91,16 @@ impl Occupancy {
         let cells = |d: DVec3| (d / self.cell).abs().max_element();
         let longest = cells(b - a).max(cells(c - a)).max(cells(c - b));
         if longest <= 1.0 {
-            // Within a cell or two: its centroid, as the many triangles of a fine mesh are
-            // (their neighbours mark the cells around).
-            let k = self.index((a + b + c) / 3.0);
-            self.bits[k / 64] |= 1 << (k % 64);
+            // No longer than a cell, as the many triangles of a fine mesh are: its centroid
+            // (its neighbours mark the cells around).
+            self.set((a + b + c) / 3.0);
             return;
         }
         let steps = (longest.ceil() as usize).clamp(1, self.max_steps);
         for i in 0..=steps {
             for j in 0..=steps - i {
                 let (u, v) = (i as f64 / steps as f64, j as f64 / steps as f64);
-                let k = self.index(a + (b - a) * u + (c - a) * v);
-                self.bits[k / 64] |= 1 << (k % 64);
+                self.set(a + (b - a) * u + (c - a) * v);
             }
         }
     }
@@ -116,10 +122,10 @@ impl Occupancy {
             for x in 0..GRID {
                 for y in 0..GRID {
                     for z in 0..GRID {
-                        let mut m = [x, y, z];
-                        m[axis] = GRID - 1 - m[axis];
-                        let here = self.occupied((x * GRID + y) * GRID + z);
-                        let there = self.occupied((m[0] * GRID + m[1]) * GRID + m[2]);
+                        let mut mirrored = [x, y, z];
+                        mirrored[axis] = GRID - 1 - mirrored[axis];
+                        let here = self.occupied([x, y, z]);
+                        let there = self.occupied(mirrored);
                         both += usize::from(here && there);
                         either += usize::from(here || there);
                     }

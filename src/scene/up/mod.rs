@@ -91,6 +91,14 @@ impl UpAxis {
         }
     }
 
+    /// The other of the two.
+    fn other(self) -> Self {
+        match self {
+            UpAxis::Y => UpAxis::Z,
+            UpAxis::Z => UpAxis::Y,
+        }
+    }
+
     /// The axis's letter, upper case.
     fn letter(self) -> char {
         match self {
@@ -221,10 +229,7 @@ pub(crate) fn decide_from(
     // other one it rests on.
     let rests = |axis: UpAxis| evidence.rest[axis.index()] >= REST;
     let decision = |axis: UpAxis, reason: String| {
-        let other = match axis {
-            UpAxis::Y => UpAxis::Z,
-            UpAxis::Z => UpAxis::Y,
-        };
+        let other = axis.other();
         if !rests(axis) && rests(other) {
             let (m, o) = (evidence.rest[axis.index()], evidence.rest[other.index()]);
             return decision(
@@ -299,19 +304,21 @@ pub(crate) fn decide_from(
         }
     }
     // 4. Alike at both ends along one axis, not along the other: the other is up.
-    let [_, my, mz] = evidence.mirror;
-    for (axis, alike, differs) in [(UpAxis::Z, my, mz), (UpAxis::Y, mz, my)] {
+    for axis in [UpAxis::Z, UpAxis::Y] {
+        let other = axis.other();
+        let (alike, differs) = (
+            evidence.mirror[other.index()],
+            evidence.mirror[axis.index()],
+        );
         if alike >= mirror::SYMMETRIC && differs <= mirror::ASYMMETRIC {
-            let other = if axis == UpAxis::Z { 'Y' } else { 'Z' };
+            let (o, a) = (other.letter(), axis.letter());
             return decision(
                 axis,
                 format!(
-                    "its two ends along {other} are alike and along {} differ: it is {} \
-                     symmetric across the middle of {other}, {} across that of {}",
-                    axis.letter(),
+                    "its two ends along {o} are alike and along {a} differ: it is {} \
+                     symmetric across the middle of {o}, {} across that of {a}",
                     pct(alike),
                     pct(differs),
-                    axis.letter()
                 ),
             );
         }
